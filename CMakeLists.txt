@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.20)
+project(facade VERSION 0.1.0 LANGUAGES CXX)
+
+# facade: building facade detection, segmentation and plane estimation for stereo frames.
+# Layout: include/facade (public headers), src (library), apps (one command each), tests (gtest + bench).
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FACADE_BUILD_APPS "Build the command-line apps" ON)
+option(FACADE_BUILD_TESTS "Build the gtest suite" ON)
+option(FACADE_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by ctest)" ON)
+option(FACADE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Only the PCL components the library uses: keeps configure and link lean.
+find_package(PCL 1.12 REQUIRED COMPONENTS common sample_consensus features filters io segmentation)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.2 REQUIRED)
+
+if(FACADE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(FACADE_WARNINGS -Wall -Wextra)
+
+add_library(facade
+  src/errors.cpp
+  src/calibration.cpp
+  src/plane.cpp
+  src/io.cpp
+  src/stereo.cpp
+  src/uvd_cloud.cpp
+  src/valid_point_sampler.cpp
+  src/window_normal_estimation.cpp
+  src/sac_model_normal_weighted_plane.cpp
+  src/plane_candidates.cpp
+  src/synthetic_scene.cpp
+)
+add_library(facade::facade ALIAS facade)
+target_include_directories(facade PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_options(facade PRIVATE ${FACADE_WARNINGS})
+# PCL's CMake exports plain variables, not targets: public because the PCL-style class headers include PCL.
+target_include_directories(facade SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(facade
+  PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
+         ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
+  PRIVATE ${PCL_IO_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json)
+set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)
+
+if(FACADE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(FACADE_BUILD_TESTS OR FACADE_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install + package config: find_package(facade) then link facade::facade ----
+install(TARGETS facade EXPORT facadeTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/facade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT facadeTargets NAMESPACE facade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/facade)
+configure_package_config_file(cmake/facadeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/facadeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/facade)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/facadeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/facadeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/facadeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/facade)

@@ -1,0 +1,21 @@
+# One command per file; shared flag parsing and exit-code handling live in app_common.
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+
+add_library(facade_app_common STATIC app_common.cpp)
+target_link_libraries(facade_app_common PUBLIC facade Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(facade_app_common PRIVATE ${FACADE_WARNINGS})
+
+set(FACADE_APPS facade_planes facade_lift facade_stereo facade_synth)
+foreach(app IN LISTS FACADE_APPS)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cpp)
+    message(WARNING "apps/${app}.cpp missing: app not built")
+    list(REMOVE_ITEM FACADE_APPS ${app})
+    continue()
+  endif()
+  add_executable(${app} ${app}.cpp)
+  target_link_libraries(${app} PRIVATE facade_app_common nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
+  target_compile_options(${app} PRIVATE ${FACADE_WARNINGS})
+  # Apps land at the top of the build tree so the README's commands are short.
+  set_target_properties(${app} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endforeach()
+install(TARGETS ${FACADE_APPS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

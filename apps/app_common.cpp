@@ -1,0 +1,93 @@
+#include "app_common.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include "facade/errors.h"
+
+namespace po = boost::program_options;
+
+namespace facade::app {
+
+void addDisparityEncodingOptions(po::options_description& options)
+{
+  const DisparityEncoding defaults;
+  options.add_options()  //
+      ("disparity-scale", po::value<double>()->default_value(defaults.disparity_scale),
+       "raw disparity units per pixel (D = raw / scale; 16 = StereoSGBM, 256 = KITTI)")  //
+      ("invalid", po::value<int>()->default_value(defaults.invalid_value), "raw disparity value meaning invalid");
+}
+
+DisparityEncoding disparityEncoding(const po::variables_map& vm)
+{
+  DisparityEncoding encoding;
+  encoding.disparity_scale = vm["disparity-scale"].as<double>();
+  encoding.invalid_value = vm["invalid"].as<int>();
+  if (!(encoding.disparity_scale > 0.0))
+    throw UsageError("--disparity-scale must be > 0");
+  if (encoding.invalid_value < 0 || encoding.invalid_value > 65535)
+    throw UsageError("--invalid must be in 0..65535");
+  return encoding;
+}
+
+void addCalibrationOption(po::options_description& options)
+{
+  options.add_options()("calib", po::value<std::string>(),
+                        "camera calibration f,B,cx,cy (pixels, metres, pixels, pixels): enables metric output");
+}
+
+std::optional<StereoCalibration> calibration(const po::variables_map& vm)
+{
+  if (!vm.count("calib"))
+    return std::nullopt;
+  try {
+    return StereoCalibration::parse(vm["calib"].as<std::string>());
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--calib: ") + e.what());
+  }
+}
+
+bool parse(int argc, char** argv, const po::options_description& options, const std::string& usage,
+           po::variables_map& vm)
+{
+  try {
+    po::store(po::command_line_parser(argc, argv).options(options).run(), vm);
+    if (vm.count("help")) {
+      std::cout << usage << "\n\n" << options << "\n";
+      return false;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw UsageError(e.what());
+  }
+  return true;
+}
+
+void makeOutputDir(const std::string& dir)
+{
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw IoError(dir + ": cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
+}
+
+int run(const std::string& app_name, const std::function<int()>& body)
+{
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::cerr << app_name << ": usage error: " << e.what() << " (see --help)\n";
+    return kUsage;
+  } catch (const InputError& e) {
+    std::cerr << app_name << ": input error: " << e.what() << "\n";
+    return kInput;
+  } catch (const IoError& e) {
+    std::cerr << app_name << ": input error: " << e.what() << "\n";
+    return kInput;
+  } catch (const std::exception& e) {
+    std::cerr << app_name << ": processing error: " << e.what() << "\n";
+    return kProcessing;
+  }
+}
+
+}  // namespace facade::app

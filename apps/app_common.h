@@ -1,0 +1,50 @@
+#pragma once
+// Shared pieces of the facade_* commands: the common flags, exit codes, and one error line per failure.
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <boost/program_options.hpp>
+
+#include "facade/calibration.h"
+#include "facade/io.h"
+
+namespace facade::app {
+
+/// Exit codes of every app (DESIGN.md): 0 ok, 1 usage, 2 input, 3 processing.
+enum ExitCode : int
+{
+  kOk = 0,
+  kUsage = 1,
+  kInput = 2,
+  kProcessing = 3
+};
+
+/// Thrown for a command-line problem; main() turns it into exit code 1.
+struct UsageError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// Adds --disparity-scale and --invalid (the DisparityEncoding of input and output disparity maps).
+void addDisparityEncodingOptions(boost::program_options::options_description& options);
+DisparityEncoding disparityEncoding(const boost::program_options::variables_map& vm);
+
+/// Adds --calib f,B,cx,cy.
+void addCalibrationOption(boost::program_options::options_description& options);
+/// The parsed --calib value, if given; a malformed value is a UsageError naming the flag.
+std::optional<StereoCalibration> calibration(const boost::program_options::variables_map& vm);
+
+/// Parses argv against \p options. Prints \p usage and the options for --help (returns false: exit 0).
+/// Throws UsageError for unknown flags, missing required ones or bad values.
+bool parse(int argc, char** argv, const boost::program_options::options_description& options,
+           const std::string& usage, boost::program_options::variables_map& vm);
+
+/// Creates the output folder (and parents); IoError when it cannot.
+void makeOutputDir(const std::string& dir);
+
+/// Runs \p body, mapping exceptions to one line on stderr ("<app>: error: ...") and the exit codes above.
+int run(const std::string& app_name, const std::function<int()>& body);
+
+}  // namespace facade::app

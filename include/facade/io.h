@@ -1,0 +1,104 @@
+#pragma once
+/// \file io.h
+/// \brief Reading and validating images, disparity, label and probability maps; writing PNG, PCD and JSON outputs.
+///
+/// Every reader throws facade::IoError when a file cannot be opened or decoded (missing, truncated, not an image)
+/// and facade::InputError when it decodes but is the wrong kind (channel count, bit depth, size); the message starts
+/// with the path. Every writer writes to a temporary name beside the target and renames it, so a failed write never
+/// leaves a partial file under the target name.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "facade/calibration.h"
+#include "facade/plane.h"
+
+namespace facade {
+
+/// \brief How raw disparity values in a file map to pixels: `D = raw / disparity_scale`, `raw == invalid_value`
+/// (and any D <= 0) is invalid.
+struct DisparityEncoding
+{
+  double disparity_scale = 16.0;  ///< raw units per pixel of disparity (16 = StereoSGBM's fixed point, 256 = KITTI)
+  int invalid_value = 0;          ///< raw value meaning "no disparity"
+};
+
+/// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC1 gray (16-bit is scaled by 1/257).
+cv::Mat readGrayImage(const std::string& path);
+
+/// \brief Reads a 1-channel 8- or 16-bit PNG/PGM disparity map; returns CV_32F pixels with NaN where invalid.
+cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding = {});
+
+/// \brief Writes CV_32F disparity (NaN / <= 0 invalid) as a 16-bit PNG in \p encoding; throws facade::InputError
+/// when a value does not fit in 16 bits at this scale.
+void writeDisparity(const std::string& path, const cv::Mat& disparity_px, const DisparityEncoding& encoding = {});
+
+/// \brief Reads an 8- or 16-bit 1-channel label map (facade ids) as CV_16UC1.
+cv::Mat readLabelMap(const std::string& path);
+
+/// \brief Reads a 1-channel 8-bit mask as CV_8UC1 with values 0 / 255 (any non-zero value becomes 255).
+cv::Mat readMask(const std::string& path);
+
+/// \brief Reads a probability map: 8-bit p = v/255 or 16-bit p = v/65535, 1 channel; returns CV_32F in [0, 1].
+cv::Mat readProbabilityMap(const std::string& path);
+
+/// \brief Writes CV_32F probabilities in [0, 1] as an 8-bit PNG (p·255, rounded).
+void writeProbabilityMap(const std::string& path, const cv::Mat& probability);
+
+/// \brief Writes any 8-bit (1, 3 or 4 channels) or 16-bit (1 channel) image as PNG.
+void writePng(const std::string& path, const cv::Mat& image);
+
+/// \brief Throws facade::InputError "<path>: size WxH does not match ... WxH" when \p image is not \p expected in size.
+void requireSize(const cv::Mat& image, const cv::Size& expected, const std::string& path,
+                 const std::string& expected_what);
+
+/// \brief Writes a cloud as binary PCD.
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud);
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud);
+
+/// \brief Reads an organised or unorganised PCD holding at least x, y, z.
+pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path);
+
+/// \brief Writes \p content to \p path through a temporary file and a rename.
+void writeTextFile(const std::string& path, const std::string& content);
+
+/// \brief One plane of planes.json (DESIGN.md, "Files").
+struct PlaneRecord
+{
+  int id = 0;
+  Plane plane;                                     ///< disparity_plane and, through depth_scale, normal_uvd
+  int inliers = 0;
+  std::optional<int> pixels;                       ///< pixels labelled with this plane (facade_detect only)
+  std::optional<MetricPlane> metric;               ///< normal_metric and distance_m, when calibrated
+  std::optional<Eigen::Matrix3d> covariance;       ///< of (a', b', c')
+};
+
+/// \brief The whole planes.json document.
+struct PlanesDocument
+{
+  int width = 0;
+  int height = 0;
+  DisparityEncoding encoding;
+  double depth_scale = 1.0;
+  std::string preset;
+  unsigned seed = 0;
+  std::optional<StereoCalibration> calibration;
+  std::vector<PlaneRecord> planes;
+};
+
+/// \brief Writes planes.json exactly as DESIGN.md specifies ("format": "facade-planes/1"); numbers are printed
+/// with round-trip precision so the same result gives the same bytes.
+void writePlanesJson(const std::string& path, const PlanesDocument& document);
+/// \brief Reads planes.json back; throws facade::InputError naming the file and the field on malformed content.
+PlanesDocument readPlanesJson(const std::string& path);
+
+/// \brief Writes timing.json: {"format": "facade-timing/1", "stages_ms": {name: ms, ...}} in the given order.
+void writeTimingJson(const std::string& path, const std::vector<std::pair<std::string, double>>& stages_ms);
+
+}  // namespace facade

@@ -1,0 +1,101 @@
+#pragma once
+/// \file synthetic_scene.h
+/// \brief Seeded synthetic urban stereo frames with exact ground truth: the backbone of the tests.
+///
+/// A scene is a pinhole camera like the paper's (500×312, f ≈ 412.6 px, B = 0.14 m), a ground plane, 1-4 planar
+/// building facades of varied yaw, slight tilt, distance and size, non-planar clutter (trees, cars, people) in front
+/// of them, and sky. Rendering gives textured left and right images, the building mask, the facade id of each pixel
+/// and the disparity map, either with a model of an onboard stereo camera's noise and dropouts (`Mode::Noisy`) or
+/// computed by StereoSGBM from the rendered pair (`Mode::Sgbm`).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "facade/calibration.h"
+#include "facade/plane.h"
+
+namespace facade {
+
+/// \brief One facade of a synthetic scene with its exact plane.
+struct SyntheticFacade
+{
+  int id = 0;                 ///< 1-based, the value in SyntheticScene::facade_ids
+  MetricPlane metric;         ///< exact metric plane
+  Plane disparity_plane;      ///< the same plane in disparity space (exact, noise-free)
+  double distance_m = 0.0;    ///< distance from the camera to the plane (= metric.distance_m)
+  double yaw_deg = 0.0;       ///< rotation of the facade about the vertical axis (0 = facing the camera)
+  double tilt_deg = 0.0;      ///< rotation about the horizontal axis
+  int pixels = 0;             ///< pixels of the frame where this facade is visible
+};
+
+/// \brief A rendered frame and its ground truth.
+struct SyntheticScene
+{
+  StereoCalibration calibration;
+  cv::Mat left;                ///< CV_8UC1 left image
+  cv::Mat right;               ///< CV_8UC1 right image, rectified with the left
+  cv::Mat disparity;           ///< CV_32F disparity in pixels, NaN where invalid (as the stereo camera reports)
+  cv::Mat disparity_exact;     ///< CV_32F noise-free disparity of the rendered geometry, NaN for sky
+  cv::Mat building;            ///< CV_8UC1, 255 where a facade is visible
+  cv::Mat facade_ids;          ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
+  std::vector<SyntheticFacade> facades;
+  Plane ground;                ///< the ground plane in disparity space
+};
+
+/// \brief Renders seeded synthetic scenes; the same Options and seed give the same scene, bit for bit.
+///
+/// \code
+/// facade::SyntheticSceneGenerator::Options opt;
+/// opt.seed = 7;
+/// facade::SyntheticScene scene = facade::SyntheticSceneGenerator(opt).generate();
+/// \endcode
+class SyntheticSceneGenerator
+{
+public:
+  enum class Mode
+  {
+    Noisy,  ///< exact disparity + quantisation + distance-dependent noise + onboard-camera dropouts
+    Sgbm    ///< disparity computed by StereoMatcher (StereoSGBM) from the rendered pair
+  };
+
+  struct Options
+  {
+    int width = 500;
+    int height = 312;
+    double focal_px = 412.6;      ///< for 500 px width; scaled with the width
+    double baseline_m = 0.14;
+    double cx_px = 255.9;         ///< for 500×312; scaled with the frame
+    double cy_px = 155.8;
+    double camera_height_m = 1.2; ///< height of the camera above the ground plane
+    int min_facades = 1;
+    int max_facades = 4;
+    double min_distance_m = 4.0;  ///< facade distance range
+    double max_distance_m = 30.0;
+    double max_tilt_deg = 4.0;    ///< "slight tilt" about the horizontal axis
+    int max_clutter = 6;          ///< trees, cars, people in front of the facades
+    Mode mode = Mode::Noisy;
+    double quantisation_px = 1.0 / 16.0;  ///< disparity step of the simulated camera
+    double noise_px = 0.08;               ///< disparity noise σ at near range
+    double noise_px_far = 0.25;           ///< disparity noise σ at max_distance_m (linear in between)
+    double max_range_m = 40.0;            ///< beyond this the simulated camera reports invalid
+    bool dropouts = true;                 ///< textureless regions, occlusion, out-of-range → invalid
+    unsigned seed = 1;
+  };
+
+  SyntheticSceneGenerator() = default;
+  explicit SyntheticSceneGenerator(const Options& options) : options_(options) {}
+
+  const Options& options() const { return options_; }
+  void setOptions(const Options& options) { options_ = options; }
+
+  /// \brief Renders the scene of options().seed.
+  SyntheticScene generate() const;
+
+private:
+  Options options_;
+};
+
+}  // namespace facade

@@ -1,0 +1,34 @@
+#pragma once
+/// \file uvd_cloud.h
+/// \brief Disparity maps ⇄ organised (u, v, -depth_scale·D) clouds, and metric back-projection.
+
+#include <opencv2/core/mat.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "facade/calibration.h"
+
+namespace facade {
+
+/// \brief Lifts CV_32F disparity (pixels, NaN or <= 0 invalid) to an organised cloud, width = W, height = H,
+/// point (u, v) = (u, v, -depth_scale·D), NaN where invalid, is_dense = false.
+/// Throws facade::InputError for an empty or non-CV_32FC1 map or depth_scale <= 0.
+pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale = 1.0);
+
+/// \brief Inverse of uvdCloudFromDisparity: D = -z / depth_scale at (u, v); NaN where the point is not finite.
+/// Throws facade::InputError for an unorganised cloud.
+cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale = 1.0);
+
+/// \brief Back-projects disparity to an organised metric cloud in the left camera frame (x right, y down,
+/// z forward, metres): Z = fB/D, X = (u - cx) Z / f, Y = (v - cy) Z / f; NaN where invalid.
+pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity_px,
+                                                        const StereoCalibration& calibration);
+
+/// \brief Disparity of an organised metric cloud (e.g. a depth camera's): D = fB / Z; NaN where Z is not finite
+/// or Z <= 0. Throws facade::InputError for an unorganised cloud.
+cv::Mat disparityFromMetricCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const StereoCalibration& calibration);
+
+/// \brief Number of finite, positive disparities in \p disparity_px.
+int countValidDisparities(const cv::Mat& disparity_px);
+
+}  // namespace facade

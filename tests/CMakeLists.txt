@@ -1,0 +1,53 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real frames for the `data` tests; they skip with a message when the folder is absent.
+set(FACADE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding kitti2015/ and karlsruhe-urban/")
+
+add_library(facade_test_support STATIC test_support.cpp)
+target_link_libraries(facade_test_support PUBLIC facade GTest::gtest)
+target_compile_definitions(facade_test_support PUBLIC
+  FACADE_SHARED_DATA_DIR="${FACADE_SHARED_DATA_DIR}"
+  FACADE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# facade_add_test(<name> LABELS <labels...> [LIBS <extra libs...>]): tests/<name>.cpp → one gtest binary.
+function(facade_add_test name)
+  cmake_parse_arguments(T "" "" "LABELS;LIBS" ${ARGN})
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+    message(WARNING "tests/${name}.cpp missing: test not built")
+    return()
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE facade_test_support GTest::gtest_main ${T_LIBS})
+  target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+if(FACADE_BUILD_TESTS)
+  facade_add_test(test_plane LABELS unit)
+  facade_add_test(test_io LABELS unit LIBS opencv_imgcodecs)
+  facade_add_test(test_uvd_cloud LABELS unit)
+  facade_add_test(test_stereo LABELS unit)
+  facade_add_test(test_valid_point_sampler LABELS unit)
+  facade_add_test(test_window_normal_estimation LABELS unit)
+  facade_add_test(test_sac_model_normal_weighted_plane LABELS unit)
+  facade_add_test(test_plane_candidates LABELS unit)
+  facade_add_test(test_synthetic_scene LABELS unit)
+  facade_add_test(test_gold_planes LABELS slow)
+  facade_add_test(test_normal_weight_sweep LABELS slow)
+  facade_add_test(test_kitti LABELS data)
+  if(FACADE_BUILD_APPS)
+    facade_add_test(test_apps LABELS unit)
+    add_dependencies(test_apps facade_planes facade_lift facade_stereo facade_synth)
+    # The consumer project builds against an install tree made inside the build folder.
+    add_test(NAME package_consumer
+      COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+              -DWORK_DIR=${PROJECT_BINARY_DIR}/package_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
+    set_tests_properties(package_consumer PROPERTIES LABELS "slow" TIMEOUT 900)
+  endif()
+endif()
+
+if(FACADE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
