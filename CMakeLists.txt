@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
-project(facade VERSION 0.1.0 LANGUAGES CXX)
+# C is enabled because Debian's VTK config (pulled in by PCL) looks for MPI::MPI_C.
+project(facade VERSION 0.1.0 LANGUAGES C CXX)
 
 # facade: building facade detection, segmentation and plane estimation for stereo frames.
 # Layout: include/facade (public headers), src (library), apps (one command each), tests (gtest + bench).
@@ -14,6 +15,7 @@ endif()
 option(FACADE_BUILD_APPS "Build the command-line apps" ON)
 option(FACADE_BUILD_TESTS "Build the gtest suite" ON)
 option(FACADE_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by ctest)" ON)
+option(BUILD_SHARED_LIBS "Build libfacade as a shared library (keeps PCL io / VTK out of every link)" ON)
 option(FACADE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)

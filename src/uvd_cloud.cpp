@@ -1,1 +1,123 @@
-// placeholder: being written
+#include "facade/uvd_cloud.h"
+
+#include <cmath>
+#include <limits>
+
+#include "facade/errors.h"
+
+namespace facade {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+void requireDisparityMap(const cv::Mat& disparity_px, const char* caller)
+{
+  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
+    throw InputError(std::string(caller) + ": disparity must be a non-empty CV_32FC1 map in pixels");
+}
+
+void requireOrganised(const pcl::PointCloud<pcl::PointXYZ>& cloud, const char* caller)
+{
+  if (!cloud.isOrganized() || cloud.empty())
+    throw InputError(std::string(caller) + ": the cloud is not organised (height " + std::to_string(cloud.height) +
+                     "); an image-lattice cloud with width = W and height = H is required");
+}
+
+bool isValid(float disparity) { return std::isfinite(disparity) && disparity > 0.0f; }
+
+pcl::PointCloud<pcl::PointXYZ> organisedLike(const cv::Mat& map)
+{
+  pcl::PointCloud<pcl::PointXYZ> cloud(static_cast<std::uint32_t>(map.cols), static_cast<std::uint32_t>(map.rows));
+  cloud.is_dense = false;
+  return cloud;
+}
+
+}  // namespace
+
+pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale)
+{
+  requireDisparityMap(disparity_px, "uvdCloudFromDisparity");
+  if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
+    throw InputError("uvdCloudFromDisparity: depth_scale must be finite and > 0");
+  pcl::PointCloud<pcl::PointXYZ> cloud = organisedLike(disparity_px);
+  const float scale = static_cast<float>(depth_scale);
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* row = disparity_px.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u) {
+      pcl::PointXYZ& p = cloud.at(u, v);
+      if (isValid(row[u]))
+        p = pcl::PointXYZ(static_cast<float>(u), static_cast<float>(v), -scale * row[u]);
+      else
+        p = pcl::PointXYZ(kNaN, kNaN, kNaN);
+    }
+  }
+  return cloud;
+}
+
+cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale)
+{
+  requireOrganised(cloud, "disparityFromUvdCloud");
+  if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
+    throw InputError("disparityFromUvdCloud: depth_scale must be finite and > 0");
+  cv::Mat disparity(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_32FC1);
+  for (int v = 0; v < disparity.rows; ++v)
+    for (int u = 0; u < disparity.cols; ++u) {
+      const float z = cloud.at(u, v).z;
+      const float d = std::isfinite(z) ? static_cast<float>(-z / depth_scale) : kNaN;
+      disparity.at<float>(v, u) = isValid(d) ? d : kNaN;
+    }
+  return disparity;
+}
+
+pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity_px,
+                                                        const StereoCalibration& calibration)
+{
+  requireDisparityMap(disparity_px, "metricCloudFromDisparity");
+  calibration.validate("metricCloudFromDisparity");
+  pcl::PointCloud<pcl::PointXYZ> cloud = organisedLike(disparity_px);
+  const double fb = calibration.focalBaseline();
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* row = disparity_px.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u) {
+      pcl::PointXYZ& p = cloud.at(u, v);
+      if (!isValid(row[u])) {
+        p = pcl::PointXYZ(kNaN, kNaN, kNaN);
+        continue;
+      }
+      const double z = fb / row[u];
+      p = pcl::PointXYZ(static_cast<float>((u - calibration.cx_px) * z / calibration.focal_px),
+                        static_cast<float>((v - calibration.cy_px) * z / calibration.focal_px),
+                        static_cast<float>(z));
+    }
+  }
+  return cloud;
+}
+
+cv::Mat disparityFromMetricCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const StereoCalibration& calibration)
+{
+  requireOrganised(cloud, "disparityFromMetricCloud");
+  calibration.validate("disparityFromMetricCloud");
+  cv::Mat disparity(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_32FC1);
+  const double fb = calibration.focalBaseline();
+  for (int v = 0; v < disparity.rows; ++v)
+    for (int u = 0; u < disparity.cols; ++u) {
+      const float z = cloud.at(u, v).z;
+      disparity.at<float>(v, u) = (std::isfinite(z) && z > 0.0f) ? static_cast<float>(fb / z) : kNaN;
+    }
+  return disparity;
+}
+
+int countValidDisparities(const cv::Mat& disparity_px)
+{
+  requireDisparityMap(disparity_px, "countValidDisparities");
+  int count = 0;
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* row = disparity_px.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u)
+      count += isValid(row[u]) ? 1 : 0;
+  }
+  return count;
+}
+
+}  // namespace facade

@@ -39,7 +39,13 @@ if(FACADE_BUILD_TESTS)
   facade_add_test(test_kitti LABELS data)
   if(FACADE_BUILD_APPS)
     facade_add_test(test_apps LABELS unit)
-    add_dependencies(test_apps facade_planes facade_lift facade_stereo facade_synth)
+    if(TARGET test_apps)
+      foreach(app facade_planes facade_lift facade_stereo facade_synth)
+        if(TARGET ${app})
+          add_dependencies(test_apps ${app})
+        endif()
+      endforeach()
+    endif()
     # The consumer project builds against an install tree made inside the build folder.
     add_test(NAME package_consumer
       COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}

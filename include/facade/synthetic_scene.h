@@ -7,6 +7,11 @@
 /// of them, and sky. Rendering gives textured left and right images, the building mask, the facade id of each pixel
 /// and the disparity map, either with a model of an onboard stereo camera's noise and dropouts (`Mode::Noisy`) or
 /// computed by StereoSGBM from the rendered pair (`Mode::Sgbm`).
+///
+/// Camera frame: x right, y down, z forward, metres; the ground is the plane y = +camera_height_m. Both views are
+/// ray cast (the right camera sits at x = +baseline_m), so occlusions and textures are consistent between them: a
+/// point of disparity D at column u of the left image appears at u - D in the right image. Every surface carries
+/// its own procedural texture in its own surface coordinates, band-limited to the pixel footprint.
 
 #include <cstdint>
 #include <string>
@@ -23,12 +28,13 @@ namespace facade {
 struct SyntheticFacade
 {
   int id = 0;                 ///< 1-based, the value in SyntheticScene::facade_ids
-  MetricPlane metric;         ///< exact metric plane
-  Plane disparity_plane;      ///< the same plane in disparity space (exact, noise-free)
+  MetricPlane metric;         ///< exact metric plane, n = (sin yaw cos tilt, sin tilt, cos yaw cos tilt)
+  Plane disparity_plane;      ///< the same plane in disparity space (exact, noise-free): Plane::fromMetric(metric)
   double distance_m = 0.0;    ///< distance from the camera to the plane (= metric.distance_m)
-  double yaw_deg = 0.0;       ///< rotation of the facade about the vertical axis (0 = facing the camera)
-  double tilt_deg = 0.0;      ///< rotation about the horizontal axis
-  int pixels = 0;             ///< pixels of the frame where this facade is visible
+  double yaw_deg = 0.0;       ///< rotation about the vertical axis (0 = facing the camera; > 0: the facade's right
+                              ///< end is nearer the camera)
+  double tilt_deg = 0.0;      ///< rotation about the facade's horizontal base line (> 0: the top leans away)
+  int pixels = 0;             ///< pixels of the frame where this facade is the nearest surface (always > 0)
 };
 
 /// \brief A rendered frame and its ground truth.
@@ -38,11 +44,11 @@ struct SyntheticScene
   cv::Mat left;                ///< CV_8UC1 left image
   cv::Mat right;               ///< CV_8UC1 right image, rectified with the left
   cv::Mat disparity;           ///< CV_32F disparity in pixels, NaN where invalid (as the stereo camera reports)
-  cv::Mat disparity_exact;     ///< CV_32F noise-free disparity of the rendered geometry, NaN for sky
-  cv::Mat building;            ///< CV_8UC1, 255 where a facade is visible
+  cv::Mat disparity_exact;     ///< CV_32F noise-free disparity fB/Z of the nearest surface, NaN for sky
+  cv::Mat building;            ///< CV_8UC1, 255 where a facade is the nearest surface, 0 elsewhere (clutter too)
   cv::Mat facade_ids;          ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
-  std::vector<SyntheticFacade> facades;
-  Plane ground;                ///< the ground plane in disparity space
+  std::vector<SyntheticFacade> facades;  ///< the visible facades, ids 1..size() in order
+  Plane ground;                ///< the ground plane y = camera_height_m in disparity space
 };
 
 /// \brief Renders seeded synthetic scenes; the same Options and seed give the same scene, bit for bit.
@@ -65,23 +71,27 @@ public:
   {
     int width = 500;
     int height = 312;
-    double focal_px = 412.6;      ///< for 500 px width; scaled with the width
-    double baseline_m = 0.14;
-    double cx_px = 255.9;         ///< for 500×312; scaled with the frame
-    double cy_px = 155.8;
+    double focal_px = 412.6;      ///< for 500 px width; scaled by width / 500
+    double baseline_m = 0.14;     ///< not scaled
+    double cx_px = 255.9;         ///< for 500×312; scaled by width / 500
+    double cy_px = 155.8;         ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
     double camera_height_m = 1.2; ///< height of the camera above the ground plane
     int min_facades = 1;
     int max_facades = 4;
-    double min_distance_m = 4.0;  ///< facade distance range
+    double min_distance_m = 4.0;  ///< range of a facade's anchor (base centre or shared corner edge) from the camera
+                                  ///< along its view ray; distance_m of the plane is at most this range
     double max_distance_m = 30.0;
     double max_tilt_deg = 4.0;    ///< "slight tilt" about the horizontal axis
     int max_clutter = 6;          ///< trees, cars, people in front of the facades
     Mode mode = Mode::Noisy;
     double quantisation_px = 1.0 / 16.0;  ///< disparity step of the simulated camera
     double noise_px = 0.08;               ///< disparity noise σ at near range
-    double noise_px_far = 0.25;           ///< disparity noise σ at max_distance_m (linear in between)
-    double max_range_m = 40.0;            ///< beyond this the simulated camera reports invalid
-    bool dropouts = true;                 ///< textureless regions, occlusion, out-of-range → invalid
+    double noise_px_far = 0.25;           ///< disparity noise σ at depth max_distance_m (linear in depth from
+                                          ///< noise_px at min_distance_m, constant outside that interval)
+    double max_range_m = 40.0;            ///< beyond this depth the simulated camera reports invalid
+    bool dropouts = true;                 ///< textureless regions, occlusion, out-of-range, left band → invalid
+    int invalid_left_border_px = -1;      ///< left band with no match, as a matcher's num_disparities;
+                                          ///< -1 = StereoMatcher's default for the width, 0 = none
     unsigned seed = 1;
   };
 
@@ -91,7 +101,8 @@ public:
   const Options& options() const { return options_; }
   void setOptions(const Options& options) { options_ = options; }
 
-  /// \brief Renders the scene of options().seed.
+  /// \brief Renders the scene of options().seed. The layout (geometry, textures) depends only on the seed and the
+  /// scene options, not on the frame size or the disparity model. Throws facade::InputError on invalid options.
   SyntheticScene generate() const;
 
 private:

@@ -1,0 +1,206 @@
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <pcl/common/point_tests.h>
+
+#include "facade/sac_model_normal_weighted_plane.h"
+
+namespace facade {
+
+namespace detail {
+constexpr float kMinDisparityNormal = 1e-6f;  // |n_d| below this: plane through the optical centre
+}
+
+template <typename PointT, typename PointNT>
+SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNormalWeightedPlane(
+    const PointCloudConstPtr& cloud, bool random)
+: Base(cloud, random)
+{
+  this->model_name_ = "SampleConsensusModelNormalWeightedPlane";
+  this->normal_distance_weight_ = 1.0;  // Eq. 17
+}
+
+template <typename PointT, typename PointNT>
+SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNormalWeightedPlane(
+    const PointCloudConstPtr& cloud, const pcl::Indices& indices, bool random)
+: Base(cloud, indices, random)
+{
+  this->model_name_ = "SampleConsensusModelNormalWeightedPlane";
+  this->normal_distance_weight_ = 1.0;
+}
+
+template <typename PointT, typename PointNT>
+bool SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::checkInputs(const char* caller) const
+{
+  if (!this->normals_) {
+    PCL_ERROR("[facade::%s::%s] No input normals given (setInputNormals).\n", this->model_name_.c_str(), caller);
+    return false;
+  }
+  if (this->normals_->size() != this->input_->size()) {
+    PCL_ERROR("[facade::%s::%s] %zu normals for %zu points: the normals must be indexed like the input cloud.\n",
+              this->model_name_.c_str(), caller, static_cast<std::size_t>(this->normals_->size()),
+              static_cast<std::size_t>(this->input_->size()));
+    return false;
+  }
+  return true;
+}
+
+template <typename PointT, typename PointNT>
+bool SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::isModelValid(
+    const Eigen::VectorXf& model_coefficients) const
+{
+  if (!Base::isModelValid(model_coefficients))
+    return false;
+  return model_coefficients.allFinite() && std::abs(model_coefficients[2]) >= detail::kMinDisparityNormal &&
+         depth_scale_ > 0.0;
+}
+
+template <typename PointT, typename PointNT>
+double SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::pointError(const Eigen::VectorXf& model_coefficients,
+                                                                            pcl::index_t index) const
+{
+  const PointT& p = (*this->input_)[index];
+  const PointNT& n = (*this->normals_)[index];
+  const Eigen::Vector3f model_normal = model_coefficients.head<3>();
+  // n·p + θ = k·n_d·(a'u + b'v + c' - D): dividing by k·|n_d| gives the disparity residual in pixels.
+  const double orthogonal = model_normal.dot(p.getVector3fMap()) + model_coefficients[3];
+  const double residual_px = std::abs(orthogonal) / (depth_scale_ * std::abs(model_coefficients[2]));
+  const double cosine = std::abs(static_cast<double>(model_normal.dot(n.getNormalVector3fMap())));
+  const double agreement = std::isfinite(cosine) ? std::min(cosine, 1.0) : 0.0;
+  return (1.0 + this->normal_distance_weight_ * (1.0 - agreement)) * residual_px;
+}
+
+template <typename PointT, typename PointNT>
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::getDistancesToModel(
+    const Eigen::VectorXf& model_coefficients, std::vector<double>& distances) const
+{
+  distances.clear();
+  if (!checkInputs("getDistancesToModel") || !isModelValid(model_coefficients))
+    return;
+  distances.resize(this->indices_->size());
+  for (std::size_t i = 0; i < this->indices_->size(); ++i)
+    distances[i] = pointError(model_coefficients, (*this->indices_)[i]);
+}
+
+template <typename PointT, typename PointNT>
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::selectWithinDistance(
+    const Eigen::VectorXf& model_coefficients, const double threshold, pcl::Indices& inliers)
+{
+  inliers.clear();
+  this->error_sqr_dists_.clear();
+  if (!checkInputs("selectWithinDistance") || !isModelValid(model_coefficients))
+    return;
+  inliers.reserve(this->indices_->size());
+  this->error_sqr_dists_.reserve(this->indices_->size());
+  for (const auto index : *this->indices_) {
+    const double error = pointError(model_coefficients, index);
+    if (error < threshold) {
+      inliers.push_back(index);
+      this->error_sqr_dists_.push_back(error * error);
+    }
+  }
+}
+
+template <typename PointT, typename PointNT>
+std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithinDistance(
+    const Eigen::VectorXf& model_coefficients, const double threshold) const
+{
+  if (!checkInputs("countWithinDistance") || !isModelValid(model_coefficients))
+    return 0;
+  std::size_t count = 0;
+  for (const auto index : *this->indices_)
+    count += pointError(model_coefficients, index) < threshold ? 1 : 0;
+  return count;
+}
+
+template <typename PointT, typename PointNT>
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::optimizeModelCoefficients(
+    const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients,
+    Eigen::VectorXf& optimized_coefficients) const
+{
+  optimized_coefficients = model_coefficients;
+  if (!isModelValid(model_coefficients)) {
+    PCL_ERROR("[facade::%s::optimizeModelCoefficients] Given model is invalid.\n", this->model_name_.c_str());
+    return;
+  }
+  if (inliers.size() <= 3) {
+    PCL_ERROR("[facade::%s::optimizeModelCoefficients] Not enough inliers (%zu) to refine the model.\n",
+              this->model_name_.c_str(), inliers.size());
+    return;
+  }
+  // Least squares of D = a'u + b'v + c' in the normal equations, centred for conditioning.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto index : inliers)
+    mean += (*this->input_)[index].getVector3fMap().template cast<double>();
+  mean /= static_cast<double>(inliers.size());
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (const auto index : inliers) {
+    const Eigen::Vector3d p = (*this->input_)[index].getVector3fMap().template cast<double>() - mean;
+    const Eigen::Vector3d row(p.x(), p.y(), 1.0);
+    const double disparity = -p.z() / depth_scale_;
+    normal_matrix.noalias() += row * row.transpose();
+    rhs += row * disparity;
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
+  const Eigen::Vector3d x = solver.solve(rhs);
+  if (solver.info() != Eigen::Success || !x.allFinite() || normal_matrix.determinant() <= 0.0) {
+    PCL_ERROR("[facade::%s::optimizeModelCoefficients] Inliers do not span a plane; keeping the model.\n",
+              this->model_name_.c_str());
+    return;
+  }
+  // Undo the centring: D = a(u - ū) + b(v - v̄) + c0 + D̄ with D̄ = -z̄/k.
+  const double a = x[0];
+  const double b = x[1];
+  const double c = x[2] - mean.z() / depth_scale_ - a * mean.x() - b * mean.y();
+  Eigen::Vector4d uvd(a, b, 1.0 / depth_scale_, c);
+  uvd /= uvd.head<3>().norm();
+  optimized_coefficients = uvd.cast<float>();
+}
+
+template <typename PointT, typename PointNT>
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::projectPoints(
+    const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients, PointCloud& projected_points,
+    bool copy_data_fields) const
+{
+  if (!isModelValid(model_coefficients)) {
+    PCL_ERROR("[facade::%s::projectPoints] Given model is invalid.\n", this->model_name_.c_str());
+    return;
+  }
+  // Solve n_u u + n_v v + n_d z + θ = 0 for z at each point's own (u, v).
+  const auto project = [&](PointT& p) {
+    p.z = -(model_coefficients[0] * p.x + model_coefficients[1] * p.y + model_coefficients[3]) / model_coefficients[2];
+  };
+  projected_points.header = this->input_->header;
+  projected_points.is_dense = this->input_->is_dense;
+  if (copy_data_fields) {
+    projected_points = *this->input_;
+    for (const auto index : inliers)
+      project(projected_points[index]);
+  } else {
+    projected_points.resize(inliers.size());
+    projected_points.width = static_cast<std::uint32_t>(inliers.size());
+    projected_points.height = 1;
+    for (std::size_t i = 0; i < inliers.size(); ++i) {
+      projected_points[i] = (*this->input_)[inliers[i]];
+      project(projected_points[i]);
+    }
+  }
+}
+
+template <typename PointT, typename PointNT>
+bool SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::doSamplesVerifyModel(
+    const std::set<pcl::index_t>& indices, const Eigen::VectorXf& model_coefficients, const double threshold) const
+{
+  if (!checkInputs("doSamplesVerifyModel") || !isModelValid(model_coefficients))
+    return false;
+  for (const auto index : indices)
+    if (!(pointError(model_coefficients, index) < threshold))
+      return false;
+  return true;
+}
+
+}  // namespace facade

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <pcl/common/point_tests.h>
+
+#include "facade/valid_point_sampler.h"
+
+namespace facade {
+
+template <typename PointT>
+void ValidPointSampler<PointT>::applyFilter(pcl::Indices& indices)
+{
+  indices.clear();
+  this->removed_indices_->clear();
+
+  pcl::Indices finite;
+  finite.reserve(this->indices_->size());
+  for (const auto index : *this->indices_)
+    if (pcl::isFinite((*this->input_)[index]))
+      finite.push_back(index);
+
+  // Partial Fisher-Yates: the first `pick` entries become a uniform sample without replacement.
+  const std::size_t pick = std::min(sample_, finite.size());
+  std::mt19937 generator(seed_);
+  for (std::size_t i = 0; i < pick; ++i) {
+    std::uniform_int_distribution<std::size_t> draw(i, finite.size() - 1);
+    std::swap(finite[i], finite[draw(generator)]);
+  }
+  std::sort(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(pick));
+  std::sort(finite.begin() + static_cast<std::ptrdiff_t>(pick), finite.end());
+
+  if (this->negative_)
+    indices.assign(finite.begin() + static_cast<std::ptrdiff_t>(pick), finite.end());
+  else
+    indices.assign(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(pick));
+
+  if (this->extract_removed_indices_) {
+    // Everything considered but not returned: the non-finite points and the other side of the split.
+    pcl::Indices kept = indices;
+    std::sort(kept.begin(), kept.end());
+    pcl::Indices considered = *this->indices_;
+    std::sort(considered.begin(), considered.end());
+    std::set_difference(considered.begin(), considered.end(), kept.begin(), kept.end(),
+                        std::back_inserter(*this->removed_indices_));
+  }
+}
+
+}  // namespace facade

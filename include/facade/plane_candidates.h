@@ -1,0 +1,129 @@
+#pragma once
+/// \file plane_candidates.h
+/// \brief Candidate facade planes by iterated RANSAC on sampled points with local PCA normals (§4.2).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "facade/calibration.h"
+#include "facade/plane.h"
+
+namespace facade {
+
+/// \brief One candidate plane, in every form of DESIGN.md.
+struct PlaneCandidate
+{
+  int id = 0;                          ///< 1-based, in extraction order (best supported first)
+  Plane plane;                         ///< D = a'u + b'v + c' (pixels)
+  Eigen::Vector3d normal_uvd;          ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
+  std::optional<MetricPlane> metric;   ///< n·X = d in the left camera frame, when calibrated
+  Eigen::Matrix3d covariance;          ///< covariance of (a', b', c') from the least-squares fit on `support`
+  double residual_rms_px = 0.0;        ///< RMS residual of that fit over `support` (NaN: fewer than 4 pixels)
+  pcl::ModelCoefficients coefficients; ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
+  pcl::PointIndices sample_inliers;    ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
+  pcl::PointIndices support;           ///< every valid lattice pixel within the inlier threshold of `plane`
+};
+
+/// \brief Why the extraction loop ended.
+enum class CandidateStop
+{
+  Clustered,     ///< the clustered fraction of the usable samples was reached (the paper's rule)
+  NoConsensus,   ///< RANSAC found no consensus set of at least min_inliers among the remaining samples
+  MaxPlanes,     ///< max_planes candidates were found
+  TooFewSamples  ///< fewer usable samples (finite normals) than min_inliers to begin with
+};
+std::string toString(CandidateStop stop);
+
+/// \brief Everything extract() measured.
+struct PlaneCandidates
+{
+  std::vector<PlaneCandidate> planes;
+  pcl::Indices samples;          ///< lattice indices of the sampled points (ValidPointSampler)
+  std::size_t usable_samples = 0;    ///< samples with a finite normal, the set RANSAC clusters
+  std::size_t clustered_samples = 0; ///< usable samples assigned to a candidate
+  CandidateStop stop = CandidateStop::NoConsensus;
+  double threshold_px = 0.0;     ///< the inlier threshold used
+  double sample_ms = 0.0, normals_ms = 0.0, ransac_ms = 0.0, refit_ms = 0.0;
+};
+
+/// \brief Iterated RANSAC plane extraction on a disparity map (§4.2).
+///
+/// Sample `sample_count` valid pixels, estimate their 5×5 PCA normals (WindowNormalEstimation), drop the samples whose
+/// normal is NaN, then repeat: RANSAC with SampleConsensusModelNormalWeightedPlane (Eq. 17) on the remaining samples,
+/// take the consensus set as a candidate and remove it, until `clustered_fraction` of the usable samples is
+/// clustered, no consensus set of `min_inliers` is found, or `max_planes` is reached. With `refit`, each candidate is
+/// then refitted by least squares on every valid pixel of the frame within the inlier threshold of it (repeated
+/// `refit_iterations` times); without it the plane is RANSAC's minimal-sample model.
+///
+/// \code
+/// facade::PlaneCandidateExtractor extractor(facade::PlaneCandidateExtractor::Options::defaults(16.0));
+/// facade::PlaneCandidates found = extractor.extract(disparity_px, calibration);
+/// for (const auto& c : found.planes) std::cout << c.id << ": " << c.plane.coefficients().transpose() << "\n";
+/// \endcode
+class PlaneCandidateExtractor
+{
+public:
+  struct Options
+  {
+    std::size_t sample_count = 2000;   ///< points sampled from the valid pixels (paper: 2000)
+    int window_px = 5;                 ///< normal window (paper: 5×5, Eq. 15)
+    int min_neighbours = 5;            ///< finite points in the window for a normal
+    double depth_scale = 1.0;          ///< k of the (u, v, -k·D) cloud: shapes normals and the Eq. 17 weight
+    double normal_weight = 1.0;        ///< w of E = (1 + w(1 - |cos|))·E_m; 1 = Eq. 17, 0 = plain residual
+    double sigma_px = 5.0 / 16.0;      ///< inlier noise σ in pixels of disparity (paper: σ_η = 5 raw units)
+    double threshold_sigmas = 1.0;     ///< inlier threshold = threshold_sigmas · sigma_px
+    double clustered_fraction = 0.8;   ///< stop once this fraction of usable samples is clustered (paper: 80 %)
+    int max_iterations = 2000;         ///< RANSAC iteration budget per plane
+    double confidence = 0.99;          ///< RANSAC's probability of drawing one all-inlier sample
+    std::size_t min_inliers = 20;      ///< a consensus set smaller than this means "no consensus"
+    int max_planes = 12;
+    bool refit = true;                 ///< least-squares refit on all lattice pixels within the threshold
+    int refit_iterations = 3;
+    unsigned seed = 1;
+
+    double thresholdPx() const { return threshold_sigmas * sigma_px; }
+    /// \brief Throws facade::InputError naming the first bad field.
+    void validate() const;
+
+    /// \brief The paper's settings: 2000 samples, 5×5, σ_η = 5 raw units (5 / disparity_scale px) as the inlier
+    /// threshold, 80 %, Eq. 17, no refit.
+    static Options paper(double disparity_scale);
+    /// \brief This project's measured settings (docs/plane_candidates.md lists each difference from paper()).
+    static Options defaults(double disparity_scale);
+    /// \brief "paper" or "default"; anything else throws facade::InputError.
+    static Options preset(const std::string& name, double disparity_scale);
+  };
+
+  PlaneCandidateExtractor() = default;
+  explicit PlaneCandidateExtractor(const Options& options) : options_(options) {}
+
+  const Options& options() const { return options_; }
+  void setOptions(const Options& options) { options_ = options; }
+
+  /// \brief Candidates of a CV_32F disparity map (pixels, NaN invalid). An all-invalid map gives an empty result.
+  PlaneCandidates extract(const cv::Mat& disparity_px,
+                          const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+
+  /// \brief The same on an organised (u, v, -depth_scale·D) cloud (uvdCloudFromDisparity with options().depth_scale).
+  /// Throws facade::InputError for an unorganised or empty cloud.
+  PlaneCandidates extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
+                          const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+
+private:
+  Options options_;
+};
+
+/// \brief Per-pixel labels of candidates: the id of the candidate with the smallest disparity residual among those
+/// within the inlier threshold, 0 elsewhere (CV_16UC1). Used for cloud.pcd and the overlay.
+cv::Mat labelByNearestCandidate(const cv::Mat& disparity_px, const PlaneCandidates& candidates);
+
+}  // namespace facade

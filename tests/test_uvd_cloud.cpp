@@ -1,0 +1,108 @@
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "facade/errors.h"
+#include "facade/plane.h"
+#include "facade/uvd_cloud.h"
+
+namespace {
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const facade::StereoCalibration kCalib{412.6, 0.14, 255.9, 155.8};
+
+cv::Mat rampDisparity()
+{
+  cv::Mat d(4, 5, CV_32FC1);
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u)
+      d.at<float>(v, u) = 10.0f + 0.5f * u + 0.25f * v;
+  d.at<float>(1, 2) = kNaN;
+  d.at<float>(2, 3) = 0.0f;   // zero disparity is invalid
+  d.at<float>(3, 0) = -4.0f;  // SGBM-style negative is invalid
+  return d;
+}
+
+TEST(UvdCloud, LiftsToOrganisedCloudWithNaNHoles)
+{
+  const cv::Mat d = rampDisparity();
+  const auto cloud = facade::uvdCloudFromDisparity(d, 2.0);
+  EXPECT_EQ(cloud.width, 5u);
+  EXPECT_EQ(cloud.height, 4u);
+  EXPECT_FALSE(cloud.is_dense);
+  const auto& p = cloud.at(4, 3);
+  EXPECT_FLOAT_EQ(p.x, 4.0f);
+  EXPECT_FLOAT_EQ(p.y, 3.0f);
+  EXPECT_FLOAT_EQ(p.z, -2.0f * d.at<float>(3, 4));
+  EXPECT_TRUE(std::isnan(cloud.at(2, 1).x));
+  EXPECT_TRUE(std::isnan(cloud.at(3, 2).z));
+  EXPECT_TRUE(std::isnan(cloud.at(0, 3).y));
+}
+
+TEST(UvdCloud, RoundTripWithDepthScale)
+{
+  const cv::Mat d = rampDisparity();
+  for (double depth_scale : {1.0, 0.5, 7.0}) {
+    const cv::Mat back = facade::disparityFromUvdCloud(facade::uvdCloudFromDisparity(d, depth_scale), depth_scale);
+    for (int v = 0; v < d.rows; ++v)
+      for (int u = 0; u < d.cols; ++u) {
+        const float in = d.at<float>(v, u);
+        if (std::isfinite(in) && in > 0)
+          EXPECT_NEAR(back.at<float>(v, u), in, 1e-5f);
+        else
+          EXPECT_TRUE(std::isnan(back.at<float>(v, u)));
+      }
+  }
+}
+
+TEST(UvdCloud, MetricBackProjectionAndInverse)
+{
+  // A wall at Z = 8 m gives D = fB/8 everywhere; back-projection must put every point at Z = 8 on the rays.
+  cv::Mat d(6, 7, CV_32FC1, cv::Scalar(kCalib.focalBaseline() / 8.0));
+  d.at<float>(0, 0) = kNaN;
+  const auto cloud = facade::metricCloudFromDisparity(d, kCalib);
+  ASSERT_TRUE(cloud.isOrganized());
+  const auto& p = cloud.at(6, 5);
+  EXPECT_NEAR(p.z, 8.0, 1e-5);
+  EXPECT_NEAR(p.x, (6 - kCalib.cx_px) * 8.0 / kCalib.focal_px, 1e-5);
+  EXPECT_NEAR(p.y, (5 - kCalib.cy_px) * 8.0 / kCalib.focal_px, 1e-5);
+  EXPECT_TRUE(std::isnan(cloud.at(0, 0).z));
+  const cv::Mat back = facade::disparityFromMetricCloud(cloud, kCalib);
+  EXPECT_NEAR(back.at<float>(5, 6), d.at<float>(5, 6), 1e-4);
+  EXPECT_TRUE(std::isnan(back.at<float>(0, 0)));
+}
+
+TEST(UvdCloud, MetricCloudOfAPlaneLiesOnTheMetricPlane)
+{
+  const facade::Plane plane(0.02, -0.005, 3.0);
+  cv::Mat d(40, 60, CV_32FC1);
+  for (int v = 0; v < d.rows; ++v)
+    for (int u = 0; u < d.cols; ++u)
+      d.at<float>(v, u) = static_cast<float>(plane.disparityAt(u, v));
+  const auto metric = plane.metric(kCalib);
+  for (const auto& p : facade::metricCloudFromDisparity(d, kCalib))
+    EXPECT_NEAR(metric.normal.dot(p.getVector3fMap().cast<double>()), metric.distance_m, 1e-4 * metric.distance_m);
+}
+
+TEST(UvdCloud, BadInputThrows)
+{
+  EXPECT_THROW(facade::uvdCloudFromDisparity(cv::Mat()), facade::InputError);
+  EXPECT_THROW(facade::uvdCloudFromDisparity(cv::Mat(3, 3, CV_16UC1)), facade::InputError);
+  EXPECT_THROW(facade::uvdCloudFromDisparity(cv::Mat(3, 3, CV_32FC3)), facade::InputError);
+  EXPECT_THROW(facade::uvdCloudFromDisparity(cv::Mat(3, 3, CV_32FC1, cv::Scalar(1)), 0.0), facade::InputError);
+  pcl::PointCloud<pcl::PointXYZ> unorganised;
+  unorganised.push_back({1, 2, 3});
+  EXPECT_THROW(facade::disparityFromUvdCloud(unorganised), facade::InputError);
+  EXPECT_THROW(facade::disparityFromMetricCloud(unorganised, kCalib), facade::InputError);
+  EXPECT_THROW(facade::metricCloudFromDisparity(cv::Mat(3, 3, CV_32FC1, cv::Scalar(1)), {0, 0.1, 0, 0}),
+               facade::InputError);
+}
+
+TEST(UvdCloud, CountsValidDisparities)
+{
+  EXPECT_EQ(facade::countValidDisparities(rampDisparity()), 20 - 3);
+  EXPECT_EQ(facade::countValidDisparities(cv::Mat(3, 3, CV_32FC1, cv::Scalar(kNaN))), 0);
+}
+
+}  // namespace
