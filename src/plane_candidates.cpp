@@ -75,31 +75,44 @@ private:
   double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
 };
 
-/// Fits \p plane's support in the lattice: every valid pixel within \p threshold_px of it.
-PlaneFit fitSupport(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, const Plane& plane,
-                    double threshold_px, pcl::Indices* support)
+/// One pass over the lattice: each valid pixel joins the candidate with the smallest disparity residual, when that
+/// residual is below \p threshold_px. Returns one fit per plane and, when asked, the pixels of each.
+std::vector<PlaneFit> fitNearestSupport(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale,
+                                        const std::vector<Plane>& planes, double threshold_px,
+                                        std::vector<pcl::Indices>* support)
 {
-  PlaneFit fit;
+  std::vector<PlaneFit> fits(planes.size());
   if (support)
-    support->clear();
+    support->assign(planes.size(), {});
   const int width = static_cast<int>(cloud.width);
   const double inv_scale = 1.0 / depth_scale;
+  std::vector<double> row_offset(planes.size());
   for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
-    const double row_disparity = plane.b() * v + plane.c();
+    for (std::size_t k = 0; k < planes.size(); ++k)
+      row_offset[k] = planes[k].b() * v + planes[k].c();
     const pcl::PointXYZ* row = &cloud[static_cast<std::size_t>(v) * width];
     for (int u = 0; u < width; ++u) {
       const float z = row[u].z;
       if (!std::isfinite(z))
         continue;
       const double d = -z * inv_scale;
-      if (std::abs(plane.a() * u + row_disparity - d) < threshold_px) {
-        fit.add(u, v, d);
-        if (support)
-          support->push_back(v * width + u);
+      double best = threshold_px;
+      std::size_t owner = planes.size();
+      for (std::size_t k = 0; k < planes.size(); ++k) {
+        const double residual = std::abs(planes[k].a() * u + row_offset[k] - d);
+        if (residual < best) {
+          best = residual;
+          owner = k;
+        }
       }
+      if (owner == planes.size())
+        continue;
+      fits[owner].add(u, v, d);
+      if (support)
+        (*support)[owner].push_back(v * width + u);
     }
   }
-  return fit;
+  return fits;
 }
 
 }  // namespace
@@ -205,6 +218,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
 
   PlaneCandidates result;
   result.threshold_px = options_.thresholdPx();
+  result.frame_size = cv::Size(static_cast<int>(uvd_cloud->width), static_cast<int>(uvd_cloud->height));
 
   auto start = Clock::now();
   ValidPointSampler<pcl::PointXYZ> sampler;
@@ -293,32 +307,37 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
 
   start = Clock::now();
   const double threshold = options_.thresholdPx();
-  for (std::size_t k = 0; k < models.size(); ++k) {
-    PlaneCandidate candidate;
-    candidate.id = static_cast<int>(k) + 1;
-    candidate.plane = Plane::fromUvdCoefficients(models[k].cast<double>(), options_.depth_scale);
-    for (const auto i : consensus_sets[k])
-      candidate.sample_inliers.indices.push_back(lattice_index[i]);
-    std::sort(candidate.sample_inliers.indices.begin(), candidate.sample_inliers.indices.end());
-
-    // The refit follows its own support: each pass fits the pixels the previous plane explains.
-    const int passes = options_.refit ? options_.refit_iterations : 0;
-    for (int pass = 0; pass < passes; ++pass) {
+  std::vector<Plane> planes;
+  for (const auto& coefficients : models)
+    planes.push_back(Plane::fromUvdCoefficients(coefficients.cast<double>(), options_.depth_scale));
+  // Each refit pass fits every candidate to the pixels it explains best; exclusive assignment keeps the band of a
+  // neighbouring facade (or of the ground) near an intersection line out of the fit.
+  const int passes = options_.refit ? options_.refit_iterations : 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    const auto fits = fitNearestSupport(*uvd_cloud, options_.depth_scale, planes, threshold, nullptr);
+    for (std::size_t k = 0; k < planes.size(); ++k) {
       Plane refitted;
       Eigen::Matrix3d covariance;
       double rms = 0.0;
-      if (!fitSupport(*uvd_cloud, options_.depth_scale, candidate.plane, threshold, nullptr)
-               .solve(refitted, covariance, rms))
-        break;
-      candidate.plane = refitted;
+      if (fits[k].solve(refitted, covariance, rms))
+        planes[k] = refitted;
     }
-    const PlaneFit fit =
-        fitSupport(*uvd_cloud, options_.depth_scale, candidate.plane, threshold, &candidate.support.indices);
+  }
+  std::vector<pcl::Indices> support;
+  const auto fits = fitNearestSupport(*uvd_cloud, options_.depth_scale, planes, threshold, &support);
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    PlaneCandidate candidate;
+    candidate.id = static_cast<int>(k) + 1;
+    candidate.plane = planes[k];
+    for (const auto i : consensus_sets[k])
+      candidate.sample_inliers.indices.push_back(lattice_index[i]);
+    std::sort(candidate.sample_inliers.indices.begin(), candidate.sample_inliers.indices.end());
+    candidate.support.indices = std::move(support[k]);
     // Under `paper` the plane stays RANSAC's; the covariance still describes a least-squares fit of its support.
     Plane support_fit;
     candidate.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
     candidate.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
-    fit.solve(support_fit, candidate.covariance, candidate.residual_rms_px);
+    fits[k].solve(support_fit, candidate.covariance, candidate.residual_rms_px);
     candidate.normal_uvd = candidate.plane.uvdNormal(options_.depth_scale);
     candidate.coefficients = candidate.plane.toModelCoefficients(options_.depth_scale);
     if (calibration)
@@ -329,27 +348,13 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   return result;
 }
 
-cv::Mat labelByNearestCandidate(const cv::Mat& disparity_px, const PlaneCandidates& candidates)
+cv::Mat supportLabels(const PlaneCandidates& candidates)
 {
-  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
-    throw InputError("labelByNearestCandidate: disparity must be a non-empty CV_32FC1 map");
-  cv::Mat labels(disparity_px.size(), CV_16UC1, cv::Scalar(0));
-  for (int v = 0; v < disparity_px.rows; ++v) {
-    const float* row = disparity_px.ptr<float>(v);
-    auto* out = labels.ptr<std::uint16_t>(v);
-    for (int u = 0; u < disparity_px.cols; ++u) {
-      if (!(std::isfinite(row[u]) && row[u] > 0.0f))
-        continue;
-      double best = candidates.threshold_px;
-      for (const auto& candidate : candidates.planes) {
-        const double residual = candidate.plane.residualPx(u, v, row[u]);
-        if (residual < best) {
-          best = residual;
-          out[u] = static_cast<std::uint16_t>(candidate.id);
-        }
-      }
-    }
-  }
+  cv::Mat labels(candidates.frame_size, CV_16UC1, cv::Scalar(0));
+  auto* out = labels.ptr<std::uint16_t>();
+  for (const auto& candidate : candidates.planes)
+    for (const auto i : candidate.support.indices)
+      out[i] = static_cast<std::uint16_t>(candidate.id);
   return labels;
 }
 

@@ -30,7 +30,8 @@ struct PlaneCandidate
   double residual_rms_px = 0.0;        ///< RMS residual of that fit over `support` (NaN: fewer than 4 pixels)
   pcl::ModelCoefficients coefficients; ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
   pcl::PointIndices sample_inliers;    ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
-  pcl::PointIndices support;           ///< every valid lattice pixel within the inlier threshold of `plane`
+  pcl::PointIndices support;           ///< valid lattice pixels within the inlier threshold of `plane` and nearer
+                                       ///< to it than to any other candidate (disjoint between candidates)
 };
 
 /// \brief Why the extraction loop ended.
@@ -52,6 +53,7 @@ struct PlaneCandidates
   std::size_t clustered_samples = 0; ///< usable samples assigned to a candidate
   CandidateStop stop = CandidateStop::NoConsensus;
   double threshold_px = 0.0;     ///< the inlier threshold used
+  cv::Size frame_size;           ///< W×H of the lattice
   double sample_ms = 0.0, normals_ms = 0.0, ransac_ms = 0.0, refit_ms = 0.0;
 };
 
@@ -61,8 +63,9 @@ struct PlaneCandidates
 /// normal is NaN, then repeat: RANSAC with SampleConsensusModelNormalWeightedPlane (Eq. 17) on the remaining samples,
 /// take the consensus set as a candidate and remove it, until `clustered_fraction` of the usable samples is
 /// clustered, no consensus set of `min_inliers` is found, or `max_planes` is reached. With `refit`, each candidate is
-/// then refitted by least squares on every valid pixel of the frame within the inlier threshold of it (repeated
-/// `refit_iterations` times); without it the plane is RANSAC's minimal-sample model.
+/// then refitted by least squares on every valid pixel of the frame within the inlier threshold of it, a pixel within
+/// the threshold of several candidates counting for the nearest one only (repeated `refit_iterations` times, each
+/// pass on the support of the previous planes); without it the plane is RANSAC's minimal-sample model.
 ///
 /// \code
 /// facade::PlaneCandidateExtractor extractor(facade::PlaneCandidateExtractor::Options::defaults(16.0));
@@ -122,8 +125,8 @@ private:
   Options options_;
 };
 
-/// \brief Per-pixel labels of candidates: the id of the candidate with the smallest disparity residual among those
-/// within the inlier threshold, 0 elsewhere (CV_16UC1). Used for cloud.pcd and the overlay.
-cv::Mat labelByNearestCandidate(const cv::Mat& disparity_px, const PlaneCandidates& candidates);
+/// \brief The support of every candidate as a CV_16UC1 label map of frame_size: k = candidate id k, 0 = none.
+/// Used for cloud.pcd and the overlay.
+cv::Mat supportLabels(const PlaneCandidates& candidates);
 
 }  // namespace facade

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -65,10 +66,12 @@ double SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::pointError(cons
   const PointT& p = (*this->input_)[index];
   const PointNT& n = (*this->normals_)[index];
   const Eigen::Vector3f model_normal = model_coefficients.head<3>();
-  // n·p + θ = k·n_d·(a'u + b'v + c' - D): dividing by k·|n_d| gives the disparity residual in pixels.
+  // n·p + θ = k·n_d·(a'u + b'v + c' - D): dividing by k·|n_d| gives the disparity residual in pixels, whatever
+  // the scale of the coefficients; the cosine needs the unit normal.
   const double orthogonal = model_normal.dot(p.getVector3fMap()) + model_coefficients[3];
   const double residual_px = std::abs(orthogonal) / (depth_scale_ * std::abs(model_coefficients[2]));
-  const double cosine = std::abs(static_cast<double>(model_normal.dot(n.getNormalVector3fMap())));
+  const double cosine =
+      std::abs(static_cast<double>(model_normal.dot(n.getNormalVector3fMap()))) / model_normal.norm();
   const double agreement = std::isfinite(cosine) ? std::min(cosine, 1.0) : 0.0;
   return (1.0 + this->normal_distance_weight_ * (1.0 - agreement)) * residual_px;
 }

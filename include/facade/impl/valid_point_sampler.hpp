@@ -29,13 +29,14 @@ void ValidPointSampler<PointT>::applyFilter(pcl::Indices& indices)
     std::uniform_int_distribution<std::size_t> draw(i, finite.size() - 1);
     std::swap(finite[i], finite[draw(generator)]);
   }
-  std::sort(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(pick));
-  std::sort(finite.begin() + static_cast<std::ptrdiff_t>(pick), finite.end());
-
-  if (this->negative_)
-    indices.assign(finite.begin() + static_cast<std::ptrdiff_t>(pick), finite.end());
-  else
-    indices.assign(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(pick));
+  const auto split = finite.begin() + static_cast<std::ptrdiff_t>(pick);
+  if (this->negative_) {
+    std::sort(split, finite.end());
+    indices.assign(split, finite.end());
+  } else {
+    std::sort(finite.begin(), split);
+    indices.assign(finite.begin(), split);
+  }
 
   if (this->extract_removed_indices_) {
     // Everything considered but not returned: the non-finite points and the other side of the split.

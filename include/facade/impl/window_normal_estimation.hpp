@@ -80,7 +80,8 @@ void WindowNormalEstimation<PointInT, PointOutT>::computeFeature(PointCloudOut& 
           scatter.noalias() += d * d.transpose();
         }
       scatter /= count;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+      solver.computeDirect(scatter);  // closed form for 3×3: several times faster than the iterative solver
       const Eigen::Vector3d& lambda = solver.eigenvalues();  // ascending
       valid = solver.info() == Eigen::Success && lambda[1] > kMinPlanarity * std::max(lambda[2], 1.0);
       if (valid) {

@@ -1,0 +1,211 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "facade/errors.h"
+#include "facade/plane_candidates.h"
+#include "facade/uvd_cloud.h"
+
+namespace {
+
+using Extractor = facade::PlaneCandidateExtractor;
+const facade::StereoCalibration kCalib{412.6, 0.14, 255.9, 155.8};
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+facade::MetricPlane facadeAt(double yaw_deg, double distance_m)
+{
+  const double yaw = yaw_deg * M_PI / 180.0;
+  return {Eigen::Vector3d(std::sin(yaw), 0.0, std::cos(yaw)), distance_m};
+}
+
+// Two facades side by side above a ground plane, noise σ = 0.1 px quantised to 1/16 px, 10 % dropouts.
+struct HandScene
+{
+  cv::Mat disparity;
+  std::vector<facade::MetricPlane> truth;
+};
+
+HandScene makeScene(unsigned seed)
+{
+  HandScene scene;
+  scene.truth = {facadeAt(25.0, 9.0), facadeAt(-35.0, 11.0), {Eigen::Vector3d::UnitY(), 1.3}};
+  std::vector<facade::Plane> planes;
+  for (const auto& m : scene.truth)
+    planes.push_back(facade::Plane::fromMetric(m, kCalib));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  scene.disparity = cv::Mat(312, 500, CV_32FC1);
+  for (int v = 0; v < 312; ++v)
+    for (int u = 0; u < 500; ++u) {
+      const int which = v >= 200 ? 2 : (u < 240 ? 0 : 1);
+      const double d = std::round((planes[which].disparityAt(u, v) + noise(rng)) * 16.0) / 16.0;
+      scene.disparity.at<float>(v, u) = (unit(rng) < 0.1 || d <= 0) ? kNaN : static_cast<float>(d);
+    }
+  return scene;
+}
+
+double bestAngleDeg(const facade::PlaneCandidates& found, const facade::MetricPlane& truth)
+{
+  double best = 180.0;
+  for (const auto& c : found.planes)
+    best = std::min(best, facade::dihedralAngleDeg(c.metric->normal, truth.normal));
+  return best;
+}
+
+TEST(PlaneCandidateExtractor, FindsEveryPlaneOfAHandMadeScene)
+{
+  const HandScene scene = makeScene(1);
+  const Extractor extractor(Extractor::Options::defaults(16.0));
+  const auto found = extractor.extract(scene.disparity, kCalib);
+  ASSERT_GE(found.planes.size(), 3u);
+  for (const auto& truth : scene.truth)
+    EXPECT_LT(bestAngleDeg(found, truth), 1.0);
+  EXPECT_EQ(found.samples.size(), 2000u);
+  EXPECT_GT(found.usable_samples, 1800u);
+  EXPECT_GE(found.clustered_samples, static_cast<std::size_t>(0.9 * found.usable_samples));
+  EXPECT_EQ(found.stop, facade::CandidateStop::Clustered);
+}
+
+TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
+{
+  const HandScene scene = makeScene(2);
+  const auto options = Extractor::Options::defaults(16.0);
+  const auto found = Extractor(options).extract(scene.disparity, kCalib);
+  ASSERT_FALSE(found.planes.empty());
+  for (const auto& c : found.planes) {
+    EXPECT_EQ(c.id, &c - found.planes.data() + 1);
+    EXPECT_LT(facade::dihedralAngleDeg(c.normal_uvd, c.plane.uvdNormal(options.depth_scale)), 1e-9);
+    ASSERT_EQ(c.coefficients.values.size(), 4u);
+    const auto from_model = facade::Plane::fromUvdCoefficients(
+        Eigen::Vector4d(c.coefficients.values[0], c.coefficients.values[1], c.coefficients.values[2],
+                        c.coefficients.values[3]),
+        options.depth_scale);
+    EXPECT_NEAR(from_model.disparityAt(250, 150), c.plane.disparityAt(250, 150), 1e-3);
+    ASSERT_TRUE(c.metric.has_value());
+    EXPECT_GT(c.metric->distance_m, 0.0);
+    EXPECT_TRUE(c.covariance.allFinite());
+    EXPECT_GT(c.covariance.determinant(), 0.0);
+    EXPECT_LT(c.residual_rms_px, found.threshold_px);
+    // Consensus set: sampled lattice pixels.
+    for (const auto i : c.sample_inliers.indices)
+      EXPECT_TRUE(std::binary_search(found.samples.begin(), found.samples.end(), i));
+  }
+  // Support: exactly the valid pixels within the threshold of some candidate, each with its nearest candidate.
+  const cv::Mat labels = facade::supportLabels(found);
+  ASSERT_EQ(labels.size(), scene.disparity.size());
+  std::size_t labelled = 0, support_total = 0;
+  for (const auto& c : found.planes)
+    support_total += c.support.indices.size();
+  for (int v = 0; v < scene.disparity.rows; ++v)
+    for (int u = 0; u < scene.disparity.cols; ++u) {
+      const float d = scene.disparity.at<float>(v, u);
+      const int label = labels.at<std::uint16_t>(v, u);
+      double nearest = found.threshold_px;
+      int expected = 0;
+      for (const auto& c : found.planes)
+        if (std::isfinite(d) && c.plane.residualPx(u, v, d) < nearest) {
+          nearest = c.plane.residualPx(u, v, d);
+          expected = c.id;
+        }
+      EXPECT_EQ(label, expected) << u << "," << v;
+      labelled += label != 0 ? 1 : 0;
+    }
+  EXPECT_EQ(labelled, support_total);  // disjoint supports
+}
+
+TEST(PlaneCandidateExtractor, SameSeedSameCandidates)
+{
+  const HandScene scene = makeScene(3);
+  auto options = Extractor::Options::defaults(16.0);
+  const auto a = Extractor(options).extract(scene.disparity);
+  const auto b = Extractor(options).extract(scene.disparity);
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (std::size_t i = 0; i < a.planes.size(); ++i)
+    EXPECT_EQ(a.planes[i].plane.coefficients(), b.planes[i].plane.coefficients());
+  options.seed = 99;
+  EXPECT_NE(Extractor(options).extract(scene.disparity).samples, a.samples);
+}
+
+TEST(PlaneCandidateExtractor, PaperPresetKeepsTheRansacModel)
+{
+  const HandScene scene = makeScene(4);
+  const auto paper = Extractor::Options::paper(16.0);
+  EXPECT_FALSE(paper.refit);
+  EXPECT_DOUBLE_EQ(paper.thresholdPx(), 5.0 / 16.0);
+  EXPECT_EQ(paper.sample_count, 2000u);
+  EXPECT_DOUBLE_EQ(paper.clustered_fraction, 0.8);
+  const auto found = Extractor(paper).extract(scene.disparity, kCalib);
+  ASSERT_FALSE(found.planes.empty());
+  // The unrefitted plane is RANSAC's minimal-sample model: it passes within the threshold of three sampled points.
+  for (const auto& c : found.planes) {
+    int close = 0;
+    for (const auto i : c.sample_inliers.indices) {
+      const int u = i % 500, v = i / 500;
+      close += c.plane.residualPx(u, v, scene.disparity.at<float>(v, u)) < 1e-3 ? 1 : 0;
+    }
+    EXPECT_GE(close, 3) << "candidate " << c.id;
+  }
+  EXPECT_THROW(Extractor::Options::preset("tuned", 16.0), facade::InputError);
+}
+
+TEST(PlaneCandidateExtractor, StopRules)
+{
+  const HandScene scene = makeScene(5);
+  auto options = Extractor::Options::defaults(16.0);
+  options.max_planes = 1;
+  auto found = Extractor(options).extract(scene.disparity);
+  EXPECT_EQ(found.planes.size(), 1u);
+  EXPECT_EQ(found.stop, facade::CandidateStop::MaxPlanes);
+
+  options = Extractor::Options::defaults(16.0);
+  options.clustered_fraction = 1.0;  // the last samples are noise: the loop ends without consensus
+  options.min_inliers = 200;
+  found = Extractor(options).extract(scene.disparity);
+  EXPECT_EQ(found.stop, facade::CandidateStop::NoConsensus);
+  EXPECT_GE(found.planes.size(), 2u);
+}
+
+TEST(PlaneCandidateExtractor, AllInvalidDisparityGivesAnEmptyResult)
+{
+  const cv::Mat invalid(312, 500, CV_32FC1, cv::Scalar(kNaN));
+  const auto found = Extractor().extract(invalid, kCalib);
+  EXPECT_TRUE(found.planes.empty());
+  EXPECT_TRUE(found.samples.empty());
+  EXPECT_EQ(found.stop, facade::CandidateStop::TooFewSamples);
+}
+
+TEST(PlaneCandidateExtractor, IsolatedPointsHaveNoNormalsAndNoPlanes)
+{
+  // Valid pixels only on a sparse 7-px grid: every 5×5 window holds one point, so every normal is NaN.
+  cv::Mat sparse(100, 100, CV_32FC1, cv::Scalar(kNaN));
+  for (int v = 0; v < 100; v += 7)
+    for (int u = 0; u < 100; u += 7)
+      sparse.at<float>(v, u) = 10.0f;
+  const auto found = Extractor().extract(sparse);
+  EXPECT_GT(found.samples.size(), 0u);
+  EXPECT_EQ(found.usable_samples, 0u);
+  EXPECT_TRUE(found.planes.empty());
+}
+
+TEST(PlaneCandidateExtractor, BadInputThrows)
+{
+  EXPECT_THROW(Extractor().extract(cv::Mat()), facade::InputError);
+  EXPECT_THROW(Extractor().extract(cv::Mat(10, 10, CV_8UC3)), facade::InputError);
+  auto unorganised = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  unorganised->push_back({1, 2, -3});
+  EXPECT_THROW(Extractor().extract(unorganised), facade::InputError);
+  EXPECT_THROW(Extractor().extract(cv::Mat(10, 10, CV_32FC1, 1.0f), facade::StereoCalibration{}),
+               facade::InputError);
+  auto options = Extractor::Options::defaults(16.0);
+  options.normal_weight = 2.0;
+  EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+  options = Extractor::Options::defaults(16.0);
+  options.window_px = 4;
+  EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+}
+
+}  // namespace
