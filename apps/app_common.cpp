@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "facade/errors.h"
+#include "facade/stereo.h"
 
 namespace po = boost::program_options;
 
@@ -61,6 +62,67 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
     throw UsageError(e.what());
   }
   return true;
+}
+
+cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& encoding,
+                      std::vector<std::pair<std::string, double>>* timing)
+{
+  const bool has_disparity = vm.count("disparity") > 0;
+  const bool has_right = vm.count("right") > 0;
+  const bool has_image = vm.count("image") > 0;
+  if (has_disparity == has_right)
+    throw UsageError("give either --disparity or --image with --right");
+  if (has_right && !has_image)
+    throw UsageError("--right needs --image (the left image)");
+  if (has_disparity) {
+    const std::string path = vm["disparity"].as<std::string>();
+    cv::Mat disparity = readDisparity(path, encoding);
+    if (has_image) {
+      const std::string image_path = vm["image"].as<std::string>();
+      requireSize(readGrayImage(image_path), disparity.size(), image_path, "disparity map " + path);
+    }
+    return disparity;
+  }
+  const std::string left_path = vm["image"].as<std::string>();
+  const std::string right_path = vm["right"].as<std::string>();
+  const cv::Mat left = readGrayImage(left_path);
+  const cv::Mat right = readGrayImage(right_path);
+  requireSize(right, left.size(), right_path, "left image " + left_path);
+  const auto start = std::chrono::steady_clock::now();
+  cv::Mat disparity = StereoMatcher().compute(left, right);
+  if (timing)
+    timing->emplace_back("stereo", msSince(start));
+  return disparity;
+}
+
+PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size& size,
+                              const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
+                              unsigned seed, const std::optional<StereoCalibration>& calibration)
+{
+  PlanesDocument document;
+  document.width = size.width;
+  document.height = size.height;
+  document.encoding = encoding;
+  document.depth_scale = depth_scale;
+  document.preset = preset;
+  document.seed = seed;
+  document.calibration = calibration;
+  for (const auto& candidate : candidates.planes) {
+    PlaneRecord record;
+    record.id = candidate.id;
+    record.plane = candidate.plane;
+    record.inliers = static_cast<int>(candidate.support.indices.size());
+    record.metric = candidate.metric;
+    if (candidate.covariance.allFinite())
+      record.covariance = candidate.covariance;
+    document.planes.push_back(record);
+  }
+  return document;
+}
+
+double msSince(std::chrono::steady_clock::time_point start)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 void makeOutputDir(const std::string& dir)

@@ -1,14 +1,18 @@
 #pragma once
 // Shared pieces of the facade_* commands: the common flags, exit codes, and one error line per failure.
 
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <string>
 
 #include <boost/program_options.hpp>
 
+#include <opencv2/core/mat.hpp>
+
 #include "facade/calibration.h"
 #include "facade/io.h"
+#include "facade/plane_candidates.h"
 
 namespace facade::app {
 
@@ -40,6 +44,19 @@ std::optional<StereoCalibration> calibration(const boost::program_options::varia
 /// Throws UsageError for unknown flags, missing required ones or bad values.
 bool parse(int argc, char** argv, const boost::program_options::options_description& options,
            const std::string& usage, boost::program_options::variables_map& vm);
+
+/// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on --image and --right (its time is
+/// appended to \p timing as "stereo"). A --image given with --disparity must match its size.
+cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
+                      std::vector<std::pair<std::string, double>>* timing);
+
+/// planes.json of candidate planes; "inliers" is each candidate's support (pixels), "pixels" is null.
+PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size& size,
+                              const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
+                              unsigned seed, const std::optional<StereoCalibration>& calibration);
+
+/// Milliseconds since \p start.
+double msSince(std::chrono::steady_clock::time_point start);
 
 /// Creates the output folder (and parents); IoError when it cannot.
 void makeOutputDir(const std::string& dir);

@@ -1,1 +1,651 @@
-// placeholder: being written
+#include "facade/io.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pcl/common/io.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+
+#include "facade/errors.h"
+
+namespace facade {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kPlanesFormat = "facade-planes/1";
+constexpr const char* kTimingFormat = "facade-timing/1";
+constexpr int kMaxRaw16 = 65535;
+
+// ---- reading ----
+
+void requireRegularFile(const std::string& path)
+{
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw IoError(path + ": file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw IoError(path + ": not a regular file");
+}
+
+std::string readFile(const std::string& path)
+{
+  requireRegularFile(path);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in)
+    throw IoError(path + ": cannot open file: " + std::strerror(errno));
+  std::string bytes(static_cast<size_t>(in.tellg()), '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw IoError(path + ": cannot read file");
+  return bytes;
+}
+
+// OpenCV's PNG decoder can hand back a partly decoded image (and libpng prints to stderr) when the file is cut
+// short, so a PNG is only decoded when its chunk sequence is complete up to IEND.
+bool isCompletePng(const std::string& bytes)
+{
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.compare(0, 8, kSignature, 8) != 0)
+    return true;
+  size_t pos = 8;
+  while (bytes.size() - pos >= 12) {
+    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
+    const uint64_t length = (uint64_t{p[0]} << 24) | (uint64_t{p[1]} << 16) | (uint64_t{p[2]} << 8) | p[3];
+    if (length > bytes.size() - pos - 12)
+      return false;
+    if (std::memcmp(p + 4, "IEND", 4) == 0)
+      return true;
+    pos += 12 + length;
+  }
+  return false;
+}
+
+cv::Mat decodeImage(const std::string& path)
+{
+  std::string bytes = readFile(path);
+  cv::Mat image;
+  if (!bytes.empty() && bytes.size() <= INT_MAX && isCompletePng(bytes)) {
+    try {
+      image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      image.release();
+    }
+  }
+  if (image.empty())
+    throw IoError(path + ": cannot decode image (truncated or not a PNG/PGM/... image)");
+  return image;
+}
+
+std::string formatNumber(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+std::string depthName(int depth)
+{
+  switch (depth) {
+    case CV_8U: return "8-bit";
+    case CV_8S: return "signed 8-bit";
+    case CV_16U: return "16-bit";
+    case CV_16S: return "signed 16-bit";
+    case CV_32S: return "32-bit integer";
+    case CV_32F: return "32-bit float";
+    case CV_64F: return "64-bit float";
+    case CV_16F: return "16-bit float";
+    default: return "depth " + std::to_string(depth);
+  }
+}
+
+// What a reader accepts; `expected` is the fix shown to the user.
+struct ImageKind
+{
+  const char* what;
+  bool colour;
+  bool sixteen_bit;
+  const char* expected;
+};
+
+const ImageKind kGrayKind{"image", true, true, "an 8- or 16-bit image with 1, 3 or 4 channels"};
+const ImageKind kDisparityKind{"disparity map", false, true, "a 1-channel 8- or 16-bit map"};
+const ImageKind kLabelKind{"label map", false, true, "a 1-channel 8- or 16-bit map of facade ids"};
+const ImageKind kMaskKind{"mask", false, false, "a 1-channel 8-bit mask (non-zero = set)"};
+const ImageKind kProbabilityKind{"probability map", false, true, "a 1-channel 8- or 16-bit map"};
+
+cv::Mat readImage(const std::string& path, const ImageKind& kind)
+{
+  cv::Mat image = decodeImage(path);
+  const int channels = image.channels();
+  if (!(channels == 1 || (kind.colour && (channels == 3 || channels == 4))))
+    throw InputError(path + ": " + kind.what + " has " + std::to_string(channels) + " channels; expected " +
+                     kind.expected);
+  if (!(image.depth() == CV_8U || (kind.sixteen_bit && image.depth() == CV_16U)))
+    throw InputError(path + ": " + kind.what + " has " + depthName(image.depth()) + " samples; expected " +
+                     kind.expected);
+  return image;
+}
+
+void validateEncoding(const DisparityEncoding& encoding, const std::string& path)
+{
+  if (!(std::isfinite(encoding.disparity_scale) && encoding.disparity_scale > 0.0))
+    throw InputError(path + ": disparity_scale must be a finite number > 0 (got " +
+                     formatNumber(encoding.disparity_scale) + ")");
+  if (encoding.invalid_value < 0 || encoding.invalid_value > kMaxRaw16)
+    throw InputError(path + ": invalid_value must be in 0..65535 (got " + std::to_string(encoding.invalid_value) +
+                     ")");
+}
+
+// ---- writing ----
+
+// Writes through `<path>.tmp-<pid>` and a rename, so that `path` never holds a partial file; `write_temp` throws a
+// std::exception saying what failed.
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write_temp)
+{
+  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  try {
+    write_temp(temp);
+    std::filesystem::rename(temp, path, ec);
+    if (ec)
+      throw std::runtime_error("cannot rename the temporary file into place: " + ec.message());
+  } catch (const std::exception& e) {
+    std::filesystem::remove(temp, ec);
+    throw IoError(path + ": cannot write: " + e.what());
+  }
+}
+
+void writeBytes(const std::string& path, const void* data, size_t size)
+{
+  writeAtomically(path, [&](const std::string& temp) {
+    std::FILE* file = std::fopen(temp.c_str(), "wb");
+    if (!file)
+      throw std::runtime_error(std::strerror(errno));
+    const bool written = std::fwrite(data, 1, size, file) == size;
+    const int write_errno = errno;
+    if (std::fclose(file) != 0 || !written)
+      throw std::runtime_error(std::strerror(written ? errno : write_errno));
+  });
+}
+
+void writeEncodedPng(const std::string& path, const cv::Mat& image)
+{
+  std::vector<uchar> png;
+  try {
+    if (!cv::imencode(".png", image, png))
+      throw IoError(path + ": cannot encode PNG");
+  } catch (const cv::Exception& e) {
+    throw IoError(path + ": cannot encode PNG: " + e.what());
+  }
+  writeBytes(path, png.data(), png.size());
+}
+
+// PCL's PCD reader and writer report some failures by throwing (pcl::IOException, std::out_of_range) instead of
+// returning a negative status.
+template <typename Read>
+bool pclSucceeded(const Read& read)
+{
+  try {
+    return read() >= 0;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+template <typename PointT>
+void writePcdCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud)
+{
+  writeAtomically(path, [&](const std::string& temp) {
+    errno = 0;
+    if (!pclSucceeded([&] { return pcl::io::savePCDFileBinary(temp, cloud); }))
+      throw std::runtime_error(errno != 0 ? std::strerror(errno) : "PCL could not write the PCD file");
+  });
+}
+
+// ---- planes.json ----
+
+// Typed access to one JSON object's fields; errors name the file and the full field path ("planes[2].id").
+class FieldReader
+{
+public:
+  FieldReader(const std::string& path, const Json& object, std::string prefix)
+    : path_(path), object_(object), prefix_(std::move(prefix))
+  {
+  }
+
+  bool isNull(const char* key) const { return object_.is_object() && object_.contains(key) && object_[key].is_null(); }
+
+  std::string string(const char* key) const { return get(key, &Json::is_string, "a string").get<std::string>(); }
+
+  double number(const char* key) const { return get(key, &Json::is_number, "a number").get<double>(); }
+
+  double positiveNumber(const char* key) const
+  {
+    const Json& value = find(key);
+    if (!value.is_number() || !(value.get<double>() > 0.0))
+      fail(key, "a number > 0");
+    return value.get<double>();
+  }
+
+  std::int64_t integer(const char* key, std::int64_t min, std::int64_t max) const
+  {
+    const Json& value = find(key);
+    const bool in_range = value.is_number_unsigned()
+                              ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(max) &&
+                                    static_cast<std::int64_t>(value.get<std::uint64_t>()) >= min
+                              : value.is_number_integer() && value.get<std::int64_t>() >= min &&
+                                    value.get<std::int64_t>() <= max;
+    if (!in_range)
+      fail(key, ("an integer in " + std::to_string(min) + ".." + std::to_string(max)).c_str());
+    return value.get<std::int64_t>();
+  }
+
+  Eigen::Vector3d vector3(const char* key) const
+  {
+    const Json& value = find(key);
+    if (!isNumberTriple(value))
+      fail(key, "an array of 3 numbers");
+    return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
+  }
+
+  Eigen::Matrix3d matrix3(const char* key) const
+  {
+    const Json& value = find(key);
+    if (!(value.is_array() && value.size() == 3 && isNumberTriple(value[0]) && isNumberTriple(value[1]) &&
+          isNumberTriple(value[2])))
+      fail(key, "a 3x3 array of numbers");
+    Eigen::Matrix3d m;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        m(r, c) = value[r][c].get<double>();
+    return m;
+  }
+
+  FieldReader object(const char* key) const
+  {
+    return FieldReader(path_, get(key, &Json::is_object, "an object"), prefix_ + key + ".");
+  }
+
+  size_t arraySize(const char* key) const { return get(key, &Json::is_array, "an array").size(); }
+
+  FieldReader element(const char* key, size_t index) const
+  {
+    const std::string name = prefix_ + key + "[" + std::to_string(index) + "]";
+    const Json& value = find(key)[index];
+    if (!value.is_object())
+      throw InputError(path_ + ": planes.json field '" + name + "' is not an object");
+    return FieldReader(path_, value, name + ".");
+  }
+
+  std::string name(const char* key) const { return prefix_ + key; }
+
+private:
+  static bool isNumberTriple(const Json& value)
+  {
+    return value.is_array() && value.size() == 3 && value[0].is_number() && value[1].is_number() &&
+           value[2].is_number();
+  }
+
+  const Json& find(const char* key) const
+  {
+    static const Json missing;
+    return object_.is_object() && object_.contains(key) ? object_[key] : missing;
+  }
+
+  const Json& get(const char* key, bool (Json::*is_kind)() const noexcept, const char* expected) const
+  {
+    const Json& value = find(key);
+    if (!(value.*is_kind)())
+      fail(key, expected);
+    return value;
+  }
+
+  [[noreturn]] void fail(const char* key, const char* expected) const
+  {
+    throw InputError(path_ + ": planes.json field '" + name(key) + "' missing or not " + expected);
+  }
+
+  const std::string& path_;
+  const Json& object_;
+  std::string prefix_;
+};
+
+Json parseJsonFile(const std::string& path)
+{
+  const std::string text = readFile(path);
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+// nlohmann prints NaN and inf as null, which would not read back: refuse them instead.
+class JsonNumbers
+{
+public:
+  explicit JsonNumbers(const std::string& path) : path_(path) {}
+
+  double number(double value, const std::string& name) const
+  {
+    if (!std::isfinite(value))
+      throw InputError(path_ + ": cannot write non-finite value " + formatNumber(value) + " in field '" + name + "'");
+    return value;
+  }
+
+  Json vector3(const Eigen::Vector3d& v, const std::string& name) const
+  {
+    return Json::array({number(v[0], name), number(v[1], name), number(v[2], name)});
+  }
+
+private:
+  const std::string& path_;
+};
+
+void writeJson(const std::string& path, const Json& document)
+{
+  const std::string text = document.dump(2) + "\n";
+  writeBytes(path, text.data(), text.size());
+}
+
+}  // namespace
+
+cv::Mat readGrayImage(const std::string& path)
+{
+  cv::Mat image = readImage(path, kGrayKind);
+  if (image.channels() == 3)
+    cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
+  if (image.depth() == CV_16U)
+    image.convertTo(image, CV_8U, 1.0 / 257.0);
+  return image;
+}
+
+cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding)
+{
+  validateEncoding(encoding, path);
+  cv::Mat raw = readImage(path, kDisparityKind);
+  raw.convertTo(raw, CV_32S);
+  cv::Mat disparity_px(raw.size(), CV_32FC1);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < raw.rows; ++v) {
+    const int* in = raw.ptr<int>(v);
+    float* out = disparity_px.ptr<float>(v);
+    for (int u = 0; u < raw.cols; ++u) {
+      const double d = in[u] / encoding.disparity_scale;
+      out[u] = in[u] == encoding.invalid_value || d <= 0.0 ? nan : static_cast<float>(d);
+    }
+  }
+  return disparity_px;
+}
+
+void writeDisparity(const std::string& path, const cv::Mat& disparity_px, const DisparityEncoding& encoding)
+{
+  validateEncoding(encoding, path);
+  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
+    throw InputError(path + ": disparity to write must be a non-empty CV_32FC1 map in pixels (got " +
+                     cv::typeToString(disparity_px.type()) + ")");
+  cv::Mat raw(disparity_px.size(), CV_16UC1);
+  for (int v = 0; v < raw.rows; ++v) {
+    const float* in = disparity_px.ptr<float>(v);
+    uint16_t* out = raw.ptr<uint16_t>(v);
+    for (int u = 0; u < raw.cols; ++u) {
+      if (!(std::isfinite(in[u]) && in[u] > 0.0f)) {
+        out[u] = static_cast<uint16_t>(encoding.invalid_value);
+        continue;
+      }
+      const double scaled = in[u] * encoding.disparity_scale;
+      if (!(scaled < kMaxRaw16 + 0.5))
+        throw InputError(path + ": disparity " + formatNumber(in[u]) + " px at (" + std::to_string(u) + ", " +
+                         std::to_string(v) + ") exceeds 65535 raw units at disparity_scale " +
+                         formatNumber(encoding.disparity_scale) + "; use a smaller scale");
+      // Keep valid pixels valid: raw 0 and raw invalid_value would both read back as invalid.
+      long value = std::max(1L, std::lround(scaled));
+      if (value == encoding.invalid_value)
+        value += value < kMaxRaw16 ? 1 : -1;
+      out[u] = static_cast<uint16_t>(value);
+    }
+  }
+  writeEncodedPng(path, raw);
+}
+
+cv::Mat readLabelMap(const std::string& path)
+{
+  cv::Mat labels = readImage(path, kLabelKind);
+  labels.convertTo(labels, CV_16U);
+  return labels;
+}
+
+cv::Mat readMask(const std::string& path)
+{
+  const cv::Mat mask = readImage(path, kMaskKind);
+  return mask != 0;
+}
+
+cv::Mat readProbabilityMap(const std::string& path)
+{
+  const cv::Mat image = readImage(path, kProbabilityKind);
+  cv::Mat probability;
+  image.convertTo(probability, CV_32F, image.depth() == CV_16U ? 1.0 / 65535.0 : 1.0 / 255.0);
+  return probability;
+}
+
+void writeProbabilityMap(const std::string& path, const cv::Mat& probability)
+{
+  if (probability.empty() || probability.type() != CV_32FC1)
+    throw InputError(path + ": probability map to write must be a non-empty CV_32FC1 map (got " +
+                     cv::typeToString(probability.type()) + ")");
+  cv::Mat quantised(probability.size(), CV_8UC1);
+  for (int v = 0; v < probability.rows; ++v) {
+    const float* in = probability.ptr<float>(v);
+    uchar* out = quantised.ptr<uchar>(v);
+    for (int u = 0; u < probability.cols; ++u) {
+      if (!(in[u] >= 0.0f && in[u] <= 1.0f))
+        throw InputError(path + ": probability " + formatNumber(in[u]) + " at (" + std::to_string(u) + ", " +
+                         std::to_string(v) + ") is not in [0, 1]");
+      out[u] = static_cast<uchar>(std::lround(in[u] * 255.0f));
+    }
+  }
+  writeEncodedPng(path, quantised);
+}
+
+void writePng(const std::string& path, const cv::Mat& image)
+{
+  const bool writable = (image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3 ||
+                                                    image.channels() == 4)) ||
+                        image.type() == CV_16UC1;
+  if (image.empty() || !writable)
+    throw InputError(path + ": cannot write a " + (image.empty() ? "empty" : cv::typeToString(image.type())) +
+                     " image as PNG; expected 8-bit with 1, 3 or 4 channels or 16-bit with 1 channel");
+  writeEncodedPng(path, image);
+}
+
+void requireSize(const cv::Mat& image, const cv::Size& expected, const std::string& path,
+                 const std::string& expected_what)
+{
+  if (image.size() == expected)
+    return;
+  const auto size = [](const cv::Size& s) { return std::to_string(s.width) + "x" + std::to_string(s.height); };
+  throw InputError(path + ": size " + size(image.size()) + " does not match the " + expected_what + " (" +
+                   size(expected) + ")");
+}
+
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud) { writePcdCloud(path, cloud); }
+
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud) { writePcdCloud(path, cloud); }
+
+pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
+{
+  requireRegularFile(path);
+  pcl::PCDReader reader;
+  pcl::PCLPointCloud2 blob;
+  // PCL's full read crashes on a header without a DATA line (any text file), so the header is checked first.
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  int data_type = 0;
+  unsigned int data_index = 0;
+  const auto read_header = [&] {
+    return reader.readHeader(path, blob, origin, orientation, version, data_type, data_index);
+  };
+  if (!pclSucceeded(read_header) || data_index == 0)
+    throw IoError(path + ": not a PCD file (no complete header)");
+  if (!pclSucceeded([&] { return reader.read(path, blob); }))
+    throw IoError(path + ": cannot read PCD (truncated or corrupt)");
+  // pcl::fromPCLPointCloud2 silently leaves a field unset when its type does not match the point type.
+  for (const char* name : {"x", "y", "z"}) {
+    const int index = pcl::getFieldIndex(blob, name);
+    if (index < 0 || blob.fields[index].datatype != pcl::PCLPointField::FLOAT32 || blob.fields[index].count != 1)
+      throw InputError(path + ": PCD field '" + name + "' " + (index < 0 ? "missing" : "is not a single float32") +
+                       "; expected float32 x, y and z (TYPE F, SIZE 4, COUNT 1)");
+  }
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
+  return cloud;
+}
+
+void writeTextFile(const std::string& path, const std::string& content)
+{
+  writeBytes(path, content.data(), content.size());
+}
+
+void writePlanesJson(const std::string& path, const PlanesDocument& document)
+{
+  validateEncoding(document.encoding, path);
+  if (!(std::isfinite(document.depth_scale) && document.depth_scale > 0.0))
+    throw InputError(path + ": depth_scale must be a finite number > 0 (got " + formatNumber(document.depth_scale) +
+                     ")");
+  const JsonNumbers numbers(path);
+
+  Json calibration = nullptr;
+  if (document.calibration) {
+    const StereoCalibration& c = *document.calibration;
+    calibration = {{"f", numbers.number(c.focal_px, "calibration.f")},
+                   {"B", numbers.number(c.baseline_m, "calibration.B")},
+                   {"cx", numbers.number(c.cx_px, "calibration.cx")},
+                   {"cy", numbers.number(c.cy_px, "calibration.cy")}};
+  }
+
+  Json planes = Json::array();
+  for (size_t i = 0; i < document.planes.size(); ++i) {
+    const PlaneRecord& record = document.planes[i];
+    const std::string prefix = "planes[" + std::to_string(i) + "].";
+    Json plane;
+    plane["id"] = record.id;
+    plane["disparity_plane"] = numbers.vector3(record.plane.coefficients(), prefix + "disparity_plane");
+    plane["normal_uvd"] = numbers.vector3(record.plane.uvdNormal(document.depth_scale), prefix + "normal_uvd");
+    plane["inliers"] = record.inliers;
+    plane["pixels"] = record.pixels ? Json(*record.pixels) : Json(nullptr);
+    plane["normal_metric"] =
+        record.metric ? numbers.vector3(record.metric->normal, prefix + "normal_metric") : Json(nullptr);
+    plane["distance_m"] =
+        record.metric ? Json(numbers.number(record.metric->distance_m, prefix + "distance_m")) : Json(nullptr);
+    Json covariance = nullptr;
+    if (record.covariance) {
+      covariance = Json::array();
+      for (int r = 0; r < 3; ++r)
+        covariance.push_back(numbers.vector3(record.covariance->row(r).transpose(), prefix + "covariance"));
+    }
+    plane["covariance"] = std::move(covariance);
+    planes.push_back(std::move(plane));
+  }
+
+  Json root;
+  root["format"] = kPlanesFormat;
+  root["width"] = document.width;
+  root["height"] = document.height;
+  root["disparity_scale"] = document.encoding.disparity_scale;
+  root["invalid_value"] = document.encoding.invalid_value;
+  root["depth_scale"] = document.depth_scale;
+  root["preset"] = document.preset;
+  root["seed"] = document.seed;
+  root["calibration"] = std::move(calibration);
+  root["planes"] = std::move(planes);
+  writeJson(path, root);
+}
+
+PlanesDocument readPlanesJson(const std::string& path)
+{
+  const Json root = parseJsonFile(path);
+  const FieldReader top(path, root, "");
+  const std::string format = top.string("format");
+  if (format != kPlanesFormat)
+    throw InputError(path + ": format is '" + format + "'; expected '" + kPlanesFormat + "' (a facade planes.json)");
+
+  PlanesDocument document;
+  document.width = static_cast<int>(top.integer("width", 0, INT_MAX));
+  document.height = static_cast<int>(top.integer("height", 0, INT_MAX));
+  document.encoding.disparity_scale = top.positiveNumber("disparity_scale");
+  document.encoding.invalid_value = static_cast<int>(top.integer("invalid_value", 0, kMaxRaw16));
+  document.depth_scale = top.positiveNumber("depth_scale");
+  document.preset = top.string("preset");
+  document.seed = static_cast<unsigned>(top.integer("seed", 0, UINT_MAX));
+  if (!top.isNull("calibration")) {
+    const FieldReader c = top.object("calibration");
+    StereoCalibration calibration;
+    calibration.focal_px = c.number("f");
+    calibration.baseline_m = c.number("B");
+    calibration.cx_px = c.number("cx");
+    calibration.cy_px = c.number("cy");
+    calibration.validate(path + ": planes.json field 'calibration'");
+    document.calibration = calibration;
+  }
+
+  const size_t count = top.arraySize("planes");
+  for (size_t i = 0; i < count; ++i) {
+    const FieldReader p = top.element("planes", i);
+    PlaneRecord record;
+    record.id = static_cast<int>(p.integer("id", 0, INT_MAX));
+    const Eigen::Vector3d abc = p.vector3("disparity_plane");
+    record.plane = Plane(abc[0], abc[1], abc[2]);
+    p.vector3("normal_uvd");  // derived from disparity_plane, but part of the format
+    record.inliers = static_cast<int>(p.integer("inliers", 0, INT_MAX));
+    if (!p.isNull("pixels"))
+      record.pixels = static_cast<int>(p.integer("pixels", 0, INT_MAX));
+    const bool has_normal = !p.isNull("normal_metric");
+    if (has_normal != !p.isNull("distance_m"))
+      throw InputError(path + ": planes.json fields '" + p.name("normal_metric") + "' and '" + p.name("distance_m") +
+                       "' must be both null or both given");
+    if (has_normal)
+      record.metric = MetricPlane{p.vector3("normal_metric"), p.number("distance_m")};
+    if (!p.isNull("covariance"))
+      record.covariance = p.matrix3("covariance");
+    document.planes.push_back(std::move(record));
+  }
+  return document;
+}
+
+void writeTimingJson(const std::string& path, const std::vector<std::pair<std::string, double>>& stages_ms)
+{
+  const JsonNumbers numbers(path);
+  Json stages = Json::object();
+  for (const auto& [name, ms] : stages_ms) {
+    if (stages.contains(name))
+      throw InputError(path + ": timing stage '" + name + "' given twice");
+    stages[name] = numbers.number(ms, "stages_ms." + name);
+  }
+  Json root;
+  root["format"] = kTimingFormat;
+  root["stages_ms"] = std::move(stages);
+  writeJson(path, root);
+}
+
+}  // namespace facade

@@ -108,6 +108,25 @@ cv::Mat disparityFromMetricCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, co
   return disparity;
 }
 
+pcl::PointCloud<pcl::PointXYZL> labelledCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const cv::Mat& labels)
+{
+  requireOrganised(cloud, "labelledCloud");
+  if (labels.type() != CV_16UC1 || labels.cols != static_cast<int>(cloud.width) ||
+      labels.rows != static_cast<int>(cloud.height))
+    throw InputError("labelledCloud: labels must be CV_16UC1 of the cloud's width and height");
+  pcl::PointCloud<pcl::PointXYZL> out(cloud.width, cloud.height);
+  out.is_dense = cloud.is_dense;
+  out.header = cloud.header;
+  for (int v = 0; v < labels.rows; ++v)
+    for (int u = 0; u < labels.cols; ++u) {
+      const pcl::PointXYZ& p = cloud.at(u, v);
+      pcl::PointXYZL& q = out.at(u, v);
+      q.x = p.x, q.y = p.y, q.z = p.z;
+      q.label = labels.at<std::uint16_t>(v, u);
+    }
+  return out;
+}
+
 int countValidDisparities(const cv::Mat& disparity_px)
 {
   requireDisparityMap(disparity_px, "countValidDisparities");

@@ -1,5 +1,4 @@
 find_package(GTest REQUIRED)
-include(GoogleTest)
 
 # Real frames for the `data` tests; they skip with a message when the folder is absent.
 set(FACADE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding kitti2015/ and karlsruhe-urban/")
@@ -21,7 +20,9 @@ function(facade_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE facade_test_support GTest::gtest_main ${T_LIBS})
   target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # One ctest entry per binary: each process start loads PCL's ~200 shared libraries (≈0.4 s), too much per case.
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
 if(FACADE_BUILD_TESTS)

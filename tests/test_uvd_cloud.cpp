@@ -106,3 +106,22 @@ TEST(UvdCloud, CountsValidDisparities)
 }
 
 }  // namespace
+
+namespace {
+
+TEST(UvdCloud, LabelledCloudCarriesLabels)
+{
+  const auto cloud = facade::uvdCloudFromDisparity(rampDisparity());
+  cv::Mat labels(4, 5, CV_16UC1, cv::Scalar(0));
+  labels.at<std::uint16_t>(2, 4) = 7;
+  const auto out = facade::labelledCloud(cloud, labels);
+  EXPECT_EQ(out.width, 5u);
+  EXPECT_EQ(out.height, 4u);
+  EXPECT_EQ(out.at(4, 2).label, 7u);
+  EXPECT_FLOAT_EQ(out.at(4, 2).z, cloud.at(4, 2).z);
+  EXPECT_EQ(out.at(0, 0).label, 0u);
+  EXPECT_THROW(facade::labelledCloud(cloud, cv::Mat(3, 5, CV_16UC1)), facade::InputError);
+  EXPECT_THROW(facade::labelledCloud(cloud, cv::Mat(4, 5, CV_8UC1)), facade::InputError);
+}
+
+}  // namespace

@@ -37,6 +37,9 @@ cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding
 
 /// \brief Writes CV_32F disparity (NaN / <= 0 invalid) as a 16-bit PNG in \p encoding; throws facade::InputError
 /// when a value does not fit in 16 bits at this scale.
+///
+/// raw = round(D · disparity_scale). A valid disparity whose raw value would read back as invalid (0, or
+/// invalid_value) is written one raw unit away from it: up, or down when invalid_value is 65535.
 void writeDisparity(const std::string& path, const cv::Mat& disparity_px, const DisparityEncoding& encoding = {});
 
 /// \brief Reads an 8- or 16-bit 1-channel label map (facade ids) as CV_16UC1.

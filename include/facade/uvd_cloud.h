@@ -28,6 +28,10 @@ pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity
 /// or Z <= 0. Throws facade::InputError for an unorganised cloud.
 cv::Mat disparityFromMetricCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const StereoCalibration& calibration);
 
+/// \brief The organised \p cloud with a label per point from the CV_16UC1 map \p labels (same W×H): the form of
+/// cloud.pcd and cloud_metric.pcd. Throws facade::InputError on a size or type mismatch.
+pcl::PointCloud<pcl::PointXYZL> labelledCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, const cv::Mat& labels);
+
 /// \brief Number of finite, positive disparities in \p disparity_px.
 int countValidDisparities(const cv::Mat& disparity_px);
 

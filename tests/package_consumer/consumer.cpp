@@ -1,0 +1,25 @@
+// Uses the installed headers and library: a PCL-style class and a plane conversion.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include <facade/plane.h>
+#include <facade/uvd_cloud.h>
+#include <facade/window_normal_estimation.h>
+
+int main()
+{
+  cv::Mat disparity(20, 30, CV_32FC1, cv::Scalar(8.0f));
+  const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(facade::uvdCloudFromDisparity(disparity));
+  facade::WindowNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+  estimator.setInputCloud(cloud);
+  pcl::PointCloud<pcl::Normal> normals;
+  estimator.compute(normals);
+  const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
+  const double distance = facade::Plane(0, 0, 8.0).metric(calibration).distance_m;
+  std::cout << "normal_z " << normals[0].normal_z << " distance " << distance;
+  return (normals.size() == 600 && std::abs(normals[0].normal_z - 1.0f) < 1e-6f &&
+          std::abs(distance - 412.6 * 0.14 / 8.0) < 1e-9)
+             ? 0
+             : 1;
+}
