@@ -10,14 +10,14 @@ target_compile_definitions(facade_test_support PUBLIC
   FACADE_BINARY_DIR="${PROJECT_BINARY_DIR}"
   FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# facade_add_test(<name> LABELS <labels...> [LIBS <extra libs...>]): tests/<name>.cpp → one gtest binary.
+# facade_add_test(<name> LABELS <labels...> [LIBS <libs...>] [SOURCES <more .cpp>]): tests/<name>.cpp → one binary.
 function(facade_add_test name)
-  cmake_parse_arguments(T "" "" "LABELS;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "LABELS;LIBS;SOURCES" ${ARGN})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     message(WARNING "tests/${name}.cpp missing: test not built")
     return()
   endif()
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp ${T_SOURCES})
   target_link_libraries(${name} PRIVATE facade_test_support GTest::gtest_main ${T_LIBS})
   target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
   # One ctest entry per binary: each process start loads PCL's ~200 shared libraries (≈0.4 s), too much per case.
@@ -34,9 +34,10 @@ if(FACADE_BUILD_TESTS)
   facade_add_test(test_window_normal_estimation LABELS unit)
   facade_add_test(test_sac_model_normal_weighted_plane LABELS unit)
   facade_add_test(test_plane_candidates LABELS unit)
+  facade_add_test(test_overlay LABELS unit)
   facade_add_test(test_synthetic_scene LABELS unit)
   facade_add_test(test_gold_planes LABELS slow)
-  facade_add_test(test_normal_weight_sweep LABELS slow)
+  facade_add_test(test_normal_weight_sweep LABELS slow SOURCES corner_sweep.cpp)
   facade_add_test(test_kitti LABELS data)
   if(FACADE_BUILD_APPS)
     facade_add_test(test_apps LABELS unit)
