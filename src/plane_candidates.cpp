@@ -6,6 +6,7 @@
 #include <limits>
 
 #include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
 #include <pcl/sample_consensus/ransac.h>
 
 #include "facade/errors.h"
@@ -20,35 +21,45 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The local-mean gate: kGateSigmas robust standard deviations of a candidate's local-mean residuals, never
+// tighter than kMinGatePx (a disparity quantisation step is 1/16 px).
+constexpr double kGateSigmas = 3.0;
+constexpr double kMinGatePx = 0.05;
+// A region of a candidate's support smaller than this share of its largest region is not part of it.
+constexpr double kMinRegionShare = 0.5;
+// Refit passes but the last run on every kCoarseStride-th pixel in each direction: the planes converge just as well
+// on a quarter of the pixels; the final support and covariance use them all.
+constexpr int kCoarseStride = 2;
+
 double msSince(Clock::time_point start)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// Least squares of D = a'u + b'v + c' from running sums, with the covariance of (a', b', c').
+/// Weighted least squares of D = a'u + b'v + c' from running sums, with the covariance of (a', b', c').
 class PlaneFit
 {
 public:
-  void add(double u, double v, double d)
+  void add(double u, double v, double d, double w = 1.0)
   {
     ++n_;
-    su_ += u, sv_ += v, sd_ += d;
-    suu_ += u * u, suv_ += u * v, svv_ += v * v;
-    sud_ += u * d, svd_ += v * d, sdd_ += d * d;
+    sw_ += w;
+    su_ += w * u, sv_ += w * v, sd_ += w * d;
+    suu_ += w * u * u, suv_ += w * u * v, svv_ += w * v * v;
+    sud_ += w * u * d, svd_ += w * v * d, sdd_ += w * d * d;
   }
   std::size_t count() const { return n_; }
 
   /// False when the points do not determine a plane (fewer than 4, or collinear in the image).
   bool solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
   {
-    if (n_ < 4)
+    if (n_ < 4 || !(sw_ > 0.0))
       return false;
-    const double n = static_cast<double>(n_);
-    const double mu = su_ / n, mv = sv_ / n, md = sd_ / n;
+    const double mu = su_ / sw_, mv = sv_ / sw_, md = sd_ / sw_;
     // Centred normal equations for (a', b'); c' follows from the means.
     Eigen::Matrix2d m;
-    m << suu_ - n * mu * mu, suv_ - n * mu * mv, suv_ - n * mu * mv, svv_ - n * mv * mv;
-    const Eigen::Vector2d rhs(sud_ - n * mu * md, svd_ - n * mv * md);
+    m << suu_ - sw_ * mu * mu, suv_ - sw_ * mu * mv, suv_ - sw_ * mu * mv, svv_ - sw_ * mv * mv;
+    const Eigen::Vector2d rhs(sud_ - sw_ * mu * md, svd_ - sw_ * mv * md);
     const double det = m.determinant();
     if (!(det > 1e-9 * std::max(1.0, m.trace() * m.trace())))
       return false;
@@ -56,13 +67,14 @@ public:
     const Eigen::Vector2d ab = m_inv * rhs;
     const double c = md - ab[0] * mu - ab[1] * mv;
     plane = Plane(ab[0], ab[1], c);
-    const double rss = std::max(0.0, (sdd_ - n * md * md) - ab.dot(rhs));
-    rms_px = std::sqrt(rss / n);
-    const double sigma2 = rss / std::max(1.0, n - 3.0);
-    // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/n, and c' = D̄ - a'ū - b'v̄.
+    const double weighted_rss = std::max(0.0, (sdd_ - sw_ * md * md) - ab.dot(rhs));
+    rms_px = std::sqrt(weighted_rss / sw_);
+    // σ² of a unit-weight residual, with the effective number of points Σw.
+    const double sigma2 = weighted_rss / std::max(1.0, sw_ - 3.0);
+    // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/Σw, and c' = D̄ - a'ū - b'v̄.
     Eigen::Matrix3d centred = Eigen::Matrix3d::Zero();
     centred.topLeftCorner<2, 2>() = sigma2 * m_inv;
-    centred(2, 2) = sigma2 / n;
+    centred(2, 2) = sigma2 / sw_;
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity();
     jacobian(2, 0) = -mu;
     jacobian(2, 1) = -mv;
@@ -72,47 +84,192 @@ public:
 
 private:
   std::size_t n_ = 0;
-  double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
+  double sw_ = 0, su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
 };
 
-/// One pass over the lattice: each valid pixel joins the candidate with the smallest disparity residual, when that
-/// residual is below \p threshold_px. Returns one fit per plane and, when asked, the pixels of each.
-std::vector<PlaneFit> fitNearestSupport(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale,
-                                        const std::vector<Plane>& planes, double threshold_px,
-                                        std::vector<pcl::Indices>* support)
+/// The lattice as the refit sees it: disparity in pixels (NaN invalid) and its local mean over a square window of
+/// valid pixels (NaN where fewer than half the window is valid). On a plane the local mean equals the plane at the
+/// pixel (the mean of a linear function over a symmetric window), with √(window²) less noise; on bumpy clutter (a
+/// tree crown, a car body) it keeps the bump, which the raw residual of one pixel cannot tell from noise.
+struct Lattice
 {
+  cv::Mat disparity;
+  cv::Mat local_mean;  ///< empty when smoothing is off
+  int stride = 1;      ///< lattice point (x, y) is pixel (stride·x, stride·y)
+
+  /// Every stride-th pixel in both directions: the refit passes before the last run on this quarter lattice.
+  Lattice subsampled(int step) const
+  {
+    Lattice sub;
+    sub.stride = stride * step;
+    const auto pick = [step](const cv::Mat& full) {
+      cv::Mat out((full.rows + step - 1) / step, (full.cols + step - 1) / step, full.type());
+      for (int y = 0; y < out.rows; ++y)
+        for (int x = 0; x < out.cols; ++x)
+          out.at<float>(y, x) = full.at<float>(y * step, x * step);
+      return out;
+    };
+    sub.disparity = pick(disparity);
+    if (!local_mean.empty())
+      sub.local_mean = pick(local_mean);
+    return sub;
+  }
+};
+
+Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, int window_px)
+{
+  Lattice lattice;
+  lattice.disparity = disparityFromUvdCloud(cloud, depth_scale);
+  if (window_px < 3)
+    return lattice;
+  cv::Mat valid = lattice.disparity == lattice.disparity;  // false for NaN
+  cv::Mat values = lattice.disparity.clone();
+  values.setTo(0.0f, ~valid);
+  cv::Mat sum, count;
+  const cv::Size window(window_px, window_px);
+  cv::boxFilter(values, sum, CV_32F, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::Mat valid_f;
+  valid.convertTo(valid_f, CV_32F, 1.0 / 255.0);
+  cv::boxFilter(valid_f, count, CV_32F, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  const float min_count = 0.5f * static_cast<float>(window_px * window_px);
+  lattice.local_mean = cv::Mat(lattice.disparity.size(), CV_32FC1);
+  for (int v = 0; v < sum.rows; ++v)
+    for (int u = 0; u < sum.cols; ++u) {
+      const float n = count.at<float>(v, u);
+      lattice.local_mean.at<float>(v, u) =
+          n >= min_count ? sum.at<float>(v, u) / n : std::numeric_limits<float>::quiet_NaN();
+    }
+  return lattice;
+}
+
+/// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
+/// whose local-mean residual is below that candidate's \p gate_px (when the lattice has local means). A pixel goes
+/// to one candidate only, and by priority rather than to the nearest plane: two candidates close to the same facade
+/// would otherwise split its pixels by the sign of their noise and bias both. Returns the owner of each pixel
+/// (-1: none) and, in \p gate_residual, its local-mean residual.
+std::vector<int> assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
+                              const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
+                              std::vector<float>& gate_residual)
+{
+  const bool gated = !lattice.local_mean.empty();
+  const int width = lattice.disparity.cols;
+  std::vector<int> owner(lattice.disparity.total(), -1);
+  gate_residual.assign(lattice.disparity.total(), 0.0f);
+  std::vector<double> row_offset(planes.size());
+  const int stride = lattice.stride;
+  for (int y = 0; y < lattice.disparity.rows; ++y) {
+    for (std::size_t k = 0; k < planes.size(); ++k)
+      row_offset[k] = planes[k].b() * (stride * y) + planes[k].c();
+    const float* row = lattice.disparity.ptr<float>(y);
+    const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : nullptr;
+    for (int x = 0; x < width; ++x) {
+      const float d = row[x];
+      if (!std::isfinite(d) || (gated && !std::isfinite(mean_row[x])))
+        continue;
+      for (const std::size_t k : order) {
+        const double at_plane = planes[k].a() * (stride * x) + row_offset[k];
+        if (!(std::abs(at_plane - d) < threshold_px))
+          continue;
+        const double residual = gated ? mean_row[x] - at_plane : 0.0;
+        if (gated && !(std::abs(residual) < gate_px[k]))
+          continue;
+        owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(k);
+        gate_residual[static_cast<std::size_t>(y) * width + x] = static_cast<float>(residual);
+        break;
+      }
+    }
+  }
+  return owner;
+}
+
+/// Keeps, for each candidate, the 4-connected regions of its pixels that hold at least kMinRegionShare of its
+/// largest region. A facade is one surface, cut at most into a few large pieces by what stands in front of it;
+/// clutter that happens to cross the extended plane elsewhere in the image (a tree crown beside the building)
+/// forms a separate, smaller region.
+void keepMainRegions(std::vector<int>& owner, int width, std::size_t plane_count)
+{
+  // Two-pass connected components: provisional labels along rows, equivalences where a pixel joins the region
+  // above, resolved with a union-find over the (few) provisional labels.
+  std::vector<int> label(owner.size(), -1);
+  std::vector<int> parent;
+  const auto find = [&](int l) {
+    while (parent[l] != l)
+      l = parent[l] = parent[parent[l]];
+    return l;
+  };
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    const int k = owner[i];
+    if (k < 0)
+      continue;
+    const bool joins_left = i % width != 0 && owner[i - 1] == k;
+    const bool joins_up = i >= static_cast<std::size_t>(width) && owner[i - width] == k;
+    if (joins_left) {
+      label[i] = label[i - 1];
+      if (joins_up && label[i - width] != label[i]) {
+        const int a = find(label[i]), b = find(label[i - width]);
+        if (a != b)
+          parent[std::max(a, b)] = std::min(a, b);
+      }
+    } else if (joins_up) {
+      label[i] = label[i - width];
+    } else {
+      label[i] = static_cast<int>(parent.size());
+      parent.push_back(label[i]);
+    }
+  }
+  std::vector<int> region_size(parent.size(), 0);
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (label[i] >= 0)
+      ++region_size[label[i] = find(label[i])];
+  std::vector<int> largest(plane_count, 0);
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (label[i] >= 0)
+      largest[owner[i]] = std::max(largest[owner[i]], region_size[label[i]]);
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (label[i] >= 0 && region_size[label[i]] < kMinRegionShare * largest[owner[i]])
+      owner[i] = -1;
+}
+
+/// One pass over the lattice: owners, main regions, then a least-squares fit of the raw disparities per plane.
+/// Fills the pixels of each plane in \p support and their local-mean residuals in \p gate_residuals when asked.
+std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
+                                 const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
+                                 std::vector<pcl::Indices>* support, std::vector<std::vector<float>>* gate_residuals)
+{
+  std::vector<float> residual;
+  std::vector<int> owner = assignOwners(lattice, planes, threshold_px, gate_px, order, residual);
+  const int width = lattice.disparity.cols;
+  keepMainRegions(owner, width, planes.size());
   std::vector<PlaneFit> fits(planes.size());
   if (support)
     support->assign(planes.size(), {});
-  const int width = static_cast<int>(cloud.width);
-  const double inv_scale = 1.0 / depth_scale;
-  std::vector<double> row_offset(planes.size());
-  for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
-    for (std::size_t k = 0; k < planes.size(); ++k)
-      row_offset[k] = planes[k].b() * v + planes[k].c();
-    const pcl::PointXYZ* row = &cloud[static_cast<std::size_t>(v) * width];
-    for (int u = 0; u < width; ++u) {
-      const float z = row[u].z;
-      if (!std::isfinite(z))
-        continue;
-      const double d = -z * inv_scale;
-      double best = threshold_px;
-      std::size_t owner = planes.size();
-      for (std::size_t k = 0; k < planes.size(); ++k) {
-        const double residual = std::abs(planes[k].a() * u + row_offset[k] - d);
-        if (residual < best) {
-          best = residual;
-          owner = k;
-        }
-      }
-      if (owner == planes.size())
-        continue;
-      fits[owner].add(u, v, d);
-      if (support)
-        (*support)[owner].push_back(v * width + u);
-    }
+  if (gate_residuals)
+    gate_residuals->assign(planes.size(), {});
+  const float* d = lattice.disparity.ptr<float>();
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    const int k = owner[i];
+    if (k < 0)
+      continue;
+    fits[k].add(static_cast<double>(lattice.stride * (i % width)), static_cast<double>(lattice.stride * (i / width)),
+                d[i]);
+    if (support)
+      (*support)[k].push_back(static_cast<pcl::index_t>(i));
+    if (gate_residuals)
+      (*gate_residuals)[k].push_back(residual[i]);
   }
   return fits;
+}
+
+/// 1.4826 · median |r|: the standard deviation of Gaussian residuals, unmoved by a minority of outliers.
+double robustScale(std::vector<float>& residuals)
+{
+  if (residuals.empty())
+    return 0.0;
+  for (auto& r : residuals)
+    r = std::abs(r);
+  const auto middle = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
+  std::nth_element(residuals.begin(), middle, residuals.end());
+  return 1.4826 * *middle;
 }
 
 }  // namespace
@@ -155,6 +312,8 @@ void PlaneCandidateExtractor::Options::validate() const
     fail("confidence must be in (0, 1)");
   if (min_inliers < 3)
     fail("min_inliers must be >= 3");
+  if (rounds < 1)
+    fail("rounds must be >= 1");
   if (max_planes < 1)
     fail("max_planes must be >= 1");
   if (refit_iterations < 1)
@@ -180,11 +339,14 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::paper(double 
 PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(double disparity_scale)
 {
   Options options = paper(disparity_scale);
-  // A disparity noise model of the camera rather than its raw units: docs/plane_candidates.md.
-  options.sigma_px = 0.2;
+  // Each difference from paper() is measured in docs/plane_candidates.md.
+  options.depth_scale = 100.0;       // normals that tell facades apart (docs/normal_weight.md)
+  options.sigma_px = 0.2;            // a disparity noise model in pixels, not the camera's raw units
   options.threshold_sigmas = 2.5;
-  options.clustered_fraction = 0.9;
+  options.clustered_fraction = 0.97; // the paper's 80 % leaves small facades unsampled
+  options.max_planes = 20;
   options.refit = true;
+  options.rounds = 2;
   return options;
 }
 
@@ -207,6 +369,168 @@ PlaneCandidates PlaneCandidateExtractor::extract(const cv::Mat& disparity_px,
   return extract(cloud, calibration);
 }
 
+namespace {
+
+using Options = PlaneCandidateExtractor::Options;
+
+/// What one round of sampling, normals and iterated RANSAC found.
+struct RansacRound
+{
+  std::vector<Plane> planes;
+  std::vector<pcl::Indices> consensus;  ///< lattice indices, sorted
+  pcl::Indices samples;
+  std::size_t usable = 0, clustered = 0;
+  CandidateStop stop = CandidateStop::NoConsensus;
+  double sample_ms = 0.0, normals_ms = 0.0, ransac_ms = 0.0;
+};
+
+/// §4.2 on the pixels \p pixels of the cloud (all of them when null): sample, normals, then RANSAC and removal
+/// until the clustered fraction, no consensus, or \p max_planes.
+RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const pcl::IndicesPtr& pixels,
+                        const Options& options, unsigned seed, int max_planes)
+{
+  RansacRound round;
+  auto start = Clock::now();
+  ValidPointSampler<pcl::PointXYZ> sampler;
+  sampler.setInputCloud(cloud);
+  if (pixels)
+    sampler.setIndices(pixels);
+  sampler.setSample(options.sample_count);
+  sampler.setSeed(seed);
+  sampler.filter(round.samples);
+  round.sample_ms = msSince(start);
+
+  start = Clock::now();
+  pcl::PointCloud<pcl::Normal> normals;
+  if (!round.samples.empty()) {
+    WindowNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
+    estimator.setInputCloud(cloud);
+    estimator.setIndices(std::make_shared<pcl::Indices>(round.samples));
+    estimator.setWindowSize(options.window_px);
+    estimator.setMinNeighbours(options.min_neighbours);
+    estimator.compute(normals);
+  }
+  // RANSAC runs on the compact sub-cloud of samples with a finite normal; lattice_index maps it back.
+  auto sub_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto sub_normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  std::vector<pcl::index_t> lattice_index;
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    if (!std::isfinite(normals[i].normal_x))
+      continue;
+    sub_cloud->push_back((*cloud)[round.samples[i]]);
+    sub_normals->push_back(normals[i]);
+    lattice_index.push_back(round.samples[i]);
+  }
+  round.usable = sub_cloud->size();
+  round.normals_ms = msSince(start);
+
+  start = Clock::now();
+  if (round.usable < options.min_inliers) {
+    round.stop = CandidateStop::TooFewSamples;
+    return round;
+  }
+  using Model = SampleConsensusModelNormalWeightedPlane<pcl::PointXYZ, pcl::Normal>;
+  const auto model = std::make_shared<Model>(sub_cloud);
+  model->setInputNormals(sub_normals);
+  model->setDepthScale(options.depth_scale);
+  model->setNormalDistanceWeight(options.normal_weight);
+  model->setSeed(seed);
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.thresholdPx());
+  ransac.setMaxIterations(options.max_iterations);
+  ransac.setProbability(options.confidence);
+
+  pcl::Indices remaining(round.usable);
+  for (std::size_t i = 0; i < remaining.size(); ++i)
+    remaining[i] = static_cast<pcl::index_t>(i);
+  const auto target = static_cast<std::size_t>(std::ceil(options.clustered_fraction * round.usable));
+  for (;;) {
+    if (round.clustered >= target) {
+      round.stop = CandidateStop::Clustered;
+      break;
+    }
+    if (static_cast<int>(round.planes.size()) >= max_planes) {
+      round.stop = CandidateStop::MaxPlanes;
+      break;
+    }
+    pcl::Indices inliers;
+    if (remaining.size() >= options.min_inliers) {
+      model->setIndices(remaining);
+      if (ransac.computeModel())
+        ransac.getInliers(inliers);
+    }
+    if (inliers.size() < options.min_inliers) {
+      round.stop = CandidateStop::NoConsensus;
+      break;
+    }
+    Eigen::VectorXf coefficients;
+    ransac.getModelCoefficients(coefficients);
+    round.planes.push_back(Plane::fromUvdCoefficients(coefficients.cast<double>(), options.depth_scale));
+    std::sort(inliers.begin(), inliers.end());
+    pcl::Indices rest;
+    rest.reserve(remaining.size() - inliers.size());
+    std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(), std::back_inserter(rest));
+    remaining.swap(rest);
+    round.clustered += inliers.size();
+    pcl::Indices consensus;
+    for (const auto i : inliers)
+      consensus.push_back(lattice_index[i]);
+    std::sort(consensus.begin(), consensus.end());
+    round.consensus.push_back(std::move(consensus));
+  }
+  round.ransac_ms = msSince(start);
+  return round;
+}
+
+/// The refit passes (when options.refit), then the final support and fits of every plane on the full lattice.
+/// Each pass fits every candidate to the pixels it explains. The local-mean gate starts at the inlier threshold and
+/// then follows each candidate's own robust scale (kGateSigmas of it): clutter whose local surface stands off the
+/// plane leaves the support, while the facade's own pixels, averaged, stay well inside. The first pass gives pixels
+/// to candidates in extraction order (RANSAC's own priority); later passes to the tightest gate first.
+std::vector<PlaneFit> refit(const Lattice& lattice, const Lattice& coarse, const Options& options,
+                            std::vector<Plane>& planes, std::vector<pcl::Indices>& support)
+{
+  const double threshold = options.thresholdPx();
+  std::vector<double> gate(planes.size(), threshold);
+  std::vector<std::size_t> order(planes.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    order[k] = k;
+  std::vector<std::vector<float>> gate_residuals;
+  const int passes = options.refit ? options.refit_iterations : 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    const auto fits = fitSupport(coarse, planes, threshold, gate, order, nullptr, &gate_residuals);
+    for (std::size_t k = 0; k < planes.size(); ++k) {
+      Plane refitted;
+      Eigen::Matrix3d covariance;
+      double rms = 0.0;
+      if (fits[k].solve(refitted, covariance, rms))
+        planes[k] = refitted;
+      if (!gate_residuals[k].empty())
+        gate[k] = std::clamp(kGateSigmas * robustScale(gate_residuals[k]), kMinGatePx, threshold);
+    }
+    // Tightest candidates first: a plane that cuts through clutter and a facade at an angle has a wide spread of
+    // local-mean residuals and must not keep pixels a true facade plane explains closely.
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gate[a] < gate[b]; });
+  }
+  return fitSupport(lattice, planes, threshold, gate, order, &support, nullptr);
+}
+
+/// Valid pixels of \p lattice that no candidate supports.
+pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl::Indices>& support)
+{
+  std::vector<char> taken(lattice.disparity.total(), 0);
+  for (const auto& pixels : support)
+    for (const auto i : pixels)
+      taken[i] = 1;
+  auto free = std::make_shared<pcl::Indices>();
+  const float* d = lattice.disparity.ptr<float>();
+  for (std::size_t i = 0; i < taken.size(); ++i)
+    if (!taken[i] && std::isfinite(d[i]))
+      free->push_back(static_cast<pcl::index_t>(i));
+  return free;
+}
+
+}  // namespace
+
 PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
                                                  const std::optional<StereoCalibration>& calibration) const
 {
@@ -221,117 +545,49 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   result.frame_size = cv::Size(static_cast<int>(uvd_cloud->width), static_cast<int>(uvd_cloud->height));
 
   auto start = Clock::now();
-  ValidPointSampler<pcl::PointXYZ> sampler;
-  sampler.setInputCloud(uvd_cloud);
-  sampler.setSample(options_.sample_count);
-  sampler.setSeed(options_.seed);
-  sampler.filter(result.samples);
-  result.sample_ms = msSince(start);
+  const Lattice lattice = makeLattice(*uvd_cloud, options_.depth_scale, options_.refit ? options_.smoothing_px : 0);
+  const Lattice coarse = lattice.subsampled(kCoarseStride);
+  result.refit_ms += msSince(start);
 
-  start = Clock::now();
-  pcl::PointCloud<pcl::Normal> normals;
-  if (!result.samples.empty()) {
-    WindowNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-    estimator.setInputCloud(uvd_cloud);
-    estimator.setIndices(std::make_shared<pcl::Indices>(result.samples));
-    estimator.setWindowSize(options_.window_px);
-    estimator.setMinNeighbours(options_.min_neighbours);
-    estimator.compute(normals);
-  }
-  // RANSAC runs on the compact sub-cloud of samples with a finite normal; lattice_index maps it back.
-  auto sub_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  auto sub_normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
-  std::vector<pcl::index_t> lattice_index;
-  for (std::size_t i = 0; i < normals.size(); ++i) {
-    if (!std::isfinite(normals[i].normal_x))
-      continue;
-    sub_cloud->push_back((*uvd_cloud)[result.samples[i]]);
-    sub_normals->push_back(normals[i]);
-    lattice_index.push_back(result.samples[i]);
-  }
-  result.usable_samples = sub_cloud->size();
-  result.normals_ms = msSince(start);
-
-  start = Clock::now();
-  if (result.usable_samples < options_.min_inliers) {
-    result.stop = CandidateStop::TooFewSamples;
-    return result;
-  }
-  using Model = SampleConsensusModelNormalWeightedPlane<pcl::PointXYZ, pcl::Normal>;
-  const auto model = std::make_shared<Model>(sub_cloud);
-  model->setInputNormals(sub_normals);
-  model->setDepthScale(options_.depth_scale);
-  model->setNormalDistanceWeight(options_.normal_weight);
-  model->setSeed(options_.seed);
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options_.thresholdPx());
-  ransac.setMaxIterations(options_.max_iterations);
-  ransac.setProbability(options_.confidence);
-
-  pcl::Indices remaining(result.usable_samples);
-  for (std::size_t i = 0; i < remaining.size(); ++i)
-    remaining[i] = static_cast<pcl::index_t>(i);
-  const auto target = static_cast<std::size_t>(std::ceil(options_.clustered_fraction * result.usable_samples));
-  std::vector<Eigen::VectorXf> models;
-  std::vector<pcl::Indices> consensus_sets;
-  for (;;) {
-    if (result.clustered_samples >= target) {
-      result.stop = CandidateStop::Clustered;
-      break;
-    }
-    if (static_cast<int>(models.size()) >= options_.max_planes) {
-      result.stop = CandidateStop::MaxPlanes;
-      break;
-    }
-    pcl::Indices inliers;
-    if (remaining.size() >= options_.min_inliers) {
-      model->setIndices(remaining);
-      if (ransac.computeModel())
-        ransac.getInliers(inliers);
-    }
-    if (inliers.size() < options_.min_inliers) {
-      result.stop = CandidateStop::NoConsensus;
-      break;
-    }
-    Eigen::VectorXf coefficients;
-    ransac.getModelCoefficients(coefficients);
-    models.push_back(coefficients);
-    std::sort(inliers.begin(), inliers.end());
-    pcl::Indices rest;
-    rest.reserve(remaining.size() - inliers.size());
-    std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(), std::back_inserter(rest));
-    remaining.swap(rest);
-    result.clustered_samples += inliers.size();
-    consensus_sets.push_back(std::move(inliers));
-  }
-  result.ransac_ms = msSince(start);
-
-  start = Clock::now();
-  const double threshold = options_.thresholdPx();
   std::vector<Plane> planes;
-  for (const auto& coefficients : models)
-    planes.push_back(Plane::fromUvdCoefficients(coefficients.cast<double>(), options_.depth_scale));
-  // Each refit pass fits every candidate to the pixels it explains best; exclusive assignment keeps the band of a
-  // neighbouring facade (or of the ground) near an intersection line out of the fit.
-  const int passes = options_.refit ? options_.refit_iterations : 0;
-  for (int pass = 0; pass < passes; ++pass) {
-    const auto fits = fitNearestSupport(*uvd_cloud, options_.depth_scale, planes, threshold, nullptr);
-    for (std::size_t k = 0; k < planes.size(); ++k) {
-      Plane refitted;
-      Eigen::Matrix3d covariance;
-      double rms = 0.0;
-      if (fits[k].solve(refitted, covariance, rms))
-        planes[k] = refitted;
+  std::vector<pcl::Indices> consensus, support;
+  std::vector<PlaneFit> fits;
+  pcl::IndicesPtr pixels;  // null: every pixel
+  for (int round = 0; round < options_.rounds; ++round) {
+    // Later rounds look again at what no candidate explains: a facade whose samples RANSAC had merged with clutter
+    // into a poor candidate, which the refit then shed.
+    if (round > 0) {
+      pixels = unsupportedPixels(lattice, support);
+      if (pixels->size() < options_.min_unsupported_px)
+        break;
     }
+    const int room = options_.max_planes - static_cast<int>(planes.size());
+    RansacRound found = ransacRound(uvd_cloud, pixels, options_, options_.seed + static_cast<unsigned>(round), room);
+    result.samples.insert(result.samples.end(), found.samples.begin(), found.samples.end());
+    result.usable_samples += found.usable;
+    result.clustered_samples += found.clustered;
+    result.stop = found.stop;
+    result.sample_ms += found.sample_ms;
+    result.normals_ms += found.normals_ms;
+    result.ransac_ms += found.ransac_ms;
+    if (found.planes.empty())
+      break;
+    planes.insert(planes.end(), found.planes.begin(), found.planes.end());
+    consensus.insert(consensus.end(), found.consensus.begin(), found.consensus.end());
+    start = Clock::now();
+    fits = refit(lattice, coarse, options_, planes, support);
+    result.refit_ms += msSince(start);
+    if (static_cast<int>(planes.size()) >= options_.max_planes)
+      break;
   }
-  std::vector<pcl::Indices> support;
-  const auto fits = fitNearestSupport(*uvd_cloud, options_.depth_scale, planes, threshold, &support);
+  std::sort(result.samples.begin(), result.samples.end());
+  result.samples.erase(std::unique(result.samples.begin(), result.samples.end()), result.samples.end());
+
   for (std::size_t k = 0; k < planes.size(); ++k) {
     PlaneCandidate candidate;
     candidate.id = static_cast<int>(k) + 1;
     candidate.plane = planes[k];
-    for (const auto i : consensus_sets[k])
-      candidate.sample_inliers.indices.push_back(lattice_index[i]);
-    std::sort(candidate.sample_inliers.indices.begin(), candidate.sample_inliers.indices.end());
+    candidate.sample_inliers.indices = std::move(consensus[k]);
     candidate.support.indices = std::move(support[k]);
     // Under `paper` the plane stays RANSAC's; the covariance still describes a least-squares fit of its support.
     Plane support_fit;
@@ -344,7 +600,6 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       candidate.metric = candidate.plane.metric(*calibration);
     result.planes.push_back(std::move(candidate));
   }
-  result.refit_ms = msSince(start);
   return result;
 }
 

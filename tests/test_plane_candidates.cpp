@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -64,10 +65,11 @@ TEST(PlaneCandidateExtractor, FindsEveryPlaneOfAHandMadeScene)
   ASSERT_GE(found.planes.size(), 3u);
   for (const auto& truth : scene.truth)
     EXPECT_LT(bestAngleDeg(found, truth), 1.0);
-  EXPECT_EQ(found.samples.size(), 2000u);
+  // The first round samples 2000 pixels; the second at most as many among the pixels left unsupported.
+  EXPECT_GE(found.samples.size(), 2000u);
+  EXPECT_LE(found.samples.size(), 4000u);
   EXPECT_GT(found.usable_samples, 1800u);
   EXPECT_GE(found.clustered_samples, static_cast<std::size_t>(0.9 * found.usable_samples));
-  EXPECT_EQ(found.stop, facade::CandidateStop::Clustered);
 }
 
 TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
@@ -94,27 +96,71 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     for (const auto i : c.sample_inliers.indices)
       EXPECT_TRUE(std::binary_search(found.samples.begin(), found.samples.end(), i));
   }
-  // Support: exactly the valid pixels within the threshold of some candidate, each with its nearest candidate.
+  // Support: disjoint, valid pixels within the inlier threshold of their own plane, most of the frame.
   const cv::Mat labels = facade::supportLabels(found);
   ASSERT_EQ(labels.size(), scene.disparity.size());
   std::size_t labelled = 0, support_total = 0;
-  for (const auto& c : found.planes)
+  for (const auto& c : found.planes) {
     support_total += c.support.indices.size();
-  for (int v = 0; v < scene.disparity.rows; ++v)
-    for (int u = 0; u < scene.disparity.cols; ++u) {
+    for (const auto i : c.support.indices) {
+      const int u = i % 500, v = i / 500;
       const float d = scene.disparity.at<float>(v, u);
-      const int label = labels.at<std::uint16_t>(v, u);
-      double nearest = found.threshold_px;
-      int expected = 0;
-      for (const auto& c : found.planes)
-        if (std::isfinite(d) && c.plane.residualPx(u, v, d) < nearest) {
-          nearest = c.plane.residualPx(u, v, d);
-          expected = c.id;
-        }
-      EXPECT_EQ(label, expected) << u << "," << v;
-      labelled += label != 0 ? 1 : 0;
+      ASSERT_TRUE(std::isfinite(d));
+      EXPECT_LT(c.plane.residualPx(u, v, d), found.threshold_px);
+      EXPECT_EQ(labels.at<std::uint16_t>(v, u), c.id);
     }
+  }
+  for (int v = 0; v < labels.rows; ++v)
+    for (int u = 0; u < labels.cols; ++u)
+      labelled += labels.at<std::uint16_t>(v, u) != 0 ? 1 : 0;
+  EXPECT_GT(labelled, 0.85 * facade::countValidDisparities(scene.disparity));
   EXPECT_EQ(labelled, support_total);  // disjoint supports
+}
+
+// A wall 10 m ahead, with a bumpy "tree crown" beside it whose disparity crosses the wall's extended plane, and a
+// smooth bump in front of the wall whose rim touches the wall's band.
+TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
+{
+  const facade::Plane wall = facade::Plane::fromMetric(facadeAt(30.0, 10.0), kCalib);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  cv::Mat d(312, 500, CV_32FC1, cv::Scalar(kNaN));
+  cv::Mat is_clutter(312, 500, CV_8UC1, cv::Scalar(0));
+  for (int v = 20; v < 300; ++v)
+    for (int u = 0; u < 500; ++u) {
+      double truth = wall.disparityAt(u, v);
+      const double crown = std::hypot(u - 80.0, v - 80.0);  // disconnected from the wall: the wall starts at u = 160
+      if (u < 160 && crown > 60.0)
+        continue;
+      const double bump = std::hypot(u - 350.0, v - 200.0);
+      if (u < 160) {
+        truth += 0.3 * std::cos(crown / 60.0 * M_PI / 2.0) + 0.15 * std::sin(u * 0.3) * std::sin(v * 0.25);
+        is_clutter.at<std::uint8_t>(v, u) = 1;
+      } else if (bump < 40.0) {
+        truth += 0.6 * (1.0 - bump * bump / 1600.0);
+        is_clutter.at<std::uint8_t>(v, u) = 1;
+      }
+      d.at<float>(v, u) = static_cast<float>(std::round((truth + noise(rng)) * 16.0) / 16.0);
+    }
+  const auto clutterShare = [&](const Extractor::Options& options) {
+    const auto found = Extractor(options).extract(d, kCalib);
+    EXPECT_FALSE(found.planes.empty());
+    if (found.planes.empty())
+      return 1.0;
+    const auto& best = found.planes.front();
+    EXPECT_LT(facade::dihedralAngleDeg(best.metric->normal, wall.metric(kCalib).normal), 1.0);
+    std::size_t clutter = 0;
+    for (const auto i : best.support.indices)
+      clutter += is_clutter.ptr<std::uint8_t>()[i];
+    return static_cast<double>(clutter) / static_cast<double>(best.support.indices.size());
+  };
+  auto options = Extractor::Options::defaults(16.0);
+  const double gated = clutterShare(options);
+  EXPECT_LT(gated, 0.02);
+  options.smoothing_px = 0;  // the raw-residual band alone keeps much of the clutter
+  const double ungated = clutterShare(options);
+  std::printf("clutter share of the wall's support: %.4f with the local-mean gate and regions, %.4f without the gate\n", gated, ungated);
+  EXPECT_GT(ungated, 3.0 * gated);
 }
 
 TEST(PlaneCandidateExtractor, SameSeedSameCandidates)

@@ -91,6 +91,9 @@ public:
     int max_planes = 12;
     bool refit = true;                 ///< least-squares refit on all lattice pixels within the threshold
     int refit_iterations = 3;
+    int smoothing_px = 5;              ///< refit support gate on the local mean disparity over this window; < 3: off
+    int rounds = 1;                    ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
+    std::size_t min_unsupported_px = 2000; ///< a later round needs at least this many unsupported valid pixels
     unsigned seed = 1;
 
     double thresholdPx() const { return threshold_sigmas * sigma_px; }

@@ -12,6 +12,18 @@
 /// ray cast (the right camera sits at x = +baseline_m), so occlusions and textures are consistent between them: a
 /// point of disparity D at column u of the left image appears at u - D in the right image. Every surface carries
 /// its own procedural texture in its own surface coordinates, band-limited to the pixel footprint.
+///
+/// Scene model: buildings of one facade or two faces sharing a vertical edge (an outside or an inside corner);
+/// facades 6-30 m wide and 6-25 m tall (mostly low-rise), yaw within ±60° (±70° at corners), tilt within
+/// ±max_tilt_deg, standing on the ground; the first building is within 14 m in 90 % of the seeds. Up to
+/// max_clutter trees (ellipsoid crowns with leaf relief and a trunk), cars (rounded boxes) and people (capsules) stand
+/// on the ground between the camera and the facades; they are never building. Some facades and the ground carry
+/// textureless patches (blank wall, glare on glass, a wet patch of road).
+///
+/// Mode::Noisy disparity: D = fB/Z + N(0, σ(Z)), σ linear in depth from noise_px to noise_px_far, quantised to
+/// quantisation_px; invalid (NaN) on the sky, and with `dropouts` also on the textureless patches, on pixels the right
+/// camera cannot see (occlusion, from its own z-buffer), beyond max_range_m and in the left band of
+/// invalid_left_border_px columns.
 
 #include <cstdint>
 #include <string>
@@ -69,19 +81,20 @@ public:
 
   struct Options
   {
-    int width = 500;
-    int height = 312;
+    int width = 500;              ///< 16..16384
+    int height = 312;             ///< 16..16384
     double focal_px = 412.6;      ///< for 500 px width; scaled by width / 500
     double baseline_m = 0.14;     ///< not scaled
     double cx_px = 255.9;         ///< for 500×312; scaled by width / 500
     double cy_px = 155.8;         ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
     double camera_height_m = 1.2; ///< height of the camera above the ground plane
-    int min_facades = 1;
+    int min_facades = 1;          ///< visible facades per scene, 0..16 (a facade clutter hides entirely is dropped)
     int max_facades = 4;
     double min_distance_m = 4.0;  ///< range of a facade's anchor (base centre or shared corner edge) from the camera
-                                  ///< along its view ray; distance_m of the plane is at most this range
+                                  ///< along its view ray; a facade's distance_m (of its plane) is at most this
+                                  ///< range and at least min_distance_m / 2 (side walls seen at a steep yaw)
     double max_distance_m = 30.0;
-    double max_tilt_deg = 4.0;    ///< "slight tilt" about the horizontal axis
+    double max_tilt_deg = 4.0;    ///< "slight tilt" about the facade's horizontal base line, 0..30
     int max_clutter = 6;          ///< trees, cars, people in front of the facades
     Mode mode = Mode::Noisy;
     double quantisation_px = 1.0 / 16.0;  ///< disparity step of the simulated camera

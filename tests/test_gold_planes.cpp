@@ -1,0 +1,81 @@
+// Gold-standard planes: candidate planes against the exact planes of seeded synthetic scenes (noisy mode),
+// `default` preset. Seeds 101-130 were not used to choose the preset (it was tuned on seeds 1-30).
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "facade/plane_candidates.h"
+#include "facade/synthetic_scene.h"
+
+namespace {
+
+constexpr unsigned kFirstSeed = 101;
+constexpr int kScenes = 30;
+constexpr double kNearM = 15.0;
+constexpr double kMinCoverage = 0.02;
+
+struct Outcome
+{
+  int near = 0, near_within_2deg = 0, far = 0, far_within_3sigma = 0;
+};
+
+TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
+{
+  Outcome outcome;
+  for (unsigned seed = kFirstSeed; seed < kFirstSeed + kScenes; ++seed) {
+    facade::SyntheticSceneGenerator::Options scene_options;
+    scene_options.seed = seed;
+    const auto scene = facade::SyntheticSceneGenerator(scene_options).generate();
+    auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
+    options.seed = seed;
+    const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    const double frame = static_cast<double>(scene.disparity.total());
+    for (const auto& truth : scene.facades) {
+      if (truth.pixels < kMinCoverage * frame)
+        continue;
+      double best_angle = 180.0;
+      for (const auto& c : found.planes)
+        best_angle = std::min(best_angle, facade::dihedralAngleDeg(c.metric->normal, truth.metric.normal));
+      if (truth.distance_m <= kNearM) {
+        ++outcome.near;
+        outcome.near_within_2deg += best_angle < 2.0 ? 1 : 0;
+        if (best_angle >= 2.0)
+          std::printf("seed %u facade %d (%.1f m, %d px): best candidate %.2f° off\n", seed, truth.id,
+                      truth.distance_m, truth.pixels, best_angle);
+        continue;
+      }
+      // Far: the candidate that supports most of the facade's pixels, judged by its own fit covariance.
+      const facade::PlaneCandidate* owner = nullptr;
+      std::size_t most = 0;
+      for (const auto& c : found.planes) {
+        std::size_t on_facade = 0;
+        for (const auto i : c.support.indices)
+          on_facade += scene.facade_ids.ptr<std::uint16_t>()[i] == truth.id ? 1 : 0;
+        if (on_facade > most) {
+          most = on_facade;
+          owner = &c;
+        }
+      }
+      const double sigmas = owner ? std::sqrt(facade::mahalanobisSquared(owner->plane, owner->covariance,
+                                                                         truth.disparity_plane))
+                                  : std::numeric_limits<double>::infinity();
+      ++outcome.far;
+      outcome.far_within_3sigma += sigmas <= 3.0 ? 1 : 0;
+      std::printf("seed %u far facade %d (%.1f m, %d px): owner %d, %.1f σ, best angle %.2f°\n", seed, truth.id,
+                  truth.distance_m, truth.pixels, owner ? owner->id : 0, sigmas, best_angle);
+    }
+  }
+  std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg,
+              outcome.near, outcome.far_within_3sigma, outcome.far);
+  ASSERT_GE(outcome.near, 30);
+  // Measured 46/48 on these seeds (docs/plane_candidates.md): the two misses are a 4.7 m facade with no candidate
+  // and a 7.3 m one at 3.5°. The bound holds that level; it does not meet "every facade" yet.
+  EXPECT_GE(outcome.near_within_2deg, outcome.near - 2);
+  // Measured 3/6: far facades are the open problem of this stage (docs/plane_candidates.md).
+  EXPECT_GE(2 * outcome.far_within_3sigma, outcome.far);
+}
+
+}  // namespace
