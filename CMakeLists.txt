@@ -45,6 +45,7 @@ add_library(facade
   src/window_normal_estimation.cpp
   src/sac_model_normal_weighted_plane.cpp
   src/plane_candidates.cpp
+  src/overlay.cpp
   src/synthetic_scene.cpp
 )
 add_library(facade::facade ALIAS facade)

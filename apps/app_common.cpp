@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <pcl/console/print.h>
+
 #include "facade/errors.h"
 #include "facade/stereo.h"
 
@@ -135,6 +137,8 @@ void makeOutputDir(const std::string& dir)
 
 int run(const std::string& app_name, const std::function<int()>& body)
 {
+  // PCL logs degenerate RANSAC samples as errors; the apps report their own errors, one line each.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     return body();
   } catch (const UsageError& e) {

@@ -7,6 +7,7 @@
 #include "app_common.h"
 #include "facade/errors.h"
 #include "facade/io.h"
+#include "facade/overlay.h"
 #include "facade/plane_candidates.h"
 #include "facade/uvd_cloud.h"
 
@@ -18,8 +19,8 @@ constexpr const char* kUsage =
     "facade_planes: candidate facade planes of a stereo frame (iterated RANSAC with local normals, §4.2).\n"
     "usage: facade_planes --disparity D.png | --image L.png --right R.png [--disparity-scale S] [--invalid V]\n"
     "                     [--calib f,B,cx,cy] [--preset paper|default] [--seed N] --out DIR\n"
-    "writes DIR/planes.json, DIR/timing.json, DIR/cloud.pcd (u, v, -D labelled by candidate) and, with --calib,\n"
-    "DIR/cloud_metric.pcd";
+    "writes DIR/planes.json, DIR/timing.json, DIR/cloud.pcd (u, v, -D labelled by candidate), with --calib\n"
+    "DIR/cloud_metric.pcd, and with --image DIR/overlay.png (each candidate's pixels coloured over the image)";
 
 int run(int argc, char** argv)
 {
@@ -27,7 +28,7 @@ int run(int argc, char** argv)
   options.add_options()                                                      //
       ("help,h", "print this help")                                          //
       ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")  //
-      ("image", po::value<std::string>(), "left image (with --right: disparity by StereoSGBM)")  //
+      ("image", po::value<std::string>(), "left image: overlay.png; with --right, disparity by StereoSGBM")  //
       ("right", po::value<std::string>(), "right image, rectified with the left")  //
       ("preset", po::value<std::string>()->default_value("default"), "paper | default")  //
       ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")  //
@@ -74,6 +75,9 @@ int run(int argc, char** argv)
   if (calibration)
     facade::writePcd(out + "/cloud_metric.pcd",
                      facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), labels));
+  if (vm.count("image"))
+    facade::writePng(out + "/overlay.png",
+                     facade::renderLabelOverlay(facade::readGrayImage(vm["image"].as<std::string>()), labels));
   timing.emplace_back("total", facade::app::msSince(start));
   facade::writeTimingJson(out + "/timing.json", timing);
 

@@ -518,6 +518,9 @@ pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
                        "; expected float32 x, y and z (TYPE F, SIZE 4, COUNT 1)");
   }
   pcl::PointCloud<pcl::PointXYZ> cloud;
+  // fromPCLPointCloud2 takes &data[0] even when there is no data (undefined behaviour on an empty vector).
+  if (blob.data.empty())
+    return cloud;
   pcl::fromPCLPointCloud2(blob, cloud);
   return cloud;
 }

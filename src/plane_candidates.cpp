@@ -347,6 +347,7 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
   options.max_planes = 20;
   options.refit = true;
   options.rounds = 2;
+  options.min_support_px = 300;      // 0.2 % of a 500×312 frame
   return options;
 }
 
@@ -584,8 +585,11 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   result.samples.erase(std::unique(result.samples.begin(), result.samples.end()), result.samples.end());
 
   for (std::size_t k = 0; k < planes.size(); ++k) {
+    // A candidate that explains almost nothing once the others have their pixels is noise, not a facade.
+    if (support[k].size() < options_.min_support_px)
+      continue;
     PlaneCandidate candidate;
-    candidate.id = static_cast<int>(k) + 1;
+    candidate.id = static_cast<int>(result.planes.size()) + 1;
     candidate.plane = planes[k];
     candidate.sample_inliers.indices = std::move(consensus[k]);
     candidate.support.indices = std::move(support[k]);

@@ -22,7 +22,7 @@ namespace facade {
 /// \brief One candidate plane, in every form of DESIGN.md.
 struct PlaneCandidate
 {
-  int id = 0;                          ///< 1-based, in extraction order (best supported first)
+  int id = 0;                          ///< 1..n in extraction order (RANSAC's best supported first)
   Plane plane;                         ///< D = a'u + b'v + c' (pixels)
   Eigen::Vector3d normal_uvd;          ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
   std::optional<MetricPlane> metric;   ///< n·X = d in the left camera frame, when calibrated
@@ -94,6 +94,7 @@ public:
     int smoothing_px = 5;              ///< refit support gate on the local mean disparity over this window; < 3: off
     int rounds = 1;                    ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
     std::size_t min_unsupported_px = 2000; ///< a later round needs at least this many unsupported valid pixels
+    std::size_t min_support_px = 0;    ///< candidates with less final support are dropped (ids stay 1..n)
     unsigned seed = 1;
 
     double thresholdPx() const { return threshold_sigmas * sigma_px; }

@@ -1,1 +1,33 @@
-# benchmarks added later
+find_package(benchmark REQUIRED)
+
+# Google Benchmark targets: built with the project (FACADE_BUILD_BENCHMARKS), run by hand, never ctest tests.
+# Results and the command lines that produced them: docs/benchmarks.md.
+
+# facade_add_benchmark(<name> [LIBS <extra libs...>]): tests/bench/<name>.cpp → ${PROJECT_BINARY_DIR}/bench/<name>.
+function(facade_add_benchmark name)
+  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE facade benchmark::benchmark ${B_LIBS})
+  target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endfunction()
+
+# PCL's organised and SAC pipelines are the baselines: their libraries are linked here only.
+facade_add_benchmark(bench_candidates
+  LIBS ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_SEARCH_LIBRARIES} opencv_core)
+
+# kitti_report: candidate planes of the KITTI 2015 frames against their ground truth (docs/kitti.md).
+add_executable(kitti_report kitti_report.cpp)
+target_link_libraries(kitti_report PRIVATE facade)
+target_compile_options(kitti_report PRIVATE ${FACADE_WARNINGS})
+set_target_properties(kitti_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
+# Accuracy and experiment tools behind docs/plane_candidates.md and docs/normal_weight.md.
+foreach(tool candidates_accuracy normal_weight_sweep)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE facade)
+  target_compile_options(${tool} PRIVATE ${FACADE_WARNINGS})
+  set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()
+target_sources(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/corner_sweep.cpp)
+target_include_directories(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -1,0 +1,111 @@
+// Accuracy of the candidate planes on seeded synthetic scenes, per preset and per setting that `default` changes
+// (docs/plane_candidates.md). Usage: candidates_accuracy [first seed, default 101] [scenes, default 30]
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "facade/plane_candidates.h"
+#include "facade/synthetic_scene.h"
+
+namespace {
+
+using Options = facade::PlaneCandidateExtractor::Options;
+
+struct Row
+{
+  std::string name;
+  Options options;
+};
+
+struct Tally
+{
+  int near = 0, near_2deg = 0, far = 0, far_3sigma = 0, far_2deg = 0;
+  std::vector<double> near_angles;
+  double ms = 0.0;
+  int planes = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const unsigned first = argc > 1 ? static_cast<unsigned>(std::atoi(argv[1])) : 101;
+  const int scenes = argc > 2 ? std::atoi(argv[2]) : 30;
+  const auto variant = [](const std::string& name, const std::function<void(Options&)>& change) {
+    Options o = Options::defaults(16.0);
+    change(o);
+    return Row{name, o};
+  };
+  const std::vector<Row> rows = {
+      {"paper", Options::paper(16.0)},
+      {"default", Options::defaults(16.0)},
+      variant("default, depth_scale 1", [](Options& o) { o.depth_scale = 1.0; }),
+      variant("default, threshold σ_η = 5 raw (0.31 px)", [](Options& o) { o.sigma_px = 5.0 / 16.0, o.threshold_sigmas = 1.0; }),
+      variant("default, 80 % clustered, 12 planes", [](Options& o) { o.clustered_fraction = 0.8, o.max_planes = 12; }),
+      variant("default, no local-mean gate", [](Options& o) { o.smoothing_px = 0; }),
+      variant("default, one round", [](Options& o) { o.rounds = 1; }),
+      variant("default, no refit", [](Options& o) { o.refit = false; }),
+  };
+  std::vector<facade::SyntheticScene> cache;
+  for (unsigned seed = first; seed < first + static_cast<unsigned>(scenes); ++seed) {
+    facade::SyntheticSceneGenerator::Options so;
+    so.seed = seed;
+    cache.push_back(facade::SyntheticSceneGenerator(so).generate());
+  }
+  std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades covering >= 2 %% of the frame; near = within 15 m.\n\n",
+              first, first + scenes - 1, scenes);
+  std::printf("| setting | near within 2° | near median / 90th pct angle | far within 3σ | far within 2° | "
+              "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|\n");
+  for (const auto& row : rows) {
+    Tally t;
+    for (std::size_t s = 0; s < cache.size(); ++s) {
+      const auto& scene = cache[s];
+      Options options = row.options;
+      options.seed = first + static_cast<unsigned>(s);
+      const auto start = std::chrono::steady_clock::now();
+      const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+      t.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      t.planes += static_cast<int>(found.planes.size());
+      for (const auto& truth : scene.facades) {
+        if (truth.pixels < 0.02 * static_cast<double>(scene.disparity.total()))
+          continue;
+        double best = 90.0;
+        for (const auto& c : found.planes)
+          best = std::min(best, facade::dihedralAngleDeg(c.metric->normal, truth.metric.normal));
+        if (truth.distance_m <= 15.0) {
+          ++t.near;
+          t.near_2deg += best < 2.0;
+          t.near_angles.push_back(best);
+          continue;
+        }
+        const facade::PlaneCandidate* owner = nullptr;
+        std::size_t most = 0;
+        for (const auto& c : found.planes) {
+          std::size_t n = 0;
+          for (const auto i : c.support.indices)
+            n += scene.facade_ids.ptr<std::uint16_t>()[i] == truth.id;
+          if (n > most)
+            most = n, owner = &c;
+        }
+        ++t.far;
+        t.far_2deg += best < 2.0;
+        if (owner && std::sqrt(facade::mahalanobisSquared(owner->plane, owner->covariance, truth.disparity_plane)) <= 3.0)
+          ++t.far_3sigma;
+      }
+    }
+    std::sort(t.near_angles.begin(), t.near_angles.end());
+    const auto pct = [&](double q) { return t.near_angles.empty() ? NAN : t.near_angles[static_cast<std::size_t>(q * (t.near_angles.size() - 1))]; };
+    std::printf("| %s | %d/%d | %.2f° / %.2f° | %d/%d | %d/%d | %.1f | %.1f |\n", row.name.c_str(), t.near_2deg, t.near,
+                pct(0.5), pct(0.9), t.far_3sigma, t.far, t.far_2deg, t.far, static_cast<double>(t.planes) / scenes,
+                t.ms / scenes);
+    std::fflush(stdout);
+  }
+  return 0;
+}

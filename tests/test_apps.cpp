@@ -1,0 +1,186 @@
+// The command-line apps as a user runs them: outputs, exit codes (0 ok, 1 usage, 2 input, 3 processing), one clear
+// error line, and no partial output on failure.
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "facade/io.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using facade::test::appPath;
+using facade::test::runCommand;
+using facade::test::TempDir;
+
+const char* kCalib = "412.6,0.14,255.9,155.8";
+
+std::string slurp(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// One synthetic frame, made once per test binary by facade_synth itself.
+class Apps : public ::testing::Test
+{
+protected:
+  static void SetUpTestSuite()
+  {
+    data_ = new TempDir();
+    std::string output;
+    ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + data_->file("set") + " --count 1 --seed 7", &output), 0)
+        << output;
+  }
+  static void TearDownTestSuite()
+  {
+    delete data_;
+    data_ = nullptr;
+  }
+  static std::string frame(const std::string& what) { return data_->file("set/synth_0007_" + what + ".png"); }
+
+  int planes(const std::string& args, const std::string& out, std::string* output = nullptr)
+  {
+    return runCommand(appPath("facade_planes") + " " + args + " --out " + out, output);
+  }
+
+  static TempDir* data_;
+  TempDir work_;
+};
+TempDir* Apps::data_ = nullptr;
+
+TEST_F(Apps, SynthWritesTheDatasetFolder)
+{
+  for (const char* file : {"dataset.json", "synth_0007_image.png", "synth_0007_right.png", "synth_0007_disparity.png",
+                           "synth_0007_building.png", "synth_0007_facades.png", "synth_0007_truth.json"})
+    EXPECT_TRUE(fs::exists(data_->path() / "set" / file)) << file;
+  EXPECT_NE(slurp(data_->path() / "set" / "dataset.json").find("\"facade-dataset/1\""), std::string::npos);
+  std::string output;
+  EXPECT_EQ(runCommand(appPath("facade_synth") + " --out " + work_.file("x") + " --count 0", &output), 1) << output;
+}
+
+TEST_F(Apps, PlanesWritesEveryOutputAndIsDeterministic)
+{
+  const std::string args = "--disparity " + frame("disparity") + " --calib " + kCalib + " --seed 3";
+  std::string output;
+  ASSERT_EQ(planes(args, work_.file("a"), &output), 0) << output;
+  for (const char* file : {"planes.json", "timing.json", "cloud.pcd", "cloud_metric.pcd"})
+    EXPECT_TRUE(fs::exists(work_.path() / "a" / file)) << file;
+  const auto document = facade::readPlanesJson(work_.file("a/planes.json"));
+  EXPECT_EQ(document.width, 500);
+  EXPECT_EQ(document.preset, "default");
+  EXPECT_EQ(document.seed, 3u);
+  ASSERT_TRUE(document.calibration.has_value());
+  ASSERT_FALSE(document.planes.empty());
+  EXPECT_TRUE(document.planes.front().metric.has_value());
+  const auto cloud = facade::readPcdXYZ(work_.file("a/cloud.pcd"));
+  EXPECT_EQ(cloud.width, 500u);
+  EXPECT_EQ(cloud.height, 312u);
+  // Same input and seed: byte-identical planes.json (timings live in timing.json).
+  ASSERT_EQ(planes(args, work_.file("b")), 0);
+  EXPECT_EQ(slurp(work_.path() / "a" / "planes.json"), slurp(work_.path() / "b" / "planes.json"));
+}
+
+TEST_F(Apps, PlanesFromAStereoPairAndPaperPreset)
+{
+  std::string output;
+  ASSERT_EQ(planes("--image " + frame("image") + " --right " + frame("right") + " --preset paper", work_.file("p"),
+                   &output),
+            0)
+      << output;
+  const auto document = facade::readPlanesJson(work_.file("p/planes.json"));
+  EXPECT_EQ(document.preset, "paper");
+  EXPECT_FALSE(document.calibration.has_value());
+  EXPECT_FALSE(fs::exists(work_.path() / "p" / "cloud_metric.pcd"));
+  EXPECT_NE(slurp(work_.path() / "p" / "timing.json").find("\"stereo\""), std::string::npos);
+}
+
+TEST_F(Apps, HelpAndUsageErrors)
+{
+  std::string output;
+  EXPECT_EQ(runCommand(appPath("facade_planes") + " --help", &output), 0);
+  EXPECT_NE(output.find("usage: facade_planes"), std::string::npos);
+  EXPECT_EQ(runCommand(appPath("facade_planes") + " --disparity " + frame("disparity"), &output), 1);  // no --out
+  EXPECT_EQ(planes("--disparity " + frame("disparity") + " --preset tuned", work_.file("o"), &output), 1);
+  EXPECT_EQ(planes("--image " + frame("image"), work_.file("o"), &output), 1);  // neither disparity nor right
+  for (const char* bad : {"1,2,3", "a,b,c,d", "412,0,1,1", "1,2,3,4,5"}) {
+    EXPECT_EQ(planes("--disparity " + frame("disparity") + " --calib " + bad, work_.file("o"), &output), 1) << bad;
+    EXPECT_NE(output.find("--calib"), std::string::npos) << output;
+  }
+  EXPECT_FALSE(fs::exists(work_.path() / "o" / "planes.json"));
+}
+
+TEST_F(Apps, BadInputFilesExitTwoAndWriteNothing)
+{
+  // Missing, truncated, 3-channel, and a left image of another size than the disparity.
+  const std::string truncated = work_.file("truncated.png");
+  const std::string bytes = slurp(frame("disparity"));
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const std::string colour = work_.file("colour.png");
+  cv::imwrite(colour, cv::Mat(312, 500, CV_8UC3, cv::Scalar(10, 20, 30)));
+  const std::string small = work_.file("small.png");
+  cv::imwrite(small, cv::Mat(100, 100, CV_8UC1, cv::Scalar(7)));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--disparity " + work_.file("missing.png"), "missing.png"},
+      {"--disparity " + truncated, "truncated.png"},
+      {"--disparity " + colour, "colour.png"},
+      {"--disparity " + frame("disparity") + " --image " + small, "small.png"},
+      {"--image " + frame("image") + " --right " + small, "small.png"}};
+  for (const auto& [args, named] : cases) {
+    std::string output;
+    const fs::path out = work_.path() / ("out-" + std::to_string(&args - &cases[0].first));
+    EXPECT_EQ(planes(args, out.string(), &output), 2) << args << "\n" << output;
+    EXPECT_NE(output.find(named), std::string::npos) << "the error should name " << named << ": " << output;
+    EXPECT_FALSE(fs::exists(out / "planes.json")) << args;
+  }
+}
+
+TEST_F(Apps, AllInvalidDisparityGivesAValidEmptyResult)
+{
+  const std::string invalid = work_.file("invalid.png");
+  cv::imwrite(invalid, cv::Mat(312, 500, CV_16UC1, cv::Scalar(0)));
+  std::string output;
+  ASSERT_EQ(planes("--disparity " + invalid, work_.file("e"), &output), 0) << output;
+  EXPECT_TRUE(facade::readPlanesJson(work_.file("e/planes.json")).planes.empty());
+}
+
+TEST_F(Apps, StereoAndLiftRoundTrip)
+{
+  std::string output;
+  ASSERT_EQ(runCommand(appPath("facade_stereo") + " --image " + frame("image") + " --right " + frame("right") +
+                           " --out " + work_.file("sgbm.png"),
+                       &output),
+            0)
+      << output;
+  const cv::Mat disparity = facade::readDisparity(work_.file("sgbm.png"));
+  EXPECT_EQ(disparity.size(), cv::Size(500, 312));
+  ASSERT_EQ(runCommand(appPath("facade_lift") + " --disparity " + frame("disparity") + " --calib " + kCalib +
+                           " --out " + work_.file("lift"),
+                       &output),
+            0)
+      << output;
+  ASSERT_EQ(runCommand(appPath("facade_lift") + " --cloud " + work_.file("lift/cloud_metric.pcd") + " --calib " +
+                           kCalib + " --out " + work_.file("back.png"),
+                       &output),
+            0)
+      << output;
+  EXPECT_EQ(slurp(work_.file("back.png")), slurp(frame("disparity")));
+  // An unorganised cloud is refused.
+  pcl::PointCloud<pcl::PointXYZ> unorganised;
+  unorganised.push_back({1, 2, 3});
+  unorganised.push_back({1, 2, 4});
+  facade::writePcd(work_.file("flat.pcd"), unorganised);
+  EXPECT_EQ(runCommand(appPath("facade_lift") + " --cloud " + work_.file("flat.pcd") + " --calib " + kCalib +
+                           " --out " + work_.file("flat.png"),
+                       &output),
+            2)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.file("flat.png")));
+}
+
+}  // namespace
