@@ -3,12 +3,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 #include <gtest/gtest.h>
 
-#include "facade/plane_candidates.h"
-#include "facade/synthetic_scene.h"
+#include "candidate_matching.h"
 
 namespace {
 
@@ -36,9 +34,7 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
     for (const auto& truth : scene.facades) {
       if (truth.pixels < kMinCoverage * frame)
         continue;
-      double best_angle = 180.0;
-      for (const auto& c : found.planes)
-        best_angle = std::min(best_angle, facade::dihedralAngleDeg(c.metric->normal, truth.metric.normal));
+      const double best_angle = facade::test::bestAngleDeg(found, truth);
       if (truth.distance_m <= kNearM) {
         ++outcome.near;
         outcome.near_within_2deg += best_angle < 2.0 ? 1 : 0;
@@ -48,20 +44,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
         continue;
       }
       // Far: the candidate that supports most of the facade's pixels, judged by its own fit covariance.
-      const facade::PlaneCandidate* owner = nullptr;
-      std::size_t most = 0;
-      for (const auto& c : found.planes) {
-        std::size_t on_facade = 0;
-        for (const auto i : c.support.indices)
-          on_facade += scene.facade_ids.ptr<std::uint16_t>()[i] == truth.id ? 1 : 0;
-        if (on_facade > most) {
-          most = on_facade;
-          owner = &c;
-        }
-      }
-      const double sigmas = owner ? std::sqrt(facade::mahalanobisSquared(owner->plane, owner->covariance,
-                                                                         truth.disparity_plane))
-                                  : std::numeric_limits<double>::infinity();
+      const facade::PlaneCandidate* owner = facade::test::owningCandidate(found, scene, truth);
+      const double sigmas = facade::test::sigmasFromTruth(owner, truth);
       ++outcome.far;
       outcome.far_within_3sigma += sigmas <= 3.0 ? 1 : 0;
       std::printf("seed %u far facade %d (%.1f m, %d px): owner %d, %.1f σ, best angle %.2f°\n", seed, truth.id,

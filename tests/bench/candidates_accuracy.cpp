@@ -11,8 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "facade/plane_candidates.h"
-#include "facade/synthetic_scene.h"
+#include "candidate_matching.h"
 
 namespace {
 
@@ -76,28 +75,16 @@ int main(int argc, char** argv)
       for (const auto& truth : scene.facades) {
         if (truth.pixels < 0.02 * static_cast<double>(scene.disparity.total()))
           continue;
-        double best = 90.0;
-        for (const auto& c : found.planes)
-          best = std::min(best, facade::dihedralAngleDeg(c.metric->normal, truth.metric.normal));
+        const double best = facade::test::bestAngleDeg(found, truth);
         if (truth.distance_m <= 15.0) {
           ++t.near;
           t.near_2deg += best < 2.0;
           t.near_angles.push_back(best);
           continue;
         }
-        const facade::PlaneCandidate* owner = nullptr;
-        std::size_t most = 0;
-        for (const auto& c : found.planes) {
-          std::size_t n = 0;
-          for (const auto i : c.support.indices)
-            n += scene.facade_ids.ptr<std::uint16_t>()[i] == truth.id;
-          if (n > most)
-            most = n, owner = &c;
-        }
         ++t.far;
         t.far_2deg += best < 2.0;
-        if (owner && std::sqrt(facade::mahalanobisSquared(owner->plane, owner->covariance, truth.disparity_plane)) <= 3.0)
-          ++t.far_3sigma;
+        t.far_3sigma += facade::test::sigmasFromTruth(facade::test::owningCandidate(found, scene, truth), truth) <= 3.0;
       }
     }
     std::sort(t.near_angles.begin(), t.near_angles.end());
