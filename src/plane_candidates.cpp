@@ -96,12 +96,22 @@ struct Lattice
   cv::Mat disparity;
   cv::Mat local_mean;  ///< empty when smoothing is off
   int stride = 1;      ///< lattice point (x, y) is pixel (stride·x, stride·y)
+  int frame_width = 0; ///< W of the frame, for lattice indices v·W + u
+
+  /// The frame's lattice index of lattice point \p i.
+  pcl::index_t frameIndex(std::size_t i) const
+  {
+    const auto x = static_cast<int>(i % static_cast<std::size_t>(disparity.cols));
+    const auto y = static_cast<int>(i / static_cast<std::size_t>(disparity.cols));
+    return static_cast<pcl::index_t>(stride * y) * frame_width + stride * x;
+  }
 
   /// Every stride-th pixel in both directions: the refit passes before the last run on this quarter lattice.
   Lattice subsampled(int step) const
   {
     Lattice sub;
     sub.stride = stride * step;
+    sub.frame_width = frame_width;
     const auto pick = [step](const cv::Mat& full) {
       cv::Mat out((full.rows + step - 1) / step, (full.cols + step - 1) / step, full.type());
       for (int y = 0; y < out.rows; ++y)
@@ -120,6 +130,7 @@ Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_sc
 {
   Lattice lattice;
   lattice.disparity = disparityFromUvdCloud(cloud, depth_scale);
+  lattice.frame_width = lattice.disparity.cols;
   if (window_px < 3)
     return lattice;
   cv::Mat valid = lattice.disparity == lattice.disparity;  // false for NaN
@@ -155,27 +166,38 @@ std::vector<int> assignOwners(const Lattice& lattice, const std::vector<Plane>& 
   const int width = lattice.disparity.cols;
   std::vector<int> owner(lattice.disparity.total(), -1);
   gate_residual.assign(lattice.disparity.total(), 0.0f);
-  std::vector<double> row_offset(planes.size());
-  const int stride = lattice.stride;
+  // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
+  const std::size_t n = order.size();
+  std::vector<float> slope_u(n), slope_v(n), offset(n), gate(n), row_offset(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Plane& plane = planes[order[j]];
+    slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
+    slope_v[j] = static_cast<float>(plane.b() * lattice.stride);
+    offset[j] = static_cast<float>(plane.c());
+    gate[j] = gated ? static_cast<float>(gate_px[order[j]]) : std::numeric_limits<float>::infinity();
+  }
+  const auto threshold = static_cast<float>(threshold_px);
   for (int y = 0; y < lattice.disparity.rows; ++y) {
-    for (std::size_t k = 0; k < planes.size(); ++k)
-      row_offset[k] = planes[k].b() * (stride * y) + planes[k].c();
+    for (std::size_t j = 0; j < n; ++j)
+      row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
     const float* row = lattice.disparity.ptr<float>(y);
-    const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : nullptr;
+    const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
+    int* owner_row = owner.data() + static_cast<std::size_t>(y) * width;
+    float* residual_row = gate_residual.data() + static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x) {
       const float d = row[x];
-      if (!std::isfinite(d) || (gated && !std::isfinite(mean_row[x])))
+      const float mean = mean_row[x];
+      if (!std::isfinite(d) || !std::isfinite(mean))
         continue;
-      for (const std::size_t k : order) {
-        const double at_plane = planes[k].a() * (stride * x) + row_offset[k];
-        if (!(std::abs(at_plane - d) < threshold_px))
-          continue;
-        const double residual = gated ? mean_row[x] - at_plane : 0.0;
-        if (gated && !(std::abs(residual) < gate_px[k]))
-          continue;
-        owner[static_cast<std::size_t>(y) * width + x] = static_cast<int>(k);
-        gate_residual[static_cast<std::size_t>(y) * width + x] = static_cast<float>(residual);
-        break;
+      const auto fx = static_cast<float>(x);
+      for (std::size_t j = 0; j < n; ++j) {
+        const float at_plane = slope_u[j] * fx + row_offset[j];
+        const float residual = mean - at_plane;
+        if (std::abs(at_plane - d) < threshold && std::abs(residual) < gate[j]) {
+          owner_row[x] = static_cast<int>(order[j]);
+          residual_row[x] = gated ? residual : 0.0f;
+          break;
+        }
       }
     }
   }
@@ -197,26 +219,29 @@ void keepMainRegions(std::vector<int>& owner, int width, std::size_t plane_count
       l = parent[l] = parent[parent[l]];
     return l;
   };
-  for (std::size_t i = 0; i < owner.size(); ++i) {
-    const int k = owner[i];
-    if (k < 0)
-      continue;
-    const bool joins_left = i % width != 0 && owner[i - 1] == k;
-    const bool joins_up = i >= static_cast<std::size_t>(width) && owner[i - width] == k;
-    if (joins_left) {
-      label[i] = label[i - 1];
-      if (joins_up && label[i - width] != label[i]) {
-        const int a = find(label[i]), b = find(label[i - width]);
-        if (a != b)
-          parent[std::max(a, b)] = std::min(a, b);
+  const std::size_t w = static_cast<std::size_t>(width);
+  const std::size_t rows = owner.size() / w;
+  for (std::size_t y = 0; y < rows; ++y)
+    for (std::size_t x = 0, i = y * w; x < w; ++x, ++i) {
+      const int k = owner[i];
+      if (k < 0)
+        continue;
+      const bool joins_left = x > 0 && owner[i - 1] == k;
+      const bool joins_up = y > 0 && owner[i - w] == k;
+      if (joins_left) {
+        label[i] = label[i - 1];
+        if (joins_up && label[i - w] != label[i]) {
+          const int a = find(label[i]), b = find(label[i - w]);
+          if (a != b)
+            parent[std::max(a, b)] = std::min(a, b);
+        }
+      } else if (joins_up) {
+        label[i] = label[i - w];
+      } else {
+        label[i] = static_cast<int>(parent.size());
+        parent.push_back(label[i]);
       }
-    } else if (joins_up) {
-      label[i] = label[i - width];
-    } else {
-      label[i] = static_cast<int>(parent.size());
-      parent.push_back(label[i]);
     }
-  }
   std::vector<int> region_size(parent.size(), 0);
   for (std::size_t i = 0; i < owner.size(); ++i)
     if (label[i] >= 0)
@@ -245,17 +270,20 @@ std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane
     support->assign(planes.size(), {});
   if (gate_residuals)
     gate_residuals->assign(planes.size(), {});
-  const float* d = lattice.disparity.ptr<float>();
-  for (std::size_t i = 0; i < owner.size(); ++i) {
-    const int k = owner[i];
-    if (k < 0)
-      continue;
-    fits[k].add(static_cast<double>(lattice.stride * (i % width)), static_cast<double>(lattice.stride * (i / width)),
-                d[i]);
-    if (support)
-      (*support)[k].push_back(static_cast<pcl::index_t>(i));
-    if (gate_residuals)
-      (*gate_residuals)[k].push_back(residual[i]);
+  for (int y = 0; y < lattice.disparity.rows; ++y) {
+    const float* d = lattice.disparity.ptr<float>(y);
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    for (int x = 0; x < width; ++x) {
+      const int k = owner[row + x];
+      if (k < 0)
+        continue;
+      fits[k].add(static_cast<double>(lattice.stride * x), static_cast<double>(lattice.stride * y), d[x]);
+      if (support)
+        (*support)[k].push_back(static_cast<pcl::index_t>(lattice.stride * y) * lattice.frame_width +
+                                lattice.stride * x);
+      if (gate_residuals)
+        (*gate_residuals)[k].push_back(residual[row + x]);
+    }
   }
   return fits;
 }
@@ -482,51 +510,75 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   return round;
 }
 
-/// The refit passes (when options.refit), then the final support and fits of every plane on the full lattice.
-/// Each pass fits every candidate to the pixels it explains. The local-mean gate starts at the inlier threshold and
-/// then follows each candidate's own robust scale (kGateSigmas of it): clutter whose local surface stands off the
-/// plane leaves the support, while the facade's own pixels, averaged, stay well inside. The first pass gives pixels
-/// to candidates in extraction order (RANSAC's own priority); later passes to the tightest gate first.
-std::vector<PlaneFit> refit(const Lattice& lattice, const Lattice& coarse, const Options& options,
-                            std::vector<Plane>& planes, std::vector<pcl::Indices>& support)
+/// The refit of §4 "Refit" in docs/plane_candidates.md, with its state across rounds: each candidate's local-mean
+/// gate and the priority order, which the final support pass uses. Each pass fits every candidate to the pixels it
+/// explains. The gate starts at the inlier threshold and then follows the candidate's own robust scale
+/// (kGateSigmas of it): clutter whose local surface stands off the plane leaves the support, while the facade's own
+/// pixels, averaged, stay well inside. The first pass gives pixels in extraction order (RANSAC's own priority);
+/// after each pass the tightest gate goes first.
+class Refitter
 {
-  const double threshold = options.thresholdPx();
-  std::vector<double> gate(planes.size(), threshold);
-  std::vector<std::size_t> order(planes.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = k;
-  std::vector<std::vector<float>> gate_residuals;
-  const int passes = options.refit ? options.refit_iterations : 0;
-  for (int pass = 0; pass < passes; ++pass) {
-    const auto fits = fitSupport(coarse, planes, threshold, gate, order, nullptr, &gate_residuals);
-    for (std::size_t k = 0; k < planes.size(); ++k) {
-      Plane refitted;
-      Eigen::Matrix3d covariance;
-      double rms = 0.0;
-      if (fits[k].solve(refitted, covariance, rms))
-        planes[k] = refitted;
-      if (!gate_residuals[k].empty())
-        gate[k] = std::clamp(kGateSigmas * robustScale(gate_residuals[k]), kMinGatePx, threshold);
-    }
-    // Tightest candidates first: a plane that cuts through clutter and a facade at an angle has a wide spread of
-    // local-mean residuals and must not keep pixels a true facade plane explains closely.
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gate[a] < gate[b]; });
-  }
-  return fitSupport(lattice, planes, threshold, gate, order, &support, nullptr);
-}
+public:
+  Refitter(const Options& options) : options_(options), threshold_(options.thresholdPx()) {}
 
-/// Valid pixels of \p lattice that no candidate supports.
+  /// The refit passes on \p coarse for every plane (none without options.refit).
+  void refit(const Lattice& coarse, std::vector<Plane>& planes)
+  {
+    // Every refit starts afresh from extraction order and the full threshold: planes that gained neighbours in a
+    // new round are judged again with them.
+    gate_.assign(planes.size(), threshold_);
+    order_.resize(planes.size());
+    for (std::size_t k = 0; k < order_.size(); ++k)
+      order_[k] = k;
+    std::vector<std::vector<float>> gate_residuals;
+    const int passes = options_.refit ? options_.refit_iterations : 0;
+    for (int pass = 0; pass < passes; ++pass) {
+      const auto fits = fitSupport(coarse, planes, threshold_, gate_, order_, nullptr, &gate_residuals);
+      for (std::size_t k = 0; k < planes.size(); ++k) {
+        Plane refitted;
+        Eigen::Matrix3d covariance;
+        double rms = 0.0;
+        if (fits[k].solve(refitted, covariance, rms))
+          planes[k] = refitted;
+        if (!gate_residuals[k].empty())
+          gate_[k] = std::clamp(kGateSigmas * robustScale(gate_residuals[k]), kMinGatePx, threshold_);
+      }
+      // A plane that cuts through clutter and a facade at an angle has a wide spread of local-mean residuals and
+      // must not keep pixels a true facade plane explains closely.
+      std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return gate_[a] < gate_[b]; });
+    }
+  }
+
+  /// Support (frame lattice indices) and least-squares fits of every plane on \p lattice.
+  std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
+                                std::vector<pcl::Indices>& support) const
+  {
+    return fitSupport(lattice, planes, threshold_, gate_, order_, &support, nullptr);
+  }
+
+private:
+  const Options& options_;
+  double threshold_;
+  std::vector<double> gate_;
+  std::vector<std::size_t> order_;
+};
+
+/// Valid points of \p lattice (as frame lattice indices) that no candidate supports.
 pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl::Indices>& support)
 {
-  std::vector<char> taken(lattice.disparity.total(), 0);
+  std::vector<char> taken(static_cast<std::size_t>(lattice.frame_width) *
+                              static_cast<std::size_t>(lattice.disparity.rows * lattice.stride),
+                          0);
   for (const auto& pixels : support)
     for (const auto i : pixels)
       taken[i] = 1;
   auto free = std::make_shared<pcl::Indices>();
   const float* d = lattice.disparity.ptr<float>();
-  for (std::size_t i = 0; i < taken.size(); ++i)
-    if (!taken[i] && std::isfinite(d[i]))
-      free->push_back(static_cast<pcl::index_t>(i));
+  for (std::size_t i = 0; i < lattice.disparity.total(); ++i) {
+    const pcl::index_t frame_index = lattice.frameIndex(i);
+    if (!taken[frame_index] && std::isfinite(d[i]))
+      free->push_back(frame_index);
+  }
   return free;
 }
 
@@ -552,14 +604,16 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
 
   std::vector<Plane> planes;
   std::vector<pcl::Indices> consensus, support;
-  std::vector<PlaneFit> fits;
+  Refitter refitter(options_);
   pcl::IndicesPtr pixels;  // null: every pixel
   for (int round = 0; round < options_.rounds; ++round) {
     // Later rounds look again at what no candidate explains: a facade whose samples RANSAC had merged with clutter
     // into a poor candidate, which the refit then shed.
+    // The coarse lattice is enough to find them; it holds a quarter of the pixels, hence the factor.
     if (round > 0) {
-      pixels = unsupportedPixels(lattice, support);
-      if (pixels->size() < options_.min_unsupported_px)
+      refitter.support(coarse, planes, support);
+      pixels = unsupportedPixels(coarse, support);
+      if (pixels->size() * kCoarseStride * kCoarseStride < options_.min_unsupported_px)
         break;
     }
     const int room = options_.max_planes - static_cast<int>(planes.size());
@@ -576,11 +630,14 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     planes.insert(planes.end(), found.planes.begin(), found.planes.end());
     consensus.insert(consensus.end(), found.consensus.begin(), found.consensus.end());
     start = Clock::now();
-    fits = refit(lattice, coarse, options_, planes, support);
+    refitter.refit(coarse, planes);
     result.refit_ms += msSince(start);
     if (static_cast<int>(planes.size()) >= options_.max_planes)
       break;
   }
+  start = Clock::now();
+  const std::vector<PlaneFit> fits = refitter.support(lattice, planes, support);
+  result.refit_ms += msSince(start);
   std::sort(result.samples.begin(), result.samples.end());
   result.samples.erase(std::unique(result.samples.begin(), result.samples.end()), result.samples.end());
 

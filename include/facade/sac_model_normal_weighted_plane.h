@@ -80,6 +80,19 @@ protected:
   bool isModelValid(const Eigen::VectorXf& model_coefficients) const override;
 
 private:
+  /// A model prepared once for scoring many points: unit normal, offset, and the factor from orthogonal distance
+  /// in (u, v, -k·D) to disparity pixels.
+  struct Scoring
+  {
+    Eigen::Vector3f normal;
+    float offset;
+    float px_per_unit;
+    float weight;
+  };
+  Scoring scoring(const Eigen::VectorXf& model_coefficients) const;
+  /// E of point \p index; once the disparity residual alone reaches \p cutoff that residual is returned (E is at
+  /// least as large), which spares the normal term for the clear outliers.
+  float error(const Scoring& scoring, pcl::index_t index, float cutoff) const;
   bool checkInputs(const char* caller) const;
 
   double depth_scale_ = 1.0;

@@ -77,7 +77,7 @@ constexpr double kSacDistanceThresholdM = 0.4;
 constexpr double kSacNormalDistanceWeight = 0.1;
 constexpr int kSacMaxIterations = 1000;
 constexpr double kSacMinInliersFraction = 0.01;  // stop below this share of the frame's pixels: 1560 at 500×312
-constexpr int kSacMaxPlanes = 12;                // the same cap as PlaneCandidateExtractor::Options::max_planes
+constexpr int kSacMaxPlanes = 12;                // the extractor's cap under `paper` (Options::max_planes)
 constexpr int kPclSerial = -1;                   // PCL's "no OpenMP" thread count for sample consensus
 
 double msSince(Clock::time_point start)

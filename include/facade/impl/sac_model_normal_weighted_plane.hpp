@@ -60,20 +60,38 @@ bool SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::isModelValid(
 }
 
 template <typename PointT, typename PointNT>
+typename SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::Scoring
+SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::scoring(const Eigen::VectorXf& model_coefficients) const
+{
+  // n·p + θ = k·n_d·(a'u + b'v + c' - D): the orthogonal distance to the unit-normal plane, divided by k·|n_d|/|n|,
+  // is the disparity residual in pixels whatever the scale of the coefficients; the cosine needs the unit normal.
+  const float norm = model_coefficients.head<3>().norm();
+  Scoring s;
+  s.normal = model_coefficients.head<3>() / norm;
+  s.offset = model_coefficients[3] / norm;
+  s.px_per_unit = static_cast<float>(1.0 / (depth_scale_ * std::abs(s.normal.z())));
+  s.weight = static_cast<float>(this->normal_distance_weight_);
+  return s;
+}
+
+template <typename PointT, typename PointNT>
+float SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::error(const Scoring& scoring, pcl::index_t index,
+                                                                     float cutoff) const
+{
+  const PointT& p = (*this->input_)[index];
+  const float residual_px = std::abs(scoring.normal.dot(p.getVector3fMap()) + scoring.offset) * scoring.px_per_unit;
+  if (!(residual_px < cutoff))
+    return residual_px;
+  const float cosine = std::abs(scoring.normal.dot((*this->normals_)[index].getNormalVector3fMap()));
+  const float agreement = std::isfinite(cosine) ? std::min(cosine, 1.0f) : 0.0f;
+  return (1.0f + scoring.weight * (1.0f - agreement)) * residual_px;
+}
+
+template <typename PointT, typename PointNT>
 double SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::pointError(const Eigen::VectorXf& model_coefficients,
                                                                             pcl::index_t index) const
 {
-  const PointT& p = (*this->input_)[index];
-  const PointNT& n = (*this->normals_)[index];
-  const Eigen::Vector3f model_normal = model_coefficients.head<3>();
-  // n·p + θ = k·n_d·(a'u + b'v + c' - D): dividing by k·|n_d| gives the disparity residual in pixels, whatever
-  // the scale of the coefficients; the cosine needs the unit normal.
-  const double orthogonal = model_normal.dot(p.getVector3fMap()) + model_coefficients[3];
-  const double residual_px = std::abs(orthogonal) / (depth_scale_ * std::abs(model_coefficients[2]));
-  const double cosine =
-      std::abs(static_cast<double>(model_normal.dot(n.getNormalVector3fMap()))) / model_normal.norm();
-  const double agreement = std::isfinite(cosine) ? std::min(cosine, 1.0) : 0.0;
-  return (1.0 + this->normal_distance_weight_ * (1.0 - agreement)) * residual_px;
+  return error(scoring(model_coefficients), index, std::numeric_limits<float>::infinity());
 }
 
 template <typename PointT, typename PointNT>
@@ -83,9 +101,10 @@ void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::getDistancesToMod
   distances.clear();
   if (!checkInputs("getDistancesToModel") || !isModelValid(model_coefficients))
     return;
+  const Scoring prepared = scoring(model_coefficients);
   distances.resize(this->indices_->size());
   for (std::size_t i = 0; i < this->indices_->size(); ++i)
-    distances[i] = pointError(model_coefficients, (*this->indices_)[i]);
+    distances[i] = error(prepared, (*this->indices_)[i], std::numeric_limits<float>::infinity());
 }
 
 template <typename PointT, typename PointNT>
@@ -98,11 +117,13 @@ void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::selectWithinDista
     return;
   inliers.reserve(this->indices_->size());
   this->error_sqr_dists_.reserve(this->indices_->size());
+  const Scoring prepared = scoring(model_coefficients);
+  const auto cutoff = static_cast<float>(threshold);
   for (const auto index : *this->indices_) {
-    const double error = pointError(model_coefficients, index);
-    if (error < threshold) {
+    const double e = error(prepared, index, cutoff);
+    if (e < threshold) {
       inliers.push_back(index);
-      this->error_sqr_dists_.push_back(error * error);
+      this->error_sqr_dists_.push_back(e * e);
     }
   }
 }
@@ -113,9 +134,11 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
 {
   if (!checkInputs("countWithinDistance") || !isModelValid(model_coefficients))
     return 0;
+  const Scoring prepared = scoring(model_coefficients);
+  const auto cutoff = static_cast<float>(threshold);
   std::size_t count = 0;
   for (const auto index : *this->indices_)
-    count += pointError(model_coefficients, index) < threshold ? 1 : 0;
+    count += error(prepared, index, cutoff) < cutoff ? 1 : 0;
   return count;
 }
 
@@ -200,8 +223,10 @@ bool SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::doSamplesVerifyMo
 {
   if (!checkInputs("doSamplesVerifyModel") || !isModelValid(model_coefficients))
     return false;
+  const Scoring prepared = scoring(model_coefficients);
+  const auto cutoff = static_cast<float>(threshold);
   for (const auto index : indices)
-    if (!(pointError(model_coefficients, index) < threshold))
+    if (!(error(prepared, index, cutoff) < cutoff))
       return false;
   return true;
 }
