@@ -42,8 +42,8 @@ std::optional<StereoCalibration> calibration(const boost::program_options::varia
 
 /// Parses argv against \p options. Prints \p usage and the options for --help (returns false: exit 0).
 /// Throws UsageError for unknown flags, missing required ones or bad values.
-bool parse(int argc, char** argv, const boost::program_options::options_description& options,
-           const std::string& usage, boost::program_options::variables_map& vm);
+bool parse(int argc, char** argv, const boost::program_options::options_description& options, const std::string& usage,
+           boost::program_options::variables_map& vm);
 
 /// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on --image and --right (its time is
 /// appended to \p timing as "stereo"). A --image given with --disparity must match its size.

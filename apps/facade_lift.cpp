@@ -74,10 +74,10 @@ int main(int argc, char** argv)
 {
   return facade::app::run("facade_lift", [&]() -> int {
     po::options_description options("Options");
-    options.add_options()  //
-        ("help", "print this help and exit")  //
+    options.add_options()                                                                                    //
+        ("help", "print this help and exit")                                                                 //
         ("disparity", po::value<std::string>(), "input disparity map (16-bit PNG; 8-bit and PGM accepted)")  //
-        ("cloud", po::value<std::string>(), "input organised metric cloud (PCD with x, y, z in metres)")  //
+        ("cloud", po::value<std::string>(), "input organised metric cloud (PCD with x, y, z in metres)")     //
         ("out", po::value<std::string>()->required(),
          "output folder (with --disparity) or disparity PNG (with --cloud)")  //
         ("depth-scale", po::value<double>(), "k in (u, v, -k*D), with --disparity (default 1)");

@@ -25,13 +25,13 @@ constexpr const char* kUsage =
 int run(int argc, char** argv)
 {
   po::options_description options("options");
-  options.add_options()                                                      //
-      ("help,h", "print this help")                                          //
-      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")  //
+  options.add_options()                                                                                      //
+      ("help,h", "print this help")                                                                          //
+      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                         //
       ("image", po::value<std::string>(), "left image: overlay.png; with --right, disparity by StereoSGBM")  //
-      ("right", po::value<std::string>(), "right image, rectified with the left")  //
-      ("preset", po::value<std::string>()->default_value("default"), "paper | default")  //
-      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")  //
+      ("right", po::value<std::string>(), "right image, rectified with the left")                            //
+      ("preset", po::value<std::string>()->default_value("default"), "paper | default")                      //
+      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")                 //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
   facade::app::addCalibrationOption(options);
@@ -66,9 +66,8 @@ int run(int argc, char** argv)
   timing.emplace_back("ransac", candidates.ransac_ms);
   timing.emplace_back("refit", candidates.refit_ms);
 
-  facade::PlanesDocument document =
-      facade::app::planesDocument(candidates, disparity.size(), encoding, extractor_options.depth_scale, preset,
-                                  seed, calibration);
+  facade::PlanesDocument document = facade::app::planesDocument(
+      candidates, disparity.size(), encoding, extractor_options.depth_scale, preset, seed, calibration);
   facade::writePlanesJson(out + "/planes.json", document);
   const cv::Mat labels = facade::supportLabels(candidates);
   facade::writePcd(out + "/cloud.pcd", facade::labelledCloud(*cloud, labels));
@@ -81,9 +80,10 @@ int run(int argc, char** argv)
   timing.emplace_back("total", facade::app::msSince(start));
   facade::writeTimingJson(out + "/timing.json", timing);
 
-  std::cerr << "facade_planes: " << candidates.planes.size() << " candidate plane(s), stop: "
-            << facade::toString(candidates.stop) << ", " << candidates.clustered_samples << "/"
-            << candidates.usable_samples << " usable samples clustered → " << out << "/planes.json\n";
+  std::cerr << "facade_planes: " << candidates.planes.size()
+            << " candidate plane(s), stop: " << facade::toString(candidates.stop) << ", "
+            << candidates.clustered_samples << "/" << candidates.usable_samples << " usable samples clustered → " << out
+            << "/planes.json\n";
   return facade::app::kOk;
 }
 

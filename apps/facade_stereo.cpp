@@ -14,11 +14,11 @@ int main(int argc, char** argv)
   return facade::app::run("facade_stereo", [&]() -> int {
     const facade::StereoMatcher::Options defaults;
     po::options_description options("Options");
-    options.add_options()  //
-        ("help", "print this help and exit")  //
+    options.add_options()                                                                                            //
+        ("help", "print this help and exit")                                                                         //
         ("image", po::value<std::string>()->required(), "rectified left image (PNG/PGM, 8/16-bit, gray or colour)")  //
-        ("right", po::value<std::string>()->required(), "rectified right image, same size as --image")  //
-        ("out", po::value<std::string>()->required(), "output disparity map (16-bit PNG)")  //
+        ("right", po::value<std::string>()->required(), "rectified right image, same size as --image")               //
+        ("out", po::value<std::string>()->required(), "output disparity map (16-bit PNG)")                           //
         ("num-disparities", po::value<int>()->default_value(defaults.num_disparities),
          "disparity search range, a multiple of 16 (0 = from the width)")  //
         ("block-size", po::value<int>()->default_value(defaults.block_size), "SGBM block size, odd, 1..11");

@@ -37,7 +37,10 @@ Json calibrationJson(const facade::StereoCalibration& c)
   return Json{{"f", c.focal_px}, {"B", c.baseline_m}, {"cx", c.cx_px}, {"cy", c.cy_px}};
 }
 
-Json vectorJson(const Eigen::Vector3d& v) { return Json::array({v[0], v[1], v[2]}); }
+Json vectorJson(const Eigen::Vector3d& v)
+{
+  return Json::array({v[0], v[1], v[2]});
+}
 
 Json truthJson(const facade::SyntheticScene& scene, unsigned seed, facade::SyntheticSceneGenerator::Mode mode)
 {
@@ -84,14 +87,14 @@ int main(int argc, char** argv)
   return facade::app::run("facade_synth", [&]() -> int {
     const facade::SyntheticSceneGenerator::Options defaults;
     po::options_description options("Options");
-    options.add_options()  //
-        ("help", "print this help and exit")  //
+    options.add_options()                                                                            //
+        ("help", "print this help and exit")                                                         //
         ("out", po::value<std::string>()->required(), "output dataset folder (created if missing)")  //
-        ("count", po::value<int>()->required(), "number of frames, >= 1")  //
+        ("count", po::value<int>()->required(), "number of frames, >= 1")                            //
         ("seed", po::value<unsigned>()->default_value(defaults.seed),
          "seed of the first frame; frame i uses seed + i and is named synth_<seed>")  //
         ("mode", po::value<std::string>()->default_value("noisy"),
-         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")  //
+         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")          //
         ("width", po::value<int>()->default_value(defaults.width), "frame width, px (f, cx scale with width/500)")  //
         ("height", po::value<int>()->default_value(defaults.height), "frame height, px (cy scales with height/312)");
 

@@ -10,12 +10,12 @@ namespace facade {
 
 void StereoCalibration::validate(const std::string& what) const
 {
-  const bool finite = std::isfinite(focal_px) && std::isfinite(baseline_m) && std::isfinite(cx_px) &&
-                      std::isfinite(cy_px);
+  const bool finite =
+      std::isfinite(focal_px) && std::isfinite(baseline_m) && std::isfinite(cx_px) && std::isfinite(cy_px);
   if (!finite || focal_px <= 0.0 || baseline_m <= 0.0) {
     std::ostringstream msg;
-    msg << what << ": invalid calibration f=" << focal_px << " B=" << baseline_m << " cx=" << cx_px
-        << " cy=" << cy_px << " (need finite values, f > 0 px, B > 0 m)";
+    msg << what << ": invalid calibration f=" << focal_px << " B=" << baseline_m << " cx=" << cx_px << " cy=" << cy_px
+        << " (need finite values, f > 0 px, B > 0 m)";
     throw InputError(msg.str());
   }
 }

@@ -15,12 +15,12 @@
 
 #include <unistd.h>
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "facade/errors.h"
 
@@ -103,15 +103,24 @@ std::string formatNumber(double value)
 std::string depthName(int depth)
 {
   switch (depth) {
-    case CV_8U: return "8-bit";
-    case CV_8S: return "signed 8-bit";
-    case CV_16U: return "16-bit";
-    case CV_16S: return "signed 16-bit";
-    case CV_32S: return "32-bit integer";
-    case CV_32F: return "32-bit float";
-    case CV_64F: return "64-bit float";
-    case CV_16F: return "16-bit float";
-    default: return "depth " + std::to_string(depth);
+    case CV_8U:
+      return "8-bit";
+    case CV_8S:
+      return "signed 8-bit";
+    case CV_16U:
+      return "16-bit";
+    case CV_16S:
+      return "signed 16-bit";
+    case CV_32S:
+      return "32-bit integer";
+    case CV_32F:
+      return "32-bit float";
+    case CV_64F:
+      return "64-bit float";
+    case CV_16F:
+      return "16-bit float";
+    default:
+      return "depth " + std::to_string(depth);
   }
 }
 
@@ -149,8 +158,7 @@ void validateEncoding(const DisparityEncoding& encoding, const std::string& path
     throw InputError(path + ": disparity_scale must be a finite number > 0 (got " +
                      formatNumber(encoding.disparity_scale) + ")");
   if (encoding.invalid_value < 0 || encoding.invalid_value > kMaxRaw16)
-    throw InputError(path + ": invalid_value must be in 0..65535 (got " + std::to_string(encoding.invalid_value) +
-                     ")");
+    throw InputError(path + ": invalid_value must be in 0..65535 (got " + std::to_string(encoding.invalid_value) + ")");
 }
 
 // ---- writing ----
@@ -226,7 +234,7 @@ class FieldReader
 {
 public:
   FieldReader(const std::string& path, const Json& object, std::string prefix)
-    : path_(path), object_(object), prefix_(std::move(prefix))
+      : path_(path), object_(object), prefix_(std::move(prefix))
   {
   }
 
@@ -247,11 +255,10 @@ public:
   std::int64_t integer(const char* key, std::int64_t min, std::int64_t max) const
   {
     const Json& value = find(key);
-    const bool in_range = value.is_number_unsigned()
-                              ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(max) &&
-                                    static_cast<std::int64_t>(value.get<std::uint64_t>()) >= min
-                              : value.is_number_integer() && value.get<std::int64_t>() >= min &&
-                                    value.get<std::int64_t>() <= max;
+    const bool in_range = value.is_number_unsigned() ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(max) &&
+                                                           static_cast<std::int64_t>(value.get<std::uint64_t>()) >= min
+                                                     : value.is_number_integer() && value.get<std::int64_t>() >= min &&
+                                                           value.get<std::int64_t>() <= max;
     if (!in_range)
       fail(key, ("an integer in " + std::to_string(min) + ".." + std::to_string(max)).c_str());
     return value.get<std::int64_t>();
@@ -469,9 +476,9 @@ void writeProbabilityMap(const std::string& path, const cv::Mat& probability)
 
 void writePng(const std::string& path, const cv::Mat& image)
 {
-  const bool writable = (image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3 ||
-                                                    image.channels() == 4)) ||
-                        image.type() == CV_16UC1;
+  const bool writable =
+      (image.depth() == CV_8U && (image.channels() == 1 || image.channels() == 3 || image.channels() == 4)) ||
+      image.type() == CV_16UC1;
   if (image.empty() || !writable)
     throw InputError(path + ": cannot write a " + (image.empty() ? "empty" : cv::typeToString(image.type())) +
                      " image as PNG; expected 8-bit with 1, 3 or 4 channels or 16-bit with 1 channel");
@@ -488,9 +495,15 @@ void requireSize(const cv::Mat& image, const cv::Size& expected, const std::stri
                    size(expected) + ")");
 }
 
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud) { writePcdCloud(path, cloud); }
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+{
+  writePcdCloud(path, cloud);
+}
 
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud) { writePcdCloud(path, cloud); }
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
+  writePcdCloud(path, cloud);
+}
 
 pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
 {

@@ -28,8 +28,9 @@ Plane Plane::fromUvdCoefficients(const Eigen::Vector4d& coefficients, double dep
   const double denominator = depth_scale * coefficients[2];
   if (!std::isfinite(denominator) || std::abs(denominator) < std::numeric_limits<double>::min() ||
       !coefficients.allFinite())
-    throw InputError("plane coefficients: n_d is zero or not finite; a plane through the optical centre has no "
-                     "disparity form");
+    throw InputError(
+        "plane coefficients: n_d is zero or not finite; a plane through the optical centre has no "
+        "disparity form");
   return {coefficients[0] / denominator, coefficients[1] / denominator, coefficients[3] / denominator};
 }
 
@@ -38,8 +39,9 @@ Plane Plane::fromMetric(const MetricPlane& plane, const StereoCalibration& calib
   calibration.validate();
   const double norm = plane.normal.norm();
   if (!(plane.distance_m > 0.0) || !std::isfinite(plane.distance_m) || !(norm > 0.0) || !std::isfinite(norm))
-    throw InputError("metric plane: need a finite non-zero normal and distance > 0 (a plane through the camera has "
-                     "no disparity form)");
+    throw InputError(
+        "metric plane: need a finite non-zero normal and distance > 0 (a plane through the camera has "
+        "no disparity form)");
   // n·X = d with X = Z((u-cx)/f, (v-cy)/f, 1) and Z = fB/D gives w·(u, v, 1)-terms below, w = n fB / d.
   const Eigen::Vector3d w = plane.normal / norm * calibration.focalBaseline() / plane.distance_m;
   const double a = w.x() / calibration.focal_px;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <pcl/sample_consensus/ransac.h>
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
-#include <pcl/sample_consensus/ransac.h>
 
 #include "facade/errors.h"
 #include "facade/sac_model_normal_weighted_plane.h"
@@ -94,9 +94,9 @@ private:
 struct Lattice
 {
   cv::Mat disparity;
-  cv::Mat local_mean;  ///< empty when smoothing is off
-  int stride = 1;      ///< lattice point (x, y) is pixel (stride·x, stride·y)
-  int frame_width = 0; ///< W of the frame, for lattice indices v·W + u
+  cv::Mat local_mean;   ///< empty when smoothing is off
+  int stride = 1;       ///< lattice point (x, y) is pixel (stride·x, stride·y)
+  int frame_width = 0;  ///< W of the frame, for lattice indices v·W + u
 
   /// The frame's lattice index of lattice point \p i.
   pcl::index_t frameIndex(std::size_t i) const
@@ -368,19 +368,19 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
 {
   Options options = paper(disparity_scale);
   // Each difference from paper() is measured in docs/plane_candidates.md.
-  options.depth_scale = 100.0;       // normals that tell facades apart (docs/normal_weight.md)
-  options.sigma_px = 0.2;            // a disparity noise model in pixels, not the camera's raw units
+  options.depth_scale = 100.0;  // normals that tell facades apart (docs/normal_weight.md)
+  options.sigma_px = 0.2;       // a disparity noise model in pixels, not the camera's raw units
   options.threshold_sigmas = 2.5;
-  options.clustered_fraction = 0.97; // the paper's 80 % leaves small facades unsampled
+  options.clustered_fraction = 0.97;  // the paper's 80 % leaves small facades unsampled
   options.max_planes = 20;
   options.refit = true;
   options.rounds = 2;
-  options.min_support_px = 300;      // 0.2 % of a 500×312 frame
+  options.min_support_px = 300;  // 0.2 % of a 500×312 frame
   return options;
 }
 
 PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::preset(const std::string& name,
-                                                                         double disparity_scale)
+                                                                          double disparity_scale)
 {
   if (name == "paper")
     return paper(disparity_scale);
@@ -566,9 +566,9 @@ private:
 /// Valid points of \p lattice (as frame lattice indices) that no candidate supports.
 pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl::Indices>& support)
 {
-  std::vector<char> taken(static_cast<std::size_t>(lattice.frame_width) *
-                              static_cast<std::size_t>(lattice.disparity.rows * lattice.stride),
-                          0);
+  std::vector<char> taken(
+      static_cast<std::size_t>(lattice.frame_width) * static_cast<std::size_t>(lattice.disparity.rows * lattice.stride),
+      0);
   for (const auto& pixels : support)
     for (const auto i : pixels)
       taken[i] = 1;

@@ -27,47 +27,47 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr float kInvalidDisparity = std::numeric_limits<float>::quiet_NaN();
 
 // ---- frame -------------------------------------------------------------------------------------------------------
-constexpr double kReferenceWidthPx = 500.0;   // Options' intrinsics are given for this frame
+constexpr double kReferenceWidthPx = 500.0;  // Options' intrinsics are given for this frame
 constexpr double kReferenceHeightPx = 312.0;
 constexpr int kMinFramePx = 16;
 constexpr int kMaxFramePx = 16384;
 constexpr int kMaxFacadesLimit = 16;
 
 // ---- layout ------------------------------------------------------------------------------------------------------
-constexpr double kMaxSingleYawDeg = 60.0;       // yaw of a lone facade
-constexpr double kMaxCornerYawDeg = 70.0;       // faces of a corner building: never closer to edge-on than this
-constexpr double kMaxViewIncidenceDeg = 72.0;   // between a facade's normal and the view ray to its anchor
+constexpr double kMaxSingleYawDeg = 60.0;      // yaw of a lone facade
+constexpr double kMaxCornerYawDeg = 70.0;      // faces of a corner building: never closer to edge-on than this
+constexpr double kMaxViewIncidenceDeg = 72.0;  // between a facade's normal and the view ray to its anchor
 constexpr double kMinFacadeWidthM = 6.0;
 constexpr double kMaxFacadeWidthM = 30.0;
 constexpr double kMinFacadeHeightM = 6.0;
 constexpr double kMaxFacadeHeightM = 25.0;
-constexpr double kFacadeHeightSkew = 2.0;       // height = min + (max - min) u^skew: mostly low-rise, median 10.8 m
-constexpr double kMinVisibleWidthM = 3.0;       // after cutting a facade at kMinFaceDepthM
-constexpr double kMinFaceDepthM = 2.5;          // no facade comes nearer than this depth at its base
+constexpr double kFacadeHeightSkew = 2.0;          // height = min + (max - min) u^skew: mostly low-rise, median 10.8 m
+constexpr double kMinVisibleWidthM = 3.0;          // after cutting a facade at kMinFaceDepthM
+constexpr double kMinFaceDepthM = 2.5;             // no facade comes nearer than this depth at its base
 constexpr double kMinPlaneDistanceFraction = 0.5;  // of min_distance_m: steep side walls may come nearer
-constexpr double kNearRangeM = 14.0;            // the primary building is this near with kNearPrimaryProbability
+constexpr double kNearRangeM = 14.0;               // the primary building is this near with kNearPrimaryProbability
 constexpr double kNearPrimaryProbability = 0.9;
-constexpr double kPrimaryColumnMin = 0.15;      // primary anchor column, as a fraction of the width
+constexpr double kPrimaryColumnMin = 0.15;  // primary anchor column, as a fraction of the width
 constexpr double kPrimaryColumnMax = 0.85;
 constexpr double kOtherColumnMin = 0.05;
 constexpr double kOtherColumnMax = 0.95;
-constexpr double kCornerProbability = 0.5;      // a building with two faces sharing an edge, when 2+ facades remain
+constexpr double kCornerProbability = 0.5;  // a building with two faces sharing an edge, when 2+ facades remain
 constexpr double kConvexCornerProbability = 0.6;
 constexpr double kMinConvexDihedralDeg = 75.0;  // outside corner of a building
 constexpr double kMaxConvexDihedralDeg = 105.0;
-constexpr double kMinConcaveDihedralDeg = 50.0; // inside corner (two buildings meeting, an L-shaped block)
+constexpr double kMinConcaveDihedralDeg = 50.0;  // inside corner (two buildings meeting, an L-shaped block)
 constexpr double kMaxConcaveDihedralDeg = 110.0;
-constexpr double kCornerOverlapM = 2.0;         // faces run past the shared edge; the other face's plane cuts them
-constexpr double kBuildingClearanceM = 1.0;     // between base lines of different buildings
+constexpr double kCornerOverlapM = 2.0;      // faces run past the shared edge; the other face's plane cuts them
+constexpr double kBuildingClearanceM = 1.0;  // between base lines of different buildings
 constexpr int kMaxPlacementAttempts = 40;
 constexpr int kMaxLayoutAttempts = 16;
-constexpr int kCoarseGridCols = 63;             // visibility check of a layout, independent of the frame size
+constexpr int kCoarseGridCols = 63;  // visibility check of a layout, independent of the frame size
 constexpr int kCoarseGridRows = 39;
-constexpr int kMinCoarseSamples = 5;            // ≈ 0.2 % of the frame: each facade must show at least this much
+constexpr int kMinCoarseSamples = 5;  // ≈ 0.2 % of the frame: each facade must show at least this much
 
 // ---- clutter -----------------------------------------------------------------------------------------------------
 constexpr double kTreeProbability = 0.35;
-constexpr double kCarProbability = 0.4;         // the rest are people
+constexpr double kCarProbability = 0.4;           // the rest are people
 constexpr double kClutterMaxRangeFraction = 0.8;  // of max_distance_m, when no facade is behind
 constexpr double kClutterFacadeClearanceM = 0.5;
 constexpr double kClutterSpacingM = 0.3;
@@ -76,14 +76,14 @@ constexpr double kCarMinRangeM = 5.0;
 constexpr double kPersonMinRangeM = 3.5;
 constexpr double kClutterColumnMin = 0.02;
 constexpr double kClutterColumnMax = 0.98;
-constexpr double kClutterProbeHeightM = 0.5;    // above the ground: the ray probing for a facade behind clutter
+constexpr double kClutterProbeHeightM = 0.5;  // above the ground: the ray probing for a facade behind clutter
 
 // ---- rendering ---------------------------------------------------------------------------------------------------
 constexpr double kSdfHitToleranceM = 1e-4;
-constexpr double kSdfLooseToleranceM = 5e-3;    // accepted when the step budget runs out on a grazing ray
+constexpr double kSdfLooseToleranceM = 5e-3;  // accepted when the step budget runs out on a grazing ray
 constexpr int kSdfMaxSteps = 96;
 constexpr double kNormalEpsilonM = 1e-3;
-constexpr double kMinCosIncidence = 0.15;       // footprint stretch limit on grazing surfaces
+constexpr double kMinCosIncidence = 0.15;  // footprint stretch limit on grazing surfaces
 constexpr double kAmbient = 0.45;
 constexpr double kDiffuse = 0.55;
 constexpr double kMinSunElevationDeg = 25.0;
@@ -91,17 +91,17 @@ constexpr double kMaxSunElevationDeg = 60.0;
 constexpr double kSkyHorizonGray = 212.0;
 constexpr double kSkyZenithDropGray = 55.0;
 constexpr double kSkyCloudGray = 3.0;
-constexpr double kMinGlareGray = 200.0;     // sun on glass
+constexpr double kMinGlareGray = 200.0;  // sun on glass
 constexpr double kMaxGlareGray = 240.0;
-constexpr double kMinWetGray = 160.0;       // a wet patch of road mirroring the sky
+constexpr double kMinWetGray = 160.0;  // a wet patch of road mirroring the sky
 constexpr double kMaxWetGray = 205.0;
 constexpr double kImageNoiseGray = 1.5;
 
 // ---- simulated camera --------------------------------------------------------------------------------------------
 constexpr double kOcclusionDepthTolerance = 0.02;  // relative: what the right view may see nearer and still count
-constexpr int kMaxFacadeBlanks = 3;                 // low-texture patches per facade (blank wall, window glare)
+constexpr int kMaxFacadeBlanks = 3;                // low-texture patches per facade (blank wall, window glare)
 constexpr double kGroundBlankProbability = 0.6;
-constexpr double kFacadeGlareProbability = 0.35;    // the other blank patches are plain wall
+constexpr double kFacadeGlareProbability = 0.35;  // the other blank patches are plain wall
 constexpr double kGroundGlareProbability = 0.3;
 constexpr double kBlankEdgeWobble = 0.3;
 
@@ -177,7 +177,10 @@ double cellValue(std::int64_t x, std::int64_t y, std::int64_t z, std::uint32_t s
   return hashCell(x, y, z, salt) * (1.0 / 4294967296.0);
 }
 
-double smooth(double t) { return t * t * (3.0 - 2.0 * t); }
+double smooth(double t)
+{
+  return t * t * (3.0 - 2.0 * t);
+}
 
 /// Value noise in [0, 1) with unit wavelength.
 double valueNoise2(double x, double y, std::uint32_t salt)
@@ -294,16 +297,16 @@ enum class WallStyle
 struct FacadeStyle
 {
   WallStyle wall = WallStyle::Plaster;
-  double albedo = 150.0;       // gray level of the wall, before shading
-  double floor_m = 3.2;        // storey height
-  double bay_m = 3.0;          // window spacing along the facade
+  double albedo = 150.0;  // gray level of the wall, before shading
+  double floor_m = 3.2;   // storey height
+  double bay_m = 3.0;     // window spacing along the facade
   double window_w_m = 1.2;
   double window_h_m = 1.5;
-  double sill_m = 0.9;         // window bottom above the storey's floor
+  double sill_m = 0.9;  // window bottom above the storey's floor
   double frame_m = 0.08;
-  double glass = 60.0;         // gray level of the glass
+  double glass = 60.0;  // gray level of the glass
   double frame_gray = 200.0;
-  double plinth_m = 0.5;       // darker band at the foot of the wall
+  double plinth_m = 0.5;  // darker band at the foot of the wall
   double brick_w_m = 0.24;
   double brick_h_m = 0.075;
   double mortar_m = 0.012;
@@ -339,7 +342,7 @@ struct Ellipsoid
 {
   Vec3 centre;
   Vec3 radii;
-  double bump_m;   // depth relief of the leaves along the view ray
+  double bump_m;  // depth relief of the leaves along the view ray
   int surface;
 };
 
@@ -363,21 +366,21 @@ struct Car
 {
   Vec3 ground_centre;
   double cos_yaw, sin_yaw;
-  Vec3 body_half, body_centre;   // local frame: x along the car, y down, z across
+  Vec3 body_half, body_centre;  // local frame: x along the car, y down, z across
   Vec3 cabin_half, cabin_centre;
   double body_round_m, cabin_round_m;
   double length_m;
-  Vec3 bound_half;     // local bounding box, centred on bound_centre (local frame)
+  Vec3 bound_half;  // local bounding box, centred on bound_centre (local frame)
   Vec3 bound_centre;
   double albedo;
-  int body_surface;   // body and cabin are separate convex primitives (see visibleInRight)
+  int body_surface;  // body and cabin are separate convex primitives (see visibleInRight)
   int cabin_surface;
   std::uint32_t salt;
 };
 
 struct Person
 {
-  Vec3 foot, shoulder;   // body capsule axis end points
+  Vec3 foot, shoulder;  // body capsule axis end points
   double radius;
   Vec3 head;
   double head_radius;
@@ -664,8 +667,7 @@ Hit castRay(const Scene& scene, const Ray& ray, bool facades_only = false)
     for (const Ellipsoid& lobe : tree.lobes) {
       const double t = rayEllipsoid(ray, lobe);
       if (t < kInf)
-        consider(t + leafRelief(lobe, ray.origin + t * ray.direction, tree.salt) / ray.direction.norm(),
-                 lobe.surface);
+        consider(t + leafRelief(lobe, ray.origin + t * ray.direction, tree.salt) / ray.direction.norm(), lobe.surface);
     }
     consider(rayTrunk(ray, tree.trunk, scene.ground.height_m), tree.trunk.surface);
   }
@@ -678,17 +680,16 @@ Hit castRay(const Scene& scene, const Ray& ray, bool facades_only = false)
       continue;
     consider(traceDistance(ray, t_near, t_far, best.depth, [&car](const Vec3& p) { return carBodyDistance(car, p); }),
              car.body_surface);
-    consider(
-        traceDistance(ray, t_near, t_far, best.depth, [&car](const Vec3& p) { return carCabinDistance(car, p); }),
-        car.cabin_surface);
+    consider(traceDistance(ray, t_near, t_far, best.depth, [&car](const Vec3& p) { return carCabinDistance(car, p); }),
+             car.cabin_surface);
   }
   for (const Person& person : scene.people) {
     double t_near, t_far;
     if (rayVerticalCylinder(ray, person.foot.x(), person.foot.z(), person.bound_radius, person.bound_top_y,
                             scene.ground.height_m, t_near, t_far))
-      consider(traceDistance(ray, t_near, t_far, best.depth,
-                             [&person](const Vec3& p) { return personDistance(person, p); }),
-               person.surface);
+      consider(
+          traceDistance(ray, t_near, t_far, best.depth, [&person](const Vec3& p) { return personDistance(person, p); }),
+          person.surface);
   }
   return best;
 }
@@ -743,10 +744,10 @@ double wallGray(const FacadeStyle& s, double a, double b, double footprint_m)
       const double horizontal = filteredPulse(b, s.brick_h_m, s.mortar_m, footprint_m);
       const double vertical = filteredPulse(a + offset, s.brick_w_m, s.mortar_m, footprint_m);
       const double mortar = 1.0 - (1.0 - horizontal) * (1.0 - vertical);
-      const double brick_variation =
-          resolvable(s.brick_w_m, footprint_m) * 40.0 *
-          (cellValue(static_cast<std::int64_t>(std::floor((a + offset) / s.brick_w_m)),
-                     static_cast<std::int64_t>(row), 7, s.salt) - 0.5);
+      const double brick_variation = resolvable(s.brick_w_m, footprint_m) * 40.0 *
+                                     (cellValue(static_cast<std::int64_t>(std::floor((a + offset) / s.brick_w_m)),
+                                                static_cast<std::int64_t>(row), 7, s.salt) -
+                                      0.5);
       albedo = (albedo + brick_variation) * (1.0 - mortar) + (albedo + 55.0) * mortar;
       break;
     }
@@ -799,8 +800,7 @@ double facadeGray(const Scene& scene, const Facade& f, const Vec3& p, double foo
   return albedo * shade;
 }
 
-double leavesGray(const Scene& scene, const Tree& tree, const Ellipsoid& lobe, const Vec3& on_lobe,
-                  double footprint_m)
+double leavesGray(const Scene& scene, const Tree& tree, const Ellipsoid& lobe, const Vec3& on_lobe, double footprint_m)
 {
   const Vec3 normal = (on_lobe - lobe.centre).cwiseQuotient(lobe.radii.cwiseProduct(lobe.radii)).normalized();
   static constexpr Octave kLeaves[] = {{0.5, 18.0}, {0.18, 26.0}, {0.07, 30.0}};
@@ -920,8 +920,10 @@ FacadeStyle sampleStyle(Random& rng)
 {
   FacadeStyle s;
   const double pick = rng.uniform();
-  s.wall = pick < 0.35 ? WallStyle::Brick : pick < 0.65 ? WallStyle::Plaster : pick < 0.85 ? WallStyle::Panels
-                                                                                           : WallStyle::Glass;
+  s.wall = pick < 0.35   ? WallStyle::Brick
+           : pick < 0.65 ? WallStyle::Plaster
+           : pick < 0.85 ? WallStyle::Panels
+                         : WallStyle::Glass;
   s.albedo = rng.uniform(90.0, 190.0);
   s.floor_m = rng.uniform(2.9, 3.8);
   s.bay_m = rng.uniform(2.2, 4.0);
@@ -936,7 +938,7 @@ FacadeStyle sampleStyle(Random& rng)
   s.brick_h_m = rng.uniform(0.065, 0.085);
   s.panel_w_m = rng.uniform(1.2, 2.5);
   if (s.wall == WallStyle::Glass) {
-    s.window_w_m = s.bay_m - rng.uniform(0.15, 0.35);   // curtain wall: thin mullions, storey-high panes
+    s.window_w_m = s.bay_m - rng.uniform(0.15, 0.35);  // curtain wall: thin mullions, storey-high panes
     s.window_h_m = s.floor_m - rng.uniform(0.3, 0.6);
     s.sill_m = 0.5 * (s.floor_m - s.window_h_m);
     s.frame_m = 0.04;
@@ -1004,7 +1006,10 @@ double pointSegmentDistance(const Eigen::Vector2d& p, const BaseSegment& s)
   return (p - s.a - h * d).norm();
 }
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 double segmentDistance(const BaseSegment& s, const BaseSegment& t)
 {
@@ -1043,8 +1048,8 @@ double sampleRange(const Options& opt, bool primary, bool near, Random& rng)
 std::vector<Facade> sampleSingleBuilding(const Options& opt, const FrameGeometry& frame, bool primary, bool near,
                                          Random& rng)
 {
-  const double column = primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax)
-                                : rng.uniform(kOtherColumnMin, kOtherColumnMax);
+  const double column =
+      primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax) : rng.uniform(kOtherColumnMin, kOtherColumnMax);
   const Vec3 view = horizontalViewDirection(frame, column * frame.width);
   const double range = sampleRange(opt, primary, near, rng);
   const Vec3 anchor(range * view.x(), opt.camera_height_m, range * view.z());
@@ -1065,8 +1070,8 @@ std::vector<Facade> sampleSingleBuilding(const Options& opt, const FrameGeometry
 std::vector<Facade> sampleCornerBuilding(const Options& opt, const FrameGeometry& frame, bool primary, bool near,
                                          Random& rng)
 {
-  const double column = primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax)
-                                : rng.uniform(kOtherColumnMin, kOtherColumnMax);
+  const double column =
+      primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax) : rng.uniform(kOtherColumnMin, kOtherColumnMax);
   const Vec3 view = horizontalViewDirection(frame, column * frame.width);
   const double range = sampleRange(opt, primary, near, rng);
   const Vec3 corner(range * view.x(), opt.camera_height_m, range * view.z());
@@ -1089,8 +1094,7 @@ std::vector<Facade> sampleCornerBuilding(const Options& opt, const FrameGeometry
   const double height = sampleHeight(rng);
   if (incidenceDeg(view, yaw_left) > kMaxViewIncidenceDeg || incidenceDeg(view, yaw_right) > kMaxViewIncidenceDeg)
     return {};
-  std::optional<Facade> left =
-      makeFacade(opt, corner, yaw_left, tilt_left, -width_left, kCornerOverlapM, height, rng);
+  std::optional<Facade> left = makeFacade(opt, corner, yaw_left, tilt_left, -width_left, kCornerOverlapM, height, rng);
   std::optional<Facade> right =
       makeFacade(opt, corner, yaw_right, tilt_right, -kCornerOverlapM, width_right, height, rng);
   if (!left || !right || left->along_max_m < kCornerOverlapM || right->along_min_m > -kCornerOverlapM)
@@ -1253,17 +1257,17 @@ void sampleClutter(const Options& opt, const FrameGeometry& frame, Random& rng, 
   const int count = rng.uniformInt(0, opt.max_clutter);
   for (int i = 0; i < count; ++i) {
     const double pick = rng.uniform();
-    const SurfaceKind kind =
-        pick < kTreeProbability ? SurfaceKind::Leaves
-                                : pick < kTreeProbability + kCarProbability ? SurfaceKind::Car : SurfaceKind::Person;
+    const SurfaceKind kind = pick < kTreeProbability                     ? SurfaceKind::Leaves
+                             : pick < kTreeProbability + kCarProbability ? SurfaceKind::Car
+                                                                         : SurfaceKind::Person;
     const double radius = kind == SurfaceKind::Leaves ? 2.4 : kind == SurfaceKind::Car ? 2.4 : 0.3;
     const double min_range = kind == SurfaceKind::Leaves ? kTreeMinRangeM
                              : kind == SurfaceKind::Car  ? kCarMinRangeM
                                                          : kPersonMinRangeM;
     for (int attempt = 0; attempt < kMaxPlacementAttempts; ++attempt) {
       const double u = rng.uniform(kClutterColumnMin, kClutterColumnMax) * frame.width;
-      const double behind = std::min(facadeRangeBehind(scene, opt, frame, u),
-                                     kClutterMaxRangeFraction * opt.max_distance_m);
+      const double behind =
+          std::min(facadeRangeBehind(scene, opt, frame, u), kClutterMaxRangeFraction * opt.max_distance_m);
       const double lo = min_range + radius, hi = behind - radius - kClutterFacadeClearanceM;
       if (hi < lo)
         continue;
@@ -1342,10 +1346,10 @@ Scene sampleScene(const Options& opt)
 // ---- rendering ---------------------------------------------------------------------------------------------------
 struct View
 {
-  std::vector<double> depth;       // Z, +inf for sky
+  std::vector<double> depth;  // Z, +inf for sky
   std::vector<std::int32_t> surface;
   std::vector<std::uint8_t> blank;  // on a low-texture patch
-  std::vector<float> gray;         // noise-free intensity
+  std::vector<float> gray;          // noise-free intensity
 };
 
 View renderView(const Scene& scene, const FrameGeometry& frame, double camera_x_m)
@@ -1418,8 +1422,7 @@ double noiseSigmaPx(const Options& opt, double depth_m)
 }
 
 /// What an onboard stereo camera reports: noise growing with depth, quantisation, and its dropouts.
-cv::Mat simulateCamera(const View& left, const View& right, const FrameGeometry& frame, const Options& opt,
-                       Random& rng)
+cv::Mat simulateCamera(const View& left, const View& right, const FrameGeometry& frame, const Options& opt, Random& rng)
 {
   const int border = opt.invalid_left_border_px < 0 ? defaultBorderPx(frame.width) : opt.invalid_left_border_px;
   const double fb = frame.calibration.focalBaseline();

@@ -24,7 +24,10 @@ void requireOrganised(const pcl::PointCloud<pcl::PointXYZ>& cloud, const char* c
                      "); an image-lattice cloud with width = W and height = H is required");
 }
 
-bool isValid(float disparity) { return std::isfinite(disparity) && disparity > 0.0f; }
+bool isValid(float disparity)
+{
+  return std::isfinite(disparity) && disparity > 0.0f;
+}
 
 pcl::PointCloud<pcl::PointXYZ> organisedLike(const cv::Mat& map)
 {
@@ -87,8 +90,7 @@ pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity
       }
       const double z = fb / row[u];
       p = pcl::PointXYZ(static_cast<float>((u - calibration.cx_px) * z / calibration.focal_px),
-                        static_cast<float>((v - calibration.cy_px) * z / calibration.focal_px),
-                        static_cast<float>(z));
+                        static_cast<float>((v - calibration.cy_px) * z / calibration.focal_px), static_cast<float>(z));
     }
   }
   return cloud;

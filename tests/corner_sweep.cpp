@@ -20,7 +20,10 @@ constexpr int kWidth = 500, kHeight = 312;
 constexpr std::size_t kSamples = 2000;
 constexpr double kThresholdSigmas = 2.5;
 
-double noiseSigmaPx(double distance_m) { return 0.08 + (0.25 - 0.08) * std::min(distance_m, 30.0) / 30.0; }
+double noiseSigmaPx(double distance_m)
+{
+  return 0.08 + (0.25 - 0.08) * std::min(distance_m, 30.0) / 30.0;
+}
 
 // PCL's plane model with its generator reseeded, so every case is reproducible and cases differ.
 class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ>
@@ -46,7 +49,10 @@ double capturedShareOfBoth(const pcl::Indices& inliers, const std::vector<int>& 
 
 }  // namespace
 
-StereoCalibration cornerCalibration() { return {412.6, 0.14, 255.9, 155.8}; }
+StereoCalibration cornerCalibration()
+{
+  return {412.6, 0.14, 255.9, 155.8};
+}
 
 cv::Mat renderCorner(const CornerCase& c, cv::Mat* facade_of_pixel)
 {

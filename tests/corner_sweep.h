@@ -15,9 +15,9 @@ namespace facade::test {
 
 struct CornerCase
 {
-  double distance_m = 10.0;   ///< distance of the corner from the camera
-  double dihedral_deg = 20.0; ///< angle between the two facade normals
-  double depth_scale = 1.0;   ///< k of the (u, v, -k·D) cloud the normals are estimated on
+  double distance_m = 10.0;    ///< distance of the corner from the camera
+  double dihedral_deg = 20.0;  ///< angle between the two facade normals
+  double depth_scale = 1.0;    ///< k of the (u, v, -k·D) cloud the normals are estimated on
   unsigned seed = 1;
 };
 

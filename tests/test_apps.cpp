@@ -89,9 +89,9 @@ TEST_F(Apps, PlanesWritesEveryOutputAndIsDeterministic)
 TEST_F(Apps, PlanesFromAStereoPairAndPaperPreset)
 {
   std::string output;
-  ASSERT_EQ(planes("--image " + frame("image") + " --right " + frame("right") + " --preset paper", work_.file("p"),
-                   &output),
-            0)
+  ASSERT_EQ(
+      planes("--image " + frame("image") + " --right " + frame("right") + " --preset paper", work_.file("p"), &output),
+      0)
       << output;
   const auto document = facade::readPlanesJson(work_.file("p/planes.json"));
   EXPECT_EQ(document.preset, "paper");

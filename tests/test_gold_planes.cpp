@@ -39,8 +39,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
         ++outcome.near;
         outcome.near_within_2deg += best_angle < 2.0 ? 1 : 0;
         if (best_angle >= 2.0)
-          std::printf("seed %u facade %d (%.1f m, %d px): best candidate %.2f° off\n", seed, truth.id,
-                      truth.distance_m, truth.pixels, best_angle);
+          std::printf("seed %u facade %d (%.1f m, %d px): best candidate %.2f° off\n", seed, truth.id, truth.distance_m,
+                      truth.pixels, best_angle);
         continue;
       }
       // Far: the candidate that supports most of the facade's pixels, judged by its own fit covariance.
@@ -52,8 +52,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
                   truth.distance_m, truth.pixels, owner ? owner->id : 0, sigmas, best_angle);
     }
   }
-  std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg,
-              outcome.near, outcome.far_within_3sigma, outcome.far);
+  std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg, outcome.near,
+              outcome.far_within_3sigma, outcome.far);
   ASSERT_GE(outcome.near, 30);
   // Measured 46/48 on these seeds (docs/plane_candidates.md): the two misses are a 4.7 m facade with no candidate
   // and a 7.3 m one at 3.5°. The bound holds that level; it does not meet "every facade" yet.

@@ -94,17 +94,23 @@ void expectDisparityRoundTrip(const DisparityEncoding& encoding, float max_px)
     }
 }
 
-TEST(Io, DisparityRoundTripScale16InvalidZero) { expectDisparityRoundTrip({16.0, 0}, 200.0f); }
+TEST(Io, DisparityRoundTripScale16InvalidZero)
+{
+  expectDisparityRoundTrip({16.0, 0}, 200.0f);
+}
 
-TEST(Io, DisparityRoundTripScale256Invalid65535) { expectDisparityRoundTrip({256.0, 65535}, 250.0f); }
+TEST(Io, DisparityRoundTripScale256Invalid65535)
+{
+  expectDisparityRoundTrip({256.0, 65535}, 250.0f);
+}
 
 TEST(Io, ValidDisparityNeverWrittenAsInvalid)
 {
   TempDir dir;
   const std::string path = dir.file("d.png");
   cv::Mat d(1, 2, CV_32FC1);
-  d.at<float>(0, 0) = 0.01f;                  // rounds to raw 0 at scale 16
-  d.at<float>(0, 1) = 65535.0f / 256.0f;      // rounds to raw 65535 at scale 256
+  d.at<float>(0, 0) = 0.01f;              // rounds to raw 0 at scale 16
+  d.at<float>(0, 1) = 65535.0f / 256.0f;  // rounds to raw 65535 at scale 256
   writeDisparity(path, d, {16.0, 0});
   const cv::Mat low = readDisparity(path, {16.0, 0});
   EXPECT_FLOAT_EQ(low.at<float>(0, 0), 1.0f / 16.0f);
@@ -170,9 +176,9 @@ TEST(Io, BadDisparityEncodingIsInputError)
   const std::string path = dir.file("d.png");
   const cv::Mat d(2, 2, CV_32FC1, cv::Scalar(1.0f));
   writeDisparity(path, d);
-  for (const DisparityEncoding& bad : {DisparityEncoding{0.0, 0}, DisparityEncoding{-16.0, 0},
-                                       DisparityEncoding{std::nan(""), 0}, DisparityEncoding{16.0, -1},
-                                       DisparityEncoding{16.0, 65536}}) {
+  for (const DisparityEncoding& bad :
+       {DisparityEncoding{0.0, 0}, DisparityEncoding{-16.0, 0}, DisparityEncoding{std::nan(""), 0},
+        DisparityEncoding{16.0, -1}, DisparityEncoding{16.0, 65536}}) {
     expectErrorNaming<InputError>([&] { readDisparity(path, bad); }, path);
     expectErrorNaming<InputError>([&] { writeDisparity(path, d, bad); }, path);
   }
@@ -645,10 +651,28 @@ TEST(Io, PlanesJsonLayoutAndRepeatableBytes)
   EXPECT_EQ(text.rfind("{\n  \"format\": \"facade-planes/1\",\n  \"width\": 500,\n", 0), 0u) << text;
   EXPECT_EQ(text.back(), '\n');
   size_t previous = 0;
-  for (const char* key : {"\"format\"", "\"width\"", "\"height\"", "\"disparity_scale\"", "\"invalid_value\"",
-                          "\"depth_scale\"", "\"preset\"", "\"seed\"", "\"calibration\"", "\"f\"", "\"B\"",
-                          "\"cx\"", "\"cy\"", "\"planes\"", "\"id\"", "\"disparity_plane\"", "\"normal_uvd\"",
-                          "\"inliers\"", "\"pixels\"", "\"normal_metric\"", "\"distance_m\"", "\"covariance\""}) {
+  for (const char* key : {"\"format\"",
+                          "\"width\"",
+                          "\"height\"",
+                          "\"disparity_scale\"",
+                          "\"invalid_value\"",
+                          "\"depth_scale\"",
+                          "\"preset\"",
+                          "\"seed\"",
+                          "\"calibration\"",
+                          "\"f\"",
+                          "\"B\"",
+                          "\"cx\"",
+                          "\"cy\"",
+                          "\"planes\"",
+                          "\"id\"",
+                          "\"disparity_plane\"",
+                          "\"normal_uvd\"",
+                          "\"inliers\"",
+                          "\"pixels\"",
+                          "\"normal_metric\"",
+                          "\"distance_m\"",
+                          "\"covariance\""}) {
     const size_t at = text.find(key, previous);
     ASSERT_NE(at, std::string::npos) << key << " missing or out of order in\n" << text;
     previous = at;

@@ -1,8 +1,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "facade/errors.h"
 #include "facade/plane.h"
@@ -14,8 +14,7 @@ const facade::StereoCalibration kCalib{412.6, 0.14, 255.9, 155.8};
 // Projects a metric point to (u, v, D) with the calibration, by hand.
 Eigen::Vector3d project(const Eigen::Vector3d& x, const facade::StereoCalibration& c)
 {
-  return {c.focal_px * x.x() / x.z() + c.cx_px, c.focal_px * x.y() / x.z() + c.cy_px,
-          c.focalBaseline() / x.z()};
+  return {c.focal_px * x.x() / x.z() + c.cx_px, c.focal_px * x.y() / x.z() + c.cy_px, c.focalBaseline() / x.z()};
 }
 
 TEST(Plane, FrontoParallelFacadeByHand)

@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -82,10 +82,10 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     EXPECT_EQ(c.id, &c - found.planes.data() + 1);
     EXPECT_LT(facade::dihedralAngleDeg(c.normal_uvd, c.plane.uvdNormal(options.depth_scale)), 1e-9);
     ASSERT_EQ(c.coefficients.values.size(), 4u);
-    const auto from_model = facade::Plane::fromUvdCoefficients(
-        Eigen::Vector4d(c.coefficients.values[0], c.coefficients.values[1], c.coefficients.values[2],
-                        c.coefficients.values[3]),
-        options.depth_scale);
+    const auto from_model =
+        facade::Plane::fromUvdCoefficients(Eigen::Vector4d(c.coefficients.values[0], c.coefficients.values[1],
+                                                           c.coefficients.values[2], c.coefficients.values[3]),
+                                           options.depth_scale);
     EXPECT_NEAR(from_model.disparityAt(250, 150), c.plane.disparityAt(250, 150), 1e-3);
     ASSERT_TRUE(c.metric.has_value());
     EXPECT_GT(c.metric->distance_m, 0.0);
@@ -159,7 +159,8 @@ TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
   EXPECT_LT(gated, 0.02);
   options.smoothing_px = 0;  // the raw-residual band alone keeps much of the clutter
   const double ungated = clutterShare(options);
-  std::printf("clutter share of the wall's support: %.4f with the local-mean gate and regions, %.4f without the gate\n", gated, ungated);
+  std::printf("clutter share of the wall's support: %.4f with the local-mean gate and regions, %.4f without the gate\n",
+              gated, ungated);
   EXPECT_GT(ungated, 3.0 * gated);
 }
 
@@ -244,8 +245,7 @@ TEST(PlaneCandidateExtractor, BadInputThrows)
   auto unorganised = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   unorganised->push_back({1, 2, -3});
   EXPECT_THROW(Extractor().extract(unorganised), facade::InputError);
-  EXPECT_THROW(Extractor().extract(cv::Mat(10, 10, CV_32FC1, 1.0f), facade::StereoCalibration{}),
-               facade::InputError);
+  EXPECT_THROW(Extractor().extract(cv::Mat(10, 10, CV_32FC1, 1.0f), facade::StereoCalibration{}), facade::InputError);
   auto options = Extractor::Options::defaults(16.0);
   options.normal_weight = 2.0;
   EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);

@@ -1,11 +1,11 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <pcl/sample_consensus/lmeds.h>
 #include <pcl/sample_consensus/msac.h>
 #include <pcl/sample_consensus/ransac.h>
+#include <Eigen/Dense>
 
 #include "facade/plane.h"
 #include "facade/sac_model_normal_weighted_plane.h"
@@ -47,10 +47,10 @@ Scene makeScene(unsigned seed = 1)
     const double uu = u(rng), vv = v(rng);
     const bool inlier = i < s.inliers;
     const double disparity = inlier ? s.plane.disparityAt(uu, vv) + noise(rng) : d(rng);
-    s.cloud->push_back(pcl::PointXYZ(static_cast<float>(uu), static_cast<float>(vv),
-                                     static_cast<float>(-kDepthScale * disparity)));
-    const Eigen::Vector3d n = inlier ? s.plane.uvdNormal(kDepthScale)
-                                     : Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+    s.cloud->push_back(
+        pcl::PointXYZ(static_cast<float>(uu), static_cast<float>(vv), static_cast<float>(-kDepthScale * disparity)));
+    const Eigen::Vector3d n =
+        inlier ? s.plane.uvdNormal(kDepthScale) : Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
     s.normals->push_back(normalOf(n));
   }
   return s;
@@ -94,8 +94,8 @@ TEST(SampleConsensusModelNormalWeightedPlane, NormalDisagreementRejectsNearbyPoi
   const double threshold = 0.5;
   Scene s;
   for (int i = 0; i < 2; ++i)
-    s.cloud->push_back(pcl::PointXYZ(200.0f, 100.0f,
-                                     static_cast<float>(-kDepthScale * (plane.disparityAt(200, 100) + 0.3))));
+    s.cloud->push_back(
+        pcl::PointXYZ(200.0f, 100.0f, static_cast<float>(-kDepthScale * (plane.disparityAt(200, 100) + 0.3))));
   const Eigen::Vector3d n = plane.uvdNormal(kDepthScale);
   s.normals->push_back(normalOf(n));
   s.normals->push_back(normalOf(n.unitOrthogonal()));
@@ -203,8 +203,8 @@ TEST(SampleConsensusModelNormalWeightedPlane, VerifiesSamplesAndRejectsDegenerat
   const Scene s = makeScene(5);
   const auto model = makeModel(s);
   EXPECT_TRUE(model->doSamplesVerifyModel({0, 1, 2}, coefficientsOf(s.plane), 0.5));
-  EXPECT_FALSE(model->doSamplesVerifyModel({0, 1, static_cast<pcl::index_t>(s.inliers + 3)},
-                                           coefficientsOf(s.plane), 0.5));
+  EXPECT_FALSE(
+      model->doSamplesVerifyModel({0, 1, static_cast<pcl::index_t>(s.inliers + 3)}, coefficientsOf(s.plane), 0.5));
   Eigen::VectorXf through_centre(4);
   through_centre << 1.0f, 0.0f, 0.0f, -250.0f;  // u = 250 for every D: no disparity form
   EXPECT_EQ(model->countWithinDistance(through_centre, 1.0), 0u);

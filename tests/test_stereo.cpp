@@ -151,8 +151,11 @@ TEST(StereoMatcher, BadOptionsRejected)
   expectInputError(withOptions([](auto& o) { o.block_size = 4; }), "block_size");
   expectInputError(withOptions([](auto& o) { o.block_size = 13; }), "block_size");
   expectInputError(withOptions([](auto& o) { o.block_size = 0; }), "block_size");
-  expectInputError(withOptions([](auto& o) { o.p1 = 100;
-    o.p2 = 50; }), "p2");
+  expectInputError(withOptions([](auto& o) {
+                     o.p1 = 100;
+                     o.p2 = 50;
+                   }),
+                   "p2");
 }
 
 }  // namespace

@@ -38,7 +38,10 @@ std::filesystem::path sharedDataDir()
   return dir;
 }
 
-std::string appPath(const std::string& name) { return (std::filesystem::path(FACADE_BINARY_DIR) / name).string(); }
+std::string appPath(const std::string& name)
+{
+  return (std::filesystem::path(FACADE_BINARY_DIR) / name).string();
+}
 
 int runCommand(const std::string& command, std::string* output)
 {

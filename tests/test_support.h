@@ -35,8 +35,8 @@ int runCommand(const std::string& command, std::string* output = nullptr);
 }  // namespace facade::test
 
 /// Skips the test with a clear message when ../shared/data/<sub> is not there.
-#define FACADE_REQUIRE_SHARED_DATA(sub, dir_var)                                                   \
-  std::filesystem::path dir_var = ::facade::test::sharedDataDir();                                 \
-  if (dir_var.empty() || !std::filesystem::exists(dir_var / (sub)))                                \
+#define FACADE_REQUIRE_SHARED_DATA(sub, dir_var)                                                        \
+  std::filesystem::path dir_var = ::facade::test::sharedDataDir();                                      \
+  if (dir_var.empty() || !std::filesystem::exists(dir_var / (sub)))                                     \
     GTEST_SKIP() << "shared data folder '" << (sub) << "' not found (set FACADE_SHARED_DATA): skipped"; \
   dir_var /= (sub)

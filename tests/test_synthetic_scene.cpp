@@ -10,8 +10,8 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 #include <opencv2/core.hpp>
 
 #include "facade/errors.h"
@@ -24,10 +24,10 @@ using facade::SyntheticScene;
 using Generator = facade::SyntheticSceneGenerator;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr unsigned kSurveySeeds = 30;     // seeds 1..30: the population the claims about the scene mix are about
-constexpr unsigned kPropertySeeds = 10;   // seeds 1..10: enough for the properties every scene must have
+constexpr unsigned kSurveySeeds = 30;    // seeds 1..30: the population the claims about the scene mix are about
+constexpr unsigned kPropertySeeds = 10;  // seeds 1..10: enough for the properties every scene must have
 constexpr double kExactTolerancePx = 1e-4;
-constexpr int kDefaultBorderPx = 64;      // StereoMatcher's default num_disparities at 500 px
+constexpr int kDefaultBorderPx = 64;  // StereoMatcher's default num_disparities at 500 px
 
 SyntheticScene generate(unsigned seed, const std::function<void(Generator::Options&)>& tweak = {})
 {
@@ -47,7 +47,10 @@ std::vector<std::reference_wrapper<const SyntheticScene>> survey(unsigned count)
   return {scenes.begin(), scenes.begin() + count};
 }
 
-bool valid(float d) { return std::isfinite(d) && d > 0.0f; }
+bool valid(float d)
+{
+  return std::isfinite(d) && d > 0.0f;
+}
 
 /// Byte-wise equality (so that NaN equals NaN), with size and type.
 bool identical(const cv::Mat& a, const cv::Mat& b)
@@ -448,8 +451,7 @@ TEST(SyntheticScene, ClutterIsNeitherBuildingNorPlanar)
   for (const SyntheticScene& s : survey(kSurveySeeds)) {
     const auto is_clutter = [&s](int u, int v) {
       const float d = s.disparity_exact.at<float>(v, u);
-      return valid(d) && s.facade_ids.at<std::uint16_t>(v, u) == 0 &&
-             std::abs(d - s.ground.disparityAt(u, v)) > 1e-3;
+      return valid(d) && s.facade_ids.at<std::uint16_t>(v, u) == 0 && std::abs(d - s.ground.disparityAt(u, v)) > 1e-3;
     };
     int clutter = 0;
     for (int v = kRadius; v + kRadius < s.disparity_exact.rows; v += 2)

@@ -50,7 +50,7 @@ TEST(WindowNormalEstimation, RecoversPlaneNormalWithDepthScale)
     const Eigen::Vector3d expected = plane.uvdNormal(depth_scale);
     for (const auto& n : normals) {
       EXPECT_LT(angleTo(n, expected), 1e-3);
-      EXPECT_GT(n.normal_z, 0.0f);              // oriented like Plane::uvdNormal
+      EXPECT_GT(n.normal_z, 0.0f);            // oriented like Plane::uvdNormal
       EXPECT_NEAR(n.curvature, 0.0f, 1e-6f);  // a plane has no curvature
     }
   }

@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include <opencv2/core/mat.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/core/mat.hpp>
 
 #include "facade/calibration.h"
 #include "facade/plane.h"
@@ -75,11 +75,11 @@ void writeTextFile(const std::string& path, const std::string& content);
 struct PlaneRecord
 {
   int id = 0;
-  Plane plane;                                     ///< disparity_plane and, through depth_scale, normal_uvd
+  Plane plane;  ///< disparity_plane and, through depth_scale, normal_uvd
   int inliers = 0;
-  std::optional<int> pixels;                       ///< pixels labelled with this plane (facade_detect only)
-  std::optional<MetricPlane> metric;               ///< normal_metric and distance_m, when calibrated
-  std::optional<Eigen::Matrix3d> covariance;       ///< of (a', b', c')
+  std::optional<int> pixels;                  ///< pixels labelled with this plane (facade_detect only)
+  std::optional<MetricPlane> metric;          ///< normal_metric and distance_m, when calibrated
+  std::optional<Eigen::Matrix3d> covariance;  ///< of (a', b', c')
 };
 
 /// \brief The whole planes.json document.

@@ -9,8 +9,8 @@
 /// - metric plane (needs calibration): unit normal n and distance d > 0 with `n·X = d`, n pointing from the camera
 ///   towards the plane.
 
-#include <Eigen/Core>
 #include <pcl/ModelCoefficients.h>
+#include <Eigen/Core>
 
 #include "facade/calibration.h"
 

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <opencv2/core/mat.hpp>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
 
 #include "facade/calibration.h"
 #include "facade/plane.h"
@@ -22,16 +22,16 @@ namespace facade {
 /// \brief One candidate plane, in every form of DESIGN.md.
 struct PlaneCandidate
 {
-  int id = 0;                          ///< 1..n in extraction order (RANSAC's best supported first)
-  Plane plane;                         ///< D = a'u + b'v + c' (pixels)
-  Eigen::Vector3d normal_uvd;          ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
-  std::optional<MetricPlane> metric;   ///< n·X = d in the left camera frame, when calibrated
-  Eigen::Matrix3d covariance;          ///< covariance of (a', b', c') from the least-squares fit on `support`
-  double residual_rms_px = 0.0;        ///< RMS residual of that fit over `support` (NaN: fewer than 4 pixels)
-  pcl::ModelCoefficients coefficients; ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
-  pcl::PointIndices sample_inliers;    ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
-  pcl::PointIndices support;           ///< valid lattice pixels within the inlier threshold of `plane` and nearer
-                                       ///< to it than to any other candidate (disjoint between candidates)
+  int id = 0;                           ///< 1..n in extraction order (RANSAC's best supported first)
+  Plane plane;                          ///< D = a'u + b'v + c' (pixels)
+  Eigen::Vector3d normal_uvd;           ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
+  std::optional<MetricPlane> metric;    ///< n·X = d in the left camera frame, when calibrated
+  Eigen::Matrix3d covariance;           ///< covariance of (a', b', c') from the least-squares fit on `support`
+  double residual_rms_px = 0.0;         ///< RMS residual of that fit over `support` (NaN: fewer than 4 pixels)
+  pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
+  pcl::PointIndices sample_inliers;     ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
+  pcl::PointIndices support;            ///< lattice pixels the plane explains (see PlaneCandidateExtractor),
+                                        ///< disjoint between candidates, sorted
 };
 
 /// \brief Why the extraction loop ended.
@@ -48,12 +48,12 @@ std::string toString(CandidateStop stop);
 struct PlaneCandidates
 {
   std::vector<PlaneCandidate> planes;
-  pcl::Indices samples;          ///< lattice indices of the sampled points (ValidPointSampler)
-  std::size_t usable_samples = 0;    ///< samples with a finite normal, the set RANSAC clusters
-  std::size_t clustered_samples = 0; ///< usable samples assigned to a candidate
+  pcl::Indices samples;               ///< lattice indices of the sampled points (ValidPointSampler)
+  std::size_t usable_samples = 0;     ///< samples with a finite normal, the set RANSAC clusters
+  std::size_t clustered_samples = 0;  ///< usable samples assigned to a candidate
   CandidateStop stop = CandidateStop::NoConsensus;
-  double threshold_px = 0.0;     ///< the inlier threshold used
-  cv::Size frame_size;           ///< W×H of the lattice
+  double threshold_px = 0.0;  ///< the inlier threshold used
+  cv::Size frame_size;        ///< W×H of the lattice
   double sample_ms = 0.0, normals_ms = 0.0, ransac_ms = 0.0, refit_ms = 0.0;
 };
 
@@ -63,9 +63,11 @@ struct PlaneCandidates
 /// normal is NaN, then repeat: RANSAC with SampleConsensusModelNormalWeightedPlane (Eq. 17) on the remaining samples,
 /// take the consensus set as a candidate and remove it, until `clustered_fraction` of the usable samples is
 /// clustered, no consensus set of `min_inliers` is found, or `max_planes` is reached. With `refit`, each candidate is
-/// then refitted by least squares on every valid pixel of the frame within the inlier threshold of it, a pixel within
-/// the threshold of several candidates counting for the nearest one only (repeated `refit_iterations` times, each
-/// pass on the support of the previous planes); without it the plane is RANSAC's minimal-sample model.
+/// then refitted by least squares on its support: the valid pixels within the inlier threshold of it whose local-mean
+/// disparity (`smoothing_px` window) lies within the candidate's own robust gate, one candidate per pixel by
+/// priority (extraction order, then tightest gate first), in the 4-connected regions holding at least half its
+/// largest region. Later `rounds` sample again among the pixels no candidate supports. Without `refit` the plane is
+/// RANSAC's minimal-sample model. docs/plane_candidates.md gives the reasons and the measurements.
 ///
 /// \code
 /// facade::PlaneCandidateExtractor extractor(facade::PlaneCandidateExtractor::Options::defaults(16.0));
@@ -77,24 +79,24 @@ class PlaneCandidateExtractor
 public:
   struct Options
   {
-    std::size_t sample_count = 2000;   ///< points sampled from the valid pixels (paper: 2000)
-    int window_px = 5;                 ///< normal window (paper: 5×5, Eq. 15)
-    int min_neighbours = 5;            ///< finite points in the window for a normal
-    double depth_scale = 1.0;          ///< k of the (u, v, -k·D) cloud: shapes normals and the Eq. 17 weight
-    double normal_weight = 1.0;        ///< w of E = (1 + w(1 - |cos|))·E_m; 1 = Eq. 17, 0 = plain residual
-    double sigma_px = 5.0 / 16.0;      ///< inlier noise σ in pixels of disparity (paper: σ_η = 5 raw units)
-    double threshold_sigmas = 1.0;     ///< inlier threshold = threshold_sigmas · sigma_px
-    double clustered_fraction = 0.8;   ///< stop once this fraction of usable samples is clustered (paper: 80 %)
-    int max_iterations = 2000;         ///< RANSAC iteration budget per plane
-    double confidence = 0.99;          ///< RANSAC's probability of drawing one all-inlier sample
-    std::size_t min_inliers = 20;      ///< a consensus set smaller than this means "no consensus"
+    std::size_t sample_count = 2000;  ///< points sampled from the valid pixels (paper: 2000)
+    int window_px = 5;                ///< normal window (paper: 5×5, Eq. 15)
+    int min_neighbours = 5;           ///< finite points in the window for a normal
+    double depth_scale = 1.0;         ///< k of the (u, v, -k·D) cloud: shapes normals and the Eq. 17 weight
+    double normal_weight = 1.0;       ///< w of E = (1 + w(1 - |cos|))·E_m; 1 = Eq. 17, 0 = plain residual
+    double sigma_px = 5.0 / 16.0;     ///< inlier noise σ in pixels of disparity (paper: σ_η = 5 raw units)
+    double threshold_sigmas = 1.0;    ///< inlier threshold = threshold_sigmas · sigma_px
+    double clustered_fraction = 0.8;  ///< stop once this fraction of usable samples is clustered (paper: 80 %)
+    int max_iterations = 2000;        ///< RANSAC iteration budget per plane
+    double confidence = 0.99;         ///< RANSAC's probability of drawing one all-inlier sample
+    std::size_t min_inliers = 20;     ///< a consensus set smaller than this means "no consensus"
     int max_planes = 12;
-    bool refit = true;                 ///< least-squares refit on all lattice pixels within the threshold
+    bool refit = true;  ///< least-squares refit on all lattice pixels within the threshold
     int refit_iterations = 3;
-    int smoothing_px = 5;              ///< refit support gate on the local mean disparity over this window; < 3: off
-    int rounds = 1;                    ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
-    std::size_t min_unsupported_px = 2000; ///< a later round needs at least this many unsupported valid pixels
-    std::size_t min_support_px = 0;    ///< candidates with less final support are dropped (ids stay 1..n)
+    int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
+    int rounds = 1;        ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
+    std::size_t min_unsupported_px = 2000;  ///< a later round needs at least this many unsupported valid pixels
+    std::size_t min_support_px = 0;         ///< candidates with less final support are dropped (ids stay 1..n)
     unsigned seed = 1;
 
     double thresholdPx() const { return threshold_sigmas * sigma_px; }

@@ -67,8 +67,8 @@ public:
   std::size_t countWithinDistance(const Eigen::VectorXf& model_coefficients, const double threshold) const override;
   void optimizeModelCoefficients(const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients,
                                  Eigen::VectorXf& optimized_coefficients) const override;
-  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients, PointCloud& projected_points,
-                     bool copy_data_fields = true) const override;
+  void projectPoints(const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients,
+                     PointCloud& projected_points, bool copy_data_fields = true) const override;
   bool doSamplesVerifyModel(const std::set<pcl::index_t>& indices, const Eigen::VectorXf& model_coefficients,
                             const double threshold) const override;
 

@@ -18,16 +18,16 @@ public:
   struct Options
   {
     int min_disparity = 0;
-    int num_disparities = 0;      ///< multiple of 16; 0 = from the width (width / 8, rounded up to 16, at least 64)
-    int block_size = 5;           ///< odd, 1..11
-    int p1 = 0;                   ///< 0 = 8·block_size²
-    int p2 = 0;                   ///< 0 = 32·block_size²
-    int disp12_max_diff = 1;      ///< left-right consistency, pixels (< 0 disables)
+    int num_disparities = 0;  ///< multiple of 16; 0 = from the width (width / 8, rounded up to 16, at least 64)
+    int block_size = 5;       ///< odd, 1..11
+    int p1 = 0;               ///< 0 = 8·block_size²
+    int p2 = 0;               ///< 0 = 32·block_size²
+    int disp12_max_diff = 1;  ///< left-right consistency, pixels (< 0 disables)
     int pre_filter_cap = 63;
-    int uniqueness_ratio = 10;    ///< percent
+    int uniqueness_ratio = 10;  ///< percent
     int speckle_window_size = 100;
-    int speckle_range = 2;        ///< in pixels of disparity
-    bool full_dp = false;         ///< StereoSGBM::MODE_HH (8 paths) instead of MODE_SGBM_3WAY
+    int speckle_range = 2;  ///< in pixels of disparity
+    bool full_dp = false;   ///< StereoSGBM::MODE_HH (8 paths) instead of MODE_SGBM_3WAY
   };
 
   StereoMatcher() = default;

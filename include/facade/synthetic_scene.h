@@ -39,28 +39,28 @@ namespace facade {
 /// \brief One facade of a synthetic scene with its exact plane.
 struct SyntheticFacade
 {
-  int id = 0;                 ///< 1-based, the value in SyntheticScene::facade_ids
-  MetricPlane metric;         ///< exact metric plane, n = (sin yaw cos tilt, sin tilt, cos yaw cos tilt)
-  Plane disparity_plane;      ///< the same plane in disparity space (exact, noise-free): Plane::fromMetric(metric)
-  double distance_m = 0.0;    ///< distance from the camera to the plane (= metric.distance_m)
-  double yaw_deg = 0.0;       ///< rotation about the vertical axis (0 = facing the camera; > 0: the facade's right
-                              ///< end is nearer the camera)
-  double tilt_deg = 0.0;      ///< rotation about the facade's horizontal base line (> 0: the top leans away)
-  int pixels = 0;             ///< pixels of the frame where this facade is the nearest surface (always > 0)
+  int id = 0;               ///< 1-based, the value in SyntheticScene::facade_ids
+  MetricPlane metric;       ///< exact metric plane, n = (sin yaw cos tilt, sin tilt, cos yaw cos tilt)
+  Plane disparity_plane;    ///< the same plane in disparity space (exact, noise-free): Plane::fromMetric(metric)
+  double distance_m = 0.0;  ///< distance from the camera to the plane (= metric.distance_m)
+  double yaw_deg = 0.0;     ///< rotation about the vertical axis (0 = facing the camera; > 0: the facade's right
+                            ///< end is nearer the camera)
+  double tilt_deg = 0.0;    ///< rotation about the facade's horizontal base line (> 0: the top leans away)
+  int pixels = 0;           ///< pixels of the frame where this facade is the nearest surface (always > 0)
 };
 
 /// \brief A rendered frame and its ground truth.
 struct SyntheticScene
 {
   StereoCalibration calibration;
-  cv::Mat left;                ///< CV_8UC1 left image
-  cv::Mat right;               ///< CV_8UC1 right image, rectified with the left
-  cv::Mat disparity;           ///< CV_32F disparity in pixels, NaN where invalid (as the stereo camera reports)
-  cv::Mat disparity_exact;     ///< CV_32F noise-free disparity fB/Z of the nearest surface, NaN for sky
-  cv::Mat building;            ///< CV_8UC1, 255 where a facade is the nearest surface, 0 elsewhere (clutter too)
-  cv::Mat facade_ids;          ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
+  cv::Mat left;             ///< CV_8UC1 left image
+  cv::Mat right;            ///< CV_8UC1 right image, rectified with the left
+  cv::Mat disparity;        ///< CV_32F disparity in pixels, NaN where invalid (as the stereo camera reports)
+  cv::Mat disparity_exact;  ///< CV_32F noise-free disparity fB/Z of the nearest surface, NaN for sky
+  cv::Mat building;         ///< CV_8UC1, 255 where a facade is the nearest surface, 0 elsewhere (clutter too)
+  cv::Mat facade_ids;       ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
   std::vector<SyntheticFacade> facades;  ///< the visible facades, ids 1..size() in order
-  Plane ground;                ///< the ground plane y = camera_height_m in disparity space
+  Plane ground;                          ///< the ground plane y = camera_height_m in disparity space
 };
 
 /// \brief Renders seeded synthetic scenes; the same Options and seed give the same scene, bit for bit.
@@ -81,21 +81,21 @@ public:
 
   struct Options
   {
-    int width = 500;              ///< 16..16384
-    int height = 312;             ///< 16..16384
-    double focal_px = 412.6;      ///< for 500 px width; scaled by width / 500
-    double baseline_m = 0.14;     ///< not scaled
-    double cx_px = 255.9;         ///< for 500×312; scaled by width / 500
-    double cy_px = 155.8;         ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
-    double camera_height_m = 1.2; ///< height of the camera above the ground plane
-    int min_facades = 1;          ///< visible facades per scene, 0..16 (a facade clutter hides entirely is dropped)
+    int width = 500;               ///< 16..16384
+    int height = 312;              ///< 16..16384
+    double focal_px = 412.6;       ///< for 500 px width; scaled by width / 500
+    double baseline_m = 0.14;      ///< not scaled
+    double cx_px = 255.9;          ///< for 500×312; scaled by width / 500
+    double cy_px = 155.8;          ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
+    double camera_height_m = 1.2;  ///< height of the camera above the ground plane
+    int min_facades = 1;           ///< visible facades per scene, 0..16 (a facade clutter hides entirely is dropped)
     int max_facades = 4;
     double min_distance_m = 4.0;  ///< range of a facade's anchor (base centre or shared corner edge) from the camera
                                   ///< along its view ray; a facade's distance_m (of its plane) is at most this
                                   ///< range and at least min_distance_m / 2 (side walls seen at a steep yaw)
     double max_distance_m = 30.0;
-    double max_tilt_deg = 4.0;    ///< "slight tilt" about the facade's horizontal base line, 0..30
-    int max_clutter = 6;          ///< trees, cars, people in front of the facades
+    double max_tilt_deg = 4.0;  ///< "slight tilt" about the facade's horizontal base line, 0..30
+    int max_clutter = 6;        ///< trees, cars, people in front of the facades
     Mode mode = Mode::Noisy;
     double quantisation_px = 1.0 / 16.0;  ///< disparity step of the simulated camera
     double noise_px = 0.08;               ///< disparity noise σ at near range

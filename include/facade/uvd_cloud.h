@@ -2,9 +2,9 @@
 /// \file uvd_cloud.h
 /// \brief Disparity maps ⇄ organised (u, v, -depth_scale·D) clouds, and metric back-projection.
 
-#include <opencv2/core/mat.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/core/mat.hpp>
 
 #include "facade/calibration.h"
 

@@ -35,8 +35,7 @@ public:
   static constexpr std::size_t kDefaultSample = 2000;  ///< the paper's sample size
   static constexpr unsigned kDefaultSeed = 1;
 
-  explicit ValidPointSampler(bool extract_removed_indices = false)
-  : pcl::FilterIndices<PointT>(extract_removed_indices)
+  explicit ValidPointSampler(bool extract_removed_indices = false) : pcl::FilterIndices<PointT>(extract_removed_indices)
   {
     this->filter_name_ = "ValidPointSampler";
   }

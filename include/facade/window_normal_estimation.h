@@ -34,8 +34,8 @@ public:
   using ConstPtr = std::shared_ptr<const WindowNormalEstimation<PointInT, PointOutT>>;
   using PointCloudOut = typename pcl::Feature<PointInT, PointOutT>::PointCloudOut;
 
-  static constexpr int kDefaultWindowPx = 5;      ///< the paper's 5×5 window
-  static constexpr int kDefaultMinNeighbours = 5; ///< finite points needed for a normal (centre included)
+  static constexpr int kDefaultWindowPx = 5;       ///< the paper's 5×5 window
+  static constexpr int kDefaultMinNeighbours = 5;  ///< finite points needed for a normal (centre included)
 
   WindowNormalEstimation() { this->feature_name_ = "WindowNormalEstimation"; }
 

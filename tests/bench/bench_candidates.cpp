@@ -20,13 +20,13 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <Eigen/Core>
-#include <opencv2/core/utility.hpp>
 #include <pcl/common/angles.h>
 #include <pcl/console/print.h>
 #include <pcl/features/integral_image_normal.h>
 #include <pcl/segmentation/organized_multi_plane_segmentation.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <Eigen/Core>
+#include <opencv2/core/utility.hpp>
 
 #include "facade/plane.h"
 #include "facade/plane_candidates.h"
@@ -96,7 +96,10 @@ struct Frame
   int pixels = 0;
 };
 
-Extractor::Options defaultOptions() { return Extractor::Options::defaults(kDisparityScale); }
+Extractor::Options defaultOptions()
+{
+  return Extractor::Options::defaults(kDisparityScale);
+}
 
 const Frame& frame(std::size_t size_index)
 {
@@ -136,8 +139,9 @@ const Frame* frameOrSkip(benchmark::State& state, std::size_t size_index)
     for (std::size_t j = i + 1; j < f.scored_normals.size(); ++j)
       separation_deg = std::max(separation_deg, facade::dihedralAngleDeg(f.scored_normals[i], f.scored_normals[j]));
   if (static_cast<int>(f.scored_normals.size()) < kMinScoredFacades || separation_deg < kMinScoredSeparationDeg) {
-    state.SkipWithError("the scene of kSceneSeed no longer has 2 facades within 15 m covering >= 2 % of the frame "
-                        "and 20 degrees apart: choose a new seed by the rule in docs/benchmarks.md");
+    state.SkipWithError(
+        "the scene of kSceneSeed no longer has 2 facades within 15 m covering >= 2 % of the frame "
+        "and 20 degrees apart: choose a new seed by the rule in docs/benchmarks.md");
     return nullptr;
   }
   return &f;
@@ -163,7 +167,10 @@ void reportAccuracy(benchmark::State& state, const Frame& f, const std::vector<E
   state.counters["planes"] = static_cast<double>(found.size());
 }
 
-benchmark::Counter perIteration(double total) { return benchmark::Counter(total, benchmark::Counter::kAvgIterations); }
+benchmark::Counter perIteration(double total)
+{
+  return benchmark::Counter(total, benchmark::Counter::kAvgIterations);
+}
 
 // ---- this library ----
 

@@ -46,7 +46,8 @@ int main(int argc, char** argv)
       {"paper", Options::paper(16.0)},
       {"default", Options::defaults(16.0)},
       variant("default, depth_scale 1", [](Options& o) { o.depth_scale = 1.0; }),
-      variant("default, threshold σ_η = 5 raw (0.31 px)", [](Options& o) { o.sigma_px = 5.0 / 16.0, o.threshold_sigmas = 1.0; }),
+      variant("default, threshold σ_η = 5 raw (0.31 px)",
+              [](Options& o) { o.sigma_px = 5.0 / 16.0, o.threshold_sigmas = 1.0; }),
       variant("default, 80 % clustered, 12 planes", [](Options& o) { o.clustered_fraction = 0.8, o.max_planes = 12; }),
       variant("default, no local-mean gate", [](Options& o) { o.smoothing_px = 0; }),
       variant("default, one round", [](Options& o) { o.rounds = 1; }),
@@ -60,8 +61,9 @@ int main(int argc, char** argv)
   }
   std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades covering >= 2 %% of the frame; near = within 15 m.\n\n",
               first, first + scenes - 1, scenes);
-  std::printf("| setting | near within 2° | near median / 90th pct angle | far within 3σ | far within 2° | "
-              "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| setting | near within 2° | near median / 90th pct angle | far within 3σ | far within 2° | "
+      "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|\n");
   for (const auto& row : rows) {
     Tally t;
     for (std::size_t s = 0; s < cache.size(); ++s) {
@@ -88,7 +90,9 @@ int main(int argc, char** argv)
       }
     }
     std::sort(t.near_angles.begin(), t.near_angles.end());
-    const auto pct = [&](double q) { return t.near_angles.empty() ? NAN : t.near_angles[static_cast<std::size_t>(q * (t.near_angles.size() - 1))]; };
+    const auto pct = [&](double q) {
+      return t.near_angles.empty() ? NAN : t.near_angles[static_cast<std::size_t>(q * (t.near_angles.size() - 1))];
+    };
     std::printf("| %s | %d/%d | %.2f° / %.2f° | %d/%d | %d/%d | %.1f | %.1f |\n", row.name.c_str(), t.near_2deg, t.near,
                 pct(0.5), pct(0.9), t.far_3sigma, t.far, t.far_2deg, t.far, static_cast<double>(t.planes) / scenes,
                 t.ms / scenes);

@@ -17,9 +17,10 @@ int main(int argc, char** argv)
   const std::vector<double> distances = {4, 6, 8, 10, 15, 20, 30};
   const std::vector<double> dihedrals = {5, 10, 15, 20, 30, 45, 60};
   for (const double k : {1.0, 10.0, 30.0, 100.0, 300.0}) {
-    std::printf("\n### depth_scale = %g\n\nmerged runs of %d, plain / weighted (Eq. 17); rows: corner distance, "
-                "columns: dihedral angle\n\n| distance |",
-                k, seeds);
+    std::printf(
+        "\n### depth_scale = %g\n\nmerged runs of %d, plain / weighted (Eq. 17); rows: corner distance, "
+        "columns: dihedral angle\n\n| distance |",
+        k, seeds);
     for (const double a : dihedrals)
       std::printf(" %g° |", a);
     std::printf("\n|---|");

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Dense>
 #include <pcl/common/point_tests.h>
+#include <Eigen/Dense>
 
 #include "facade/sac_model_normal_weighted_plane.h"
 
@@ -18,7 +18,7 @@ constexpr float kMinDisparityNormal = 1e-6f;  // |n_d| below this: plane through
 template <typename PointT, typename PointNT>
 SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNormalWeightedPlane(
     const PointCloudConstPtr& cloud, bool random)
-: Base(cloud, random)
+    : Base(cloud, random)
 {
   this->model_name_ = "SampleConsensusModelNormalWeightedPlane";
   this->normal_distance_weight_ = 1.0;  // Eq. 17
@@ -27,7 +27,7 @@ SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNo
 template <typename PointT, typename PointNT>
 SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNormalWeightedPlane(
     const PointCloudConstPtr& cloud, const pcl::Indices& indices, bool random)
-: Base(cloud, indices, random)
+    : Base(cloud, indices, random)
 {
   this->model_name_ = "SampleConsensusModelNormalWeightedPlane";
   this->normal_distance_weight_ = 1.0;
@@ -76,7 +76,7 @@ SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::scoring(const Eigen::V
 
 template <typename PointT, typename PointNT>
 float SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::error(const Scoring& scoring, pcl::index_t index,
-                                                                     float cutoff) const
+                                                                      float cutoff) const
 {
   const PointT& p = (*this->input_)[index];
   const float residual_px = std::abs(scoring.normal.dot(p.getVector3fMap()) + scoring.offset) * scoring.px_per_unit;
@@ -188,9 +188,10 @@ void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::optimizeModelCoef
 }
 
 template <typename PointT, typename PointNT>
-void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::projectPoints(
-    const pcl::Indices& inliers, const Eigen::VectorXf& model_coefficients, PointCloud& projected_points,
-    bool copy_data_fields) const
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::projectPoints(const pcl::Indices& inliers,
+                                                                             const Eigen::VectorXf& model_coefficients,
+                                                                             PointCloud& projected_points,
+                                                                             bool copy_data_fields) const
 {
   if (!isModelValid(model_coefficients)) {
     PCL_ERROR("[facade::%s::projectPoints] Given model is invalid.\n", this->model_name_.c_str());

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 #include <pcl/common/point_tests.h>
+#include <Eigen/Eigenvalues>
 
 #include "facade/window_normal_estimation.h"
 
@@ -15,14 +15,14 @@ bool WindowNormalEstimation<PointInT, PointOutT>::initCompute()
 {
   // Feature::initCompute() would demand a search tree and radius / k: the lattice is the neighbourhood here.
   if (!pcl::PCLBase<PointInT>::initCompute()) {
-    PCL_ERROR("[facade::%s::compute] Init failed (no input cloud or invalid indices).\n",
-              this->getClassName().c_str());
+    PCL_ERROR("[facade::%s::compute] Init failed (no input cloud or invalid indices).\n", this->getClassName().c_str());
     return false;
   }
   if (!this->input_->isOrganized()) {
-    PCL_ERROR("[facade::%s::compute] The input cloud is not organised (height %u): an image-lattice cloud is "
-              "required.\n",
-              this->getClassName().c_str(), this->input_->height);
+    PCL_ERROR(
+        "[facade::%s::compute] The input cloud is not organised (height %u): an image-lattice cloud is "
+        "required.\n",
+        this->getClassName().c_str(), this->input_->height);
     pcl::PCLBase<PointInT>::deinitCompute();
     return false;
   }
