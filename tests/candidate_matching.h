@@ -12,6 +12,17 @@
 
 namespace facade::test {
 
+/// Pixels of \p truth that have a valid disparity: what a disparity-only method can see of it (a facade behind
+/// the matcher's left band, or occluded, can cover the image and still have none).
+inline int observedPixels(const SyntheticScene& scene, const SyntheticFacade& truth)
+{
+  int observed = 0;
+  for (int v = 0; v < scene.disparity.rows; ++v)
+    for (int u = 0; u < scene.disparity.cols; ++u)
+      observed += scene.facade_ids.at<std::uint16_t>(v, u) == truth.id && std::isfinite(scene.disparity.at<float>(v, u));
+  return observed;
+}
+
 /// The smallest metric normal angle between \p truth and any candidate (90° when there is none).
 inline double bestAngleDeg(const PlaneCandidates& found, const SyntheticFacade& truth)
 {

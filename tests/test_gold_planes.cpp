@@ -32,7 +32,9 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
     const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
     const double frame = static_cast<double>(scene.disparity.total());
     for (const auto& truth : scene.facades) {
-      if (truth.pixels < kMinCoverage * frame)
+      // Coverage counts the facade's pixels with a valid disparity: a facade the stereo camera does not see (seed 125
+      // has one wholly inside the matcher's left band) cannot have a candidate.
+      if (facade::test::observedPixels(scene, truth) < kMinCoverage * frame)
         continue;
       const double best_angle = facade::test::bestAngleDeg(found, truth);
       if (truth.distance_m <= kNearM) {
@@ -55,10 +57,10 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
   std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg, outcome.near,
               outcome.far_within_3sigma, outcome.far);
   ASSERT_GE(outcome.near, 30);
-  // Measured 46/48 on these seeds (docs/plane_candidates.md): the two misses are a 4.7 m facade with no candidate
-  // and a 7.3 m one at 3.5°. The bound holds that level; it does not meet "every facade" yet.
-  EXPECT_GE(outcome.near_within_2deg, outcome.near - 2);
-  // Measured 2/6: far facades are the open problem of this stage (docs/plane_candidates.md).
+  // Measured 45/46 on these seeds (docs/plane_candidates.md): the miss is a 7.3 m facade found at 3.5°. The bound
+  // holds that level; it does not meet "every facade" yet.
+  EXPECT_GE(outcome.near_within_2deg, outcome.near - 1);
+  // Measured 2/3: far facades are the open problem of this stage (docs/plane_candidates.md).
   EXPECT_GE(3 * outcome.far_within_3sigma, outcome.far);
 }
 

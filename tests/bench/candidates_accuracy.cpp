@@ -59,7 +59,7 @@ int main(int argc, char** argv)
     so.seed = seed;
     cache.push_back(facade::SyntheticSceneGenerator(so).generate());
   }
-  std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades covering >= 2 %% of the frame; near = within 15 m.\n\n",
+  std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades whose valid-disparity pixels cover >= 2 %% of the frame; near = within 15 m.\n\n",
               first, first + scenes - 1, scenes);
   std::printf(
       "| setting | near within 2° | near median / 90th pct angle | far within 3σ | far within 2° | "
@@ -75,7 +75,7 @@ int main(int argc, char** argv)
       t.ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       t.planes += static_cast<int>(found.planes.size());
       for (const auto& truth : scene.facades) {
-        if (truth.pixels < 0.02 * static_cast<double>(scene.disparity.total()))
+        if (facade::test::observedPixels(scene, truth) < 0.02 * static_cast<double>(scene.disparity.total()))
           continue;
         const double best = facade::test::bestAngleDeg(found, truth);
         if (truth.distance_m <= 15.0) {
