@@ -36,30 +36,29 @@ double msSince(Clock::time_point start)
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-/// Weighted least squares of D = a'u + b'v + c' from running sums, with the covariance of (a', b', c').
+/// Least squares of D = a'u + b'v + c' from running sums, with the covariance of (a', b', c').
 class PlaneFit
 {
 public:
-  void add(double u, double v, double d, double w = 1.0)
+  void add(double u, double v, double d)
   {
     ++n_;
-    sw_ += w;
-    su_ += w * u, sv_ += w * v, sd_ += w * d;
-    suu_ += w * u * u, suv_ += w * u * v, svv_ += w * v * v;
-    sud_ += w * u * d, svd_ += w * v * d, sdd_ += w * d * d;
+    su_ += u, sv_ += v, sd_ += d;
+    suu_ += u * u, suv_ += u * v, svv_ += v * v;
+    sud_ += u * d, svd_ += v * d, sdd_ += d * d;
   }
-  std::size_t count() const { return n_; }
 
   /// False when the points do not determine a plane (fewer than 4, or collinear in the image).
   bool solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
   {
-    if (n_ < 4 || !(sw_ > 0.0))
+    if (n_ < 4)
       return false;
-    const double mu = su_ / sw_, mv = sv_ / sw_, md = sd_ / sw_;
+    const double n = static_cast<double>(n_);
+    const double mu = su_ / n, mv = sv_ / n, md = sd_ / n;
     // Centred normal equations for (a', b'); c' follows from the means.
     Eigen::Matrix2d m;
-    m << suu_ - sw_ * mu * mu, suv_ - sw_ * mu * mv, suv_ - sw_ * mu * mv, svv_ - sw_ * mv * mv;
-    const Eigen::Vector2d rhs(sud_ - sw_ * mu * md, svd_ - sw_ * mv * md);
+    m << suu_ - n * mu * mu, suv_ - n * mu * mv, suv_ - n * mu * mv, svv_ - n * mv * mv;
+    const Eigen::Vector2d rhs(sud_ - n * mu * md, svd_ - n * mv * md);
     const double det = m.determinant();
     if (!(det > 1e-9 * std::max(1.0, m.trace() * m.trace())))
       return false;
@@ -67,14 +66,13 @@ public:
     const Eigen::Vector2d ab = m_inv * rhs;
     const double c = md - ab[0] * mu - ab[1] * mv;
     plane = Plane(ab[0], ab[1], c);
-    const double weighted_rss = std::max(0.0, (sdd_ - sw_ * md * md) - ab.dot(rhs));
-    rms_px = std::sqrt(weighted_rss / sw_);
-    // σ² of a unit-weight residual, with the effective number of points Σw.
-    const double sigma2 = weighted_rss / std::max(1.0, sw_ - 3.0);
-    // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/Σw, and c' = D̄ - a'ū - b'v̄.
+    const double rss = std::max(0.0, (sdd_ - n * md * md) - ab.dot(rhs));
+    rms_px = std::sqrt(rss / n);
+    const double sigma2 = rss / std::max(1.0, n - 3.0);
+    // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/n, and c' = D̄ - a'ū - b'v̄.
     Eigen::Matrix3d centred = Eigen::Matrix3d::Zero();
     centred.topLeftCorner<2, 2>() = sigma2 * m_inv;
-    centred(2, 2) = sigma2 / sw_;
+    centred(2, 2) = sigma2 / n;
     Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity();
     jacobian(2, 0) = -mu;
     jacobian(2, 1) = -mv;
@@ -84,7 +82,7 @@ public:
 
 private:
   std::size_t n_ = 0;
-  double sw_ = 0, su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
+  double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
 };
 
 /// The lattice as the refit sees it: disparity in pixels (NaN invalid) and its local mean over a square window of
