@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "disparity_error.h"
 #include "facade/io.h"
 #include "facade/plane_candidates.h"
 #include "facade/stereo.h"
@@ -26,6 +27,10 @@
 namespace facade {
 namespace {
 
+using test::disparityError;
+using test::DisparityError;
+using test::quantile;
+
 const StereoCalibration kKittiCalibration{721.5377, 0.5327, 609.5593, 172.854};
 const DisparityEncoding kGtEncoding{256.0, 0};
 const cv::Size kKittiSize(1242, 375);
@@ -33,17 +38,6 @@ constexpr double kCameraHeightM = 1.65;  // KITTI's camera 2 above the road (Gei
 const char* const kFrames[] = {"000000_10", "000001_10", "000002_10"};
 // Road in front of the car in all three frames (the cyclist of 000002_10 is right of it).
 const cv::Rect kRoadStrip(300, 320, 480, 55);
-
-double quantile(std::vector<double> values, double q)
-{
-  if (values.empty())
-    return std::nan("");
-  std::sort(values.begin(), values.end());
-  const double pos = q * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
-}
 
 double elevationDeg(const Eigen::Vector3d& metric_normal)
 {
@@ -77,39 +71,6 @@ const Frame& loadFrame(const std::filesystem::path& dir, const std::string& name
     slot = std::move(frame);
   }
   return *slot;
-}
-
-struct DisparityError
-{
-  int gt_pixels = 0;
-  double coverage = 0.0;  // share of GT pixels where SGBM has a value
-  double median_px = NAN, p90_px = NAN;
-  double bad_share = NAN;  // share of those with |SGBM - GT| > 3 px
-  double density = 0.0;    // share of the frame with a valid SGBM value
-};
-
-DisparityError disparityError(const cv::Mat& estimate_px, const cv::Mat& gt_px)
-{
-  DisparityError e;
-  std::vector<double> errors;
-  int valid = 0;
-  for (int v = 0; v < gt_px.rows; ++v)
-    for (int u = 0; u < gt_px.cols; ++u) {
-      const float s = estimate_px.at<float>(v, u), g = gt_px.at<float>(v, u);
-      valid += std::isfinite(s);
-      if (!std::isfinite(g))
-        continue;
-      ++e.gt_pixels;
-      if (std::isfinite(s))
-        errors.push_back(std::abs(s - g));
-    }
-  e.coverage = static_cast<double>(errors.size()) / std::max(1, e.gt_pixels);
-  e.bad_share = static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double x) { return x > 3.0; })) /
-                std::max<std::size_t>(1, errors.size());
-  e.median_px = quantile(errors, 0.5);
-  e.p90_px = quantile(errors, 0.9);
-  e.density = static_cast<double>(valid) / (estimate_px.rows * estimate_px.cols);
-  return e;
 }
 
 /// |plane − GT| on a candidate's support pixels that have ground truth (all, and the building-mask ones).
@@ -148,7 +109,7 @@ TEST(Kitti, SgbmDisparityAgreesWithGroundTruth)
     ASSERT_EQ(frame.gt_px.size(), kKittiSize);
     const DisparityError e = disparityError(frame.sgbm_px, frame.gt_px);
     EXPECT_GT(e.gt_pixels, 50000);  // 88975 / 107175 / 100480
-    EXPECT_GT(e.coverage, 0.65);    // 0.849 / 0.819 / 0.757
+    EXPECT_GT(e.coverage(), 0.65);  // 0.849 / 0.819 / 0.757
     EXPECT_LT(e.median_px, 1.0);    // 0.46 / 0.51 / 0.73 px
     EXPECT_LT(e.p90_px, 3.0);       // 1.45 / 1.34 / 2.26 px
     EXPECT_LT(e.bad_share, 0.12);   // 0.049 / 0.019 / 0.064

@@ -19,6 +19,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "disparity_error.h"
 #include "facade/calibration.h"
 #include "facade/errors.h"
 #include "facade/io.h"
@@ -28,10 +29,14 @@
 
 namespace {
 
+using facade::test::disparityError;
+using facade::test::DisparityError;
+using facade::test::kBadPixelPx;
+using facade::test::quantile;
+
 // KITTI 2015 training, camera 2 (../shared/data/README.md).
 const facade::StereoCalibration kKittiCalibration{721.5377, 0.5327, 609.5593, 172.854};
 const facade::DisparityEncoding kKittiGtEncoding{256.0, 0};
-constexpr double kBadPixelPx = 3.0;  // KITTI's outlier threshold (D1 also needs 5 % relative error; not used here)
 const char* const kDefaultFrames[] = {"000000_10", "000001_10", "000002_10"};
 
 constexpr const char* kUsage =
@@ -41,18 +46,6 @@ constexpr const char* kUsage =
     "  --frames  frames to process (default 000000_10,000001_10,000002_10)\n"
     "prints a markdown report to stdout\n";
 
-/// Linear-interpolated quantile q in [0, 1] of \p values (reordered); NaN when empty.
-double quantile(std::vector<double>& values, double q)
-{
-  if (values.empty())
-    return std::nan("");
-  std::sort(values.begin(), values.end());
-  const double pos = q * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
-}
-
 std::string fixed(double value, int digits)
 {
   if (!std::isfinite(value))
@@ -60,55 +53,6 @@ std::string fixed(double value, int digits)
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
   return buffer;
-}
-
-struct DisparityError
-{
-  int gt_pixels = 0;  // pixels with ground truth
-  int covered = 0;    // ... of which SGBM has a value
-  double median_px = NAN, p90_px = NAN;
-  double bad_share = NAN;         // share of covered GT pixels with |SGBM - GT| > kBadPixelPx
-  double density = NAN;           // valid SGBM pixels / all pixels
-  double signed_median_px = NAN;  // median of SGBM - GT (negative: SGBM reads farther than the LiDAR)
-  int building_covered = 0;       // covered GT pixels on the building mask
-  double building_median_px = NAN, building_signed_median_px = NAN;
-};
-
-DisparityError sgbmError(const cv::Mat& sgbm, const cv::Mat& gt, const cv::Mat& building)
-{
-  DisparityError e;
-  std::vector<double> errors, signed_errors, building_errors, building_signed;
-  int valid = 0;
-  for (int v = 0; v < gt.rows; ++v)
-    for (int u = 0; u < gt.cols; ++u) {
-      const float s = sgbm.at<float>(v, u), g = gt.at<float>(v, u);
-      valid += std::isfinite(s);
-      if (!std::isfinite(g))
-        continue;
-      ++e.gt_pixels;
-      if (!std::isfinite(s))
-        continue;
-      errors.push_back(std::abs(s - g));
-      signed_errors.push_back(s - g);
-      if (building.at<std::uint8_t>(v, u) != 0) {
-        building_errors.push_back(std::abs(s - g));
-        building_signed.push_back(s - g);
-      }
-    }
-  e.signed_median_px = quantile(signed_errors, 0.5);
-  e.building_covered = static_cast<int>(building_errors.size());
-  e.building_median_px = quantile(building_errors, 0.5);
-  e.building_signed_median_px = quantile(building_signed, 0.5);
-  e.covered = static_cast<int>(errors.size());
-  e.bad_share =
-      errors.empty()
-          ? NAN
-          : static_cast<double>(std::count_if(errors.begin(), errors.end(), [](double x) { return x > kBadPixelPx; })) /
-                errors.size();
-  e.median_px = quantile(errors, 0.5);
-  e.p90_px = quantile(errors, 0.9);
-  e.density = static_cast<double>(valid) / (sgbm.rows * sgbm.cols);
-  return e;
 }
 
 int run(int argc, char** argv)
@@ -169,7 +113,7 @@ int run(int argc, char** argv)
     facade::requireSize(building, left.size(), base + "_building_mask.png", "the left image");
 
     const cv::Mat sgbm = facade::StereoMatcher().compute(left, right);
-    const DisparityError error = sgbmError(sgbm, gt, building);
+    const DisparityError error = disparityError(sgbm, gt, building);
     const facade::PlaneCandidates found = facade::PlaneCandidateExtractor(options).extract(sgbm, kKittiCalibration);
 
     const std::string image_name = "kitti_" + frame + "_candidates.png";
