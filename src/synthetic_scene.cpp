@@ -1038,21 +1038,30 @@ double sampleHeight(Random& rng)
   return kMinFacadeHeightM + (kMaxFacadeHeightM - kMinFacadeHeightM) * std::pow(rng.uniform(), kFacadeHeightSkew);
 }
 
-double sampleRange(const Options& opt, bool primary, bool near, Random& rng)
+/// Where a building stands: a view column in the frame, then a range along it (in that order: the draws define the
+/// scene), giving the horizontal view direction and the point on the ground the building is anchored at.
+struct Placement
 {
-  if (primary && near)
-    return rng.uniform(opt.min_distance_m, std::max(opt.min_distance_m, std::min(kNearRangeM, opt.max_distance_m)));
-  return rng.uniform(opt.min_distance_m, opt.max_distance_m);
+  Vec3 view;
+  Vec3 anchor;
+};
+
+Placement samplePlacement(const Options& opt, const FrameGeometry& frame, bool primary, bool near, Random& rng)
+{
+  const double column =
+      primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax) : rng.uniform(kOtherColumnMin, kOtherColumnMax);
+  const Vec3 view = horizontalViewDirection(frame, column * frame.width);
+  const double range =
+      primary && near
+          ? rng.uniform(opt.min_distance_m, std::max(opt.min_distance_m, std::min(kNearRangeM, opt.max_distance_m)))
+          : rng.uniform(opt.min_distance_m, opt.max_distance_m);
+  return {view, Vec3(range * view.x(), opt.camera_height_m, range * view.z())};
 }
 
 std::vector<Facade> sampleSingleBuilding(const Options& opt, const FrameGeometry& frame, bool primary, bool near,
                                          Random& rng)
 {
-  const double column =
-      primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax) : rng.uniform(kOtherColumnMin, kOtherColumnMax);
-  const Vec3 view = horizontalViewDirection(frame, column * frame.width);
-  const double range = sampleRange(opt, primary, near, rng);
-  const Vec3 anchor(range * view.x(), opt.camera_height_m, range * view.z());
+  const auto [view, anchor] = samplePlacement(opt, frame, primary, near, rng);
   const double yaw = rng.uniform(-kMaxSingleYawDeg, kMaxSingleYawDeg);
   const double tilt = rng.uniform(-opt.max_tilt_deg, opt.max_tilt_deg);
   const double width = rng.uniform(kMinFacadeWidthM, kMaxFacadeWidthM);
@@ -1070,11 +1079,7 @@ std::vector<Facade> sampleSingleBuilding(const Options& opt, const FrameGeometry
 std::vector<Facade> sampleCornerBuilding(const Options& opt, const FrameGeometry& frame, bool primary, bool near,
                                          Random& rng)
 {
-  const double column =
-      primary ? rng.uniform(kPrimaryColumnMin, kPrimaryColumnMax) : rng.uniform(kOtherColumnMin, kOtherColumnMax);
-  const Vec3 view = horizontalViewDirection(frame, column * frame.width);
-  const double range = sampleRange(opt, primary, near, rng);
-  const Vec3 corner(range * view.x(), opt.camera_height_m, range * view.z());
+  const auto [view, corner] = samplePlacement(opt, frame, primary, near, rng);
   const bool convex = rng.chance(kConvexCornerProbability);
   double yaw_left, yaw_right;
   if (convex) {
