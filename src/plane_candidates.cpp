@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include <pcl/sample_consensus/ransac.h>
@@ -40,12 +41,25 @@ double msSince(Clock::time_point start)
 class PlaneFit
 {
 public:
-  void add(double u, double v, double d)
+  /// The pixels u = step·x, x in [x0, x1), of row v, with disparities d[0 .. x1 - x0). The sums over u follow in
+  /// closed form; only those with d run over the pixels.
+  void addRun(int x0, int x1, double step, double v, const float* d)
   {
-    ++n_;
-    su_ += u, sv_ += v, sd_ += d;
-    suu_ += u * u, suv_ += u * v, svv_ += v * v;
-    sud_ += u * d, svd_ += v * d, sdd_ += d * d;
+    double sum_d = 0.0, sum_xd = 0.0, sum_dd = 0.0;
+    for (int x = x0; x < x1; ++x) {
+      const double value = d[x - x0];
+      sum_d += value;
+      sum_xd += x * value;
+      sum_dd += value * value;
+    }
+    const double count = x1 - x0;
+    const auto squares = [](double m) { return m * (m + 1.0) * (2.0 * m + 1.0) / 6.0; };  // Σ_{x=0}^{m} x²
+    const double sum_x = 0.5 * (x0 + x1 - 1.0) * count;
+    const double sum_xx = squares(x1 - 1.0) - squares(x0 - 1.0);
+    n_ += static_cast<std::size_t>(x1 - x0);
+    su_ += step * sum_x, sv_ += v * count, sd_ += sum_d;
+    suu_ += step * step * sum_xx, suv_ += v * step * sum_x, svv_ += v * v * count;
+    sud_ += step * sum_xd, svd_ += v * sum_d, sdd_ += sum_dd;
   }
 
   /// False when the points do not determine a plane (fewer than 4, or collinear in the image).
@@ -83,6 +97,58 @@ public:
 private:
   std::size_t n_ = 0;
   double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
+};
+
+/// The gate a candidate's local-mean residuals give, kGateSigmas robust standard deviations (1.4826 · median |r|)
+/// clamped to [kMinGatePx, threshold], from a histogram of |r|: a gate wider than the threshold is the threshold,
+/// so only medians below threshold / (kGateSigmas · 1.4826) need resolving, in kBins bins interpolated linearly
+/// (1e-4 px at the default threshold). A selection of the exact median of every pass's residuals cost more than
+/// the rest of the pass.
+class GateEstimate
+{
+public:
+  explicit GateEstimate(double threshold_px)
+      : threshold_(threshold_px), range_(threshold_px / (kGateSigmas * kMadToSigma)), bins_(kBins, 0)
+  {
+  }
+
+  void add(const float* residuals, int count)
+  {
+    const double per_bin = kBins / range_;
+    for (int i = 0; i < count; ++i) {
+      const double bin = std::abs(residuals[i]) * per_bin;
+      if (bin < kBins)
+        ++bins_[static_cast<std::size_t>(bin)];
+      else
+        ++above_;
+    }
+    total_ += static_cast<std::size_t>(count);
+  }
+
+  bool empty() const { return total_ == 0; }
+
+  double gate() const
+  {
+    // The median is the value with half the residuals below it.
+    const double half = 0.5 * static_cast<double>(total_);
+    double below = 0.0;
+    for (std::size_t b = 0; b < bins_.size(); ++b) {
+      const double in_bin = static_cast<double>(bins_[b]);
+      if (below + in_bin >= half) {
+        const double median = (static_cast<double>(b) + (half - below) / in_bin) * range_ / kBins;
+        return std::clamp(kGateSigmas * kMadToSigma * median, kMinGatePx, threshold_);
+      }
+      below += in_bin;
+    }
+    return threshold_;
+  }
+
+private:
+  static constexpr double kMadToSigma = 1.4826;
+  static constexpr std::size_t kBins = 1024;
+  double threshold_, range_;
+  std::vector<std::uint32_t> bins_;
+  std::size_t above_ = 0, total_ = 0;
 };
 
 /// The lattice as the refit sees it: disparity in pixels (NaN invalid) and its local mean over a square window of
@@ -131,39 +197,70 @@ Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_sc
   lattice.frame_width = lattice.disparity.cols;
   if (window_px < 3)
     return lattice;
-  cv::Mat valid = lattice.disparity == lattice.disparity;  // false for NaN
-  cv::Mat values = lattice.disparity.clone();
-  values.setTo(0.0f, ~valid);
-  cv::Mat sum, count;
-  const cv::Size window(window_px, window_px);
-  cv::boxFilter(values, sum, CV_32F, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  cv::Mat valid_f;
-  valid.convertTo(valid_f, CV_32F, 1.0 / 255.0);
-  cv::boxFilter(valid_f, count, CV_32F, window, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  const float min_count = 0.5f * static_cast<float>(window_px * window_px);
+  // Running window sums: column sums over the window's rows, updated row by row, then a sliding sum along the row.
+  // Doubles, so that adding and removing rows leaves no drift.
+  const int rows = lattice.disparity.rows, cols = lattice.disparity.cols, half = window_px / 2;
+  const double min_count = 0.5 * window_px * window_px;
+  std::vector<double> column_sum(cols, 0.0), column_count(cols, 0.0);
+  const auto addRow = [&](int y, double sign) {
+    const float* d = lattice.disparity.ptr<float>(y);
+    for (int x = 0; x < cols; ++x)
+      if (std::isfinite(d[x])) {
+        column_sum[x] += sign * d[x];
+        column_count[x] += sign;
+      }
+  };
+  for (int y = 0; y < std::min(half, rows); ++y)
+    addRow(y, 1.0);
   lattice.local_mean = cv::Mat(lattice.disparity.size(), CV_32FC1);
-  for (int v = 0; v < sum.rows; ++v)
-    for (int u = 0; u < sum.cols; ++u) {
-      const float n = count.at<float>(v, u);
-      lattice.local_mean.at<float>(v, u) =
-          n >= min_count ? sum.at<float>(v, u) / n : std::numeric_limits<float>::quiet_NaN();
+  for (int y = 0; y < rows; ++y) {
+    if (y + half < rows)
+      addRow(y + half, 1.0);
+    if (y - half - 1 >= 0)
+      addRow(y - half - 1, -1.0);
+    float* mean = lattice.local_mean.ptr<float>(y);
+    double sum = 0.0, count = 0.0;
+    for (int x = 0; x < std::min(half, cols); ++x)
+      sum += column_sum[x], count += column_count[x];
+    for (int x = 0; x < cols; ++x) {
+      if (x + half < cols)
+        sum += column_sum[x + half], count += column_count[x + half];
+      if (x - half - 1 >= 0)
+        sum -= column_sum[x - half - 1], count -= column_count[x - half - 1];
+      mean[x] = count >= min_count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
     }
+  }
   return lattice;
 }
+
+/// The per-pixel arrays of one support pass, kept between passes: allocating them afresh costs page faults that
+/// take longer than the pass itself.
+struct PassBuffers
+{
+  std::vector<int> owner;              ///< candidate of each lattice point, -1: none
+  std::vector<float> residual;         ///< local-mean residual of each owned point
+  struct Run
+  {
+    int x0, x1, owner;  ///< pixels [x0, x1) of one row, all owned by `owner` (-1 once its region is dropped)
+  };
+  std::vector<Run> runs;               ///< row by row, left to right
+  std::vector<std::size_t> row_begin;  ///< first run of each row, plus the end
+  std::vector<int> parent;             ///< union-find over runs
+  std::vector<int> region_size;        ///< pixels of each root run's region
+};
 
 /// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
 /// whose local-mean residual is below that candidate's \p gate_px (when the lattice has local means). A pixel goes
 /// to one candidate only, and by priority rather than to the nearest plane: two candidates close to the same facade
-/// would otherwise split its pixels by the sign of their noise and bias both. Returns the owner of each pixel
-/// (-1: none) and, in \p gate_residual, its local-mean residual.
-std::vector<int> assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
-                              const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
-                              std::vector<float>& gate_residual)
+/// would otherwise split its pixels by the sign of their noise and bias both. Fills the owner of each pixel (-1:
+/// none) and its local-mean residual in \p buffers.
+void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
+                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order, PassBuffers& buffers)
 {
   const bool gated = !lattice.local_mean.empty();
   const int width = lattice.disparity.cols;
-  std::vector<int> owner(lattice.disparity.total(), -1);
-  gate_residual.assign(lattice.disparity.total(), 0.0f);
+  buffers.owner.assign(lattice.disparity.total(), -1);
+  buffers.residual.assign(lattice.disparity.total(), 0.0f);
   // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
   const std::size_t n = order.size();
   std::vector<float> slope_u(n), slope_v(n), offset(n), gate(n), row_offset(n);
@@ -180,8 +277,8 @@ std::vector<int> assignOwners(const Lattice& lattice, const std::vector<Plane>& 
       row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
     const float* row = lattice.disparity.ptr<float>(y);
     const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
-    int* owner_row = owner.data() + static_cast<std::size_t>(y) * width;
-    float* residual_row = gate_residual.data() + static_cast<std::size_t>(y) * width;
+    int* owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
+    float* residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
     for (int x = 0; x < width; ++x) {
       const float d = row[x];
       const float mean = mean_row[x];
@@ -199,103 +296,113 @@ std::vector<int> assignOwners(const Lattice& lattice, const std::vector<Plane>& 
       }
     }
   }
-  return owner;
 }
 
 /// Keeps, for each candidate, the 4-connected regions of its pixels that hold at least kMinRegionShare of its
 /// largest region. A facade is one surface, cut at most into a few large pieces by what stands in front of it;
 /// clutter that happens to cross the extended plane elsewhere in the image (a tree crown beside the building)
 /// forms a separate, smaller region.
-void keepMainRegions(std::vector<int>& owner, int width, std::size_t plane_count)
+void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
 {
-  // Two-pass connected components: provisional labels along rows, equivalences where a pixel joins the region
-  // above, resolved with a union-find over the (few) provisional labels.
-  std::vector<int> label(owner.size(), -1);
-  std::vector<int> parent;
-  const auto find = [&](int l) {
-    while (parent[l] != l)
-      l = parent[l] = parent[parent[l]];
-    return l;
+  // Connected components on runs: each row's runs of one owner, joined by a union-find to the runs of the same
+  // owner they touch in the row above. A facade row is a few runs, so this touches each pixel once, to find them.
+  auto& owner = buffers.owner;
+  auto& runs = buffers.runs;
+  auto& row_begin = buffers.row_begin;
+  auto& parent = buffers.parent;
+  runs.clear();
+  row_begin.clear();
+  parent.clear();
+  const auto find = [&](int r) {
+    while (parent[r] != r)
+      r = parent[r] = parent[parent[r]];
+    return r;
   };
   const std::size_t w = static_cast<std::size_t>(width);
   const std::size_t rows = owner.size() / w;
-  for (std::size_t y = 0; y < rows; ++y)
-    for (std::size_t x = 0, i = y * w; x < w; ++x, ++i) {
-      const int k = owner[i];
-      if (k < 0)
-        continue;
-      const bool joins_left = x > 0 && owner[i - 1] == k;
-      const bool joins_up = y > 0 && owner[i - w] == k;
-      if (joins_left) {
-        label[i] = label[i - 1];
-        if (joins_up && label[i - w] != label[i]) {
-          const int a = find(label[i]), b = find(label[i - w]);
-          if (a != b)
-            parent[std::max(a, b)] = std::min(a, b);
-        }
-      } else if (joins_up) {
-        label[i] = label[i - w];
-      } else {
-        label[i] = static_cast<int>(parent.size());
-        parent.push_back(label[i]);
+  for (std::size_t y = 0; y < rows; ++y) {
+    row_begin.push_back(runs.size());
+    const int* row = owner.data() + y * w;
+    for (int x = 0; x < width;) {
+      const int k = row[x];
+      const int x0 = x;
+      while (x < width && row[x] == k)
+        ++x;
+      if (k >= 0) {
+        runs.push_back({x0, x, k});
+        parent.push_back(static_cast<int>(parent.size()));
       }
     }
-  std::vector<int> region_size(parent.size(), 0);
-  for (std::size_t i = 0; i < owner.size(); ++i)
-    if (label[i] >= 0)
-      ++region_size[label[i] = find(label[i])];
+    if (y == 0)
+      continue;
+    // Runs of the row above that overlap in x and have the same owner are one region (4-connectivity).
+    std::size_t above = row_begin[y - 1];
+    const std::size_t above_end = row_begin[y];
+    for (std::size_t r = above_end; r < runs.size(); ++r) {
+      while (above < above_end && runs[above].x1 <= runs[r].x0)
+        ++above;
+      for (std::size_t q = above; q < above_end && runs[q].x0 < runs[r].x1; ++q) {
+        if (runs[q].owner != runs[r].owner)
+          continue;
+        const int a = find(static_cast<int>(q)), b = find(static_cast<int>(r));
+        if (a != b)
+          parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  row_begin.push_back(runs.size());
+  auto& region_size = buffers.region_size;
+  region_size.assign(runs.size(), 0);
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    region_size[find(static_cast<int>(r))] += runs[r].x1 - runs[r].x0;
   std::vector<int> largest(plane_count, 0);
-  for (std::size_t i = 0; i < owner.size(); ++i)
-    if (label[i] >= 0)
-      largest[owner[i]] = std::max(largest[owner[i]], region_size[label[i]]);
-  for (std::size_t i = 0; i < owner.size(); ++i)
-    if (label[i] >= 0 && region_size[label[i]] < kMinRegionShare * largest[owner[i]])
-      owner[i] = -1;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    largest[runs[r].owner] = std::max(largest[runs[r].owner], region_size[r]);
+  for (std::size_t y = 0; y + 1 < row_begin.size(); ++y)
+    for (std::size_t r = row_begin[y]; r < row_begin[y + 1]; ++r)
+      if (region_size[find(static_cast<int>(r))] < kMinRegionShare * largest[runs[r].owner]) {
+        std::fill(owner.begin() + static_cast<std::ptrdiff_t>(y * w + runs[r].x0),
+                  owner.begin() + static_cast<std::ptrdiff_t>(y * w + runs[r].x1), -1);
+        runs[r].owner = -1;
+      }
 }
 
 /// One pass over the lattice: owners, main regions, then a least-squares fit of the raw disparities per plane.
-/// Fills the pixels of each plane in \p support and their local-mean residuals in \p gate_residuals when asked.
+/// Fills the pixels of each plane in \p support and its local-mean residuals into \p gates when asked.
 std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
                                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
-                                 std::vector<pcl::Indices>* support, std::vector<std::vector<float>>* gate_residuals)
+                                 PassBuffers& buffers, std::vector<pcl::Indices>* support,
+                                 std::vector<GateEstimate>* gates)
 {
-  std::vector<float> residual;
-  std::vector<int> owner = assignOwners(lattice, planes, threshold_px, gate_px, order, residual);
+  assignOwners(lattice, planes, threshold_px, gate_px, order, buffers);
   const int width = lattice.disparity.cols;
-  keepMainRegions(owner, width, planes.size());
+  keepMainRegions(buffers, width, planes.size());
   std::vector<PlaneFit> fits(planes.size());
-  if (support)
-    support->assign(planes.size(), {});
-  if (gate_residuals)
-    gate_residuals->assign(planes.size(), {});
+  if (support) {
+    support->resize(planes.size());
+    for (auto& pixels : *support)
+      pixels.clear();
+  }
+  if (gates)
+    gates->assign(planes.size(), GateEstimate(threshold_px));
+  const auto stride = static_cast<double>(lattice.stride);
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     const float* d = lattice.disparity.ptr<float>(y);
-    const std::size_t row = static_cast<std::size_t>(y) * width;
-    for (int x = 0; x < width; ++x) {
-      const int k = owner[row + x];
-      if (k < 0)
+    const float* residual = buffers.residual.data() + static_cast<std::size_t>(y) * width;
+    const pcl::index_t frame_row = static_cast<pcl::index_t>(lattice.stride * y) * lattice.frame_width;
+    for (std::size_t r = buffers.row_begin[y]; r < buffers.row_begin[y + 1]; ++r) {
+      const auto& run = buffers.runs[r];
+      if (run.owner < 0)
         continue;
-      fits[k].add(static_cast<double>(lattice.stride * x), static_cast<double>(lattice.stride * y), d[x]);
+      fits[run.owner].addRun(run.x0, run.x1, stride, stride * y, d + run.x0);
       if (support)
-        (*support)[k].push_back(static_cast<pcl::index_t>(lattice.stride * y) * lattice.frame_width +
-                                lattice.stride * x);
-      if (gate_residuals)
-        (*gate_residuals)[k].push_back(residual[row + x]);
+        for (int x = run.x0; x < run.x1; ++x)
+          (*support)[run.owner].push_back(frame_row + lattice.stride * x);
+      if (gates)
+        (*gates)[run.owner].add(residual + run.x0, run.x1 - run.x0);
     }
   }
   return fits;
-}
-
-/// 1.4826 · median |r|: the standard deviation of Gaussian residuals, unmoved by a minority of outliers.
-double robustScale(std::vector<float>& residuals)
-{
-  if (residuals.empty())
-    return 0.0;
-  for (auto& r : residuals)
-    r = std::abs(r);
-  const auto middle = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2);
-  std::nth_element(residuals.begin(), middle, residuals.end());
-  return 1.4826 * *middle;
 }
 
 }  // namespace
@@ -528,18 +635,17 @@ public:
     order_.resize(planes.size());
     for (std::size_t k = 0; k < order_.size(); ++k)
       order_[k] = k;
-    std::vector<std::vector<float>> gate_residuals;
     const int passes = options_.refit ? options_.refit_iterations : 0;
     for (int pass = 0; pass < passes; ++pass) {
-      const auto fits = fitSupport(coarse, planes, threshold_, gate_, order_, nullptr, &gate_residuals);
+      const auto fits = fitSupport(coarse, planes, threshold_, gate_, order_, buffers_, nullptr, &gates_);
       for (std::size_t k = 0; k < planes.size(); ++k) {
         Plane refitted;
         Eigen::Matrix3d covariance;
         double rms = 0.0;
         if (fits[k].solve(refitted, covariance, rms))
           planes[k] = refitted;
-        if (!gate_residuals[k].empty())
-          gate_[k] = std::clamp(kGateSigmas * robustScale(gate_residuals[k]), kMinGatePx, threshold_);
+        if (!gates_[k].empty())
+          gate_[k] = gates_[k].gate();
       }
       // A plane that cuts through clutter and a facade at an angle has a wide spread of local-mean residuals and
       // must not keep pixels a true facade plane explains closely.
@@ -549,9 +655,9 @@ public:
 
   /// Support (frame lattice indices) and least-squares fits of every plane on \p lattice.
   std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
-                                std::vector<pcl::Indices>& support) const
+                                std::vector<pcl::Indices>& support)
   {
-    return fitSupport(lattice, planes, threshold_, gate_, order_, &support, nullptr);
+    return fitSupport(lattice, planes, threshold_, gate_, order_, buffers_, &support, nullptr);
   }
 
 private:
@@ -559,6 +665,8 @@ private:
   double threshold_;
   std::vector<double> gate_;
   std::vector<std::size_t> order_;
+  PassBuffers buffers_;
+  std::vector<GateEstimate> gates_;
 };
 
 /// Valid points of \p lattice (as frame lattice indices) that no candidate supports.

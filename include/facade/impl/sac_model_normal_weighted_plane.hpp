@@ -134,11 +134,22 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
 {
   if (!checkInputs("countWithinDistance") || !isModelValid(model_coefficients))
     return 0;
-  const Scoring prepared = scoring(model_coefficients);
+  // RANSAC's inner loop. Unlike error(), every point pays for the normal term: the early exit for clear outliers
+  // is a branch the CPU cannot predict when a third of the points are inliers, and it costs more than it spares.
+  // The count is the same, as E >= the disparity residual.
+  const Scoring s = scoring(model_coefficients);
   const auto cutoff = static_cast<float>(threshold);
+  const auto& points = *this->input_;
+  const auto& normals = *this->normals_;
   std::size_t count = 0;
-  for (const auto index : *this->indices_)
-    count += error(prepared, index, cutoff) < cutoff ? 1 : 0;
+  for (const auto index : *this->indices_) {
+    const auto p = points[index].getVector3fMap();
+    const auto n = normals[index].getNormalVector3fMap();
+    const float residual_px = std::abs(s.normal.dot(p) + s.offset) * s.px_per_unit;
+    const float cosine = std::abs(s.normal.dot(n));
+    const float agreement = std::isfinite(cosine) ? std::min(cosine, 1.0f) : 0.0f;
+    count += static_cast<std::size_t>((1.0f + s.weight * (1.0f - agreement)) * residual_px < cutoff);
+  }
   return count;
 }
 
