@@ -38,6 +38,7 @@ add_library(facade
   src/errors.cpp
   src/calibration.cpp
   src/plane.cpp
+  src/plane_fit.cpp
   src/io.cpp
   src/stereo.cpp
   src/uvd_cloud.cpp

@@ -1531,6 +1531,7 @@ SyntheticScene SyntheticSceneGenerator::generate() const
   out.disparity_exact.create(frame.height, frame.width, CV_32FC1);
   out.building.create(frame.height, frame.width, CV_8UC1);
   out.facade_ids.create(frame.height, frame.width, CV_16UC1);
+  out.clutter.create(frame.height, frame.width, CV_8UC1);
   const double fb = frame.calibration.focalBaseline();
   for (int v = 0; v < frame.height; ++v)
     for (int u = 0; u < frame.width; ++u) {
@@ -1538,7 +1539,11 @@ SyntheticScene SyntheticSceneGenerator::generate() const
       const double depth = left.depth[i];
       out.disparity_exact.at<float>(v, u) = std::isfinite(depth) ? static_cast<float>(fb / depth) : kInvalidDisparity;
       const std::int32_t s = left.surface[i];
-      const bool facade = scene.surfaces[static_cast<std::size_t>(s)].kind == SurfaceKind::Facade;
+      const SurfaceKind kind = scene.surfaces[static_cast<std::size_t>(s)].kind;
+      const bool facade = kind == SurfaceKind::Facade;
+      const bool clutter = kind == SurfaceKind::Leaves || kind == SurfaceKind::Bark || kind == SurfaceKind::Car ||
+                           kind == SurfaceKind::Person;
+      out.clutter.at<std::uint8_t>(v, u) = clutter ? 255 : 0;
       const std::uint16_t id = facade ? id_of[static_cast<std::size_t>(s - kFirstFacadeSurface)] : 0;
       out.facade_ids.at<std::uint16_t>(v, u) = id;
       out.building.at<std::uint8_t>(v, u) = id > 0 ? 255 : 0;

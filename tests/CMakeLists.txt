@@ -27,6 +27,7 @@ endfunction()
 
 if(FACADE_BUILD_TESTS)
   facade_add_test(test_plane LABELS unit)
+  facade_add_test(test_plane_fit LABELS unit)
   facade_add_test(test_io LABELS unit LIBS opencv_imgcodecs)
   facade_add_test(test_uvd_cloud LABELS unit)
   facade_add_test(test_stereo LABELS unit)

@@ -59,6 +59,7 @@ struct SyntheticScene
   cv::Mat disparity_exact;  ///< CV_32F noise-free disparity fB/Z of the nearest surface, NaN for sky
   cv::Mat building;         ///< CV_8UC1, 255 where a facade is the nearest surface, 0 elsewhere (clutter too)
   cv::Mat facade_ids;       ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
+  cv::Mat clutter;          ///< CV_8UC1, 255 where a tree, car or person is the nearest surface
   std::vector<SyntheticFacade> facades;  ///< the visible facades, ids 1..size() in order
   Plane ground;                          ///< the ground plane y = camera_height_m in disparity space
 };

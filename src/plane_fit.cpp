@@ -1,0 +1,75 @@
+#include "facade/plane_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+namespace facade {
+
+void PlaneFit::add(double u, double v, double d)
+{
+  ++n_;
+  su_ += u, sv_ += v, sd_ += d;
+  suu_ += u * u, suv_ += u * v, svv_ += v * v;
+  sud_ += u * d, svd_ += v * d, sdd_ += d * d;
+}
+
+void PlaneFit::addRun(int x0, int x1, double step, double v, const float* d)
+{
+  double sum_d = 0.0, sum_xd = 0.0, sum_dd = 0.0;
+  for (int x = x0; x < x1; ++x) {
+    const double value = d[x - x0];
+    sum_d += value;
+    sum_xd += x * value;
+    sum_dd += value * value;
+  }
+  const double count = x1 - x0;
+  const auto squares = [](double m) { return m * (m + 1.0) * (2.0 * m + 1.0) / 6.0; };  // Σ_{x=0}^{m} x²
+  const double sum_x = 0.5 * (x0 + x1 - 1.0) * count;
+  const double sum_xx = squares(x1 - 1.0) - squares(x0 - 1.0);
+  n_ += static_cast<std::size_t>(x1 - x0);
+  su_ += step * sum_x, sv_ += v * count, sd_ += sum_d;
+  suu_ += step * step * sum_xx, suv_ += v * step * sum_x, svv_ += v * v * count;
+  sud_ += step * sum_xd, svd_ += v * sum_d, sdd_ += sum_dd;
+}
+
+bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
+{
+  if (n_ < 4)
+    return false;
+  const double n = static_cast<double>(n_);
+  const double mu = su_ / n, mv = sv_ / n, md = sd_ / n;
+  // Centred normal equations for (a', b'); c' follows from the means.
+  Eigen::Matrix2d m;
+  m << suu_ - n * mu * mu, suv_ - n * mu * mv, suv_ - n * mu * mv, svv_ - n * mv * mv;
+  const Eigen::Vector2d rhs(sud_ - n * mu * md, svd_ - n * mv * md);
+  const double det = m.determinant();
+  if (!(det > 1e-9 * std::max(1.0, m.trace() * m.trace())))
+    return false;
+  const Eigen::Matrix2d m_inv = m.inverse();
+  const Eigen::Vector2d ab = m_inv * rhs;
+  const double c = md - ab[0] * mu - ab[1] * mv;
+  plane = Plane(ab[0], ab[1], c);
+  const double rss = std::max(0.0, (sdd_ - n * md * md) - ab.dot(rhs));
+  rms_px = std::sqrt(rss / n);
+  const double sigma2 = rss / std::max(1.0, n - 3.0);
+  // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/n, and c' = D̄ - a'ū - b'v̄.
+  Eigen::Matrix3d centred = Eigen::Matrix3d::Zero();
+  centred.topLeftCorner<2, 2>() = sigma2 * m_inv;
+  centred(2, 2) = sigma2 / n;
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Identity();
+  jacobian(2, 0) = -mu;
+  jacobian(2, 1) = -mv;
+  covariance = jacobian * centred * jacobian.transpose();
+  return true;
+}
+
+bool PlaneFit::solve(Plane& plane) const
+{
+  Eigen::Matrix3d covariance;
+  double rms_px = 0.0;
+  return solve(plane, covariance, rms_px);
+}
+
+}  // namespace facade
