@@ -46,7 +46,10 @@ add_library(facade
   src/window_normal_estimation.cpp
   src/sac_model_normal_weighted_plane.cpp
   src/plane_candidates.cpp
+  src/graph_cut_mrf.cpp
   src/overlay.cpp
+  src/facade_labeler.cpp
+  src/facade_segmenter.cpp
   src/synthetic_scene.cpp
 )
 add_library(facade::facade ALIAS facade)
@@ -61,6 +64,8 @@ target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
   PRIVATE ${PCL_IO_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json)
+# Boost.Graph (the MRF's reference max-flow) is header-only; find_package(PCL) has found Boost already.
+target_link_libraries(facade PRIVATE Boost::headers)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)
 
 if(FACADE_BUILD_APPS)

@@ -5,7 +5,7 @@ add_library(facade_app_common STATIC app_common.cpp)
 target_link_libraries(facade_app_common PUBLIC facade Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(facade_app_common PRIVATE ${FACADE_WARNINGS})
 
-set(FACADE_APPS facade_planes facade_lift facade_stereo facade_synth)
+set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth)
 foreach(app IN LISTS FACADE_APPS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cpp)
     message(WARNING "apps/${app}.cpp missing: app not built")

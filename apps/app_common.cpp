@@ -97,9 +97,9 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   return disparity;
 }
 
-PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size& size,
-                              const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
-                              unsigned seed, const std::optional<StereoCalibration>& calibration)
+PlanesDocument planesHeader(const cv::Size& size, const DisparityEncoding& encoding, double depth_scale,
+                            const std::string& preset, unsigned seed,
+                            const std::optional<StereoCalibration>& calibration)
 {
   PlanesDocument document;
   document.width = size.width;
@@ -109,6 +109,14 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
   document.preset = preset;
   document.seed = seed;
   document.calibration = calibration;
+  return document;
+}
+
+PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size& size,
+                              const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
+                              unsigned seed, const std::optional<StereoCalibration>& calibration)
+{
+  PlanesDocument document = planesHeader(size, encoding, depth_scale, preset, seed, calibration);
   for (const auto& candidate : candidates.planes) {
     PlaneRecord record;
     record.id = candidate.id;

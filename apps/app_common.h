@@ -50,6 +50,11 @@ bool parse(int argc, char** argv, const boost::program_options::options_descript
 cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
                       std::vector<std::pair<std::string, double>>* timing);
 
+/// A planes.json document with its header fields set and no planes.
+PlanesDocument planesHeader(const cv::Size& size, const DisparityEncoding& encoding, double depth_scale,
+                            const std::string& preset, unsigned seed,
+                            const std::optional<StereoCalibration>& calibration);
+
 /// planes.json of candidate planes; "inliers" is each candidate's support (pixels), "pixels" is null.
 PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size& size,
                               const DisparityEncoding& encoding, double depth_scale, const std::string& preset,

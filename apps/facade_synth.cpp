@@ -96,7 +96,9 @@ int main(int argc, char** argv)
         ("mode", po::value<std::string>()->default_value("noisy"),
          "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")          //
         ("width", po::value<int>()->default_value(defaults.width), "frame width, px (f, cx scale with width/500)")  //
-        ("height", po::value<int>()->default_value(defaults.height), "frame height, px (cy scales with height/312)");
+        ("height", po::value<int>()->default_value(defaults.height), "frame height, px (cy scales with height/312)")  //
+        ("probability", "also write NAME_probability.png: a noisy P(building) from the true mask (a stand-in for "
+                        "the classifier, see noisyBuildingProbability), seeded by the frame's seed");
 
     po::variables_map vm;
     if (!facade::app::parse(argc, argv, options,
@@ -105,7 +107,7 @@ int main(int argc, char** argv)
                             "Renders N seeded synthetic urban stereo scenes (facades, ground, trees, cars, people,\n"
                             "sky) and writes them as a dataset folder: dataset.json and, per frame synth_<seed>, the\n"
                             "left and right images, 16-bit disparity (raw = 16 D, 0 = invalid), building mask, facade\n"
-                            "ids and the exact planes in NAME_truth.json.",
+                            "ids and the exact planes in NAME_truth.json; with --probability also a noisy P(building).",
                             vm))
       return facade::app::kOk;
 
@@ -139,6 +141,11 @@ int main(int argc, char** argv)
       facade::writePng(prefix + "_building.png", scene.building);
       facade::writePng(prefix + "_facades.png", scene.facade_ids);
       facade::writeTextFile(prefix + "_truth.json", truthJson(scene, seed, scene_options.mode).dump(2) + "\n");
+      if (vm.count("probability")) {
+        facade::ProbabilityNoise noise;
+        noise.seed = seed;
+        facade::writeProbabilityMap(prefix + "_probability.png", facade::noisyBuildingProbability(scene.building, noise));
+      }
       frames.push_back(name);
       std::fprintf(stderr, "facade_synth: frame %d/%d %s: %zu facades, %.1f %% invalid disparity\n", i + 1, count,
                    name.c_str(), scene.facades.size(), invalidPercent(scene.disparity));

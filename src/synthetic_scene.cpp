@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
@@ -1557,6 +1558,34 @@ SyntheticScene SyntheticSceneGenerator::generate() const
     out.disparity = simulateCamera(left, right, frame, opt, disparity_noise);
   }
   return out;
+}
+
+cv::Mat noisyBuildingProbability(const cv::Mat& building, const ProbabilityNoise& noise)
+{
+  if (building.empty() || building.type() != CV_8UC1)
+    throw InputError("noisyBuildingProbability: the building mask must be a non-empty CV_8UC1 image");
+  if (!(noise.contrast >= 0.0 && noise.smooth_sigma >= 0.0 && noise.smooth_scale_px > 0.0 && noise.pixel_sigma >= 0.0))
+    throw InputError("noisyBuildingProbability: contrast and sigmas must be >= 0, smooth_scale_px > 0");
+  std::mt19937 rng(noise.seed);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  cv::Mat smooth(building.size(), CV_32FC1);
+  for (auto it = smooth.begin<float>(); it != smooth.end<float>(); ++it)
+    *it = gauss(rng);
+  const double blur_px = noise.smooth_scale_px * building.cols / 500.0;
+  cv::GaussianBlur(smooth, smooth, cv::Size(), blur_px, blur_px, cv::BORDER_REFLECT);
+  // Blurring white noise shrinks its deviation; rescale the field to the asked one.
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(smooth, mean, deviation);
+  const double gain = deviation[0] > 0.0 ? noise.smooth_sigma / deviation[0] : 0.0;
+  cv::Mat probability(building.size(), CV_32FC1);
+  for (int v = 0; v < building.rows; ++v)
+    for (int u = 0; u < building.cols; ++u) {
+      const double sign = building.at<std::uint8_t>(v, u) != 0 ? 1.0 : -1.0;
+      const double p = 0.5 + sign * noise.contrast + gain * (smooth.at<float>(v, u) - mean[0]) +
+                       noise.pixel_sigma * gauss(rng);
+      probability.at<float>(v, u) = static_cast<float>(std::clamp(p, 0.0, 1.0));
+    }
+  return probability;
 }
 
 }  // namespace facade

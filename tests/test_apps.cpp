@@ -34,7 +34,7 @@ protected:
   {
     data_ = new TempDir();
     std::string output;
-    ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + data_->file("set") + " --count 1 --seed 7", &output), 0)
+    ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + data_->file("set") + " --count 1 --seed 7 --probability", &output), 0)
         << output;
   }
   static void TearDownTestSuite()
@@ -48,6 +48,10 @@ protected:
   {
     return runCommand(appPath("facade_planes") + " " + args + " --out " + out, output);
   }
+  int detect(const std::string& args, const std::string& out, std::string* output = nullptr)
+  {
+    return runCommand(appPath("facade_detect") + " " + args + " --out " + out, output);
+  }
 
   static TempDir* data_;
   TempDir work_;
@@ -57,7 +61,8 @@ TempDir* Apps::data_ = nullptr;
 TEST_F(Apps, SynthWritesTheDatasetFolder)
 {
   for (const char* file : {"dataset.json", "synth_0007_image.png", "synth_0007_right.png", "synth_0007_disparity.png",
-                           "synth_0007_building.png", "synth_0007_facades.png", "synth_0007_truth.json"})
+                           "synth_0007_building.png", "synth_0007_facades.png", "synth_0007_truth.json",
+                           "synth_0007_probability.png"})
     EXPECT_TRUE(fs::exists(data_->path() / "set" / file)) << file;
   EXPECT_NE(slurp(data_->path() / "set" / "dataset.json").find("\"facade-dataset/1\""), std::string::npos);
   std::string output;
@@ -147,6 +152,64 @@ TEST_F(Apps, AllInvalidDisparityGivesAValidEmptyResult)
   std::string output;
   ASSERT_EQ(planes("--disparity " + invalid, work_.file("e"), &output), 0) << output;
   EXPECT_TRUE(facade::readPlanesJson(work_.file("e/planes.json")).planes.empty());
+}
+
+TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
+{
+  const std::string args = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                           frame("probability") + " --calib " + kCalib;
+  std::string output;
+  ASSERT_EQ(detect(args, work_.file("a"), &output), 0) << output;
+  for (const char* file : {"building.png", "facades.png", "probability.png", "planes.json", "timing.json",
+                           "overlay.png", "cloud.pcd", "cloud_metric.pcd"})
+    EXPECT_TRUE(fs::exists(work_.path() / "a" / file)) << file;
+  const auto document = facade::readPlanesJson(work_.file("a/planes.json"));
+  ASSERT_FALSE(document.planes.empty());
+  const cv::Mat facades = facade::readLabelMap(work_.file("a/facades.png"));
+  for (const auto& plane : document.planes) {
+    ASSERT_TRUE(plane.pixels.has_value());
+    EXPECT_EQ(*plane.pixels, cv::countNonZero(facades == plane.id)) << "facade " << plane.id;
+    EXPECT_TRUE(plane.metric.has_value());
+  }
+  const cv::Mat building = facade::readMask(work_.file("a/building.png"));
+  EXPECT_EQ(cv::countNonZero((facades > 0) & (building == 0)), 0);  // default: planes only on the building
+  EXPECT_EQ(cv::imread(work_.file("a/overlay.png"), cv::IMREAD_UNCHANGED).channels(), 3);
+  ASSERT_EQ(detect(args, work_.file("b")), 0);
+  EXPECT_EQ(slurp(work_.path() / "a" / "planes.json"), slurp(work_.path() / "b" / "planes.json"));
+  EXPECT_EQ(slurp(work_.path() / "a" / "facades.png"), slurp(work_.path() / "b" / "facades.png"));
+  // The paper preset from the stereo pair, uncalibrated.
+  ASSERT_EQ(detect("--image " + frame("image") + " --right " + frame("right") + " --probability " +
+                       frame("probability") + " --preset paper",
+                   work_.file("p"), &output),
+            0)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "p" / "cloud_metric.pcd"));
+  EXPECT_EQ(facade::readPlanesJson(work_.file("p/planes.json")).preset, "paper");
+}
+
+TEST_F(Apps, DetectRefusesBadProbabilityMaps)
+{
+  const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity");
+  std::string output;
+  EXPECT_EQ(detect(base, work_.file("o"), &output), 1) << output;  // neither --probability nor --model
+  EXPECT_EQ(detect(base + " --model m.yml --probability " + frame("probability"), work_.file("o"), &output), 1);
+  EXPECT_EQ(detect(base + " --model m.yml", work_.file("o"), &output), 1);
+  EXPECT_NE(output.find("--probability"), std::string::npos) << output;
+  const std::string small = work_.file("small.png");
+  cv::imwrite(small, cv::Mat(100, 100, CV_8UC1, cv::Scalar(200)));
+  const std::string colour = work_.file("colour.png");
+  cv::imwrite(colour, cv::Mat(312, 500, CV_8UC3, cv::Scalar(10, 20, 30)));
+  for (const auto& bad : {small, colour, work_.file("missing.png")}) {
+    EXPECT_EQ(detect(base + " --probability " + bad, work_.file("o"), &output), 2) << bad << "\n" << output;
+    EXPECT_NE(output.find(fs::path(bad).filename().string()), std::string::npos) << output;
+  }
+  EXPECT_FALSE(fs::exists(work_.path() / "o" / "planes.json"));
+  // All background: a valid result with no facades.
+  const std::string zero = work_.file("zero.png");
+  cv::imwrite(zero, cv::Mat(312, 500, CV_8UC1, cv::Scalar(0)));
+  ASSERT_EQ(detect(base + " --probability " + zero, work_.file("z"), &output), 0) << output;
+  EXPECT_TRUE(facade::readPlanesJson(work_.file("z/planes.json")).planes.empty());
+  EXPECT_EQ(cv::countNonZero(facade::readLabelMap(work_.file("z/facades.png"))), 0);
 }
 
 TEST_F(Apps, StereoAndLiftRoundTrip)

@@ -123,4 +123,19 @@ private:
   Options options_;
 };
 
+/// \brief How noisyBuildingProbability() corrupts a true building mask.
+struct ProbabilityNoise
+{
+  double contrast = 0.2;         ///< p = 0.5 ± contrast before noise: + on building, - elsewhere
+  double smooth_sigma = 0.15;    ///< standard deviation of a smooth noise field (errors a region-level model makes)
+  double smooth_scale_px = 8.0;  ///< its correlation length (Gaussian blur σ) in pixels at 500 px width
+  double pixel_sigma = 0.25;     ///< standard deviation of independent per-pixel noise
+  unsigned seed = 1;
+};
+
+/// \brief A stand-in for a classifier's P(building) with known errors, for tests and the sample frame until a
+/// trained classifier exists: p = clamp(0.5 ± contrast + smooth + pixel noise, 0, 1) from the true mask (CV_8UC1,
+/// non-zero = building). Returns CV_32FC1. Deterministic for a seed; the correlation length scales with the width.
+cv::Mat noisyBuildingProbability(const cv::Mat& building, const ProbabilityNoise& noise = {});
+
 }  // namespace facade

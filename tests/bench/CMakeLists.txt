@@ -15,6 +15,11 @@ endfunction()
 # PCL's organised and SAC pipelines are the baselines: their libraries are linked here only.
 facade_add_benchmark(bench_candidates
   LIBS ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_SEARCH_LIBRARIES} opencv_core)
+# The MRF's two max-flow backends on grid energies like the app's.
+facade_add_benchmark(bench_mrf LIBS opencv_core)
+
+# The MRF stages and the whole segmenter, per preset and max-flow implementation.
+facade_add_benchmark(bench_segmentation LIBS opencv_core)
 
 # kitti_report: candidate planes of the KITTI 2015 frames against their ground truth (docs/kitti.md).
 add_executable(kitti_report kitti_report.cpp)
@@ -22,8 +27,8 @@ target_link_libraries(kitti_report PRIVATE facade)
 target_compile_options(kitti_report PRIVATE ${FACADE_WARNINGS})
 set_target_properties(kitti_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
-# Accuracy and experiment tools behind docs/plane_candidates.md and docs/normal_weight.md.
-foreach(tool candidates_accuracy normal_weight_sweep)
+# Accuracy and experiment tools behind docs/plane_candidates.md, docs/normal_weight.md and docs/facade_labeling.md.
+foreach(tool candidates_accuracy normal_weight_sweep detection_accuracy)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE facade)
   target_compile_options(${tool} PRIVATE ${FACADE_WARNINGS})
@@ -32,4 +37,5 @@ endforeach()
 target_sources(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/corner_sweep.cpp)
 target_include_directories(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(candidates_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(detection_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(kitti_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -35,6 +35,8 @@
 #include "facade/valid_point_sampler.h"
 #include "facade/window_normal_estimation.h"
 
+#include "bench_sizes.h"
+
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
@@ -54,14 +56,7 @@ constexpr double kFoundWithinDeg = 2.0;
 constexpr int kMinScoredFacades = 2;
 constexpr double kMinScoredSeparationDeg = 20.0;
 
-struct FrameSize
-{
-  int width;
-  int height;
-  const char* name;
-};
-// 1×, 2× and 4× the pixels of the paper's frame: the sides scale by 1, √2 and 2; the generator scales f, cx, cy.
-constexpr std::array<FrameSize, 3> kSizes{{{500, 312, "500x312"}, {707, 441, "707x441"}, {1000, 624, "1000x624"}}};
+using facade::bench::kSizes;
 
 // ---- PCL baselines (metric cloud, metres); the reasons for each value are in docs/benchmarks.md ----
 // IntegralImageNormalEstimation, COVARIANCE_MATRIX.

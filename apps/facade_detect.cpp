@@ -1,0 +1,128 @@
+// facade_detect: the main job. One frame (image + disparity, or a rectified pair) and P(building) → building mask,
+// facade segmentation and the plane of each facade (§4), with every output of DESIGN.md.
+
+#include <chrono>
+#include <iostream>
+
+#include "app_common.h"
+#include <opencv2/core.hpp>
+#include "facade/errors.h"
+#include "facade/facade_segmenter.h"
+#include "facade/io.h"
+#include "facade/overlay.h"
+#include "facade/uvd_cloud.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "facade_detect: building mask, facade segmentation and facade planes of a stereo frame (§4).\n"
+    "usage: facade_detect --image I.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
+    "                     [--calib f,B,cx,cy] (--probability P.png | --model M) [--preset paper|default]\n"
+    "                     [--seed N] --out DIR\n"
+    "writes DIR/building.png (255 = building), facades.png (16-bit, k = facade k), probability.png, planes.json,\n"
+    "timing.json, overlay.png (facades coloured over the image), cloud.pcd (u, v, -D labelled by facade) and, with\n"
+    "--calib, cloud_metric.pcd. P.png: 8-bit (p = v/255) or 16-bit (p = v/65535) P(building).";
+
+facade::PlanesDocument planesDocument(const facade::FacadeSegmentation& result, const cv::Size& size,
+                                      const facade::DisparityEncoding& encoding, double depth_scale,
+                                      const std::string& preset, unsigned seed,
+                                      const std::optional<facade::StereoCalibration>& calibration)
+{
+  facade::PlanesDocument document =
+      facade::app::planesHeader(size, encoding, depth_scale, preset, seed, calibration);
+  for (const auto& facade : result.planes) {
+    facade::PlaneRecord record;
+    record.id = facade.id;
+    record.plane = facade.plane;
+    record.inliers = static_cast<int>(facade.inliers);
+    record.pixels = static_cast<int>(facade.indices.indices.size());
+    record.metric = facade.metric;
+    if (facade.covariance.allFinite())
+      record.covariance = facade.covariance;
+    document.planes.push_back(record);
+  }
+  return document;
+}
+
+int run(int argc, char** argv)
+{
+  po::options_description options("options");
+  options.add_options()                                                                                //
+      ("help,h", "print this help")                                                                    //
+      ("image", po::value<std::string>()->required(), "left image (gray or colour)")                   //
+      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                   //
+      ("right", po::value<std::string>(), "right image, rectified with the left: disparity by SGBM")  //
+      ("probability", po::value<std::string>(), "P(building) map, 8- or 16-bit PNG, the image's size")  //
+      ("model", po::value<std::string>(), "BMA+D classifier model (not available yet: use --probability)")  //
+      ("preset", po::value<std::string>()->default_value("default"), "paper | default")                    //
+      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")              //
+      ("out", po::value<std::string>()->required(), "output folder");
+  facade::app::addDisparityEncodingOptions(options);
+  facade::app::addCalibrationOption(options);
+  po::variables_map vm;
+  if (!facade::app::parse(argc, argv, options, kUsage, vm))
+    return facade::app::kOk;
+
+  if (vm.count("probability") == vm.count("model"))
+    throw facade::app::UsageError("give exactly one of --probability and --model");
+  if (vm.count("model"))
+    throw facade::app::UsageError(
+        "--model: the BMA+D classifier is not part of this build yet; give a P(building) map with --probability");
+  const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
+  const auto calibration = facade::app::calibration(vm);
+  const std::string preset = vm["preset"].as<std::string>();
+  const unsigned seed = vm["seed"].as<unsigned>();
+  facade::FacadeSegmenter::Options segmenter_options;
+  try {
+    segmenter_options = facade::FacadeSegmenter::Options::preset(preset, encoding.disparity_scale);
+  } catch (const facade::InputError& e) {
+    throw facade::app::UsageError(std::string("--preset: ") + e.what());
+  }
+  segmenter_options.candidates.seed = seed;
+
+  std::vector<std::pair<std::string, double>> timing;
+  const std::string image_path = vm["image"].as<std::string>();
+  const cv::Mat image = facade::readGrayImage(image_path);
+  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing);
+  const std::string probability_path = vm["probability"].as<std::string>();
+  const cv::Mat probability = facade::readProbabilityMap(probability_path);
+  facade::requireSize(probability, disparity.size(), probability_path, "the disparity map");
+  const std::string out = vm["out"].as<std::string>();
+  facade::app::makeOutputDir(out);
+
+  const auto start = std::chrono::steady_clock::now();
+  const facade::FacadeSegmentation result =
+      facade::FacadeSegmenter(segmenter_options).segment(disparity, probability, calibration);
+  timing.insert(timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // all but "total"
+
+  const double depth_scale = segmenter_options.candidates.depth_scale;
+  facade::writePng(out + "/building.png", result.building);
+  facade::writePng(out + "/facades.png", result.facades);
+  facade::writeProbabilityMap(out + "/probability.png", probability);
+  facade::writePlanesJson(out + "/planes.json", planesDocument(result, disparity.size(), encoding, depth_scale,
+                                                               preset, seed, calibration));
+  facade::writePng(out + "/overlay.png", facade::renderLabelOverlay(image, result.facades));
+  facade::writePcd(out + "/cloud.pcd",
+                   facade::labelledCloud(facade::uvdCloudFromDisparity(disparity, depth_scale), result.facades));
+  if (calibration)
+    facade::writePcd(out + "/cloud_metric.pcd", facade::labelledCloud(
+                                                    facade::metricCloudFromDisparity(disparity, *calibration),
+                                                    result.facades));
+  timing.emplace_back("total", facade::app::msSince(start));
+  facade::writeTimingJson(out + "/timing.json", timing);
+
+  int building_px = cv::countNonZero(result.building);
+  std::cerr << "facade_detect: " << result.planes.size() << " facade(s) from " << result.candidates.planes.size()
+            << " candidate plane(s), " << building_px << " building pixels → " << out << "/overlay.png, " << out
+            << "/planes.json\n";
+  return facade::app::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  return facade::app::run("facade_detect", [&] { return run(argc, argv); });
+}

@@ -1,0 +1,102 @@
+#pragma once
+/// \file facade_labeler.h
+/// \brief The paper's two-layer MRF (§4.3-4.4): the mid-level Ising energy of Eq. 18 (building or not) and the
+/// high-level energy of Eqs. 19-20 (which candidate plane, or none), solved in that order with GraphCutMrf.
+
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "facade/graph_cut_mrf.h"
+#include "facade/plane.h"
+
+namespace facade {
+
+/// \brief The mid-level result: the building mask and how the cut went.
+struct BuildingLabels
+{
+  cv::Mat mask;  ///< CV_8UC1, 255 = building (x_s = 1, b_s = 1), 0 = background
+  double energy = 0.0;  ///< E of Eq. 18 for the mask, Ising constant included (-γ_m per edge)
+  GraphCutMrf::Summary summary;
+  double ms = 0.0;
+};
+
+/// \brief The high-level result: a plane label per pixel, and the planes the labels refer to.
+struct FacadeLabels
+{
+  cv::Mat labels;             ///< CV_16UC1, 0 = no plane, k = planes[k - 1]
+  std::vector<Plane> planes;  ///< the candidate planes (refitted to their labelled pixels when Options ask)
+  std::vector<int> pixels;    ///< pixels labelled k, at index k - 1
+  double energy = 0.0;        ///< E of Eq. 20 for the final labels and planes (δ(y_s ≠ y_t) as Potts)
+  GraphCutMrf::Summary summary;  ///< of the last labelling
+  int labellings = 0;            ///< high-level solves
+  double ms = 0.0;
+};
+
+/// \brief Mid- and high-level labelling of one frame.
+///
+/// Mid level (Eq. 18): E = Σ_s [(1 - b_s) p(s) + b_s (1 - p(s))] - γ_m Σ_{s~t} x_s x_t, one exact min cut (the
+/// Ising term is a Potts weight 2γ_m per cut edge plus a constant).
+///
+/// High level (Eqs. 19-20): labels 0..m, E_p(s) = |a'_p u + b'_p v + c'_p - D(s)| / D_max, E_0(s) = b_s, data cost
+/// exp(χ_D E), i.e. the constant exp(0) = 1 for every label where the disparity is invalid, and γ_h per neighbour
+/// pair with y_s ≠ y_t (the standard Potts reading of Eq. 20). Alpha-expansion.
+///
+/// \code
+/// facade::FacadeLabeler labeler(facade::FacadeLabeler::Options::defaults());
+/// const facade::BuildingLabels building = labeler.labelBuilding(probability);  // CV_32F in [0, 1]
+/// const facade::FacadeLabels facades = labeler.labelFacades(disparity_px, building.mask, candidate_planes);
+/// \endcode
+class FacadeLabeler
+{
+public:
+  struct Options
+  {
+    double gamma_mid = 10.0;  ///< γ_m of Eq. 18 (paper: 10)
+    double gamma_high = 1.0;  ///< γ_h of Eq. 20 (paper: 1)
+    /// D_max of Eq. 19 is this quantile of the frame's valid disparities: 1 = the maximum (paper).
+    double max_disparity_quantile = 1.0;
+    /// Background pixels (b_s = 0) take label 0: §4.3's "only building pixels are assigned planes". The paper's
+    /// Eq. 20 lets them take a plane for the price exp(E_p) - exp(0).
+    bool planes_on_building_only = false;
+    /// Label, then refit each plane by least squares to its labelled pixels with valid disparity within
+    /// refit_inlier_px of it; repeat with the refitted planes, up to this many label-and-refit rounds (fewer once
+    /// the planes stop moving). The planes returned are then fitted to the labels returned. 0: one labelling with
+    /// the candidates as given (paper).
+    int refit_iterations = 0;
+    double refit_inlier_px = 0.5;
+    /// h of every plane label (GraphCutMrf label cost): a plane must explain enough pixels to be worth keeping.
+    double plane_label_cost = 0.0;
+    int max_cycles = 100;  ///< alpha-expansion cycles per labelling
+    GraphCutMrf::MaxFlow max_flow = GraphCutMrf::MaxFlow::Grid;
+
+    /// \brief Throws facade::InputError naming the first bad field.
+    void validate() const;
+
+    /// \brief Eqs. 18-20 literally: γ_m = 10, γ_h = 1, D_max = the frame's maximum, planes unrefitted.
+    static Options paper();
+    /// \brief This project's measured settings (docs/facade_labeling.md lists each difference from paper()).
+    static Options defaults();
+  };
+
+  FacadeLabeler() = default;
+  explicit FacadeLabeler(const Options& options) : options_(options) {}
+
+  const Options& options() const { return options_; }
+  void setOptions(const Options& options) { options_ = options; }
+
+  /// \brief The mid-level mask from P(building), CV_32FC1 in [0, 1] (facade::InputError otherwise: wrong type,
+  /// channels, NaN or values outside [0, 1]).
+  BuildingLabels labelBuilding(const cv::Mat& probability) const;
+
+  /// \brief The high-level labels from a CV_32F disparity map (pixels, NaN invalid), the building mask
+  /// (CV_8UC1, non-zero = building, same size) and the candidate planes. No planes, no building pixels or no valid
+  /// disparity give a valid result (labels where the energy puts them; all 0 without planes).
+  FacadeLabels labelFacades(const cv::Mat& disparity_px, const cv::Mat& building_mask,
+                            const std::vector<Plane>& planes) const;
+
+private:
+  Options options_;
+};
+
+}  // namespace facade

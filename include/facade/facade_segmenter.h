@@ -1,0 +1,91 @@
+#pragma once
+/// \file facade_segmenter.h
+/// \brief The whole chain of DESIGN.md's data flow for one frame: candidate planes (§4.2), the mid-level building
+/// mask and the high-level facade labels (§4.3-4.4), and each facade's plane in every form.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "facade/calibration.h"
+#include "facade/facade_labeler.h"
+#include "facade/plane.h"
+#include "facade/plane_candidates.h"
+
+namespace facade {
+
+/// \brief One segmented facade: the pixels labelled with one plane, and that plane.
+struct SegmentedFacade
+{
+  int id = 0;            ///< 1..n, the value in FacadeSegmentation::facades
+  int candidate_id = 0;  ///< the PlaneCandidate it started from
+  Plane plane;           ///< D = a'u + b'v + c' (pixels)
+  Eigen::Vector3d normal_uvd;         ///< unit normal in (u, v, -depth_scale·D), n_d > 0
+  std::optional<MetricPlane> metric;  ///< when calibrated
+  Eigen::Matrix3d covariance;  ///< of (a', b', c'), least squares on `inliers` (NaN: too few)
+  double residual_rms_px = 0.0;  ///< RMS disparity residual of that fit (NaN: too few)
+  pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ] as PCL stores the (u, v, -D) plane
+  pcl::PointIndices indices;            ///< labelled pixels, lattice indices v·W + u, sorted
+  std::size_t inliers = 0;  ///< labelled pixels with valid disparity within the labeler's refit band of the plane
+};
+
+/// \brief Everything FacadeSegmenter::segment() produced and measured.
+struct FacadeSegmentation
+{
+  cv::Mat building;     ///< CV_8UC1, 255 = building (the mid-level labels)
+  cv::Mat facades;      ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
+  std::vector<SegmentedFacade> planes;
+  PlaneCandidates candidates;  ///< the candidate planes the labels chose from
+  double mid_energy = 0.0, high_energy = 0.0;  ///< Eq. 18 and Eq. 20 of the final labels
+  std::vector<std::pair<std::string, double>> timing_ms;  ///< per stage, in order, then "total"
+};
+
+/// \brief Candidate planes, building mask and facade segmentation of one frame, from its disparity and P(building).
+///
+/// \code
+/// facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
+/// facade::FacadeSegmentation result = segmenter.segment(disparity_px, probability, calibration);
+/// for (const auto& f : result.planes) std::cout << f.id << ": " << f.indices.indices.size() << " px\n";
+/// \endcode
+class FacadeSegmenter
+{
+public:
+  struct Options
+  {
+    PlaneCandidateExtractor::Options candidates;
+    FacadeLabeler::Options labeler;
+    std::size_t min_facade_px = 0;  ///< facades with fewer labelled pixels become label 0
+
+    /// \brief Throws facade::InputError naming the first bad field.
+    void validate() const;
+    /// \brief PlaneCandidateExtractor::Options::paper and FacadeLabeler::Options::paper.
+    static Options paper(double disparity_scale);
+    /// \brief PlaneCandidateExtractor::Options::defaults and FacadeLabeler::Options::defaults.
+    static Options defaults(double disparity_scale);
+    /// \brief "paper" or "default"; anything else throws facade::InputError.
+    static Options preset(const std::string& name, double disparity_scale);
+  };
+
+  FacadeSegmenter() = default;
+  explicit FacadeSegmenter(const Options& options) : options_(options) {}
+
+  const Options& options() const { return options_; }
+  void setOptions(const Options& options) { options_ = options; }
+
+  /// \brief The whole chain on a CV_32F disparity map (pixels, NaN invalid) and a CV_32F P(building) in [0, 1] of
+  /// the same size. Throws facade::InputError for a wrong type or size; an all-invalid disparity, an all-background
+  /// probability or a frame without candidate planes gives a valid result with no facades.
+  FacadeSegmentation segment(const cv::Mat& disparity_px, const cv::Mat& probability,
+                             const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+
+private:
+  Options options_;
+};
+
+}  // namespace facade

@@ -1,0 +1,338 @@
+#include "facade/facade_labeler.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "facade/errors.h"
+#include "facade/plane_fit.h"
+
+namespace facade {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// E_p of Eq. 19 is capped here before the exponential. Any E_p >= 1 already costs more than label 0 on a building
+// pixel (exp(b_s) = e) and on a background pixel (exp(0) = 1), so the cap changes no choice the data term makes; it
+// keeps exp() finite for planes extrapolated far from where they were found, and the quantised costs fine.
+constexpr double kMaxPlaneEnergy = 4.0;
+// A refitted plane that moved less than this (pixels of disparity, anywhere in the frame) is the same plane.
+constexpr double kRefitStillPx = 1e-3;
+
+double msSince(Clock::time_point start)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+bool validDisparity(float d)
+{
+  return std::isfinite(d) && d > 0.0f;
+}
+
+/// The quantile q of the valid disparities (q = 1: the maximum); 1 when there are none.
+double disparityQuantile(const cv::Mat& disparity, double q)
+{
+  std::vector<float> valid;
+  valid.reserve(disparity.total());
+  for (int v = 0; v < disparity.rows; ++v) {
+    const float* row = disparity.ptr<float>(v);
+    for (int u = 0; u < disparity.cols; ++u)
+      if (validDisparity(row[u]))
+        valid.push_back(row[u]);
+  }
+  if (valid.empty())
+    return 1.0;
+  const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(valid.size()))) - (q > 0.0 ? 1 : 0);
+  const auto nth = valid.begin() + static_cast<std::ptrdiff_t>(std::min(k, valid.size() - 1));
+  std::nth_element(valid.begin(), nth, valid.end());
+  return std::max(static_cast<double>(*nth), 1e-6);
+}
+
+/// exp(e) for e in [0, kMaxPlaneEnergy], tabulated with linear interpolation (relative error below 1e-8): the
+/// high-level data costs need one per pixel and label, millions per frame, and the library exp() would be most of
+/// the stage's time.
+class ExpTable
+{
+public:
+  ExpTable() : values_(kEntries + 2)
+  {
+    for (std::size_t i = 0; i < values_.size(); ++i)
+      values_[i] = std::exp(static_cast<double>(i) * kStep);
+  }
+
+  double operator()(double e) const
+  {
+    const double x = std::clamp(e, 0.0, kMaxPlaneEnergy) / kStep;
+    const auto i = static_cast<std::size_t>(x);
+    const double t = x - static_cast<double>(i);
+    return values_[i] + t * (values_[i + 1] - values_[i]);
+  }
+
+private:
+  static constexpr std::size_t kEntries = 1 << 14;
+  static constexpr double kStep = kMaxPlaneEnergy / kEntries;
+  std::vector<double> values_;
+};
+
+/// The high-level energy of one frame: data costs of Eqs. 19-20 and the Potts weight, for any labelling.
+class HighLevelEnergy
+{
+public:
+  HighLevelEnergy(const cv::Mat& disparity, const cv::Mat& building, double max_disparity, double gamma)
+      : disparity_(disparity), building_(building), inverse_max_(1.0 / max_disparity), gamma_(gamma)
+  {
+  }
+
+  /// exp(χ_D E_0(s)) = exp(b_s) where the disparity is valid, 1 where not.
+  double noPlaneCost(int u, int v) const
+  {
+    if (!validDisparity(disparity_.at<float>(v, u)))
+      return 1.0;
+    return building_.at<std::uint8_t>(v, u) != 0 ? kE : 1.0;
+  }
+
+  /// exp(χ_D E_p(s)) = exp(|a'u + b'v + c' - D| / D_max) where the disparity is valid, 1 where not.
+  double planeCost(int u, int v, const Plane& plane) const
+  {
+    const float d = disparity_.at<float>(v, u);
+    if (!validDisparity(d))
+      return 1.0;
+    return exp_(std::abs(plane.disparityAt(u, v) - d) * inverse_max_);
+  }
+
+  double cost(int u, int v, int label, const std::vector<Plane>& planes) const
+  {
+    return label == 0 ? noPlaneCost(u, v) : planeCost(u, v, planes[static_cast<std::size_t>(label - 1)]);
+  }
+
+  double energy(const cv::Mat& labels, const std::vector<Plane>& planes) const
+  {
+    double total = 0.0;
+    for (int v = 0; v < labels.rows; ++v)
+      for (int u = 0; u < labels.cols; ++u) {
+        const int l = labels.at<std::uint16_t>(v, u);
+        total += cost(u, v, l, planes);
+        if (u + 1 < labels.cols && labels.at<std::uint16_t>(v, u + 1) != l)
+          total += gamma_;
+        if (v + 1 < labels.rows && labels.at<std::uint16_t>(v + 1, u) != l)
+          total += gamma_;
+      }
+    return total;
+  }
+
+private:
+  static constexpr double kE = 2.718281828459045;
+  const cv::Mat& disparity_;
+  const cv::Mat& building_;
+  double inverse_max_, gamma_;
+  ExpTable exp_;
+};
+
+}  // namespace
+
+void FacadeLabeler::Options::validate() const
+{
+  const auto fail = [](const std::string& what) { throw InputError("FacadeLabeler options: " + what); };
+  if (!(gamma_mid >= 0.0) || !std::isfinite(gamma_mid))
+    fail("gamma_mid must be finite and >= 0");
+  if (!(gamma_high >= 0.0) || !std::isfinite(gamma_high))
+    fail("gamma_high must be finite and >= 0");
+  if (!(max_disparity_quantile > 0.0 && max_disparity_quantile <= 1.0))
+    fail("max_disparity_quantile must be in (0, 1]");
+  if (refit_iterations < 0)
+    fail("refit_iterations must be >= 0");
+  if (!(refit_inlier_px > 0.0) || !std::isfinite(refit_inlier_px))
+    fail("refit_inlier_px must be finite and > 0");
+  if (!(plane_label_cost >= 0.0) || !std::isfinite(plane_label_cost))
+    fail("plane_label_cost must be finite and >= 0");
+  if (max_cycles < 1)
+    fail("max_cycles must be >= 1");
+}
+
+FacadeLabeler::Options FacadeLabeler::Options::paper()
+{
+  return Options();
+}
+
+FacadeLabeler::Options FacadeLabeler::Options::defaults()
+{
+  Options options;
+  // Each difference from paper() is measured in docs/facade_labeling.md.
+  options.gamma_mid = 1.0;
+  options.gamma_high = 0.05;
+  options.max_disparity_quantile = 0.99;
+  options.planes_on_building_only = true;
+  options.refit_iterations = 2;
+  options.refit_inlier_px = 0.5;
+  options.plane_label_cost = 0.0;
+  return options;
+}
+
+BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
+{
+  options_.validate();
+  if (probability.empty() || probability.type() != CV_32FC1)
+    throw InputError("FacadeLabeler: the probability map must be a non-empty 1-channel CV_32F image");
+  for (int v = 0; v < probability.rows; ++v) {
+    const float* row = probability.ptr<float>(v);
+    for (int u = 0; u < probability.cols; ++u)
+      if (!(row[u] >= 0.0f && row[u] <= 1.0f))
+        throw InputError("FacadeLabeler: probability at (" + std::to_string(u) + ", " + std::to_string(v) +
+                         ") is " + std::to_string(row[u]) + ", outside [0, 1]");
+  }
+  const auto start = Clock::now();
+  const int width = probability.cols, height = probability.rows;
+  GraphCutMrf mrf(width, height, 2);
+  mrf.setMaxFlow(options_.max_flow);
+  std::vector<double> costs(static_cast<std::size_t>(width) * height * 2);
+  for (int v = 0; v < height; ++v) {
+    const float* row = probability.ptr<float>(v);
+    for (int u = 0; u < width; ++u) {
+      const std::size_t s = static_cast<std::size_t>(v) * width + u;
+      costs[2 * s] = row[u];             // x_s = -1 (b_s = 0): penalty p(s)
+      costs[2 * s + 1] = 1.0 - row[u];   // x_s = +1 (b_s = 1): penalty 1 - p(s)
+    }
+  }
+  mrf.setDataCosts(costs);
+  // -γ_m x_s x_t is -γ_m on an uncut edge and +γ_m on a cut one: a Potts weight of 2γ_m and a constant.
+  mrf.setSmoothness(2.0 * options_.gamma_mid);
+  BuildingLabels result;
+  result.summary = mrf.solve(options_.max_cycles);
+  const double edges = static_cast<double>(width - 1) * height + static_cast<double>(width) * (height - 1);
+  result.energy = result.summary.energy - options_.gamma_mid * edges;
+  result.mask = cv::Mat(height, width, CV_8UC1);
+  const std::vector<int>& labels = mrf.labels();
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      result.mask.at<std::uint8_t>(v, u) = labels[static_cast<std::size_t>(v) * width + u] == 1 ? 255 : 0;
+  result.ms = msSince(start);
+  return result;
+}
+
+FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::Mat& building_mask,
+                                         const std::vector<Plane>& planes) const
+{
+  options_.validate();
+  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
+    throw InputError("FacadeLabeler: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
+  if (building_mask.type() != CV_8UC1 || building_mask.size() != disparity_px.size())
+    throw InputError("FacadeLabeler: the building mask must be CV_8UC1 of the disparity map's size " +
+                     std::to_string(disparity_px.cols) + "x" + std::to_string(disparity_px.rows));
+  for (const Plane& plane : planes)
+    if (!plane.coefficients().allFinite())
+      throw InputError("FacadeLabeler: a candidate plane has non-finite coefficients");
+  if (planes.size() >= 65535)
+    throw InputError("FacadeLabeler: at most 65534 candidate planes (16-bit labels)");
+
+  const auto start = Clock::now();
+  const int width = disparity_px.cols, height = disparity_px.rows;
+  const std::size_t sites = static_cast<std::size_t>(width) * height;
+  const int labels = static_cast<int>(planes.size()) + 1;
+  const double max_disparity = disparityQuantile(disparity_px, options_.max_disparity_quantile);
+  const HighLevelEnergy energy(disparity_px, building_mask, max_disparity, options_.gamma_high);
+
+  FacadeLabels result;
+  result.planes = planes;
+  result.labels = cv::Mat(height, width, CV_16UC1, cv::Scalar(0));
+  result.pixels.assign(planes.size(), 0);
+  if (planes.empty()) {
+    result.energy = energy.energy(result.labels, result.planes);
+    result.ms = msSince(start);
+    return result;
+  }
+
+  // Under planes_on_building_only the background is fixed at label 0 and left out of the MRF; the Potts term of a
+  // building pixel with a background neighbour becomes a unary cost γ_h on every plane label, so the energy
+  // minimised is still the whole frame's.
+  const bool fixed_background = options_.planes_on_building_only;
+  std::vector<std::uint8_t> active;
+  if (fixed_background) {
+    active.resize(sites);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u)
+        active[static_cast<std::size_t>(v) * width + u] = building_mask.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
+  }
+  const auto isActive = [&](int u, int v) {
+    return !fixed_background || active[static_cast<std::size_t>(v) * width + u] != 0;
+  };
+
+  std::vector<int> previous;
+  std::vector<double> costs(sites * static_cast<std::size_t>(labels), 0.0);
+  for (int labelling = 0;; ++labelling) {
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const std::size_t s = static_cast<std::size_t>(v) * width + u;
+        if (!isActive(u, v))
+          continue;
+        int background_neighbours = 0;
+        if (fixed_background) {
+          background_neighbours += u > 0 && !isActive(u - 1, v);
+          background_neighbours += u + 1 < width && !isActive(u + 1, v);
+          background_neighbours += v > 0 && !isActive(u, v - 1);
+          background_neighbours += v + 1 < height && !isActive(u, v + 1);
+        }
+        double* site = costs.data() + s * labels;
+        site[0] = energy.noPlaneCost(u, v);
+        for (int l = 1; l < labels; ++l)
+          site[l] = energy.planeCost(u, v, result.planes[static_cast<std::size_t>(l - 1)]) +
+                    options_.gamma_high * background_neighbours;
+      }
+    GraphCutMrf mrf(width, height, labels);
+    mrf.setMaxFlow(options_.max_flow);
+    if (fixed_background)
+      mrf.setActiveMask(active);
+    mrf.setDataCosts(costs);
+    mrf.setSmoothness(options_.gamma_high);
+    for (int l = 1; l < labels; ++l)
+      mrf.setLabelCost(l, options_.plane_label_cost);
+    if (!previous.empty())
+      mrf.setInitialLabels(previous);
+    result.summary = mrf.solve(options_.max_cycles);
+    ++result.labellings;
+    previous = mrf.labels();
+    for (std::size_t s = 0; s < sites; ++s)
+      result.labels.at<std::uint16_t>(static_cast<int>(s / width), static_cast<int>(s % width)) =
+          static_cast<std::uint16_t>(std::max(previous[s], 0));
+    if (options_.refit_iterations == 0)
+      break;
+
+    // Refit each plane to its labelled pixels that lie within refit_inlier_px of it: the labels say which facade a
+    // pixel belongs to, the band keeps out what smoothing attached to it (an awning, a window recess). The last
+    // refit is not followed by a labelling: the planes returned are those of the labels returned.
+    std::vector<PlaneFit> fits(planes.size());
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int l = result.labels.at<std::uint16_t>(v, u);
+        const float d = disparity_px.at<float>(v, u);
+        if (l == 0 || !validDisparity(d))
+          continue;
+        if (result.planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < options_.refit_inlier_px)
+          fits[static_cast<std::size_t>(l - 1)].add(u, v, d);
+      }
+    double moved_px = 0.0;
+    for (std::size_t k = 0; k < fits.size(); ++k) {
+      Plane refitted;
+      if (!fits[k].solve(refitted))
+        continue;
+      // How far the plane moved, at the frame's corners (a plane's change is largest at one of them).
+      for (const auto& [u, v] : {std::pair<int, int>{0, 0}, {width - 1, 0}, {0, height - 1}, {width - 1, height - 1}})
+        moved_px = std::max(moved_px, std::abs(refitted.disparityAt(u, v) - result.planes[k].disparityAt(u, v)));
+      result.planes[k] = refitted;
+    }
+    if (labelling + 1 >= options_.refit_iterations || moved_px < kRefitStillPx)
+      break;
+  }
+
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      if (const int l = result.labels.at<std::uint16_t>(v, u); l > 0)
+        ++result.pixels[static_cast<std::size_t>(l - 1)];
+  result.energy = energy.energy(result.labels, result.planes);
+  result.ms = msSince(start);
+  return result;
+}
+
+}  // namespace facade

@@ -1,0 +1,665 @@
+#include "facade/graph_cut_mrf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+
+// GCC 12 takes the boost::optional inside adjacency_list's edge iterator for uninitialised (a false positive).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include <boost/property_map/property_map.hpp>
+#pragma GCC diagnostic pop
+
+#include "facade/errors.h"
+#include "grid_max_flow.h"
+
+namespace facade {
+
+namespace {
+
+using Capacity = detail::GridMaxFlow::Capacity;
+using Direction = detail::GridMaxFlow::Direction;
+
+// The quantised terms of one solve add up to less than 2^kCapacityBits, so no capacity, residual, node excess or
+// flow can pass int64's 2^63 even with the rounding of every term on top.
+constexpr int kCapacityBits = 61;
+// Caps the scale of costs that are all tiny (a sum near 1e-300 would ask for 2^1000 and more).
+constexpr int kMaxScaleExponent = 960;
+
+[[noreturn]] void fail(const std::string& where, const std::string& what)
+{
+  throw InputError("GraphCutMrf::" + where + ": " + what);
+}
+
+std::string range(int end)
+{
+  return "[0, " + std::to_string(end) + ")";
+}
+
+void checkCost(const std::string& where, double cost, bool non_negative)
+{
+  if (!std::isfinite(cost))
+    fail(where, "cost " + std::to_string(cost) + " is not finite");
+  if (non_negative && cost < 0.0)
+    fail(where, "cost " + std::to_string(cost) + " is negative");
+}
+
+/// The cut on boost::boykov_kolmogorov_max_flow, the graph rebuilt for every cut: the reference for GridMaxFlow,
+/// with the same calls.
+class BoostMaxFlow
+{
+public:
+  void setGrid(int width, int height, const std::vector<std::uint8_t>& /*active*/, int extra_nodes,
+               std::size_t /*max_extra_edges*/)
+  {
+    width_ = width;
+    nodes_ = width * height + extra_nodes;
+  }
+
+  void clear()
+  {
+    graph_ = Graph(static_cast<std::size_t>(nodes_) + 2);
+    terminal_.assign(static_cast<std::size_t>(nodes_), 0);
+  }
+
+  void setTerminal(int node, Capacity capacity) { terminal_[node] = capacity; }
+  void addTerminal(int node, Capacity capacity) { terminal_[node] += capacity; }
+
+  void setGridEdge(int site, Direction direction, Capacity capacity, Capacity reverse_capacity)
+  {
+    if (capacity != 0 || reverse_capacity != 0)
+      addEdge(site, direction == Direction::kRight ? site + 1 : site + width_, capacity, reverse_capacity);
+  }
+
+  void addEdge(int from, int to, Capacity capacity, Capacity reverse_capacity)
+  {
+    const Traits::edge_descriptor forward = boost::add_edge(from, to, graph_).first;
+    const Traits::edge_descriptor backward = boost::add_edge(to, from, graph_).first;
+    graph_[forward] = {capacity, 0, backward};
+    graph_[backward] = {reverse_capacity, 0, forward};
+  }
+
+  Capacity maxFlow()
+  {
+    const int source = static_cast<int>(terminal_.size()), sink = source + 1;
+    for (int node = 0; node < source; ++node) {
+      if (terminal_[node] > 0)
+        addEdge(source, node, terminal_[node], 0);
+      else if (terminal_[node] < 0)
+        addEdge(node, sink, -terminal_[node], 0);
+    }
+    const std::size_t vertices = boost::num_vertices(graph_);
+    colour_.assign(vertices, boost::white_color);
+    predecessor_.assign(vertices, Traits::edge_descriptor());
+    distance_.assign(vertices, 0);
+    const auto index = boost::get(boost::vertex_index, graph_);
+    return boost::boykov_kolmogorov_max_flow(
+        graph_, boost::get(&Edge::capacity, graph_), boost::get(&Edge::residual, graph_),
+        boost::get(&Edge::reverse, graph_), boost::make_iterator_property_map(predecessor_.begin(), index),
+        boost::make_iterator_property_map(colour_.begin(), index),
+        boost::make_iterator_property_map(distance_.begin(), index), index, source, sink);
+  }
+
+  /// Boost colours the sink tree white, the source tree black and free nodes grey.
+  bool isSinkSide(int node) const { return colour_[node] == boost::white_color; }
+
+private:
+  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
+  struct Edge
+  {
+    Capacity capacity = 0;
+    Capacity residual = 0;
+    Traits::edge_descriptor reverse;
+  };
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, Edge>;
+
+  int width_ = 0, nodes_ = 0;
+  Graph graph_;
+  std::vector<Capacity> terminal_;
+  std::vector<boost::default_color_type> colour_;
+  std::vector<Traits::edge_descriptor> predecessor_;
+  std::vector<std::size_t> distance_;
+};
+
+}  // namespace
+
+struct GraphCutMrf::Impl
+{
+  Impl(int width_, int height_, int labels_)
+      : width(width_),
+        height(height_),
+        label_count(labels_),
+        sites(width_ * height_),
+        active(static_cast<std::size_t>(sites), 1),
+        data(static_cast<std::size_t>(sites) * labels_, 0.0),
+        label_costs(static_cast<std::size_t>(labels_), 0.0)
+  {
+  }
+
+  int width, height, label_count, sites;
+  std::vector<std::uint8_t> active;  // 1: the site takes part
+  // D_s(l) at l·N + s: label-major, so that an expansion reads D(α) and D(l_s) in near-sequential runs rather than
+  // two scattered entries of every site's L.
+  std::vector<double> data;
+  double uniform_weight = 0.0;
+  bool per_edge = false;
+  std::vector<double> horizontal, vertical;  // when per_edge
+  std::vector<double> label_costs;
+  std::vector<int> initial;  // empty: start from the cheapest data costs
+  MaxFlow max_flow = MaxFlow::Grid;
+
+  // The current labelling: solve()'s result until the mask or the initial labels change; before that, the labelling
+  // solve() would start from, recomputed on demand after the data costs change.
+  mutable std::vector<int> labels;
+  bool solved = false;
+  mutable bool start_stale = true;
+
+  // One solve's quantisation: a cost c enters the cut as round(c·scale).
+  double scale = 1.0;
+  Capacity uniform_weight_q = 0;
+  std::vector<Capacity> horizontal_q, vertical_q, label_costs_q;
+  std::vector<int> label_use;            // active sites per label in the labelling being expanded
+  std::vector<std::uint8_t> label_seen;  // terms()' scratch during a solve
+  detail::GridMaxFlow grid;
+  BoostMaxFlow boost;
+
+  bool isActive(int site) const { return active[site] != 0; }
+  double& dataCost(int site, int label) { return data[static_cast<std::size_t>(label) * sites + site]; }
+  double dataCost(int site, int label) const { return data[static_cast<std::size_t>(label) * sites + site]; }
+
+  /// round(cost·scale), halves away from zero as std::llround but without its library call and branches in the hot
+  /// loop; exact below 2^63 since cost·scale - trunc(cost·scale) is.
+  Capacity quantise(double cost) const
+  {
+    const double scaled = cost * scale;
+    const Capacity truncated = static_cast<Capacity>(scaled);
+    const double fraction = scaled - static_cast<double>(truncated);
+    return truncated + static_cast<Capacity>(fraction >= 0.5) - static_cast<Capacity>(fraction <= -0.5);
+  }
+  bool anyLabelCost() const
+  {
+    return std::any_of(label_costs.begin(), label_costs.end(), [](double h) { return h > 0.0; });
+  }
+  /// One edge from each site to the auxiliary node of its label and one from α's.
+  std::size_t maxAuxEdges() const { return anyLabelCost() ? 2 * static_cast<std::size_t>(sites) : 0; }
+
+  /// The lowest label among the cheapest.
+  int cheapestLabel(int site) const
+  {
+    int best = 0;
+    for (int l = 1; l < label_count; ++l)
+      if (dataCost(site, l) < dataCost(site, best))
+        best = l;
+    return best;
+  }
+
+  std::vector<int> startingLabels() const
+  {
+    std::vector<int> start(static_cast<std::size_t>(sites), -1);
+    for (int s = 0; s < sites; ++s)
+      if (isActive(s))
+        start[s] = initial.empty() ? cheapestLabel(s) : initial[s];
+    return start;
+  }
+
+  const std::vector<int>& current() const
+  {
+    if (!solved && start_stale) {
+      labels = startingLabels();
+      start_stale = false;
+    }
+    return labels;
+  }
+
+  /// Initial labels in 0..L-1 on every site of \p mask (the values elsewhere are not used).
+  void checkInitial(const std::string& where, const std::vector<int>& start,
+                    const std::vector<std::uint8_t>& mask) const
+  {
+    for (int s = 0; s < sites; ++s) {
+      if (start[s] < -1 || start[s] >= label_count)
+        fail(where, "initial label " + std::to_string(start[s]) + " of site " + std::to_string(s) +
+                        " is out of range " + range(label_count) + " (or -1 on an inactive site)");
+      if (mask[s] != 0 && start[s] < 0)
+        fail(where, "site " + std::to_string(s) + " is active but its initial label is -1");
+    }
+  }
+
+  /// -1 exactly on the inactive sites, 0..L-1 on the others.
+  void checkLabelling(const std::string& where, const std::vector<int>& l) const
+  {
+    if (static_cast<int>(l.size()) != sites)
+      fail(where,
+           "the labelling has " + std::to_string(l.size()) + " entries, expected W·H = " + std::to_string(sites));
+    for (int s = 0; s < sites; ++s) {
+      if (!isActive(s) && l[s] != -1)
+        fail(where, "site " + std::to_string(s) + " is inactive but labelled " + std::to_string(l[s]));
+      if (isActive(s) && (l[s] < 0 || l[s] >= label_count))
+        fail(where, "label " + std::to_string(l[s]) + " of site " + std::to_string(s) + " is out of range " +
+                        range(label_count));
+    }
+  }
+
+  double horizontalWeight(int index) const { return per_edge ? horizontal[index] : uniform_weight; }
+  double verticalWeight(int index) const { return per_edge ? vertical[index] : uniform_weight; }
+  Capacity horizontalWeightQ(int index) const { return per_edge ? horizontal_q[index] : uniform_weight_q; }
+  Capacity verticalWeightQ(int index) const { return per_edge ? vertical_q[index] : uniform_weight_q; }
+
+  /// \p used: a scratch buffer.
+  EnergyTerms terms(const std::vector<int>& l, std::vector<std::uint8_t>& used) const
+  {
+    EnergyTerms e;
+    used.assign(static_cast<std::size_t>(label_count), 0);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int s = v * width + u;
+        if (!isActive(s))
+          continue;
+        e.data += dataCost(s, l[s]);
+        used[l[s]] = 1;
+        if (u + 1 < width && isActive(s + 1) && l[s + 1] != l[s])
+          e.smoothness += horizontalWeight(v * (width - 1) + u);
+        if (v + 1 < height && isActive(s + width) && l[s + width] != l[s])
+          e.smoothness += verticalWeight(s);
+      }
+    for (int label = 0; label < label_count; ++label)
+      if (used[label])
+        e.label += label_costs[label];
+    return e;
+  }
+
+  EnergyTerms terms(const std::vector<int>& l) const
+  {
+    std::vector<std::uint8_t> used;
+    return terms(l, used);
+  }
+
+  static double sum(const EnergyTerms& e) { return e.data + e.smoothness + e.label; }
+
+  /// During a solve: no allocation.
+  double energyOfMove(const std::vector<int>& l) { return sum(terms(l, label_seen)); }
+
+  /// Picks this solve's scale, the largest power of two that keeps the sum of every term any cut can hold below
+  /// 2^kCapacityBits: per site the spread of its data costs, per edge 2w (its arcs, or its arc and the terminal
+  /// term folded from it), per label h·(sites + 1) (the auxiliary node's terminal arc and its arcs to the sites).
+  /// A power of two keeps integer costs integral, so their cuts are exact.
+  void chooseScale()
+  {
+    double total = 0.0;
+    int active_sites = 0;
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int s = v * width + u;
+        if (!isActive(s))
+          continue;
+        ++active_sites;
+        double lowest = dataCost(s, 0), highest = lowest;
+        for (int l = 1; l < label_count; ++l) {
+          lowest = std::min(lowest, dataCost(s, l));
+          highest = std::max(highest, dataCost(s, l));
+        }
+        total += highest - lowest;
+        if (u + 1 < width && isActive(s + 1))
+          total += 2.0 * horizontalWeight(v * (width - 1) + u);
+        if (v + 1 < height && isActive(s + width))
+          total += 2.0 * verticalWeight(s);
+      }
+    double label_total = 0.0;
+    for (const double h : label_costs)
+      label_total += h;
+    total += label_total * (active_sites + 1.0);
+    if (!std::isfinite(total))
+      fail("solve", "the costs are too large to quantise (their sum overflows a double)");
+    scale = total > 0.0 ? std::ldexp(1.0, std::min(kCapacityBits - 1 - std::ilogb(total), kMaxScaleExponent)) : 1.0;
+
+    uniform_weight_q = quantise(uniform_weight);
+    const auto quantiseAll = [this](const std::vector<double>& costs, std::vector<Capacity>& out) {
+      out.resize(costs.size());
+      std::transform(costs.begin(), costs.end(), out.begin(), [this](double c) { return quantise(c); });
+    };
+    quantiseAll(horizontal, horizontal_q);
+    quantiseAll(vertical, vertical_q);
+    quantiseAll(label_costs, label_costs_q);
+  }
+
+  /// The binary energy of expanding \p alpha from \p from (Kolmogorov, Zabih 2004), x_s = 1 (the sink side) when
+  /// site s switches to α. Sites labelled α cannot change: they stay free nodes without capacity, their edges
+  /// folded into their neighbours' terminal arcs. Node N + l is the auxiliary node of label l's cost (Delong et al.
+  /// 2012).
+  template <class Flow>
+  void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
+  {
+    label_use.assign(static_cast<std::size_t>(label_count), 0);
+    for (int s = 0; s < sites; ++s)
+      if (isActive(s))
+        ++label_use[from[s]];
+    // h_α·[some site switches to α] = min_z h_α·z + Σ_s h_α·(1 - z)·x_s: paid unless no site switches. Only while
+    // α is unused; once used, its cost is a constant.
+    const Capacity alpha_cost = label_use[alpha] == 0 ? label_costs_q[alpha] : 0;
+    const int alpha_node = sites + alpha;
+
+    flow.clear();
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int s = v * width + u;
+        if (!isActive(s))
+          continue;
+        const int label = from[s];
+        Capacity terminal = 0;
+        if (label != alpha) {
+          terminal = quantise(dataCost(s, alpha) - dataCost(s, label));
+          // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
+          if (label_costs_q[label] > 0)
+            flow.addEdge(s, sites + label, label_costs_q[label], 0);
+          if (alpha_cost > 0)
+            flow.addEdge(alpha_node, s, alpha_cost, 0);
+        }
+        // Each edge is set by the site on its left or top; the other end takes its terminal term on its own turn.
+        if (u > 0 && isActive(s - 1))
+          terminal += pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1)).neighbour;
+        if (v > 0 && isActive(s - width))
+          terminal += pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width)).neighbour;
+        if (u + 1 < width && isActive(s + 1)) {
+          const PottsMove move = pottsMove(label, from[s + 1], alpha, horizontalWeightQ(v * (width - 1) + u));
+          terminal += move.owner;
+          flow.setGridEdge(s, Direction::kRight, move.forward, move.backward);
+        }
+        if (v + 1 < height && isActive(s + width)) {
+          const PottsMove move = pottsMove(label, from[s + width], alpha, verticalWeightQ(s));
+          terminal += move.owner;
+          flow.setGridEdge(s, Direction::kDown, move.forward, move.backward);
+        }
+        flow.setTerminal(s, terminal);
+      }
+    for (int label = 0; label < label_count; ++label)
+      if (label != alpha && label_use[label] > 0 && label_costs_q[label] > 0)
+        flow.addTerminal(sites + label, -label_costs_q[label]);
+    if (alpha_cost > 0)
+      flow.addTerminal(alpha_node, alpha_cost);
+  }
+
+  /// w·[l_s ≠ l_t] after the move, for the edge from s (the owner) to t: terminal terms of s and t, capacities of
+  /// the arcs s → t and t → s.
+  struct PottsMove
+  {
+    Capacity owner = 0, neighbour = 0, forward = 0, backward = 0;
+  };
+
+  /// E00 = w·[l_s ≠ l_t], E01 = w·[l_s ≠ α], E10 = w·[l_t ≠ α], E11 = 0 (x = 1: switch to α).
+  static PottsMove pottsMove(int ls, int lt, int alpha, Capacity w)
+  {
+    PottsMove move;
+    if (ls == alpha && lt == alpha)
+      return move;
+    if (lt == alpha) {  // w·(1 - x_s)
+      move.owner = -w;
+    } else if (ls == alpha) {  // w·(1 - x_t)
+      move.neighbour = -w;
+    } else if (ls == lt) {  // w·[x_s ≠ x_t]
+      move.forward = move.backward = w;
+    } else {  // w·(1 - x_s·x_t) = w·(1 - x_s) + w·x_s·(1 - x_t)
+      move.owner = -w;
+      move.backward = w;
+    }
+    return move;
+  }
+
+  /// Cuts the expansion of \p alpha from \p from into \p to; whether any site switched.
+  template <class Flow>
+  bool expand(Flow& flow, int alpha, const std::vector<int>& from, std::vector<int>& to)
+  {
+    buildExpansion(flow, alpha, from);
+    flow.maxFlow();
+    to = from;
+    bool changed = false;
+    for (int s = 0; s < sites; ++s)
+      if (isActive(s) && from[s] != alpha && flow.isSinkSide(s)) {
+        to[s] = alpha;
+        changed = true;
+      }
+    return changed;
+  }
+
+  /// Sizes the chosen backend's graph for this solve's cuts.
+  void prepareCuts()
+  {
+    if (max_flow == MaxFlow::Grid)
+      grid.setGrid(width, height, active, label_count, maxAuxEdges());
+    else
+      boost.setGrid(width, height, active, label_count, maxAuxEdges());
+  }
+
+  bool expand(int alpha, const std::vector<int>& from, std::vector<int>& to)
+  {
+    return max_flow == MaxFlow::Grid ? expand(grid, alpha, from, to) : expand(boost, alpha, from, to);
+  }
+
+  /// Two labels: the expansion of label 1 from all 0 reaches every labelling, so its cut is the global optimum.
+  void solveBinary(std::vector<int>& best, Summary& summary)
+  {
+    std::vector<int> zeros(static_cast<std::size_t>(sites), -1), cut;
+    for (int s = 0; s < sites; ++s)
+      if (isActive(s))
+        zeros[s] = 0;
+    expand(1, zeros, cut);
+    const double energy = energyOfMove(cut);
+    if (energy < summary.energy) {
+      best.swap(cut);
+      summary.energy = energy;
+      summary.moves = 1;
+    }
+    summary.cycles = 1;
+    summary.converged = true;
+    summary.energies.push_back(summary.energy);
+  }
+
+  /// Alpha-expansion in label order. An expansion tried on the current labelling (or the one that made it) would
+  /// only find it again, so it is skipped; once every label is, no move lowers the energy.
+  void solveByExpansion(std::vector<int>& current_labels, int max_cycles, Summary& summary)
+  {
+    std::vector<int> proposal;
+    std::vector<std::uint8_t> tried(static_cast<std::size_t>(label_count), 0);
+    int tried_count = 0;
+    for (int cycle = 1; cycle <= max_cycles && !summary.converged; ++cycle) {
+      summary.cycles = cycle;
+      for (int alpha = 0; alpha < label_count && !summary.converged; ++alpha) {
+        if (tried[alpha])
+          continue;
+        if (expand(alpha, current_labels, proposal)) {
+          const double energy = energyOfMove(proposal);
+          if (energy < summary.energy) {
+            current_labels.swap(proposal);
+            summary.energy = energy;
+            ++summary.moves;
+            std::fill(tried.begin(), tried.end(), 0);
+            tried_count = 0;
+          }
+        }
+        tried[alpha] = 1;
+        ++tried_count;
+        summary.energies.push_back(summary.energy);
+        summary.converged = tried_count == label_count;
+      }
+    }
+  }
+};
+
+GraphCutMrf::GraphCutMrf(int width, int height, int labels)
+{
+  if (width < 1 || height < 1)
+    fail("GraphCutMrf",
+         "the grid is " + std::to_string(width) + "×" + std::to_string(height) + ", both sides must be >= 1");
+  if (labels < 2)
+    fail("GraphCutMrf", std::to_string(labels) + " labels, at least 2 needed");
+  impl_ = std::make_unique<Impl>(width, height, labels);
+}
+
+GraphCutMrf::~GraphCutMrf() = default;
+GraphCutMrf::GraphCutMrf(GraphCutMrf&&) noexcept = default;
+GraphCutMrf& GraphCutMrf::operator=(GraphCutMrf&&) noexcept = default;
+
+int GraphCutMrf::width() const
+{
+  return impl_->width;
+}
+
+int GraphCutMrf::height() const
+{
+  return impl_->height;
+}
+
+int GraphCutMrf::labelCount() const
+{
+  return impl_->label_count;
+}
+
+int GraphCutMrf::siteCount() const
+{
+  return impl_->sites;
+}
+
+void GraphCutMrf::setActiveMask(const std::vector<std::uint8_t>& mask)
+{
+  Impl& m = *impl_;
+  if (!mask.empty() && static_cast<int>(mask.size()) != m.sites)
+    fail("setActiveMask",
+         "the mask has " + std::to_string(mask.size()) + " entries, expected W·H = " + std::to_string(m.sites));
+  std::vector<std::uint8_t> active(static_cast<std::size_t>(m.sites), 1);
+  if (!mask.empty())
+    std::transform(mask.begin(), mask.end(), active.begin(), [](std::uint8_t a) { return a != 0 ? 1 : 0; });
+  if (!m.initial.empty())
+    m.checkInitial("setActiveMask", m.initial, active);
+  m.active.swap(active);
+  m.solved = false;
+  m.start_stale = true;
+}
+
+void GraphCutMrf::setDataCost(int site, int label, double cost)
+{
+  Impl& m = *impl_;
+  if (site < 0 || site >= m.sites)
+    fail("setDataCost", "site " + std::to_string(site) + " is out of range " + range(m.sites));
+  if (label < 0 || label >= m.label_count)
+    fail("setDataCost", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  checkCost("setDataCost", cost, false);
+  m.dataCost(site, label) = cost;
+  m.start_stale = true;
+}
+
+void GraphCutMrf::setDataCosts(const std::vector<double>& costs)
+{
+  Impl& m = *impl_;
+  if (costs.size() != m.data.size())
+    fail("setDataCosts",
+         "got " + std::to_string(costs.size()) + " costs, expected W·H·L = " + std::to_string(m.data.size()));
+  for (const double c : costs)
+    checkCost("setDataCosts", c, false);
+  for (int s = 0; s < m.sites; ++s)
+    for (int l = 0; l < m.label_count; ++l)
+      m.dataCost(s, l) = costs[static_cast<std::size_t>(s) * m.label_count + l];
+  m.start_stale = true;
+}
+
+void GraphCutMrf::setSmoothness(double weight)
+{
+  checkCost("setSmoothness", weight, true);
+  Impl& m = *impl_;
+  m.uniform_weight = weight;
+  m.per_edge = false;
+  m.horizontal.clear();
+  m.vertical.clear();
+}
+
+void GraphCutMrf::setEdgeWeights(const std::vector<double>& horizontal, const std::vector<double>& vertical)
+{
+  Impl& m = *impl_;
+  const std::size_t horizontal_size = static_cast<std::size_t>(m.width - 1) * m.height;
+  const std::size_t vertical_size = static_cast<std::size_t>(m.width) * (m.height - 1);
+  if (horizontal.size() != horizontal_size || vertical.size() != vertical_size)
+    fail("setEdgeWeights", "got " + std::to_string(horizontal.size()) + " horizontal and " +
+                               std::to_string(vertical.size()) + " vertical weights, expected (W-1)·H = " +
+                               std::to_string(horizontal_size) + " and W·(H-1) = " + std::to_string(vertical_size));
+  for (const double w : horizontal)
+    checkCost("setEdgeWeights", w, true);
+  for (const double w : vertical)
+    checkCost("setEdgeWeights", w, true);
+  m.per_edge = true;
+  m.horizontal = horizontal;
+  m.vertical = vertical;
+}
+
+void GraphCutMrf::setLabelCost(int label, double cost)
+{
+  Impl& m = *impl_;
+  if (label < 0 || label >= m.label_count)
+    fail("setLabelCost", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  checkCost("setLabelCost", cost, true);
+  m.label_costs[label] = cost;
+}
+
+void GraphCutMrf::setInitialLabels(const std::vector<int>& labels)
+{
+  Impl& m = *impl_;
+  if (static_cast<int>(labels.size()) != m.sites)
+    fail("setInitialLabels",
+         "got " + std::to_string(labels.size()) + " labels, expected W·H = " + std::to_string(m.sites));
+  m.checkInitial("setInitialLabels", labels, m.active);
+  m.initial = labels;
+  m.solved = false;
+  m.start_stale = true;
+}
+
+GraphCutMrf::Summary GraphCutMrf::solve(int max_cycles)
+{
+  if (max_cycles < 1)
+    fail("solve", "max_cycles is " + std::to_string(max_cycles) + ", must be >= 1");
+  Impl& m = *impl_;
+  m.chooseScale();
+  m.prepareCuts();
+  std::vector<int> labelling = m.startingLabels();
+  Summary summary;
+  summary.initial_energy = summary.energy = m.energyOfMove(labelling);
+  if (m.label_count == 2)
+    m.solveBinary(labelling, summary);
+  else
+    m.solveByExpansion(labelling, max_cycles, summary);
+  m.labels.swap(labelling);
+  m.solved = true;
+  return summary;
+}
+
+void GraphCutMrf::setMaxFlow(MaxFlow max_flow)
+{
+  impl_->max_flow = max_flow;
+}
+
+GraphCutMrf::MaxFlow GraphCutMrf::maxFlow() const
+{
+  return impl_->max_flow;
+}
+
+const std::vector<int>& GraphCutMrf::labels() const
+{
+  return impl_->current();
+}
+
+double GraphCutMrf::energy() const
+{
+  return Impl::sum(impl_->terms(impl_->current()));
+}
+
+double GraphCutMrf::energy(const std::vector<int>& labels) const
+{
+  impl_->checkLabelling("energy", labels);
+  return Impl::sum(impl_->terms(labels));
+}
+
+GraphCutMrf::EnergyTerms GraphCutMrf::energyTerms(const std::vector<int>& labels) const
+{
+  impl_->checkLabelling("energyTerms", labels);
+  return impl_->terms(labels);
+}
+
+}  // namespace facade

@@ -1,0 +1,147 @@
+/// \file bench_segmentation.cpp
+/// \brief The two MRF stages of §4.3-4.4 and the whole FacadeSegmenter, per preset, on one synthetic frame at
+/// 500×312 and at 2× and 4× the pixel count, single-threaded, with both max-flow implementations of GraphCutMrf.
+///
+/// The frame is bench_candidates' (noisy mode, seed 14) with the P(building) of noisyBuildingProbability; the
+/// high-level stage gets the frame's own candidate planes and mid-level mask, computed once outside the timing.
+/// Results and command lines: docs/benchmarks.md.
+
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include "facade/facade_labeler.h"
+#include "facade/facade_segmenter.h"
+#include "facade/synthetic_scene.h"
+
+#include "bench_sizes.h"
+
+namespace {
+
+constexpr unsigned kSceneSeed = 14;  // bench_candidates' frame (the reason for the seed is there)
+constexpr double kDisparityScale = 16.0;
+
+using facade::bench::kSizes;
+
+/// A frame and everything the MRF stages take as input, per preset.
+struct Frame
+{
+  facade::SyntheticScene scene;
+  cv::Mat probability;
+  std::map<std::string, std::vector<facade::Plane>> planes;  // candidate planes per preset
+  std::map<std::string, cv::Mat> building;                   // mid-level mask per preset
+};
+
+const Frame& frame(std::size_t size_index)
+{
+  static std::array<std::unique_ptr<Frame>, kSizes.size()> frames;
+  if (!frames[size_index]) {
+    auto f = std::make_unique<Frame>();
+    facade::SyntheticSceneGenerator::Options options;
+    options.seed = kSceneSeed;
+    options.width = kSizes[size_index].width;
+    options.height = kSizes[size_index].height;
+    f->scene = facade::SyntheticSceneGenerator(options).generate();
+    f->probability = facade::noisyBuildingProbability(f->scene.building);
+    for (const std::string preset : {"paper", "default"}) {
+      const auto o = facade::FacadeSegmenter::Options::preset(preset, kDisparityScale);
+      for (const auto& c : facade::PlaneCandidateExtractor(o.candidates).extract(f->scene.disparity).planes)
+        f->planes[preset].push_back(c.plane);
+      f->building[preset] = facade::FacadeLabeler(o.labeler).labelBuilding(f->probability).mask;
+    }
+    frames[size_index] = std::move(f);
+  }
+  return *frames[size_index];
+}
+
+facade::FacadeLabeler::Options labelerOptions(const std::string& preset, facade::GraphCutMrf::MaxFlow max_flow)
+{
+  auto options = facade::FacadeSegmenter::Options::preset(preset, kDisparityScale).labeler;
+  options.max_flow = max_flow;
+  return options;
+}
+
+void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow)
+{
+  const Frame& f = frame(size);
+  const facade::FacadeLabeler labeler(labelerOptions(preset, max_flow));
+  facade::BuildingLabels result;
+  for (auto _ : state) {
+    result = labeler.labelBuilding(f.probability);
+    benchmark::DoNotOptimize(result.mask.data);
+  }
+  state.counters["energy"] = result.energy;
+  state.counters["building_px"] = cv::countNonZero(result.mask);
+}
+
+void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow)
+{
+  const Frame& f = frame(size);
+  const facade::FacadeLabeler labeler(labelerOptions(preset, max_flow));
+  facade::FacadeLabels result;
+  for (auto _ : state) {
+    result = labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
+    benchmark::DoNotOptimize(result.labels.data);
+  }
+  state.counters["energy"] = result.energy;
+  state.counters["labels"] = static_cast<double>(f.planes.at(preset).size() + 1);
+  state.counters["labellings"] = result.labellings;
+  state.counters["cycles"] = result.summary.cycles;
+}
+
+void bmEndToEnd(benchmark::State& state, std::size_t size, std::string preset)
+{
+  const Frame& f = frame(size);
+  const facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::preset(preset, kDisparityScale));
+  facade::FacadeSegmentation result;
+  for (auto _ : state) {
+    result = segmenter.segment(f.scene.disparity, f.probability, f.scene.calibration);
+    benchmark::DoNotOptimize(result.facades.data);
+  }
+  for (const auto& [stage, ms] : result.timing_ms)
+    state.counters[stage + "_ms"] = ms;
+  state.counters["facades"] = static_cast<double>(result.planes.size());
+}
+
+void registerAll()
+{
+  using MaxFlow = facade::GraphCutMrf::MaxFlow;
+  const std::vector<std::pair<std::string, MaxFlow>> flows = {{"Grid", MaxFlow::Grid}, {"Boost", MaxFlow::Boost}};
+  for (std::size_t i = 0; i < kSizes.size(); ++i)
+    for (const std::string preset : {"paper", "default"}) {
+      const std::string suffix = "/" + preset + "/" + kSizes[i].name;
+      for (const auto& [flow_name, flow] : flows) {
+        const auto flow_value = flow;
+        benchmark::RegisterBenchmark(("BM_MidLevel" + flow_name + suffix).c_str(),
+                                     [=](benchmark::State& s) { bmMidLevel(s, i, preset, flow_value); })
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("BM_HighLevel" + flow_name + suffix).c_str(),
+                                     [=](benchmark::State& s) { bmHighLevel(s, i, preset, flow_value); })
+            ->Unit(benchmark::kMillisecond);
+      }
+      benchmark::RegisterBenchmark(("BM_EndToEnd" + suffix).c_str(),
+                                   [=](benchmark::State& s) { bmEndToEnd(s, i, preset); })
+          ->Unit(benchmark::kMillisecond);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  cv::setNumThreads(1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  registerAll();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,216 @@
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "facade/errors.h"
+#include "facade/facade_labeler.h"
+
+namespace {
+
+using facade::FacadeLabeler;
+
+/// Eq. 18 evaluated directly, x_s = ±1 from the mask.
+double isingEnergy(const cv::Mat& probability, const cv::Mat& mask, double gamma)
+{
+  double e = 0.0;
+  const auto x = [&](int u, int v) { return mask.at<std::uint8_t>(v, u) ? 1.0 : -1.0; };
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      const double p = probability.at<float>(v, u);
+      const double b = mask.at<std::uint8_t>(v, u) ? 1.0 : 0.0;
+      e += (1.0 - b) * p + b * (1.0 - p);
+      if (u + 1 < mask.cols)
+        e -= gamma * x(u, v) * x(u + 1, v);
+      if (v + 1 < mask.rows)
+        e -= gamma * x(u, v) * x(u, v + 1);
+    }
+  return e;
+}
+
+TEST(FacadeLabeler, MidLevelIsTheExactIsingOptimumOnATinyGrid)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  for (const double gamma : {0.05, 0.2, 1.0}) {
+    cv::Mat probability(3, 4, CV_32FC1);
+    for (auto it = probability.begin<float>(); it != probability.end<float>(); ++it)
+      *it = uniform(rng);
+    FacadeLabeler::Options options = FacadeLabeler::Options::paper();
+    options.gamma_mid = gamma;
+    const auto result = FacadeLabeler(options).labelBuilding(probability);
+    double best = std::numeric_limits<double>::infinity();
+    for (int bits = 0; bits < (1 << 12); ++bits) {
+      cv::Mat mask(3, 4, CV_8UC1);
+      for (int s = 0; s < 12; ++s)
+        mask.at<std::uint8_t>(s / 4, s % 4) = (bits >> s) & 1 ? 255 : 0;
+      best = std::min(best, isingEnergy(probability, mask, gamma));
+    }
+    EXPECT_NEAR(result.energy, best, 1e-6) << "gamma " << gamma;
+    EXPECT_NEAR(isingEnergy(probability, result.mask, gamma), best, 1e-6) << "gamma " << gamma;
+  }
+}
+
+TEST(FacadeLabeler, MidLevelSmoothsPixelNoise)
+{
+  // A building rectangle under independent noise: the cut recovers it far better than thresholding.
+  std::mt19937 rng(9);
+  std::normal_distribution<float> noise(0.0f, 0.3f);
+  cv::Mat truth(60, 80, CV_8UC1, cv::Scalar(0));
+  truth(cv::Rect(20, 10, 40, 40)).setTo(255);
+  cv::Mat probability(truth.size(), CV_32FC1);
+  for (int v = 0; v < truth.rows; ++v)
+    for (int u = 0; u < truth.cols; ++u)
+      probability.at<float>(v, u) = std::clamp((truth.at<std::uint8_t>(v, u) ? 0.7f : 0.3f) + noise(rng), 0.0f, 1.0f);
+  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  const auto result = FacadeLabeler(options).labelBuilding(probability);
+  const int wrong = cv::countNonZero(result.mask != truth);
+  const int wrong_threshold = cv::countNonZero((probability > 0.5f) != truth);
+  EXPECT_LT(wrong, wrong_threshold / 5) << wrong << " vs " << wrong_threshold;
+}
+
+TEST(FacadeLabeler, RejectsBadProbabilityMaps)
+{
+  const FacadeLabeler labeler;
+  EXPECT_THROW(labeler.labelBuilding(cv::Mat()), facade::InputError);
+  EXPECT_THROW(labeler.labelBuilding(cv::Mat(4, 4, CV_8UC1, cv::Scalar(100))), facade::InputError);
+  cv::Mat p(4, 4, CV_32FC1, cv::Scalar(0.5));
+  p.at<float>(1, 2) = 1.5f;
+  EXPECT_THROW(labeler.labelBuilding(p), facade::InputError);
+  p.at<float>(1, 2) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(labeler.labelBuilding(p), facade::InputError);
+}
+
+/// Two planes meeting at column 40 of an 80×50 frame, with disparity noise.
+struct TwoPlanes
+{
+  facade::Plane left{0.02, 0.01, 20.0};
+  facade::Plane right{-0.06, 0.01, 24.0};  // equal to `left` at u = 50
+  cv::Mat disparity;
+  TwoPlanes() : disparity(50, 80, CV_32FC1)
+  {
+    std::mt19937 rng(2);
+    std::normal_distribution<float> noise(0.0f, 0.1f);
+    for (int v = 0; v < disparity.rows; ++v)
+      for (int u = 0; u < disparity.cols; ++u)
+        disparity.at<float>(v, u) = static_cast<float>((u < 50 ? left : right).disparityAt(u, v)) + noise(rng);
+  }
+};
+
+TEST(FacadeLabeler, HighLevelAssignsEachFacadeItsPlane)
+{
+  const TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  for (const auto& options : {FacadeLabeler::Options::paper(), FacadeLabeler::Options::defaults()}) {
+    FacadeLabeler::Options o = options;
+    o.gamma_high = std::min(o.gamma_high, 0.05);  // the frame is small: 1 per edge would merge the two facades
+    const auto result = FacadeLabeler(o).labelFacades(scene.disparity, building, {scene.left, scene.right});
+    int right_label = 0;
+    for (int v = 0; v < scene.disparity.rows; ++v)
+      for (int u = 0; u < scene.disparity.cols; ++u) {
+        const int expected = u < 50 ? 1 : 2;
+        right_label += result.labels.at<std::uint16_t>(v, u) == expected;
+      }
+    EXPECT_GT(right_label, 0.97 * scene.disparity.total());
+    ASSERT_EQ(result.pixels.size(), 2u);
+    EXPECT_EQ(result.pixels[0] + result.pixels[1], cv::countNonZero(result.labels));
+  }
+}
+
+TEST(FacadeLabeler, RefitMovesAPlaneOntoItsPixels)
+{
+  const TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  FacadeLabeler::Options o = FacadeLabeler::Options::defaults();
+  const facade::Plane off(scene.left.a(), scene.left.b(), scene.left.c() + 0.3);  // 0.3 px too near everywhere
+  const auto result = FacadeLabeler(o).labelFacades(scene.disparity, building, {off, scene.right});
+  EXPECT_GE(result.labellings, 1);
+  for (const auto& [u, v] : {std::pair<int, int>{0, 0}, {49, 49}, {20, 25}})
+    EXPECT_NEAR(result.planes[0].disparityAt(u, v), scene.left.disparityAt(u, v), 0.03);
+  // Without a refit the planes are those given.
+  o.refit_iterations = 0;
+  const auto plain = FacadeLabeler(o).labelFacades(scene.disparity, building, {off, scene.right});
+  EXPECT_EQ(plain.planes[0].coefficients(), off.coefficients());
+}
+
+TEST(FacadeLabeler, BackgroundStaysLabelZeroUnderDefault)
+{
+  const TwoPlanes scene;
+  cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  building(cv::Rect(10, 10, 15, 20)).setTo(0);  // a tree in front of the left facade
+  const auto result =
+      FacadeLabeler(FacadeLabeler::Options::defaults()).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  EXPECT_EQ(cv::countNonZero(result.labels(cv::Rect(10, 10, 15, 20))), 0);
+}
+
+TEST(FacadeLabeler, HighLevelEnergyIsEquation20)
+{
+  // 2×2 frame, one plane; D_max = max disparity = 10 under paper.
+  cv::Mat disparity = (cv::Mat_<float>(2, 2) << 10.0f, 9.0f, std::numeric_limits<float>::quiet_NaN(), 8.0f);
+  cv::Mat building = (cv::Mat_<std::uint8_t>(2, 2) << 255, 255, 255, 0);
+  const facade::Plane plane(0.0, 0.0, 9.0);
+  FacadeLabeler::Options o = FacadeLabeler::Options::paper();
+  o.gamma_high = 0.25;
+  const auto result = FacadeLabeler(o).labelFacades(disparity, building, {plane});
+  double expected = 0.0;
+  const double costs[2][2][2] = {  // [v][u][label]
+      {{std::exp(1.0), std::exp(0.1)}, {std::exp(1.0), std::exp(0.0)}},
+      {{1.0, 1.0}, {1.0, std::exp(0.1)}}};
+  for (int v = 0; v < 2; ++v)
+    for (int u = 0; u < 2; ++u)
+      expected += costs[v][u][result.labels.at<std::uint16_t>(v, u)];
+  const auto l = [&](int u, int v) { return result.labels.at<std::uint16_t>(v, u); };
+  expected += o.gamma_high * ((l(0, 0) != l(1, 0)) + (l(0, 1) != l(1, 1)) + (l(0, 0) != l(0, 1)) + (l(1, 0) != l(1, 1)));
+  EXPECT_NEAR(result.energy, expected, 1e-6);
+  // And it is the optimum of the 2^4 labellings.
+  double best = std::numeric_limits<double>::infinity();
+  for (int bits = 0; bits < 16; ++bits) {
+    double e = 0.0;
+    const auto b = [&](int u, int v) { return (bits >> (2 * v + u)) & 1; };
+    for (int v = 0; v < 2; ++v)
+      for (int u = 0; u < 2; ++u)
+        e += costs[v][u][b(u, v)];
+    e += o.gamma_high * ((b(0, 0) != b(1, 0)) + (b(0, 1) != b(1, 1)) + (b(0, 0) != b(0, 1)) + (b(1, 0) != b(1, 1)));
+    best = std::min(best, e);
+  }
+  EXPECT_NEAR(result.energy, best, 1e-6);
+}
+
+TEST(FacadeLabeler, DegenerateInputsGiveValidResults)
+{
+  const TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  const FacadeLabeler labeler(FacadeLabeler::Options::defaults());
+  const auto none = labeler.labelFacades(scene.disparity, building, {});
+  EXPECT_EQ(cv::countNonZero(none.labels), 0);
+  EXPECT_TRUE(none.pixels.empty());
+  const cv::Mat invalid(scene.disparity.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  const auto blind = labeler.labelFacades(invalid, building, {scene.left});
+  EXPECT_EQ(blind.labels.size(), scene.disparity.size());
+  const auto nothing = labeler.labelFacades(scene.disparity, cv::Mat(scene.disparity.size(), CV_8UC1, cv::Scalar(0)),
+                                            {scene.left, scene.right});
+  EXPECT_EQ(cv::countNonZero(nothing.labels), 0);
+  EXPECT_THROW(labeler.labelFacades(scene.disparity, cv::Mat(3, 3, CV_8UC1), {scene.left}), facade::InputError);
+  EXPECT_THROW(labeler.labelFacades(cv::Mat(), building, {scene.left}), facade::InputError);
+  EXPECT_THROW(labeler.labelFacades(scene.disparity, building, {facade::Plane(NAN, 0, 0)}), facade::InputError);
+}
+
+TEST(FacadeLabeler, OptionsAreValidated)
+{
+  FacadeLabeler::Options o;
+  o.gamma_high = -1.0;
+  EXPECT_THROW(o.validate(), facade::InputError);
+  o = FacadeLabeler::Options();
+  o.max_disparity_quantile = 0.0;
+  EXPECT_THROW(o.validate(), facade::InputError);
+  o = FacadeLabeler::Options();
+  o.max_cycles = 0;
+  EXPECT_THROW(o.validate(), facade::InputError);
+  EXPECT_NO_THROW(FacadeLabeler::Options::defaults().validate());
+}
+
+}  // namespace
