@@ -52,6 +52,7 @@ int main(int argc, char** argv)
       variant("default, D_max = frame maximum", [](Options& o) { o.labeler.max_disparity_quantile = 1.0; }),
       variant("default, planes on background too", [](Options& o) { o.labeler.planes_on_building_only = false; }),
       variant("default, no refit", [](Options& o) { o.labeler.refit_iterations = 0; }),
+      variant("default, one label-and-refit round", [](Options& o) { o.labeler.refit_iterations = 1; }),
       variant("default, plane label cost 20", [](Options& o) { o.labeler.plane_label_cost = 20.0; }),
       variant("default, paper's candidates", [](Options& o) { o.candidates = facade::PlaneCandidateExtractor::Options::paper(16.0); }),
   };
