@@ -261,6 +261,14 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
 
   std::vector<int> previous;
   std::vector<double> costs(sites * static_cast<std::size_t>(labels), 0.0);
+  // One MRF for every labelling: its max-flow buffers are sized once (fresh ones cost page faults on every solve).
+  GraphCutMrf mrf(width, height, labels);
+  mrf.setMaxFlow(options_.max_flow);
+  if (fixed_background)
+    mrf.setActiveMask(active);
+  mrf.setSmoothness(options_.gamma_high);
+  for (int l = 1; l < labels; ++l)
+    mrf.setLabelCost(l, options_.plane_label_cost);
   for (int labelling = 0;; ++labelling) {
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u) {
@@ -280,14 +288,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
           site[l] = energy.planeCost(u, v, result.planes[static_cast<std::size_t>(l - 1)]) +
                     options_.gamma_high * background_neighbours;
       }
-    GraphCutMrf mrf(width, height, labels);
-    mrf.setMaxFlow(options_.max_flow);
-    if (fixed_background)
-      mrf.setActiveMask(active);
     mrf.setDataCosts(costs);
-    mrf.setSmoothness(options_.gamma_high);
-    for (int l = 1; l < labels; ++l)
-      mrf.setLabelCost(l, options_.plane_label_cost);
     if (!previous.empty())
       mrf.setInitialLabels(previous);
     result.summary = mrf.solve(options_.max_cycles);

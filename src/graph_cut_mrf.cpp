@@ -21,7 +21,6 @@ namespace facade {
 namespace {
 
 using Capacity = detail::GridMaxFlow::Capacity;
-using Direction = detail::GridMaxFlow::Direction;
 
 // The quantised terms of one solve add up to less than 2^kCapacityBits, so no capacity, residual, node excess or
 // flow can pass int64's 2^63 even with the rounding of every term on top.
@@ -52,6 +51,9 @@ void checkCost(const std::string& where, double cost, bool non_negative)
 class BoostMaxFlow
 {
 public:
+  using Direction = detail::GridMaxFlow::Direction;
+  static constexpr Direction kRight = detail::GridMaxFlow::kRight, kDown = detail::GridMaxFlow::kDown;
+
   void setGrid(int width, int height, const std::vector<std::uint8_t>& /*active*/, int extra_nodes,
                std::size_t /*max_extra_edges*/)
   {
@@ -71,7 +73,7 @@ public:
   void setGridEdge(int site, Direction direction, Capacity capacity, Capacity reverse_capacity)
   {
     if (capacity != 0 || reverse_capacity != 0)
-      addEdge(site, direction == Direction::kRight ? site + 1 : site + width_, capacity, reverse_capacity);
+      addEdge(site, direction == kRight ? site + 1 : site + width_, capacity, reverse_capacity);
   }
 
   void addEdge(int from, int to, Capacity capacity, Capacity reverse_capacity)
@@ -163,6 +165,8 @@ struct GraphCutMrf::Impl
   std::vector<Capacity> horizontal_q, vertical_q, label_costs_q;
   std::vector<int> label_use;            // active sites per label in the labelling being expanded
   std::vector<std::uint8_t> label_seen;  // terms()' scratch during a solve
+  std::vector<Capacity> move_cost;       // buildExpansion()'s scratch: quantised D_s(α) - D_s(l_s)
+  std::vector<std::uint8_t> kept;        // buildExpansion()'s scratch: sites that cannot switch to α
   detail::GridMaxFlow grid;
   BoostMaxFlow boost;
 
@@ -328,6 +332,12 @@ struct GraphCutMrf::Impl
   /// site s switches to α. Sites labelled α cannot change: they stay free nodes without capacity, their edges
   /// folded into their neighbours' terminal arcs. Node N + l is the auxiliary node of label l's cost (Delong et al.
   /// 2012).
+  ///
+  /// Nor can a site switch whose data cost would rise by more than all it could save: its edges' weights (each
+  /// saves at most w) and its label's cost (staying can make it used, at most h_l). Whatever the others do, turning
+  /// such a site back lowers the (quantised) energy strictly, so every minimum cut keeps it: fixing it at x_s = 0
+  /// leaves the same minimum cuts on the other sites. It is left out like a site of α, which shrinks most
+  /// expansions to the sites near α's optimum.
   template <class Flow>
   void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
   {
@@ -340,6 +350,26 @@ struct GraphCutMrf::Impl
     const Capacity alpha_cost = label_use[alpha] == 0 ? label_costs_q[alpha] : 0;
     const int alpha_node = sites + alpha;
 
+    move_cost.resize(static_cast<std::size_t>(sites));
+    kept.assign(static_cast<std::size_t>(sites), 0);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int s = v * width + u;
+        if (!isActive(s) || from[s] == alpha)
+          continue;
+        move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, from[s]));
+        Capacity most_saved = label_costs_q[from[s]];
+        if (u > 0 && isActive(s - 1))
+          most_saved += horizontalWeightQ(v * (width - 1) + u - 1);
+        if (u + 1 < width && isActive(s + 1))
+          most_saved += horizontalWeightQ(v * (width - 1) + u);
+        if (v > 0 && isActive(s - width))
+          most_saved += verticalWeightQ(s - width);
+        if (v + 1 < height && isActive(s + width))
+          most_saved += verticalWeightQ(s);
+        kept[s] = move_cost[s] > most_saved ? 1 : 0;
+      }
+
     flow.clear();
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u) {
@@ -348,8 +378,12 @@ struct GraphCutMrf::Impl
           continue;
         const int label = from[s];
         Capacity terminal = 0;
-        if (label != alpha) {
-          terminal = quantise(dataCost(s, alpha) - dataCost(s, label));
+        if (kept[s]) {
+          // h_l·y·(1 - x_s) with x_s = 0: the auxiliary node's arc from the source.
+          if (label_costs_q[label] > 0)
+            flow.addTerminal(sites + label, label_costs_q[label]);
+        } else if (label != alpha) {
+          terminal = move_cost[s];
           // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
           if (label_costs_q[label] > 0)
             flow.addEdge(s, sites + label, label_costs_q[label], 0);
@@ -357,21 +391,28 @@ struct GraphCutMrf::Impl
             flow.addEdge(alpha_node, s, alpha_cost, 0);
         }
         // Each edge is set by the site on its left or top; the other end takes its terminal term on its own turn.
-        if (u > 0 && isActive(s - 1))
-          terminal += pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1)).neighbour;
-        if (v > 0 && isActive(s - width))
-          terminal += pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width)).neighbour;
+        // An edge with a kept end is a term on the other end alone: E(0, x_t) or E(x_s, 0).
+        if (u > 0 && isActive(s - 1)) {
+          const PottsMove move = pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1));
+          terminal += move.neighbour + (kept[s - 1] ? move.forward : 0);
+        }
+        if (v > 0 && isActive(s - width)) {
+          const PottsMove move = pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width));
+          terminal += move.neighbour + (kept[s - width] ? move.forward : 0);
+        }
         if (u + 1 < width && isActive(s + 1)) {
           const PottsMove move = pottsMove(label, from[s + 1], alpha, horizontalWeightQ(v * (width - 1) + u));
-          terminal += move.owner;
-          flow.setGridEdge(s, Direction::kRight, move.forward, move.backward);
+          const bool cut = !kept[s] && !kept[s + 1];
+          terminal += move.owner + (kept[s + 1] ? move.backward : 0);
+          flow.setGridEdge(s, Flow::kRight, cut ? move.forward : 0, cut ? move.backward : 0);
         }
         if (v + 1 < height && isActive(s + width)) {
           const PottsMove move = pottsMove(label, from[s + width], alpha, verticalWeightQ(s));
-          terminal += move.owner;
-          flow.setGridEdge(s, Direction::kDown, move.forward, move.backward);
+          const bool cut = !kept[s] && !kept[s + width];
+          terminal += move.owner + (kept[s + width] ? move.backward : 0);
+          flow.setGridEdge(s, Flow::kDown, cut ? move.forward : 0, cut ? move.backward : 0);
         }
-        flow.setTerminal(s, terminal);
+        flow.setTerminal(s, kept[s] ? 0 : terminal);
       }
     for (int label = 0; label < label_count; ++label)
       if (label != alpha && label_use[label] > 0 && label_costs_q[label] > 0)
@@ -425,15 +466,25 @@ struct GraphCutMrf::Impl
   /// Sizes the chosen backend's graph for this solve's cuts.
   void prepareCuts()
   {
-    if (max_flow == MaxFlow::Grid)
-      grid.setGrid(width, height, active, label_count, maxAuxEdges());
-    else
-      boost.setGrid(width, height, active, label_count, maxAuxEdges());
+    switch (max_flow) {
+      case MaxFlow::Grid:
+        grid.setGrid(width, height, active, label_count, maxAuxEdges());
+        break;
+      case MaxFlow::Boost:
+        boost.setGrid(width, height, active, label_count, maxAuxEdges());
+        break;
+    }
   }
 
   bool expand(int alpha, const std::vector<int>& from, std::vector<int>& to)
   {
-    return max_flow == MaxFlow::Grid ? expand(grid, alpha, from, to) : expand(boost, alpha, from, to);
+    switch (max_flow) {
+      case MaxFlow::Grid:
+        return expand(grid, alpha, from, to);
+      case MaxFlow::Boost:
+        return expand(boost, alpha, from, to);
+    }
+    return false;
   }
 
   /// Two labels: the expansion of label 1 from all 0 reaches every labelling, so its cut is the global optimum.

@@ -102,8 +102,8 @@ public:
   /// \brief Runs the flow to its maximum; returns it (less the constants addTerminal() cancelled).
   Capacity maxFlow()
   {
+    Capacity flow = pushShortPaths();
     initTrees();
-    Capacity flow = 0;
     int current = kNone;  // a node that touched the other tree stays current until its arcs are exhausted
     while (true) {
       if (current == kNone || nodes_[current].tree == kFree)
@@ -186,6 +186,32 @@ private:
   Capacity growResidual(std::uint8_t tree, int arc, int arc_head) const
   {
     return tree == kSource ? residual_[arc] : residual_[sister(arc, arc_head)];
+  }
+
+  /// Saturates the paths source → s → t → sink along single grid arcs before the trees grow. On a noisy grid most of
+  /// the flow takes such a path; pushing it here, in one sweep, spares the trees their many one-arc augmentations
+  /// and the orphans each leaves. Any flow pushed is part of a maximum flow's worth: the algorithm then finds the rest.
+  Capacity pushShortPaths()
+  {
+    Capacity flow = 0;
+    for (int s = 0; s < sites_; ++s) {
+      Node& n = nodes_[s];
+      for (unsigned bits = n.grid_arcs; bits != 0 && n.terminal > 0; bits &= bits - 1) {
+        const int d = __builtin_ctz(bits);
+        const int t = s + delta_[d];
+        Node& m = nodes_[t];
+        const int arc = 4 * s + d;
+        if (m.terminal >= 0 || residual_[arc] == 0)
+          continue;
+        const Capacity delta = std::min({n.terminal, -m.terminal, residual_[arc]});
+        n.terminal -= delta;
+        m.terminal += delta;
+        residual_[arc] -= delta;
+        residual_[sister(arc, t)] += delta;
+        flow += delta;
+      }
+    }
+    return flow;
   }
 
   void initTrees()

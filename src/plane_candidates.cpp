@@ -29,6 +29,11 @@ constexpr double kGateSigmas = 3.0;
 constexpr double kMinGatePx = 0.05;
 // A region of a candidate's support smaller than this share of its largest region is not part of it.
 constexpr double kMinRegionShare = 0.5;
+// Two candidates are one plane when the F statistic of fitting their union with one plane stays below kMergeF (the
+// 99.9 % point of F(3, ∞) is 5.4; the margin absorbs noise that is not quite independent), and their supports share
+// at least kMinSharedEdges lattice edges.
+constexpr double kMergeF = 10.0;
+constexpr int kMinSharedEdges = 5;
 // Refit passes but the last run on every kCoarseStride-th pixel in each direction: the planes converge just as well
 // on a quarter of the pixels; the final support and covariance use them all.
 constexpr int kCoarseStride = 2;
@@ -575,8 +580,10 @@ public:
     for (std::size_t k = 0; k < order_.size(); ++k)
       order_[k] = k;
     const int passes = options_.refit ? options_.refit_iterations : 0;
+    last_fits_.clear();
     for (int pass = 0; pass < passes; ++pass) {
-      const auto fits = fitSupport(coarse, planes, threshold_, gate_, order_, buffers_, nullptr, &gates_);
+      last_fits_ = fitSupport(coarse, planes, threshold_, gate_, order_, buffers_, nullptr, &gates_);
+      const auto& fits = last_fits_;
       for (std::size_t k = 0; k < planes.size(); ++k) {
         Plane refitted;
         Eigen::Matrix3d covariance;
@@ -592,6 +599,77 @@ public:
     }
   }
 
+  /// Merges candidates that are one plane, after refit(): two candidates whose supports touch on the lattice of
+  /// the last pass are merged when one plane explains their union as well as two do — an F-test on the residual
+  /// sums of squares, (ΔRSS / 3) / (RSS / (n - 6)) below kMergeF. A wrong plane through a facade keeps, as its
+  /// support, the band where it crosses the true plane; the refit on a band cannot turn the plane about the band's
+  /// axis, so a facade can end up as two such bands side by side, each fitted well and both tilted. Their union
+  /// is the facade and one plane fits it. Two facades, even a few degrees apart, fail the test by orders of
+  /// magnitude. The survivor is the earlier candidate; consensus sets are joined. Returns whether any merged.
+  bool mergeCoplanar(const Lattice& coarse, std::vector<Plane>& planes, std::vector<pcl::Indices>& consensus)
+  {
+    // Only after refit() on this lattice, and with something to merge.
+    if (planes.size() < 2 || last_fits_.size() != planes.size() || buffers_.owner.size() != coarse.disparity.total())
+      return false;
+    // Shared lattice edges between the supports of each pair of candidates.
+    const std::size_t n = planes.size();
+    std::vector<int> shared(n * n, 0);
+    const std::vector<int>& owner = buffers_.owner;
+    const int width = coarse.disparity.cols, height = coarse.disparity.rows;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const int a = owner[static_cast<std::size_t>(y) * width + x];
+        if (a < 0)
+          continue;
+        const int right = x + 1 < width ? owner[static_cast<std::size_t>(y) * width + x + 1] : -1;
+        const int below = y + 1 < height ? owner[static_cast<std::size_t>(y + 1) * width + x] : -1;
+        for (const int b : {right, below})
+          if (b >= 0 && b != a)
+            ++shared[static_cast<std::size_t>(std::min(a, b)) * n + std::max(a, b)];
+      }
+    std::vector<PlaneFit> fits = last_fits_;
+    std::vector<bool> alive(n, true);
+    bool merged_any = false;
+    for (;;) {
+      double best_f = kMergeF;
+      std::size_t best_a = n, best_b = n;
+      for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+          if (!alive[a] || !alive[b] || shared[a * n + b] < kMinSharedEdges)
+            continue;
+          const double f = mergeStatistic(fits[a], fits[b]);
+          if (f < best_f)
+            best_f = f, best_a = a, best_b = b;
+        }
+      if (best_a == n)
+        break;
+      fits[best_a].merge(fits[best_b]);
+      fits[best_a].solve(planes[best_a]);
+      alive[best_b] = false;
+      for (std::size_t c = 0; c < n; ++c) {
+        // best_b's boundaries become best_a's.
+        const std::size_t bc = std::min(best_b, c) * n + std::max(best_b, c);
+        if (c != best_a && c != best_b)
+          shared[std::min(best_a, c) * n + std::max(best_a, c)] += shared[bc];
+      }
+      consensus[best_a].insert(consensus[best_a].end(), consensus[best_b].begin(), consensus[best_b].end());
+      std::sort(consensus[best_a].begin(), consensus[best_a].end());
+      merged_any = true;
+    }
+    if (!merged_any)
+      return false;
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (alive[k]) {
+        planes[kept] = planes[k];
+        consensus[kept] = std::move(consensus[k]);
+        ++kept;
+      }
+    planes.resize(kept);
+    consensus.resize(kept);
+    return true;
+  }
+
   /// Support (frame lattice indices) and least-squares fits of every plane on \p lattice.
   std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
                                 std::vector<pcl::Indices>& support)
@@ -604,8 +682,29 @@ private:
   double threshold_;
   std::vector<double> gate_;
   std::vector<std::size_t> order_;
+  /// The F statistic of fitting \p a's and \p b's pixels with one plane instead of two (infinite when either
+  /// cannot be fitted).
+  static double mergeStatistic(const PlaneFit& a, const PlaneFit& b)
+  {
+    PlaneFit both = a;
+    both.merge(b);
+    Plane plane;
+    Eigen::Matrix3d covariance;
+    double rms_a = 0.0, rms_b = 0.0, rms_both = 0.0;
+    if (!a.solve(plane, covariance, rms_a) || !b.solve(plane, covariance, rms_b) ||
+        !both.solve(plane, covariance, rms_both))
+      return std::numeric_limits<double>::infinity();
+    const double rss_apart = rms_a * rms_a * a.count() + rms_b * rms_b * b.count();
+    const double rss_together = rms_both * rms_both * both.count();
+    const double dof = static_cast<double>(both.count()) - 6.0;
+    if (dof <= 0.0 || rss_apart <= 0.0)
+      return std::numeric_limits<double>::infinity();
+    return ((rss_together - rss_apart) / 3.0) / (rss_apart / dof);
+  }
+
   PassBuffers buffers_;
   std::vector<GateEstimate> gates_;
+  std::vector<PlaneFit> last_fits_;  ///< the last refit pass's fits, for mergeCoplanar()
 };
 
 /// Valid points of \p lattice (as frame lattice indices) that no candidate supports.
@@ -681,6 +780,9 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       break;
   }
   start = Clock::now();
+  // Candidates that are one plane are merged once the rounds are over, and the merged planes refitted with the rest.
+  if (refitter.mergeCoplanar(coarse, planes, consensus))
+    refitter.refit(coarse, planes);
   const std::vector<PlaneFit> fits = refitter.support(lattice, planes, support);
   result.refit_ms += msSince(start);
   std::sort(result.samples.begin(), result.samples.end());

@@ -34,6 +34,14 @@ void PlaneFit::addRun(int x0, int x1, double step, double v, const float* d)
   sud_ += step * sum_xd, svd_ += v * sum_d, sdd_ += sum_dd;
 }
 
+void PlaneFit::merge(const PlaneFit& other)
+{
+  n_ += other.n_;
+  su_ += other.su_, sv_ += other.sv_, sd_ += other.sd_;
+  suu_ += other.suu_, suv_ += other.suv_, svv_ += other.svv_;
+  sud_ += other.sud_, svd_ += other.svd_, sdd_ += other.sdd_;
+}
+
 bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
 {
   if (n_ < 4)

@@ -57,9 +57,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
   std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg, outcome.near,
               outcome.far_within_3sigma, outcome.far);
   ASSERT_GE(outcome.near, 30);
-  // Measured 45/46 on these seeds (docs/plane_candidates.md): the miss is a 7.3 m facade found at 3.5°. The bound
-  // holds that level; it does not meet "every facade" yet.
-  EXPECT_GE(outcome.near_within_2deg, outcome.near - 1);
+  // Every near facade (46/46 on these seeds, docs/plane_candidates.md).
+  EXPECT_EQ(outcome.near_within_2deg, outcome.near);
   // Measured 2/3: far facades are the open problem of this stage (docs/plane_candidates.md).
   EXPECT_GE(3 * outcome.far_within_3sigma, outcome.far);
 }

@@ -16,6 +16,17 @@ namespace {
 using facade::GraphCutMrf;
 using MaxFlow = GraphCutMrf::MaxFlow;
 
+const char* name(MaxFlow backend)
+{
+  switch (backend) {
+    case MaxFlow::Grid:
+      return "grid";
+    case MaxFlow::Boost:
+      return "boost";
+  }
+  return "?";
+}
+
 /// Everything that defines an energy, kept apart from the solver so the tests can evaluate it on their own.
 struct Problem
 {
@@ -190,7 +201,7 @@ TEST(GraphCutMrf, BinaryCutIsTheBruteForceOptimum)
       for (const MaxFlow backend : {MaxFlow::Grid, MaxFlow::Boost}) {
         GraphCutMrf mrf = makeMrf(p, backend);
         const GraphCutMrf::Summary summary = mrf.solve();
-        SCOPED_TRACE(::testing::Message() << "seed " << seed << (backend == MaxFlow::Grid ? " grid" : " boost"));
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << " " << name(backend));
         expectEnergyEqual(optimum, summary.energy, shape.integer);
         EXPECT_EQ(summary.energy, referenceEnergy(p, mrf.labels()));
         EXPECT_EQ(summary.cycles, 1);
@@ -230,21 +241,77 @@ TEST(GraphCutMrf, ExpansionNeverRaisesTheEnergyAndEndsWhereNoExpansionLowersIt)
       if (shape.per_edge && !shape.mask && labels == 4)
         continue;  // fewer cases: every feature is still covered at both label counts
       const Problem p = randomProblem(++seed, labels == 3 ? 3 : 4, 3, labels, shape);
-      GraphCutMrf mrf = makeMrf(p);
-      const GraphCutMrf::Summary summary = mrf.solve();
-      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << labels << " labels");
-      ASSERT_FALSE(summary.energies.empty());
-      EXPECT_LE(summary.energies.front(), summary.initial_energy);
-      for (std::size_t i = 1; i < summary.energies.size(); ++i)
-        EXPECT_LE(summary.energies[i], summary.energies[i - 1]);
-      EXPECT_EQ(summary.energies.back(), summary.energy);
-      EXPECT_TRUE(summary.converged);
-      EXPECT_EQ(summary.energy, mrf.energy());
-      EXPECT_EQ(summary.energy, referenceEnergy(p, mrf.labels()));
-      for (int alpha = 0; alpha < labels; ++alpha)
-        expectEnergyEqual(summary.energy, std::min(summary.energy, bestExpansion(p, mrf.labels(), alpha)),
-                          shape.integer);
+      for (const MaxFlow backend : {MaxFlow::Grid, MaxFlow::Boost}) {
+        GraphCutMrf mrf = makeMrf(p, backend);
+        const GraphCutMrf::Summary summary = mrf.solve();
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << labels << " labels, " << name(backend));
+        ASSERT_FALSE(summary.energies.empty());
+        EXPECT_LE(summary.energies.front(), summary.initial_energy);
+        for (std::size_t i = 1; i < summary.energies.size(); ++i)
+          EXPECT_LE(summary.energies[i], summary.energies[i - 1]);
+        EXPECT_EQ(summary.energies.back(), summary.energy);
+        EXPECT_TRUE(summary.converged);
+        EXPECT_EQ(summary.energy, mrf.energy());
+        EXPECT_EQ(summary.energy, referenceEnergy(p, mrf.labels()));
+        for (int alpha = 0; alpha < labels; ++alpha)
+          expectEnergyEqual(summary.energy, std::min(summary.energy, bestExpansion(p, mrf.labels(), alpha)),
+                            shape.integer);
+      }
     }
+}
+
+TEST(GraphCutMrf, MovesAreExactWhenMostSitesCannotSwitch)
+{
+  // Weights a tenth of the usual: most sites' data costs rise by more than their edges and label could save, so
+  // buildExpansion() leaves them out. The binary cut must still be the least optimal labelling (the fewest sites on
+  // label 1 among the optima, as a cut's least sink side), and the first expansion from a random labelling the best
+  // move there is.
+  unsigned seed = 400;
+  for (const Shape& shape : allShapes()) {
+    if (!shape.integer)
+      continue;  // ties must be exact for "the least optimal labelling" to be one
+    for (const int labels : {2, 3}) {
+      Problem p = randomProblem(++seed, 4, 3, labels, shape);
+      p.weight = std::floor(p.weight / 10);
+      for (auto* weights : {&p.horizontal, &p.vertical})
+        for (double& w : *weights)
+          w = std::floor(w / 10);
+      for (double& h : p.label_costs)
+        h = std::floor(h / 10);
+      std::vector<int> start(p.sites(), -1);
+      std::mt19937 rng(seed);
+      for (const int s : activeSites(p))
+        start[s] = std::uniform_int_distribution<int>(0, labels - 1)(rng);
+      for (const MaxFlow backend : {MaxFlow::Grid, MaxFlow::Boost}) {
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << labels << " labels, " << name(backend));
+        GraphCutMrf mrf = makeMrf(p, backend);
+        if (labels == 2) {
+          const GraphCutMrf::Summary summary = mrf.solve();
+          const double optimum = bruteForceMinimum(p);
+          EXPECT_EQ(summary.energy, optimum);
+          if (summary.moves == 1) {
+            const std::vector<int> sites = activeSites(p);
+            std::vector<int> least(p.sites(), -1), labelling(p.sites(), -1);
+            for (const int s : sites)
+              least[s] = 1;
+            for (std::uint32_t move = 0; move < (1u << sites.size()); ++move) {
+              for (std::size_t i = 0; i < sites.size(); ++i)
+                labelling[sites[i]] = static_cast<int>(move >> i & 1u);
+              if (referenceEnergy(p, labelling) == optimum)
+                for (const int s : sites)
+                  least[s] = std::min(least[s], labelling[s]);
+            }
+            EXPECT_EQ(mrf.labels(), least);
+          }
+        } else {
+          mrf.setInitialLabels(start);
+          const GraphCutMrf::Summary summary = mrf.solve(1);
+          ASSERT_FALSE(summary.energies.empty());
+          EXPECT_EQ(summary.energies[0], std::min(summary.initial_energy, bestExpansion(p, start, 0)));
+        }
+      }
+    }
+  }
 }
 
 TEST(GraphCutMrf, ExpansionStartsFromTheInitialLabels)
@@ -363,13 +430,17 @@ TEST(GraphCutMrf, LabelCostsDropARedundantLabel)
 TEST(GraphCutMrf, BackendsFindTheSameCuts)
 {
   const auto compare = [](const Problem& p) {
-    GraphCutMrf grid = makeMrf(p, MaxFlow::Grid);
     GraphCutMrf boost = makeMrf(p, MaxFlow::Boost);
-    const GraphCutMrf::Summary a = grid.solve(), b = boost.solve();
-    EXPECT_EQ(a.energy, b.energy);
-    EXPECT_EQ(a.energies, b.energies);
-    // The sink side of a min cut is unique when it holds exactly the nodes that still reach the sink.
-    EXPECT_EQ(grid.labels(), boost.labels());
+    const GraphCutMrf::Summary reference = boost.solve();
+    for (const MaxFlow backend : {MaxFlow::Grid}) {
+      SCOPED_TRACE(name(backend));
+      GraphCutMrf mrf = makeMrf(p, backend);
+      const GraphCutMrf::Summary summary = mrf.solve();
+      EXPECT_EQ(summary.energy, reference.energy);
+      EXPECT_EQ(summary.energies, reference.energies);
+      // The sink side of a min cut is unique when it holds exactly the nodes that still reach the sink.
+      EXPECT_EQ(mrf.labels(), boost.labels());
+    }
   };
   unsigned seed = 200;
   for (const int labels : {2, 3, 5})
@@ -464,76 +535,133 @@ TEST(GraphCutMrf, BadInputThrows)
   EXPECT_NO_THROW(mrf.energy({0, 1, 2, -1, 0, 0}));
 }
 
-TEST(GraphCutMrf, GridMaxFlowCutIsMinimalOnRandomGraphs)
+/// A random graph on a \p width × \p height grid (a share of the sites inactive when \p masked) plus \p extra
+/// nodes joined to random nodes, with what it takes to price any cut by hand.
+struct RandomGraph
 {
-  // A 3×3 grid and three extra nodes joined at random, dense enough for the search trees to meet, saturate and
-  // re-adopt in every way; the cut reported must cost the least of all 2^12. One solver for every trial, as the
-  // expansions reuse it.
-  using Flow = facade::detail::GridMaxFlow;
-  using Capacity = Flow::Capacity;
+  using Capacity = facade::detail::GridMaxFlow::Capacity;
   struct Arc
   {
     int from, to;
     Capacity capacity;
   };
-  constexpr int kSide = 3, kSites = kSide * kSide, kExtra = 3, kNodes = kSites + kExtra;
-  std::mt19937 rng(11);
-  std::uniform_int_distribution<int> capacity(0, 9), coin(0, 2), node(0, kNodes - 1);
-  Flow flow;
-  flow.setGrid(kSide, kSide, std::vector<std::uint8_t>(kSites, 1), kExtra, 3 * kExtra);
-  for (int trial = 0; trial < 120; ++trial) {
-    std::vector<Capacity> terminal(kNodes);
-    std::vector<Arc> arcs;
-    flow.clear();
-    for (int i = 0; i < kNodes; ++i) {
-      terminal[i] = capacity(rng) - capacity(rng);
-      if (i < kSites)
-        flow.setTerminal(i, terminal[i]);
-      else
-        flow.addTerminal(i, terminal[i]);
-    }
-    for (int s = 0; s < kSites; ++s)
-      for (const auto direction : {Flow::kRight, Flow::kDown}) {
-        const int t = direction == Flow::kRight ? s + 1 : s + kSide;
-        if ((direction == Flow::kRight && s % kSide == kSide - 1) || t >= kSites)
-          continue;
-        const Capacity forward = coin(rng) != 0 ? capacity(rng) : 0, backward = coin(rng) != 0 ? capacity(rng) : 0;
-        arcs.push_back({s, t, forward});
-        arcs.push_back({t, s, backward});
-        flow.setGridEdge(s, direction, forward, backward);
-      }
-    for (int extra = kSites; extra < kNodes; ++extra)
-      for (int k = 0; k < 3; ++k) {
-        const int other = node(rng);
-        if (other == extra)
-          continue;
-        const Capacity forward = capacity(rng), backward = capacity(rng);
-        arcs.push_back({extra, other, forward});
-        arcs.push_back({other, extra, backward});
-        flow.addEdge(extra, other, forward, backward);
-      }
-    // Bit i of sink_side: node i is on the sink side.
-    const auto cutCost = [&](unsigned sink_side) {
-      Capacity cost = 0;
-      for (int i = 0; i < kNodes; ++i) {
-        const bool sink = (sink_side >> i & 1u) != 0;
-        if (sink != (terminal[i] < 0))
-          cost += std::abs(terminal[i]);
-      }
-      for (const Arc& a : arcs)
-        if ((sink_side >> a.from & 1u) == 0 && (sink_side >> a.to & 1u) != 0)
+  int width = 0, height = 0, extra = 0;
+  std::vector<std::uint8_t> active;
+  std::vector<Capacity> terminal;
+  std::vector<Arc> grid_arcs, extra_arcs;  // grid arcs in pairs s → t (right or down), t → s
+
+  int nodes() const { return width * height + extra; }
+
+  /// The cost of the cut whose sink side holds the nodes with sink_side[i].
+  Capacity cutCost(const std::vector<bool>& sink_side) const
+  {
+    Capacity cost = 0;
+    for (int i = 0; i < nodes(); ++i)
+      if (sink_side[i] != (terminal[i] < 0))
+        cost += std::abs(terminal[i]);
+    for (const auto* arcs : {&grid_arcs, &extra_arcs})
+      for (const Arc& a : *arcs)
+        if (!sink_side[a.from] && sink_side[a.to])
           cost += a.capacity;
-      return cost;
-    };
-    Capacity best = std::numeric_limits<Capacity>::max();
-    for (unsigned cut = 0; cut < (1u << kNodes); ++cut)
-      best = std::min(best, cutCost(cut));
-    const Capacity max_flow = flow.maxFlow();
-    unsigned found = 0;
-    for (int i = 0; i < kNodes; ++i)
-      found |= flow.isSinkSide(i) ? 1u << i : 0u;
-    EXPECT_EQ(max_flow, best) << "trial " << trial;
-    EXPECT_EQ(cutCost(found), best) << "trial " << trial;
+    return cost;
+  }
+};
+
+RandomGraph randomGraph(std::mt19937& rng, int width, int height, int extra, bool masked)
+{
+  std::uniform_int_distribution<int> capacity(0, 9), coin(0, 2), node(0, width * height + extra - 1);
+  RandomGraph g;
+  g.width = width, g.height = height, g.extra = extra;
+  const int sites = width * height;
+  g.active.assign(sites, 1);
+  if (masked)
+    for (auto& a : g.active)
+      a = coin(rng) == 0 ? 0 : 1;
+  for (int i = 0; i < g.nodes(); ++i)
+    g.terminal.push_back(i < sites && !g.active[i] ? 0 : capacity(rng) - capacity(rng));
+  for (int s = 0; s < sites; ++s)
+    for (const int t : {s + 1, s + width}) {
+      if ((t == s + 1 && s % width == width - 1) || t >= sites || !g.active[s] || !g.active[t])
+        continue;
+      const RandomGraph::Capacity forward = coin(rng) != 0 ? capacity(rng) : 0,
+                                  backward = coin(rng) != 0 ? capacity(rng) : 0;
+      g.grid_arcs.push_back({s, t, forward});
+      g.grid_arcs.push_back({t, s, backward});
+    }
+  for (int x = sites; x < g.nodes(); ++x)
+    for (int k = 0; k < 3; ++k) {
+      const int other = node(rng);
+      if (other == x || (other < sites && !g.active[other]))
+        continue;
+      const RandomGraph::Capacity forward = capacity(rng), backward = capacity(rng);
+      g.extra_arcs.push_back({x, other, forward});
+      g.extra_arcs.push_back({other, x, backward});
+    }
+  return g;
+}
+
+/// Loads \p g into \p flow (set up for its shape) and cuts it: the flow value and the sink side.
+template <class Flow>
+std::pair<RandomGraph::Capacity, std::vector<bool>> cut(Flow& flow, const RandomGraph& g)
+{
+  flow.clear();
+  for (int i = 0; i < g.nodes(); ++i) {
+    if (i < g.width * g.height)
+      flow.setTerminal(i, g.terminal[i]);
+    else
+      flow.addTerminal(i, g.terminal[i]);
+  }
+  for (std::size_t k = 0; k < g.grid_arcs.size(); k += 2) {
+    const RandomGraph::Arc& a = g.grid_arcs[k];
+    flow.setGridEdge(a.from, a.to == a.from + 1 ? Flow::kRight : Flow::kDown, a.capacity, g.grid_arcs[k + 1].capacity);
+  }
+  for (std::size_t k = 0; k < g.extra_arcs.size(); k += 2)
+    flow.addEdge(g.extra_arcs[k].from, g.extra_arcs[k].to, g.extra_arcs[k].capacity, g.extra_arcs[k + 1].capacity);
+  const RandomGraph::Capacity value = flow.maxFlow();
+  std::vector<bool> sink_side(g.nodes());
+  for (int i = 0; i < g.nodes(); ++i)
+    sink_side[i] = flow.isSinkSide(i);
+  return {value, sink_side};
+}
+
+/// The intersection of the sink sides of all minimum cuts (cost \p best): the least one, which holds exactly the
+/// nodes that still reach the sink after any maximum flow.
+std::vector<bool> leastMinimalSinkSide(const RandomGraph& g, RandomGraph::Capacity best)
+{
+  std::vector<bool> least(g.nodes(), true), side(g.nodes());
+  for (unsigned mask = 0; mask < (1u << g.nodes()); ++mask) {
+    for (int i = 0; i < g.nodes(); ++i)
+      side[i] = (mask >> i & 1u) != 0;
+    if (g.cutCost(side) == best)
+      for (int i = 0; i < g.nodes(); ++i)
+        least[i] = least[i] && side[i];
+  }
+  return least;
+}
+
+TEST(GraphCutMrf, GridMaxFlowsCutAreMinimalOnRandomGraphs)
+{
+  // A 3×3 grid and three extra nodes joined at random, dense enough for the search trees to meet, saturate and
+  // re-adopt in every way; the cut reported must cost the least of all 2^12, and its sink side must be the least
+  // of the minimum cuts (what the expansions rely on for identical labellings). One solver for every trial, as the
+  // expansions reuse it.
+  constexpr int kSide = 3, kExtra = 3;
+  std::mt19937 rng(11);
+  facade::detail::GridMaxFlow bk;
+  bk.setGrid(kSide, kSide, std::vector<std::uint8_t>(kSide * kSide, 1), kExtra, 3 * kExtra);
+  for (int trial = 0; trial < 120; ++trial) {
+    const RandomGraph g = randomGraph(rng, kSide, kSide, kExtra, false);
+    std::vector<bool> side(g.nodes());
+    RandomGraph::Capacity best = std::numeric_limits<RandomGraph::Capacity>::max();
+    for (unsigned mask = 0; mask < (1u << g.nodes()); ++mask) {
+      for (int i = 0; i < g.nodes(); ++i)
+        side[i] = (mask >> i & 1u) != 0;
+      best = std::min(best, g.cutCost(side));
+    }
+    const std::vector<bool> least = leastMinimalSinkSide(g, best);
+    const auto [bk_flow, bk_side] = cut(bk, g);
+    EXPECT_EQ(bk_flow, best) << "trial " << trial;
+    EXPECT_EQ(bk_side, least) << "trial " << trial;
   }
 }
 

@@ -97,3 +97,31 @@ TEST(PlaneFit, RefusesDegeneratePixels)
 }
 
 }  // namespace
+
+namespace {
+
+TEST(PlaneFit, MergeIsTheFitOfTheUnion)
+{
+  std::mt19937 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  const facade::Plane truth(0.03, -0.01, 15.0);
+  facade::PlaneFit left, right, all;
+  for (int v = 0; v < 30; ++v)
+    for (int u = 0; u < 60; ++u) {
+      const double d = truth.disparityAt(u, v) + noise(rng);
+      (u < 25 ? left : right).add(u, v, d);
+      all.add(u, v, d);
+    }
+  left.merge(right);
+  facade::Plane a, b;
+  Eigen::Matrix3d ca, cb;
+  double ra = 0.0, rb = 0.0;
+  ASSERT_TRUE(left.solve(a, ca, ra));
+  ASSERT_TRUE(all.solve(b, cb, rb));
+  EXPECT_EQ(left.count(), all.count());
+  EXPECT_NEAR(a.a(), b.a(), 1e-12);
+  EXPECT_NEAR(a.c(), b.c(), 1e-9);
+  EXPECT_NEAR(ra, rb, 1e-9);  // the RSS is a difference of large sums
+}
+
+}  // namespace

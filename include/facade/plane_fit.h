@@ -28,6 +28,8 @@ public:
   void addRun(int x0, int x1, double step, double v, const float* d);
 
   std::size_t count() const { return n_; }
+  /// \brief Adds \p other's pixels: the fit of the union of both sets.
+  void merge(const PlaneFit& other);
 
   /// \brief The plane, the covariance of (a', b', c') (residual variance times the inverse normal matrix) and the
   /// RMS residual in pixels. False, leaving the outputs alone, when the pixels do not determine a plane (fewer than

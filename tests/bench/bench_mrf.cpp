@@ -1,7 +1,7 @@
 /// \file bench_mrf.cpp
 /// \brief GraphCutMrf::solve() with each max-flow backend (Grid: this project's Boykov-Kolmogorov on flat arrays;
-/// Boost: boost::boykov_kolmogorov_max_flow) on energies like the app's two MRF stages, at 500×312 and at 2× and 4×
-/// the pixel count, single-threaded:
+/// Boost: boost::boykov_kolmogorov_max_flow)
+/// on energies like the app's two MRF stages, at 500×312 and at 2× and 4× the pixel count, single-threaded:
 ///  - Binary: an Ising-like facade / not-facade cut, D_s(0) = p_s, D_s(1) = 1 - p_s for a smooth random
 ///    probability field with noise, uniform Potts weight kBinaryWeight; one min cut.
 ///  - BinaryPaper: the same with the weight 2γ_m = kPaperBinaryWeight of the paper's Eq. 18 (γ_m = 10), at the
@@ -9,7 +9,7 @@
 ///  - Planes: kPlaneLabels labels, one per candidate plane, on a disparity map of kRegions piecewise-planar regions
 ///    with noise and outliers; D_s(l) = min(|d_s - plane_l(u, v)|, kTruncationPx), Potts weight kPlaneWeight;
 ///    alpha-expansion.
-/// Counters: the final energy (both backends must agree), expansion cycles, moves kept.
+/// Counters: the final energy (all backends must agree), expansion cycles, moves kept.
 /// Results and the command line: docs/benchmarks.md.
 
 #include <algorithm>
