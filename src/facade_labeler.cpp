@@ -180,8 +180,8 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
     const float* row = probability.ptr<float>(v);
     for (int u = 0; u < probability.cols; ++u)
       if (!(row[u] >= 0.0f && row[u] <= 1.0f))
-        throw InputError("FacadeLabeler: probability at (" + std::to_string(u) + ", " + std::to_string(v) +
-                         ") is " + std::to_string(row[u]) + ", outside [0, 1]");
+        throw InputError("FacadeLabeler: probability at (" + std::to_string(u) + ", " + std::to_string(v) + ") is " +
+                         std::to_string(row[u]) + ", outside [0, 1]");
   }
   const auto start = Clock::now();
   const int width = probability.cols, height = probability.rows;
@@ -192,8 +192,8 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
     const float* row = probability.ptr<float>(v);
     for (int u = 0; u < width; ++u) {
       const std::size_t s = static_cast<std::size_t>(v) * width + u;
-      costs[2 * s] = row[u];             // x_s = -1 (b_s = 0): penalty p(s)
-      costs[2 * s + 1] = 1.0 - row[u];   // x_s = +1 (b_s = 1): penalty 1 - p(s)
+      costs[2 * s] = row[u];            // x_s = -1 (b_s = 0): penalty p(s)
+      costs[2 * s + 1] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
     }
   }
   mrf.setDataCosts(costs);
@@ -217,7 +217,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
-    throw InputError("FacadeLabeler: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
+    throw InputError(
+        "FacadeLabeler: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
   if (building_mask.type() != CV_8UC1 || building_mask.size() != disparity_px.size())
     throw InputError("FacadeLabeler: the building mask must be CV_8UC1 of the disparity map's size " +
                      std::to_string(disparity_px.cols) + "x" + std::to_string(disparity_px.rows));
@@ -259,8 +260,18 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     return !fixed_background || active[static_cast<std::size_t>(v) * width + u] != 0;
   };
 
+  // Background neighbours of each building pixel: their Potts terms become unary costs on the plane labels.
+  std::vector<std::uint8_t> background_neighbours(fixed_background ? sites : 0, 0);
+  if (fixed_background)
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u)
+        if (isActive(u, v))
+          background_neighbours[static_cast<std::size_t>(v) * width + u] =
+              static_cast<std::uint8_t>((u > 0 && !isActive(u - 1, v)) + (u + 1 < width && !isActive(u + 1, v)) +
+                                        (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
+
   std::vector<int> previous;
-  std::vector<double> costs(sites * static_cast<std::size_t>(labels), 0.0);
+  std::vector<double> costs(sites, 0.0);  // one label's, for every site: no W·H·L array on this side
   // One MRF for every labelling: its max-flow buffers are sized once (fresh ones cost page faults on every solve).
   GraphCutMrf mrf(width, height, labels);
   mrf.setMaxFlow(options_.max_flow);
@@ -270,25 +281,18 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   for (int l = 1; l < labels; ++l)
     mrf.setLabelCost(l, options_.plane_label_cost);
   for (int labelling = 0;; ++labelling) {
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const std::size_t s = static_cast<std::size_t>(v) * width + u;
-        if (!isActive(u, v))
-          continue;
-        int background_neighbours = 0;
-        if (fixed_background) {
-          background_neighbours += u > 0 && !isActive(u - 1, v);
-          background_neighbours += u + 1 < width && !isActive(u + 1, v);
-          background_neighbours += v > 0 && !isActive(u, v - 1);
-          background_neighbours += v + 1 < height && !isActive(u, v + 1);
+    for (int l = 0; l < labels; ++l) {
+      for (int v = 0; v < height; ++v)
+        for (int u = 0; u < width; ++u) {
+          const std::size_t s = static_cast<std::size_t>(v) * width + u;
+          if (!isActive(u, v))
+            continue;
+          costs[s] = l == 0 ? energy.noPlaneCost(u, v)
+                            : energy.planeCost(u, v, result.planes[static_cast<std::size_t>(l - 1)]) +
+                                  (fixed_background ? options_.gamma_high * background_neighbours[s] : 0.0);
         }
-        double* site = costs.data() + s * labels;
-        site[0] = energy.noPlaneCost(u, v);
-        for (int l = 1; l < labels; ++l)
-          site[l] = energy.planeCost(u, v, result.planes[static_cast<std::size_t>(l - 1)]) +
-                    options_.gamma_high * background_neighbours;
-      }
-    mrf.setDataCosts(costs);
+      mrf.setDataCosts(l, costs);
+    }
     if (!previous.empty())
       mrf.setInitialLabels(previous);
     result.summary = mrf.solve(options_.max_cycles);

@@ -167,6 +167,8 @@ struct GraphCutMrf::Impl
   std::vector<std::uint8_t> label_seen;  // terms()' scratch during a solve
   std::vector<Capacity> move_cost;       // buildExpansion()'s scratch: quantised D_s(α) - D_s(l_s)
   std::vector<std::uint8_t> kept;        // buildExpansion()'s scratch: sites that cannot switch to α
+  std::vector<int> active_sites;         // the active sites in row order, set by prepareCuts(): an expansion under a
+                                         // mask visits only these
   detail::GridMaxFlow grid;
   BoostMaxFlow boost;
 
@@ -342,9 +344,8 @@ struct GraphCutMrf::Impl
   void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
   {
     label_use.assign(static_cast<std::size_t>(label_count), 0);
-    for (int s = 0; s < sites; ++s)
-      if (isActive(s))
-        ++label_use[from[s]];
+    for (const int s : active_sites)
+      ++label_use[from[s]];
     // h_α·[some site switches to α] = min_z h_α·z + Σ_s h_α·(1 - z)·x_s: paid unless no site switches. Only while
     // α is unused; once used, its cost is a constant.
     const Capacity alpha_cost = label_use[alpha] == 0 ? label_costs_q[alpha] : 0;
@@ -352,68 +353,64 @@ struct GraphCutMrf::Impl
 
     move_cost.resize(static_cast<std::size_t>(sites));
     kept.assign(static_cast<std::size_t>(sites), 0);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int s = v * width + u;
-        if (!isActive(s) || from[s] == alpha)
-          continue;
-        move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, from[s]));
-        Capacity most_saved = label_costs_q[from[s]];
-        if (u > 0 && isActive(s - 1))
-          most_saved += horizontalWeightQ(v * (width - 1) + u - 1);
-        if (u + 1 < width && isActive(s + 1))
-          most_saved += horizontalWeightQ(v * (width - 1) + u);
-        if (v > 0 && isActive(s - width))
-          most_saved += verticalWeightQ(s - width);
-        if (v + 1 < height && isActive(s + width))
-          most_saved += verticalWeightQ(s);
-        kept[s] = move_cost[s] > most_saved ? 1 : 0;
-      }
+    for (const int s : active_sites) {
+      const int u = s % width, v = s / width;
+      if (from[s] == alpha)
+        continue;
+      move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, from[s]));
+      Capacity most_saved = label_costs_q[from[s]];
+      if (u > 0 && isActive(s - 1))
+        most_saved += horizontalWeightQ(v * (width - 1) + u - 1);
+      if (u + 1 < width && isActive(s + 1))
+        most_saved += horizontalWeightQ(v * (width - 1) + u);
+      if (v > 0 && isActive(s - width))
+        most_saved += verticalWeightQ(s - width);
+      if (v + 1 < height && isActive(s + width))
+        most_saved += verticalWeightQ(s);
+      kept[s] = move_cost[s] > most_saved ? 1 : 0;
+    }
 
     flow.clear();
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int s = v * width + u;
-        if (!isActive(s))
-          continue;
-        const int label = from[s];
-        Capacity terminal = 0;
-        if (kept[s]) {
-          // h_l·y·(1 - x_s) with x_s = 0: the auxiliary node's arc from the source.
-          if (label_costs_q[label] > 0)
-            flow.addTerminal(sites + label, label_costs_q[label]);
-        } else if (label != alpha) {
-          terminal = move_cost[s];
-          // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
-          if (label_costs_q[label] > 0)
-            flow.addEdge(s, sites + label, label_costs_q[label], 0);
-          if (alpha_cost > 0)
-            flow.addEdge(alpha_node, s, alpha_cost, 0);
-        }
-        // Each edge is set by the site on its left or top; the other end takes its terminal term on its own turn.
-        // An edge with a kept end is a term on the other end alone: E(0, x_t) or E(x_s, 0).
-        if (u > 0 && isActive(s - 1)) {
-          const PottsMove move = pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1));
-          terminal += move.neighbour + (kept[s - 1] ? move.forward : 0);
-        }
-        if (v > 0 && isActive(s - width)) {
-          const PottsMove move = pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width));
-          terminal += move.neighbour + (kept[s - width] ? move.forward : 0);
-        }
-        if (u + 1 < width && isActive(s + 1)) {
-          const PottsMove move = pottsMove(label, from[s + 1], alpha, horizontalWeightQ(v * (width - 1) + u));
-          const bool cut = !kept[s] && !kept[s + 1];
-          terminal += move.owner + (kept[s + 1] ? move.backward : 0);
-          flow.setGridEdge(s, Flow::kRight, cut ? move.forward : 0, cut ? move.backward : 0);
-        }
-        if (v + 1 < height && isActive(s + width)) {
-          const PottsMove move = pottsMove(label, from[s + width], alpha, verticalWeightQ(s));
-          const bool cut = !kept[s] && !kept[s + width];
-          terminal += move.owner + (kept[s + width] ? move.backward : 0);
-          flow.setGridEdge(s, Flow::kDown, cut ? move.forward : 0, cut ? move.backward : 0);
-        }
-        flow.setTerminal(s, kept[s] ? 0 : terminal);
+    for (const int s : active_sites) {
+      const int u = s % width, v = s / width;
+      const int label = from[s];
+      Capacity terminal = 0;
+      if (kept[s]) {
+        // h_l·y·(1 - x_s) with x_s = 0: the auxiliary node's arc from the source.
+        if (label_costs_q[label] > 0)
+          flow.addTerminal(sites + label, label_costs_q[label]);
+      } else if (label != alpha) {
+        terminal = move_cost[s];
+        // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
+        if (label_costs_q[label] > 0)
+          flow.addEdge(s, sites + label, label_costs_q[label], 0);
+        if (alpha_cost > 0)
+          flow.addEdge(alpha_node, s, alpha_cost, 0);
       }
+      // Each edge is set by the site on its left or top; the other end takes its terminal term on its own turn.
+      // An edge with a kept end is a term on the other end alone: E(0, x_t) or E(x_s, 0).
+      if (u > 0 && isActive(s - 1)) {
+        const PottsMove move = pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1));
+        terminal += move.neighbour + (kept[s - 1] ? move.forward : 0);
+      }
+      if (v > 0 && isActive(s - width)) {
+        const PottsMove move = pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width));
+        terminal += move.neighbour + (kept[s - width] ? move.forward : 0);
+      }
+      if (u + 1 < width && isActive(s + 1)) {
+        const PottsMove move = pottsMove(label, from[s + 1], alpha, horizontalWeightQ(v * (width - 1) + u));
+        const bool cut = !kept[s] && !kept[s + 1];
+        terminal += move.owner + (kept[s + 1] ? move.backward : 0);
+        flow.setGridEdge(s, Flow::kRight, cut ? move.forward : 0, cut ? move.backward : 0);
+      }
+      if (v + 1 < height && isActive(s + width)) {
+        const PottsMove move = pottsMove(label, from[s + width], alpha, verticalWeightQ(s));
+        const bool cut = !kept[s] && !kept[s + width];
+        terminal += move.owner + (kept[s + width] ? move.backward : 0);
+        flow.setGridEdge(s, Flow::kDown, cut ? move.forward : 0, cut ? move.backward : 0);
+      }
+      flow.setTerminal(s, kept[s] ? 0 : terminal);
+    }
     for (int label = 0; label < label_count; ++label)
       if (label != alpha && label_use[label] > 0 && label_costs_q[label] > 0)
         flow.addTerminal(sites + label, -label_costs_q[label]);
@@ -466,6 +463,10 @@ struct GraphCutMrf::Impl
   /// Sizes the chosen backend's graph for this solve's cuts.
   void prepareCuts()
   {
+    active_sites.clear();
+    for (int site = 0; site < sites; ++site)
+      if (isActive(site))
+        active_sites.push_back(site);
     switch (max_flow) {
       case MaxFlow::Grid:
         grid.setGrid(width, height, active, label_count, maxAuxEdges());
@@ -596,6 +597,20 @@ void GraphCutMrf::setDataCost(int site, int label, double cost)
     fail("setDataCost", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
   checkCost("setDataCost", cost, false);
   m.dataCost(site, label) = cost;
+  m.start_stale = true;
+}
+
+void GraphCutMrf::setDataCosts(int label, const std::vector<double>& costs)
+{
+  Impl& m = *impl_;
+  if (label < 0 || label >= m.label_count)
+    fail("setDataCosts", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  if (costs.size() != static_cast<std::size_t>(m.sites))
+    fail("setDataCosts", "got " + std::to_string(costs.size()) + " costs for label " + std::to_string(label) +
+                             ", expected W·H = " + std::to_string(m.sites));
+  for (const double c : costs)
+    checkCost("setDataCosts", c, false);
+  std::copy(costs.begin(), costs.end(), m.data.begin() + static_cast<std::ptrdiff_t>(label) * m.sites);
   m.start_stale = true;
 }
 

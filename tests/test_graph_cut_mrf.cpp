@@ -366,6 +366,27 @@ TEST(GraphCutMrf, LabelsBeforeSolveAreWhereSolveStarts)
   EXPECT_EQ(mrf.labels(), (std::vector<int>{2, 0, 2}));
 }
 
+TEST(GraphCutMrf, DataCostsByLabelEqualTheSiteMajorOnes)
+{
+  const Problem p = randomProblem(77, 5, 4, 3, Shape{false, false, false, false});
+  GraphCutMrf whole = makeMrf(p);
+  GraphCutMrf by_label = makeMrf(p);
+  for (int l = 0; l < p.labels; ++l) {
+    std::vector<double> row(static_cast<std::size_t>(p.sites()));
+    for (int s = 0; s < p.sites(); ++s)
+      row[s] = p.data[s * p.labels + l];
+    by_label.setDataCosts(l, row);
+  }
+  by_label.setDataCosts(0, std::vector<double>(static_cast<std::size_t>(p.sites()), 0.0));  // then label 0 again
+  std::vector<double> zero_first = p.data;
+  for (int s = 0; s < p.sites(); ++s)
+    zero_first[s * p.labels] = 0.0;
+  whole.setDataCosts(zero_first);
+  const auto a = whole.solve(), b = by_label.solve();
+  EXPECT_EQ(a.energy, b.energy);
+  EXPECT_EQ(whole.labels(), by_label.labels());
+}
+
 TEST(GraphCutMrf, EnergyTermsMatchAHandComputation)
 {
   // 3×3, D_s(l) = s + 10·l, horizontal weights 1..6, vertical 10..15, label costs 1, 2, 4; the labelling
@@ -501,6 +522,8 @@ TEST(GraphCutMrf, BadInputThrows)
   EXPECT_THROW(mrf.setDataCost(0, 0, nan), InputError);
   EXPECT_THROW(mrf.setDataCost(0, 0, -inf), InputError);
   EXPECT_THROW(mrf.setDataCosts(std::vector<double>(17, 0.0)), InputError);
+  EXPECT_THROW(mrf.setDataCosts(0, std::vector<double>(17, 0.0)), InputError);
+  EXPECT_THROW(mrf.setDataCosts(-1, std::vector<double>(static_cast<std::size_t>(mrf.siteCount()), 0.0)), InputError);
   std::vector<double> costs(18, 0.0);
   costs[5] = inf;
   EXPECT_THROW(mrf.setDataCosts(costs), InputError);

@@ -68,6 +68,9 @@ public:
   void setDataCost(int site, int label, double cost);
   /// \brief All data costs at once, site-major: costs[s·L + l]. Size W·H·L.
   void setDataCosts(const std::vector<double>& costs);
+  /// \brief The data costs of \p label at every site: costs[s] = D_s(label). Size W·H. Filling one label at a time
+  /// needs no W·H·L array on the caller's side.
+  void setDataCosts(int label, const std::vector<double>& costs);
 
   /// \brief Uniform Potts weight w on every edge (the default is 0).
   void setSmoothness(double weight);
