@@ -1,19 +1,21 @@
 #include "facade/facade_labeler.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <string>
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
+#include "facade/uvd_cloud.h"
+#include "stopwatch.h"
 
 namespace facade {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
+using detail::msSince;
 
 // E_p of Eq. 19 is capped here before the exponential. Any E_p >= 1 already costs more than label 0 on a building
 // pixel (exp(b_s) = e) and on a background pixel (exp(0) = 1), so the cap changes no choice the data term makes; it
@@ -21,16 +23,6 @@ using Clock = std::chrono::steady_clock;
 constexpr double kMaxPlaneEnergy = 4.0;
 // A refitted plane that moved less than this (pixels of disparity, anywhere in the frame) is the same plane.
 constexpr double kRefitStillPx = 1e-3;
-
-double msSince(Clock::time_point start)
-{
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-bool validDisparity(float d)
-{
-  return std::isfinite(d) && d > 0.0f;
-}
 
 /// The quantile q of the valid disparities (q = 1: the maximum); 1 when there are none.
 double disparityQuantile(const cv::Mat& disparity, double q)
@@ -40,7 +32,7 @@ double disparityQuantile(const cv::Mat& disparity, double q)
   for (int v = 0; v < disparity.rows; ++v) {
     const float* row = disparity.ptr<float>(v);
     for (int u = 0; u < disparity.cols; ++u)
-      if (validDisparity(row[u]))
+      if (isValidDisparity(row[u]))
         valid.push_back(row[u]);
   }
   if (valid.empty())
@@ -89,7 +81,7 @@ public:
   /// exp(χ_D E_0(s)) = exp(b_s) where the disparity is valid, 1 where not.
   double noPlaneCost(int u, int v) const
   {
-    if (!validDisparity(disparity_.at<float>(v, u)))
+    if (!isValidDisparity(disparity_.at<float>(v, u)))
       return 1.0;
     return building_.at<std::uint8_t>(v, u) != 0 ? kE : 1.0;
   }
@@ -98,7 +90,7 @@ public:
   double planeCost(int u, int v, const Plane& plane) const
   {
     const float d = disparity_.at<float>(v, u);
-    if (!validDisparity(d))
+    if (!isValidDisparity(d))
       return 1.0;
     return exp_(std::abs(plane.disparityAt(u, v) - d) * inverse_max_);
   }
@@ -187,16 +179,17 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   const int width = probability.cols, height = probability.rows;
   GraphCutMrf mrf(width, height, 2);
   mrf.setMaxFlow(options_.max_flow);
-  std::vector<double> costs(static_cast<std::size_t>(width) * height * 2);
+  std::vector<double> background(static_cast<std::size_t>(width) * height), building(background.size());
   for (int v = 0; v < height; ++v) {
     const float* row = probability.ptr<float>(v);
     for (int u = 0; u < width; ++u) {
       const std::size_t s = static_cast<std::size_t>(v) * width + u;
-      costs[2 * s] = row[u];            // x_s = -1 (b_s = 0): penalty p(s)
-      costs[2 * s + 1] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
+      background[s] = row[u];      // x_s = -1 (b_s = 0): penalty p(s)
+      building[s] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
     }
   }
-  mrf.setDataCosts(costs);
+  mrf.setDataCosts(0, background);
+  mrf.setDataCosts(1, building);
   // -γ_m x_s x_t is -γ_m on an uncut edge and +γ_m on a cut one: a Potts weight of 2γ_m and a constant.
   mrf.setSmoothness(2.0 * options_.gamma_mid);
   BuildingLabels result;
@@ -312,7 +305,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       for (int u = 0; u < width; ++u) {
         const int l = result.labels.at<std::uint16_t>(v, u);
         const float d = disparity_px.at<float>(v, u);
-        if (l == 0 || !validDisparity(d))
+        if (l == 0 || !isValidDisparity(d))
           continue;
         if (result.planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < options_.refit_inlier_px)
           fits[static_cast<std::size_t>(l - 1)].add(u, v, d);

@@ -1,23 +1,20 @@
 #include "facade/facade_segmenter.h"
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
+#include "facade/uvd_cloud.h"
+#include "stopwatch.h"
 
 namespace facade {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point start)
-{
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using detail::Clock;
+using detail::msSince;
 
 }  // namespace
 
@@ -57,7 +54,8 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
-    throw InputError("FacadeSegmenter: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
+    throw InputError(
+        "FacadeSegmenter: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
   if (probability.type() != CV_32FC1 || probability.size() != disparity_px.size())
     throw InputError("FacadeSegmenter: the probability map must be CV_32FC1 of the disparity map's size " +
                      std::to_string(disparity_px.cols) + "x" + std::to_string(disparity_px.rows));
@@ -108,7 +106,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
       SegmentedFacade& facade = result.planes[static_cast<std::size_t>(id - 1)];
       facade.indices.indices.push_back(v * width + u);
       const float d = disparity_px.at<float>(v, u);
-      if (std::isfinite(d) && d > 0.0f && facade.plane.residualPx(u, v, d) < options_.labeler.refit_inlier_px) {
+      if (isValidDisparity(d) && facade.plane.residualPx(u, v, d) < options_.labeler.refit_inlier_px) {
         fits[static_cast<std::size_t>(id - 1)].add(u, v, d);
         ++facade.inliers;
       }

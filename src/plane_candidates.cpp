@@ -1,7 +1,6 @@
 #include "facade/plane_candidates.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -16,12 +15,14 @@
 #include "facade/uvd_cloud.h"
 #include "facade/valid_point_sampler.h"
 #include "facade/window_normal_estimation.h"
+#include "stopwatch.h"
 
 namespace facade {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
+using detail::msSince;
 
 // The local-mean gate: kGateSigmas robust standard deviations of a candidate's local-mean residuals, never
 // tighter than kMinGatePx (a disparity quantisation step is 1/16 px).
@@ -37,11 +38,6 @@ constexpr int kMinSharedEdges = 5;
 // Refit passes but the last run on every kCoarseStride-th pixel in each direction: the planes converge just as well
 // on a quarter of the pixels; the final support and covariance use them all.
 constexpr int kCoarseStride = 2;
-
-double msSince(Clock::time_point start)
-{
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 /// The gate a candidate's local-mean residuals give, kGateSigmas robust standard deviations (1.4826 · median |r|)
 /// clamped to [kMinGatePx, threshold], from a histogram of |r|: a gate wider than the threshold is the threshold,
@@ -181,8 +177,8 @@ Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_sc
 /// take longer than the pass itself.
 struct PassBuffers
 {
-  std::vector<int> owner;              ///< candidate of each lattice point, -1: none
-  std::vector<float> residual;         ///< local-mean residual of each owned point
+  std::vector<int> owner;       ///< candidate of each lattice point, -1: none
+  std::vector<float> residual;  ///< local-mean residual of each owned point
   struct Run
   {
     int x0, x1, owner;  ///< pixels [x0, x1) of one row, all owned by `owner` (-1 once its region is dropped)

@@ -24,11 +24,6 @@ void requireOrganised(const pcl::PointCloud<pcl::PointXYZ>& cloud, const char* c
                      "); an image-lattice cloud with width = W and height = H is required");
 }
 
-bool isValid(float disparity)
-{
-  return std::isfinite(disparity) && disparity > 0.0f;
-}
-
 pcl::PointCloud<pcl::PointXYZ> organisedLike(const cv::Mat& map)
 {
   pcl::PointCloud<pcl::PointXYZ> cloud(static_cast<std::uint32_t>(map.cols), static_cast<std::uint32_t>(map.rows));
@@ -49,7 +44,7 @@ pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px
     const float* row = disparity_px.ptr<float>(v);
     for (int u = 0; u < disparity_px.cols; ++u) {
       pcl::PointXYZ& p = cloud.at(u, v);
-      if (isValid(row[u]))
+      if (isValidDisparity(row[u]))
         p = pcl::PointXYZ(static_cast<float>(u), static_cast<float>(v), -scale * row[u]);
       else
         p = pcl::PointXYZ(kNaN, kNaN, kNaN);
@@ -68,7 +63,7 @@ cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, doubl
     for (int u = 0; u < disparity.cols; ++u) {
       const float z = cloud.at(u, v).z;
       const float d = std::isfinite(z) ? static_cast<float>(-z / depth_scale) : kNaN;
-      disparity.at<float>(v, u) = isValid(d) ? d : kNaN;
+      disparity.at<float>(v, u) = isValidDisparity(d) ? d : kNaN;
     }
   return disparity;
 }
@@ -84,7 +79,7 @@ pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity
     const float* row = disparity_px.ptr<float>(v);
     for (int u = 0; u < disparity_px.cols; ++u) {
       pcl::PointXYZ& p = cloud.at(u, v);
-      if (!isValid(row[u])) {
+      if (!isValidDisparity(row[u])) {
         p = pcl::PointXYZ(kNaN, kNaN, kNaN);
         continue;
       }
@@ -136,7 +131,7 @@ int countValidDisparities(const cv::Mat& disparity_px)
   for (int v = 0; v < disparity_px.rows; ++v) {
     const float* row = disparity_px.ptr<float>(v);
     for (int u = 0; u < disparity_px.cols; ++u)
-      count += isValid(row[u]) ? 1 : 0;
+      count += isValidDisparity(row[u]) ? 1 : 0;
   }
   return count;
 }

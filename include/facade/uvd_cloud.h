@@ -2,6 +2,8 @@
 /// \file uvd_cloud.h
 /// \brief Disparity maps ⇄ organised (u, v, -depth_scale·D) clouds, and metric back-projection.
 
+#include <cmath>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <opencv2/core/mat.hpp>
@@ -9,6 +11,12 @@
 #include "facade/calibration.h"
 
 namespace facade {
+
+/// \brief Whether a disparity in pixels is valid: finite and > 0 (DESIGN.md; in memory invalid pixels are NaN).
+inline bool isValidDisparity(float disparity_px)
+{
+  return std::isfinite(disparity_px) && disparity_px > 0.0f;
+}
 
 /// \brief Lifts CV_32F disparity (pixels, NaN or <= 0 invalid) to an organised cloud, width = W, height = H,
 /// point (u, v) = (u, v, -depth_scale·D), NaN where invalid, is_dense = false.
