@@ -67,7 +67,7 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
 }
 
 cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& encoding,
-                      std::vector<std::pair<std::string, double>>* timing)
+                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image)
 {
   const bool has_disparity = vm.count("disparity") > 0;
   const bool has_right = vm.count("right") > 0;
@@ -81,13 +81,18 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
     cv::Mat disparity = readDisparity(path, encoding);
     if (has_image) {
       const std::string image_path = vm["image"].as<std::string>();
-      requireSize(readGrayImage(image_path), disparity.size(), image_path, "disparity map " + path);
+      const cv::Mat left = readGrayImage(image_path);
+      requireSize(left, disparity.size(), image_path, "disparity map " + path);
+      if (left_image)
+        *left_image = left;
     }
     return disparity;
   }
   const std::string left_path = vm["image"].as<std::string>();
   const std::string right_path = vm["right"].as<std::string>();
   const cv::Mat left = readGrayImage(left_path);
+  if (left_image)
+    *left_image = left;
   const cv::Mat right = readGrayImage(right_path);
   requireSize(right, left.size(), right_path, "left image " + left_path);
   const auto start = std::chrono::steady_clock::now();

@@ -46,9 +46,10 @@ bool parse(int argc, char** argv, const boost::program_options::options_descript
            boost::program_options::variables_map& vm);
 
 /// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on --image and --right (its time is
-/// appended to \p timing as "stereo"). A --image given with --disparity must match its size.
+/// appended to \p timing as "stereo"). A --image given with --disparity must match its size. The left image read
+/// on the way goes to \p left_image when asked (empty without --image).
 cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
-                      std::vector<std::pair<std::string, double>>* timing);
+                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
 
 /// A planes.json document with its header fields set and no planes.
 PlanesDocument planesHeader(const cv::Size& size, const DisparityEncoding& encoding, double depth_scale,

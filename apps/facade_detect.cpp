@@ -83,9 +83,8 @@ int run(int argc, char** argv)
   segmenter_options.candidates.seed = seed;
 
   std::vector<std::pair<std::string, double>> timing;
-  const std::string image_path = vm["image"].as<std::string>();
-  const cv::Mat image = facade::readGrayImage(image_path);
-  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing);
+  cv::Mat image;
+  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
   const std::string probability_path = vm["probability"].as<std::string>();
   const cv::Mat probability = facade::readProbabilityMap(probability_path);
   facade::requireSize(probability, disparity.size(), probability_path, "the disparity map");

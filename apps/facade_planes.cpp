@@ -52,7 +52,8 @@ int run(int argc, char** argv)
   extractor_options.seed = seed;
 
   std::vector<std::pair<std::string, double>> timing;
-  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing);
+  cv::Mat image;  // the left image, with --image
+  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
 
@@ -74,9 +75,8 @@ int run(int argc, char** argv)
   if (calibration)
     facade::writePcd(out + "/cloud_metric.pcd",
                      facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), labels));
-  if (vm.count("image"))
-    facade::writePng(out + "/overlay.png",
-                     facade::renderLabelOverlay(facade::readGrayImage(vm["image"].as<std::string>()), labels));
+  if (!image.empty())
+    facade::writePng(out + "/overlay.png", facade::renderLabelOverlay(image, labels));
   timing.emplace_back("total", facade::app::msSince(start));
   facade::writeTimingJson(out + "/timing.json", timing);
 
