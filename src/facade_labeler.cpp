@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <optional>
 #include <string>
 
 #include "facade/errors.h"
@@ -23,6 +27,35 @@ using detail::msSince;
 constexpr double kMaxPlaneEnergy = 4.0;
 // A refitted plane that moved less than this (pixels of disparity, anywhere in the frame) is the same plane.
 constexpr double kRefitStillPx = 1e-3;
+
+/// A GraphCutMrf of the given shape in the buffers of \p slot's, if it holds one.
+GraphCutMrf& mrfIn(std::optional<GraphCutMrf>& slot, int width, int height, int labels)
+{
+  if (slot)
+    slot->reset(width, height, labels);
+  else
+    slot.emplace(width, height, labels);
+  return *slot;
+}
+
+/// The shared workspace while this call holds it, or one of the call's own when another call holds it.
+template <class Workspace>
+class Lease
+{
+public:
+  explicit Lease(Workspace& shared) : lock_(shared.mutex, std::try_to_lock)
+  {
+    if (!lock_.owns_lock())
+      own_ = std::make_unique<Workspace>();
+    workspace_ = own_ ? own_.get() : &shared;
+  }
+  Workspace* operator->() const { return workspace_; }
+
+private:
+  std::unique_lock<std::mutex> lock_;
+  std::unique_ptr<Workspace> own_;
+  Workspace* workspace_ = nullptr;
+};
 
 /// The quantile q of the valid disparities (q = 1: the maximum); 1 when there are none.
 double disparityQuantile(const cv::Mat& disparity, double q)
@@ -142,7 +175,20 @@ void FacadeLabeler::Options::validate() const
     fail("plane_label_cost must be finite and >= 0");
   if (max_cycles < 1)
     fail("max_cycles must be >= 1");
+  if (cycles_before_refit < 0)
+    fail("cycles_before_refit must be >= 0");
 }
+
+struct FacadeLabeler::Workspace
+{
+  std::mutex mutex;
+  std::optional<GraphCutMrf> mid, high;
+  std::vector<double> costs, more_costs;
+};
+
+FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
+
+FacadeLabeler::FacadeLabeler(const Options& options) : options_(options), workspace_(std::make_shared<Workspace>()) {}
 
 FacadeLabeler::Options FacadeLabeler::Options::paper()
 {
@@ -159,6 +205,8 @@ FacadeLabeler::Options FacadeLabeler::Options::defaults()
   options.planes_on_building_only = true;
   options.refit_iterations = 2;
   options.refit_inlier_px = 0.5;
+  options.cycles_before_refit = 1;
+  options.drop_unused_planes = true;
   options.plane_label_cost = 0.0;
   return options;
 }
@@ -177,9 +225,13 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   }
   const auto start = Clock::now();
   const int width = probability.cols, height = probability.rows;
-  GraphCutMrf mrf(width, height, 2);
+  const Lease<Workspace> workspace(*workspace_);
+  GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
   mrf.setMaxFlow(options_.max_flow);
-  std::vector<double> background(static_cast<std::size_t>(width) * height), building(background.size());
+  std::vector<double>& background = workspace->costs;
+  std::vector<double>& building = workspace->more_costs;
+  background.resize(static_cast<std::size_t>(width) * height);
+  building.resize(background.size());
   for (int v = 0; v < height; ++v) {
     const float* row = probability.ptr<float>(v);
     for (int u = 0; u < width; ++u) {
@@ -224,7 +276,6 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   const auto start = Clock::now();
   const int width = disparity_px.cols, height = disparity_px.rows;
   const std::size_t sites = static_cast<std::size_t>(width) * height;
-  const int labels = static_cast<int>(planes.size()) + 1;
   const double max_disparity = disparityQuantile(disparity_px, options_.max_disparity_quantile);
   const HighLevelEnergy energy(disparity_px, building_mask, max_disparity, options_.gamma_high);
 
@@ -263,37 +314,59 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
               static_cast<std::uint8_t>((u > 0 && !isActive(u - 1, v)) + (u + 1 < width && !isActive(u + 1, v)) +
                                         (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
 
-  std::vector<int> previous;
-  std::vector<double> costs(sites, 0.0);  // one label's, for every site: no W·H·L array on this side
-  // One MRF for every labelling: its max-flow buffers are sized once (fresh ones cost page faults on every solve).
-  GraphCutMrf mrf(width, height, labels);
-  mrf.setMaxFlow(options_.max_flow);
-  if (fixed_background)
-    mrf.setActiveMask(active);
-  mrf.setSmoothness(options_.gamma_high);
-  for (int l = 1; l < labels; ++l)
-    mrf.setLabelCost(l, options_.plane_label_cost);
-  for (int labelling = 0;; ++labelling) {
+  const Lease<Workspace> workspace(*workspace_);
+  std::vector<double>& costs = workspace->costs;  // one label's, for every site: no W·H·L array on this side
+  costs.assign(sites, 0.0);
+  // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
+  std::vector<std::size_t> offered(planes.size());
+  std::iota(offered.begin(), offered.end(), std::size_t{0});
+  std::vector<int> previous;  // the last labelling's labels, as plane index + 1 (0: no plane, -1: inactive)
+  for (int round = 0;; ++round) {
+    // One MRF (and one set of max-flow buffers) for every labelling and frame: reset() keeps its memory.
+    const int labels = static_cast<int>(offered.size()) + 1;
+    GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
+    mrf.setMaxFlow(options_.max_flow);
+    if (fixed_background)
+      mrf.setActiveMask(active);
+    mrf.setSmoothness(options_.gamma_high);
+    for (int l = 1; l < labels; ++l)
+      mrf.setLabelCost(l, options_.plane_label_cost);
     for (int l = 0; l < labels; ++l) {
+      const Plane* plane = l == 0 ? nullptr : &result.planes[offered[static_cast<std::size_t>(l - 1)]];
       for (int v = 0; v < height; ++v)
         for (int u = 0; u < width; ++u) {
           const std::size_t s = static_cast<std::size_t>(v) * width + u;
           if (!isActive(u, v))
             continue;
-          costs[s] = l == 0 ? energy.noPlaneCost(u, v)
-                            : energy.planeCost(u, v, result.planes[static_cast<std::size_t>(l - 1)]) +
-                                  (fixed_background ? options_.gamma_high * background_neighbours[s] : 0.0);
+          costs[s] = plane == nullptr ? energy.noPlaneCost(u, v)
+                                      : energy.planeCost(u, v, *plane) +
+                                            (fixed_background ? options_.gamma_high * background_neighbours[s] : 0.0);
         }
       mrf.setDataCosts(l, costs);
     }
-    if (!previous.empty())
-      mrf.setInitialLabels(previous);
-    result.summary = mrf.solve(options_.max_cycles);
+    if (!previous.empty()) {
+      std::vector<int> label_of(planes.size() + 1, 0);  // plane index + 1 → MRF label
+      for (std::size_t k = 0; k < offered.size(); ++k)
+        label_of[offered[k] + 1] = static_cast<int>(k) + 1;
+      std::vector<int> start(previous.size());
+      std::transform(previous.begin(), previous.end(), start.begin(),
+                     [&](int p) { return p < 0 ? -1 : label_of[static_cast<std::size_t>(p)]; });
+      mrf.setInitialLabels(start);
+    }
+    // A labelling that a refit and another labelling follow needs no convergence: the next one starts from it.
+    const bool more_rounds = round + 1 < options_.refit_iterations;
+    const int cycles =
+        more_rounds && options_.cycles_before_refit > 0 ? options_.cycles_before_refit : options_.max_cycles;
+    result.summary = mrf.solve(cycles);
     ++result.labellings;
-    previous = mrf.labels();
-    for (std::size_t s = 0; s < sites; ++s)
+    const std::vector<int>& mrf_labels = mrf.labels();
+    previous.resize(sites);
+    for (std::size_t s = 0; s < sites; ++s) {
+      const int l = mrf_labels[s];
+      previous[s] = l <= 0 ? l : static_cast<int>(offered[static_cast<std::size_t>(l - 1)]) + 1;
       result.labels.at<std::uint16_t>(static_cast<int>(s / width), static_cast<int>(s % width)) =
           static_cast<std::uint16_t>(std::max(previous[s], 0));
+    }
     if (options_.refit_iterations == 0)
       break;
 
@@ -301,13 +374,16 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // pixel belongs to, the band keeps out what smoothing attached to it (an awning, a window recess). The last
     // refit is not followed by a labelling: the planes returned are those of the labels returned.
     std::vector<PlaneFit> fits(planes.size());
+    std::vector<std::uint8_t> used(planes.size(), 0);
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u) {
         const int l = result.labels.at<std::uint16_t>(v, u);
-        const float d = disparity_px.at<float>(v, u);
-        if (l == 0 || !isValidDisparity(d))
+        if (l == 0)
           continue;
-        if (result.planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < options_.refit_inlier_px)
+        used[static_cast<std::size_t>(l - 1)] = 1;
+        const float d = disparity_px.at<float>(v, u);
+        if (isValidDisparity(d) &&
+            result.planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < options_.refit_inlier_px)
           fits[static_cast<std::size_t>(l - 1)].add(u, v, d);
       }
     double moved_px = 0.0;
@@ -320,8 +396,16 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
         moved_px = std::max(moved_px, std::abs(refitted.disparityAt(u, v) - result.planes[k].disparityAt(u, v)));
       result.planes[k] = refitted;
     }
-    if (labelling + 1 >= options_.refit_iterations || moved_px < kRefitStillPx)
+    if (!more_rounds || (moved_px < kRefitStillPx && result.summary.converged))
       break;
+    if (options_.drop_unused_planes) {
+      offered.clear();
+      for (std::size_t k = 0; k < used.size(); ++k)
+        if (used[k])
+          offered.push_back(k);
+      if (offered.empty())
+        break;  // every pixel without a plane: no plane left to offer
+    }
   }
 
   for (int v = 0; v < height; ++v)

@@ -64,7 +64,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
 
   const auto start = Clock::now();
   FacadeSegmentation result;
-  const FacadeLabeler labeler(options_.labeler);
+  const FacadeLabeler& labeler = labeler_;
   // The mid level first: it needs nothing from the planes, and a bad probability map fails before any work.
   const BuildingLabels building = labeler.labelBuilding(probability);
   result.building = building.mask;

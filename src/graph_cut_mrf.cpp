@@ -28,6 +28,23 @@ constexpr int kCapacityBits = 61;
 // Caps the scale of costs that are all tiny (a sum near 1e-300 would ask for 2^1000 and more).
 constexpr int kMaxScaleExponent = 960;
 
+/// The four neighbours of a site, numbered as GridMaxFlow numbers its grid arcs.
+enum Towards : int
+{
+  kToRight = 0,
+  kToDown = 1,
+  kToLeft = 2,
+  kToUp = 3
+};
+static_assert(static_cast<int>(kToRight) == static_cast<int>(detail::GridMaxFlow::kRight) &&
+                  static_cast<int>(kToDown) == static_cast<int>(detail::GridMaxFlow::kDown),
+              "GraphCutMrf's directions are GridMaxFlow's");
+
+constexpr unsigned bit(Towards d)
+{
+  return 1u << d;
+}
+
 [[noreturn]] void fail(const std::string& where, const std::string& what)
 {
   throw InputError("GraphCutMrf::" + where + ": " + what);
@@ -38,12 +55,20 @@ std::string range(int end)
   return "[0, " + std::to_string(end) + ")";
 }
 
-void checkCost(const std::string& where, double cost, bool non_negative)
+void checkCost(const char* where, double cost, bool non_negative)
 {
   if (!std::isfinite(cost))
     fail(where, "cost " + std::to_string(cost) + " is not finite");
   if (non_negative && cost < 0.0)
     fail(where, "cost " + std::to_string(cost) + " is negative");
+}
+
+/// checkCost() on each of \p costs, the loop free of the message's strings.
+void checkCosts(const char* where, const std::vector<double>& costs, bool non_negative)
+{
+  for (const double c : costs)
+    if (!std::isfinite(c) || (non_negative && c < 0.0))
+      checkCost(where, c, non_negative);
 }
 
 /// The cut on boost::boykov_kolmogorov_max_flow, the graph rebuilt for every cut: the reference for GridMaxFlow,
@@ -54,8 +79,7 @@ public:
   using Direction = detail::GridMaxFlow::Direction;
   static constexpr Direction kRight = detail::GridMaxFlow::kRight, kDown = detail::GridMaxFlow::kDown;
 
-  void setGrid(int width, int height, const std::vector<std::uint8_t>& /*active*/, int extra_nodes,
-               std::size_t /*max_extra_edges*/)
+  void setGrid(int width, int height, int extra_nodes, std::size_t /*max_extra_edges*/)
   {
     width_ = width;
     nodes_ = width * height + extra_nodes;
@@ -67,6 +91,7 @@ public:
     terminal_.assign(static_cast<std::size_t>(nodes_), 0);
   }
 
+  void addSite(int site, Capacity terminal, unsigned /*arcs*/) { terminal_[site] = terminal; }
   void setTerminal(int node, Capacity capacity) { terminal_[node] = capacity; }
   void addTerminal(int node, Capacity capacity) { terminal_[node] += capacity; }
 
@@ -130,18 +155,31 @@ private:
 
 struct GraphCutMrf::Impl
 {
-  Impl(int width_, int height_, int labels_)
-      : width(width_),
-        height(height_),
-        label_count(labels_),
-        sites(width_ * height_),
-        active(static_cast<std::size_t>(sites), 1),
-        data(static_cast<std::size_t>(sites) * labels_, 0.0),
-        label_costs(static_cast<std::size_t>(labels_), 0.0)
+  Impl(int width_, int height_, int labels_) { reset(width_, height_, labels_); }
+
+  /// The energy of a new GraphCutMrf (all costs 0, every site active, no initial labels) in the buffers this one
+  /// already holds; the max-flow choice stays.
+  void reset(int width_, int height_, int labels_)
   {
+    width = width_;
+    height = height_;
+    label_count = labels_;
+    sites = width_ * height_;
+    active.assign(static_cast<std::size_t>(sites), 1);
+    data.assign(static_cast<std::size_t>(sites) * labels_, 0.0);
+    uniform_weight = 0.0;
+    per_edge = false;
+    horizontal.clear();
+    vertical.clear();
+    label_costs.assign(static_cast<std::size_t>(labels_), 0.0);
+    initial.clear();
+    labels.clear();
+    solved = false;
+    start_stale = true;
+    indexActive();
   }
 
-  int width, height, label_count, sites;
+  int width = 0, height = 0, label_count = 0, sites = 0;
   std::vector<std::uint8_t> active;  // 1: the site takes part
   // D_s(l) at l·N + s: label-major, so that an expansion reads D(α) and D(l_s) in near-sequential runs rather than
   // two scattered entries of every site's L.
@@ -165,14 +203,39 @@ struct GraphCutMrf::Impl
   std::vector<Capacity> horizontal_q, vertical_q, label_costs_q;
   std::vector<int> label_use;            // active sites per label in the labelling being expanded
   std::vector<std::uint8_t> label_seen;  // terms()' scratch during a solve
-  std::vector<Capacity> move_cost;       // buildExpansion()'s scratch: quantised D_s(α) - D_s(l_s)
-  std::vector<std::uint8_t> kept;        // buildExpansion()'s scratch: sites that cannot switch to α
-  std::vector<int> active_sites;         // the active sites in row order, set by prepareCuts(): an expansion under a
-                                         // mask visits only these
+  std::vector<int> active_sites;         // the active sites in row order, kept by indexActive()
+  std::vector<std::uint8_t> neighbours;  // per active site, bit(d): its neighbour towards d is active
+  std::vector<Capacity> edge_sum_q;      // per active site, the sum of its edges' quantised weights (per solve)
+  // buildExpansion()'s scratch: the sites that may switch to α (the cut's nodes), as a list in row order and as a
+  // flag per site, with their quantised D_s(α) - D_s(l_s).
+  std::vector<int> free_sites, kept_sites;
+  std::vector<std::uint8_t> free_site;
+  std::vector<Capacity> move_cost, most_saved;
+  int step[4] = {0, 0, 0, 0};          // site index steps towards kToRight .. kToUp
+  std::vector<int> switched;           // expand()'s result: the sites its cut moves to α
+  std::vector<int> working, proposal;  // solve()'s labelling and solveBinary()'s cut, kept for their memory
   detail::GridMaxFlow grid;
   BoostMaxFlow boost;
 
   bool isActive(int site) const { return active[site] != 0; }
+
+  /// Lists the active sites and their active neighbours: every pass over the grid after this reads only these.
+  void indexActive()
+  {
+    active_sites.clear();
+    neighbours.assign(static_cast<std::size_t>(sites), 0);
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int s = v * width + u;
+        if (!isActive(s))
+          continue;
+        active_sites.push_back(s);
+        neighbours[s] = static_cast<std::uint8_t>((u + 1 < width && isActive(s + 1) ? bit(kToRight) : 0u) |
+                                                  (v + 1 < height && isActive(s + width) ? bit(kToDown) : 0u) |
+                                                  (u > 0 && isActive(s - 1) ? bit(kToLeft) : 0u) |
+                                                  (v > 0 && isActive(s - width) ? bit(kToUp) : 0u));
+      }
+  }
   double& dataCost(int site, int label) { return data[static_cast<std::size_t>(label) * sites + site]; }
   double dataCost(int site, int label) const { return data[static_cast<std::size_t>(label) * sites + site]; }
 
@@ -202,19 +265,17 @@ struct GraphCutMrf::Impl
     return best;
   }
 
-  std::vector<int> startingLabels() const
+  void startingLabels(std::vector<int>& start) const
   {
-    std::vector<int> start(static_cast<std::size_t>(sites), -1);
-    for (int s = 0; s < sites; ++s)
-      if (isActive(s))
-        start[s] = initial.empty() ? cheapestLabel(s) : initial[s];
-    return start;
+    start.assign(static_cast<std::size_t>(sites), -1);
+    for (const int s : active_sites)
+      start[s] = initial.empty() ? cheapestLabel(s) : initial[s];
   }
 
   const std::vector<int>& current() const
   {
     if (!solved && start_stale) {
-      labels = startingLabels();
+      startingLabels(labels);
       start_stale = false;
     }
     return labels;
@@ -248,28 +309,43 @@ struct GraphCutMrf::Impl
     }
   }
 
-  double horizontalWeight(int index) const { return per_edge ? horizontal[index] : uniform_weight; }
-  double verticalWeight(int index) const { return per_edge ? vertical[index] : uniform_weight; }
-  Capacity horizontalWeightQ(int index) const { return per_edge ? horizontal_q[index] : uniform_weight_q; }
-  Capacity verticalWeightQ(int index) const { return per_edge ? vertical_q[index] : uniform_weight_q; }
+  /// w of the edge from site \p s towards \p d, and its quantised value; the neighbour must exist.
+  double weight(int s, Towards d) const { return per_edge ? edgeEntry(horizontal, vertical, s, d) : uniform_weight; }
+  Capacity weightQ(int s, Towards d) const
+  {
+    return per_edge ? edgeEntry(horizontal_q, vertical_q, s, d) : uniform_weight_q;
+  }
+  /// Edge (u, v)-(u+1, v) is horizontal[v·(W-1) + u] = horizontal[s - v], (u, v)-(u, v+1) is vertical[s].
+  template <class T>
+  T edgeEntry(const std::vector<T>& h, const std::vector<T>& vert, int s, Towards d) const
+  {
+    switch (d) {
+      case kToRight:
+        return h[s - s / width];
+      case kToDown:
+        return vert[s];
+      case kToLeft:
+        return h[s - 1 - s / width];
+      case kToUp:
+        break;
+    }
+    return vert[s - width];
+  }
 
   /// \p used: a scratch buffer.
   EnergyTerms terms(const std::vector<int>& l, std::vector<std::uint8_t>& used) const
   {
     EnergyTerms e;
     used.assign(static_cast<std::size_t>(label_count), 0);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int s = v * width + u;
-        if (!isActive(s))
-          continue;
-        e.data += dataCost(s, l[s]);
-        used[l[s]] = 1;
-        if (u + 1 < width && isActive(s + 1) && l[s + 1] != l[s])
-          e.smoothness += horizontalWeight(v * (width - 1) + u);
-        if (v + 1 < height && isActive(s + width) && l[s + width] != l[s])
-          e.smoothness += verticalWeight(s);
-      }
+    for (const int s : active_sites) {
+      e.data += dataCost(s, l[s]);
+      used[l[s]] = 1;
+      const unsigned around = neighbours[s];
+      if ((around & bit(kToRight)) != 0 && l[s + 1] != l[s])
+        e.smoothness += weight(s, kToRight);
+      if ((around & bit(kToDown)) != 0 && l[s + width] != l[s])
+        e.smoothness += weight(s, kToDown);
+    }
     for (int label = 0; label < label_count; ++label)
       if (used[label])
         e.label += label_costs[label];
@@ -294,28 +370,22 @@ struct GraphCutMrf::Impl
   void chooseScale()
   {
     double total = 0.0;
-    int active_sites = 0;
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int s = v * width + u;
-        if (!isActive(s))
-          continue;
-        ++active_sites;
-        double lowest = dataCost(s, 0), highest = lowest;
-        for (int l = 1; l < label_count; ++l) {
-          lowest = std::min(lowest, dataCost(s, l));
-          highest = std::max(highest, dataCost(s, l));
-        }
-        total += highest - lowest;
-        if (u + 1 < width && isActive(s + 1))
-          total += 2.0 * horizontalWeight(v * (width - 1) + u);
-        if (v + 1 < height && isActive(s + width))
-          total += 2.0 * verticalWeight(s);
+    for (const int s : active_sites) {
+      double lowest = dataCost(s, 0), highest = lowest;
+      for (int l = 1; l < label_count; ++l) {
+        lowest = std::min(lowest, dataCost(s, l));
+        highest = std::max(highest, dataCost(s, l));
       }
+      total += highest - lowest;
+      if ((neighbours[s] & bit(kToRight)) != 0)
+        total += 2.0 * weight(s, kToRight);
+      if ((neighbours[s] & bit(kToDown)) != 0)
+        total += 2.0 * weight(s, kToDown);
+    }
     double label_total = 0.0;
     for (const double h : label_costs)
       label_total += h;
-    total += label_total * (active_sites + 1.0);
+    total += label_total * (static_cast<double>(active_sites.size()) + 1.0);
     if (!std::isfinite(total))
       fail("solve", "the costs are too large to quantise (their sum overflows a double)");
     scale = total > 0.0 ? std::ldexp(1.0, std::min(kCapacityBits - 1 - std::ilogb(total), kMaxScaleExponent)) : 1.0;
@@ -331,15 +401,17 @@ struct GraphCutMrf::Impl
   }
 
   /// The binary energy of expanding \p alpha from \p from (Kolmogorov, Zabih 2004), x_s = 1 (the sink side) when
-  /// site s switches to α. Sites labelled α cannot change: they stay free nodes without capacity, their edges
-  /// folded into their neighbours' terminal arcs. Node N + l is the auxiliary node of label l's cost (Delong et al.
+  /// site s switches to α. Sites labelled α cannot change: they are left out of the graph, their edges folded
+  /// into their neighbours' terminal arcs. Node N + l is the auxiliary node of label l's cost (Delong et al.
   /// 2012).
   ///
   /// Nor can a site switch whose data cost would rise by more than all it could save: its edges' weights (each
   /// saves at most w) and its label's cost (staying can make it used, at most h_l). Whatever the others do, turning
   /// such a site back lowers the (quantised) energy strictly, so every minimum cut keeps it: fixing it at x_s = 0
-  /// leaves the same minimum cuts on the other sites. It is left out like a site of α, which shrinks most
-  /// expansions to the sites near α's optimum.
+  /// leaves the same minimum cuts on the other sites. It is left out like a site of α. A fixed site saves its
+  /// neighbours less (an edge to it saves nothing, or costs w when both share a label), so fixing runs on through
+  /// the sites it bounds anew until none is left to fix; each step keeps every minimum cut of the problem before it.
+  /// This shrinks most expansions to the sites near α's optimum and the borders between labels.
   template <class Flow>
   void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
   {
@@ -351,65 +423,100 @@ struct GraphCutMrf::Impl
     const Capacity alpha_cost = label_use[alpha] == 0 ? label_costs_q[alpha] : 0;
     const int alpha_node = sites + alpha;
 
-    move_cost.resize(static_cast<std::size_t>(sites));
-    kept.assign(static_cast<std::size_t>(sites), 0);
-    for (const int s : active_sites) {
-      const int u = s % width, v = s / width;
-      if (from[s] == alpha)
-        continue;
-      move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, from[s]));
-      Capacity most_saved = label_costs_q[from[s]];
-      if (u > 0 && isActive(s - 1))
-        most_saved += horizontalWeightQ(v * (width - 1) + u - 1);
-      if (u + 1 < width && isActive(s + 1))
-        most_saved += horizontalWeightQ(v * (width - 1) + u);
-      if (v > 0 && isActive(s - width))
-        most_saved += verticalWeightQ(s - width);
-      if (v + 1 < height && isActive(s + width))
-        most_saved += verticalWeightQ(s);
-      kept[s] = move_cost[s] > most_saved ? 1 : 0;
-    }
-
+    // Which sites may switch: the others are fixed at x_s = 0 and left out of the graph. most_saved[s] bounds
+    // what switching s can save, given the sites fixed so far: h_l, plus w for each edge to a site that may switch
+    // or is α's (both at α after the move), less w for each to a fixed site of s's label (the move cuts it) and
+    // nothing for a fixed site of another label (cut before and after). Fixing a site lowers its neighbours'
+    // bounds, which may fix them in turn.
     flow.clear();
+    kept_sites.clear();
     for (const int s : active_sites) {
-      const int u = s % width, v = s / width;
       const int label = from[s];
-      Capacity terminal = 0;
-      if (kept[s]) {
-        // h_l·y·(1 - x_s) with x_s = 0: the auxiliary node's arc from the source.
-        if (label_costs_q[label] > 0)
-          flow.addTerminal(sites + label, label_costs_q[label]);
-      } else if (label != alpha) {
-        terminal = move_cost[s];
-        // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
-        if (label_costs_q[label] > 0)
-          flow.addEdge(s, sites + label, label_costs_q[label], 0);
-        if (alpha_cost > 0)
-          flow.addEdge(alpha_node, s, alpha_cost, 0);
+      if (label == alpha) {
+        free_site[s] = 0;
+        continue;
       }
-      // Each edge is set by the site on its left or top; the other end takes its terminal term on its own turn.
-      // An edge with a kept end is a term on the other end alone: E(0, x_t) or E(x_s, 0).
-      if (u > 0 && isActive(s - 1)) {
-        const PottsMove move = pottsMove(from[s - 1], label, alpha, horizontalWeightQ(v * (width - 1) + u - 1));
-        terminal += move.neighbour + (kept[s - 1] ? move.forward : 0);
+      move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, label));
+      most_saved[s] = edge_sum_q[s] + label_costs_q[label];
+      free_site[s] = move_cost[s] > most_saved[s] ? 0 : 1;
+      if (!free_site[s])
+        kept_sites.push_back(s);
+    }
+    for (std::size_t i = 0; i < kept_sites.size(); ++i) {
+      const int k = kept_sites[i];
+      const unsigned around = neighbours[k];
+      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp}) {
+        if ((around & bit(d)) == 0)
+          continue;
+        const int t = k + step[d];
+        if (!free_site[t])
+          continue;
+        const Capacity w = weightQ(k, d);
+        most_saved[t] -= from[t] == from[k] ? 2 * w : w;
+        if (move_cost[t] > most_saved[t]) {
+          free_site[t] = 0;
+          kept_sites.push_back(t);
+        }
       }
-      if (v > 0 && isActive(s - width)) {
-        const PottsMove move = pottsMove(from[s - width], label, alpha, verticalWeightQ(s - width));
-        terminal += move.neighbour + (kept[s - width] ? move.forward : 0);
+    }
+    free_sites.clear();
+    for (const int s : active_sites)
+      if (free_site[s])
+        free_sites.push_back(s);
+    // h_l·y·(1 - x_s) for a kept site s (x_s = 0): the auxiliary node's arc from the source.
+    for (const int s : kept_sites)
+      if (label_costs_q[from[s]] > 0)
+        flow.addTerminal(sites + from[s], label_costs_q[from[s]]);
+
+    for (const int s : free_sites) {
+      const int label = from[s];
+      Capacity terminal = move_cost[s];
+      // h_l·[some site of l stays l] = min_y h_l·(1 - y) + Σ_{s∈P_l} h_l·y·(1 - x_s).
+      if (label_costs_q[label] > 0)
+        flow.addEdge(s, sites + label, label_costs_q[label], 0);
+      if (alpha_cost > 0)
+        flow.addEdge(alpha_node, s, alpha_cost, 0);
+      // Each edge's arcs are set by its left or top end. An edge with a fixed end (of α, or kept at x = 0) is a term
+      // on the other end alone: E(0, x_t) or E(x_s, 0).
+      const unsigned around = neighbours[s];
+      unsigned arcs = 0;
+      if ((around & bit(kToLeft)) != 0) {
+        const PottsMove move = pottsMove(from[s - 1], label, alpha, weightQ(s, kToLeft));
+        terminal += move.neighbour;
+        if (free_site[s - 1])
+          arcs |= bit(kToLeft);
+        else
+          terminal += move.forward;
       }
-      if (u + 1 < width && isActive(s + 1)) {
-        const PottsMove move = pottsMove(label, from[s + 1], alpha, horizontalWeightQ(v * (width - 1) + u));
-        const bool cut = !kept[s] && !kept[s + 1];
-        terminal += move.owner + (kept[s + 1] ? move.backward : 0);
-        flow.setGridEdge(s, Flow::kRight, cut ? move.forward : 0, cut ? move.backward : 0);
+      if ((around & bit(kToUp)) != 0) {
+        const PottsMove move = pottsMove(from[s - width], label, alpha, weightQ(s, kToUp));
+        terminal += move.neighbour;
+        if (free_site[s - width])
+          arcs |= bit(kToUp);
+        else
+          terminal += move.forward;
       }
-      if (v + 1 < height && isActive(s + width)) {
-        const PottsMove move = pottsMove(label, from[s + width], alpha, verticalWeightQ(s));
-        const bool cut = !kept[s] && !kept[s + width];
-        terminal += move.owner + (kept[s + width] ? move.backward : 0);
-        flow.setGridEdge(s, Flow::kDown, cut ? move.forward : 0, cut ? move.backward : 0);
+      if ((around & bit(kToRight)) != 0) {
+        const PottsMove move = pottsMove(label, from[s + 1], alpha, weightQ(s, kToRight));
+        terminal += move.owner;
+        if (free_site[s + 1]) {
+          arcs |= bit(kToRight);
+          flow.setGridEdge(s, Flow::kRight, move.forward, move.backward);
+        } else {
+          terminal += move.backward;
+        }
       }
-      flow.setTerminal(s, kept[s] ? 0 : terminal);
+      if ((around & bit(kToDown)) != 0) {
+        const PottsMove move = pottsMove(label, from[s + width], alpha, weightQ(s, kToDown));
+        terminal += move.owner;
+        if (free_site[s + width]) {
+          arcs |= bit(kToDown);
+          flow.setGridEdge(s, Flow::kDown, move.forward, move.backward);
+        } else {
+          terminal += move.backward;
+        }
+      }
+      flow.addSite(s, terminal, arcs);
     }
     for (int label = 0; label < label_count; ++label)
       if (label != alpha && label_use[label] > 0 && label_costs_q[label] > 0)
@@ -444,58 +551,70 @@ struct GraphCutMrf::Impl
     return move;
   }
 
-  /// Cuts the expansion of \p alpha from \p from into \p to; whether any site switched.
+  /// Cuts the expansion of \p alpha from \p from: switched lists the sites that move to α.
   template <class Flow>
-  bool expand(Flow& flow, int alpha, const std::vector<int>& from, std::vector<int>& to)
+  void expand(Flow& flow, int alpha, const std::vector<int>& from)
   {
     buildExpansion(flow, alpha, from);
+    switched.clear();
+    if (free_sites.empty())
+      return;
     flow.maxFlow();
-    to = from;
-    bool changed = false;
-    for (int s = 0; s < sites; ++s)
-      if (isActive(s) && from[s] != alpha && flow.isSinkSide(s)) {
-        to[s] = alpha;
-        changed = true;
-      }
-    return changed;
+    for (const int s : free_sites)
+      if (flow.isSinkSide(s))
+        switched.push_back(s);
   }
 
-  /// Sizes the chosen backend's graph for this solve's cuts.
+  void expand(int alpha, const std::vector<int>& from)
+  {
+    switch (max_flow) {
+      case MaxFlow::Grid:
+        expand(grid, alpha, from);
+        return;
+      case MaxFlow::Boost:
+        expand(boost, alpha, from);
+        return;
+    }
+  }
+
+  /// Sizes the chosen backend's graph and the scratch buffers for this solve's cuts (after chooseScale()).
   void prepareCuts()
   {
-    active_sites.clear();
-    for (int site = 0; site < sites; ++site)
-      if (isActive(site))
-        active_sites.push_back(site);
+    edge_sum_q.resize(static_cast<std::size_t>(sites));
+    for (const int s : active_sites) {
+      Capacity sum = 0;
+      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp})
+        if ((neighbours[s] & bit(d)) != 0)
+          sum += weightQ(s, d);
+      edge_sum_q[s] = sum;
+    }
+    free_site.assign(static_cast<std::size_t>(sites), 0);
+    move_cost.resize(static_cast<std::size_t>(sites));
+    most_saved.resize(static_cast<std::size_t>(sites));
+    step[kToRight] = 1;
+    step[kToDown] = width;
+    step[kToLeft] = -1;
+    step[kToUp] = -width;
     switch (max_flow) {
       case MaxFlow::Grid:
-        grid.setGrid(width, height, active, label_count, maxAuxEdges());
+        grid.setGrid(width, height, label_count, maxAuxEdges());
         break;
       case MaxFlow::Boost:
-        boost.setGrid(width, height, active, label_count, maxAuxEdges());
+        boost.setGrid(width, height, label_count, maxAuxEdges());
         break;
     }
-  }
-
-  bool expand(int alpha, const std::vector<int>& from, std::vector<int>& to)
-  {
-    switch (max_flow) {
-      case MaxFlow::Grid:
-        return expand(grid, alpha, from, to);
-      case MaxFlow::Boost:
-        return expand(boost, alpha, from, to);
-    }
-    return false;
   }
 
   /// Two labels: the expansion of label 1 from all 0 reaches every labelling, so its cut is the global optimum.
   void solveBinary(std::vector<int>& best, Summary& summary)
   {
-    std::vector<int> zeros(static_cast<std::size_t>(sites), -1), cut;
-    for (int s = 0; s < sites; ++s)
-      if (isActive(s))
-        zeros[s] = 0;
-    expand(1, zeros, cut);
+    std::vector<int>& cut = proposal;
+    cut.assign(static_cast<std::size_t>(sites), -1);
+    for (const int s : active_sites)
+      cut[s] = 0;
+    expand(1, cut);
+    for (const int s : switched)
+      cut[s] = 1;
     const double energy = energyOfMove(cut);
     if (energy < summary.energy) {
       best.swap(cut);
@@ -511,7 +630,7 @@ struct GraphCutMrf::Impl
   /// only find it again, so it is skipped; once every label is, no move lowers the energy.
   void solveByExpansion(std::vector<int>& current_labels, int max_cycles, Summary& summary)
   {
-    std::vector<int> proposal;
+    std::vector<int> before;  // the labels of the switched sites before the move
     std::vector<std::uint8_t> tried(static_cast<std::size_t>(label_count), 0);
     int tried_count = 0;
     for (int cycle = 1; cycle <= max_cycles && !summary.converged; ++cycle) {
@@ -519,14 +638,22 @@ struct GraphCutMrf::Impl
       for (int alpha = 0; alpha < label_count && !summary.converged; ++alpha) {
         if (tried[alpha])
           continue;
-        if (expand(alpha, current_labels, proposal)) {
-          const double energy = energyOfMove(proposal);
+        expand(alpha, current_labels);
+        if (!switched.empty()) {
+          before.resize(switched.size());
+          for (std::size_t i = 0; i < switched.size(); ++i) {
+            before[i] = current_labels[switched[i]];
+            current_labels[switched[i]] = alpha;
+          }
+          const double energy = energyOfMove(current_labels);
           if (energy < summary.energy) {
-            current_labels.swap(proposal);
             summary.energy = energy;
             ++summary.moves;
             std::fill(tried.begin(), tried.end(), 0);
             tried_count = 0;
+          } else {
+            for (std::size_t i = 0; i < switched.size(); ++i)
+              current_labels[switched[i]] = before[i];
           }
         }
         tried[alpha] = 1;
@@ -538,14 +665,29 @@ struct GraphCutMrf::Impl
   }
 };
 
-GraphCutMrf::GraphCutMrf(int width, int height, int labels)
+namespace {
+
+void checkShape(int width, int height, int labels)
 {
   if (width < 1 || height < 1)
     fail("GraphCutMrf",
          "the grid is " + std::to_string(width) + "×" + std::to_string(height) + ", both sides must be >= 1");
   if (labels < 2)
     fail("GraphCutMrf", std::to_string(labels) + " labels, at least 2 needed");
+}
+
+}  // namespace
+
+GraphCutMrf::GraphCutMrf(int width, int height, int labels)
+{
+  checkShape(width, height, labels);
   impl_ = std::make_unique<Impl>(width, height, labels);
+}
+
+void GraphCutMrf::reset(int width, int height, int labels)
+{
+  checkShape(width, height, labels);
+  impl_->reset(width, height, labels);
 }
 
 GraphCutMrf::~GraphCutMrf() = default;
@@ -584,6 +726,7 @@ void GraphCutMrf::setActiveMask(const std::vector<std::uint8_t>& mask)
   if (!m.initial.empty())
     m.checkInitial("setActiveMask", m.initial, active);
   m.active.swap(active);
+  m.indexActive();
   m.solved = false;
   m.start_stale = true;
 }
@@ -608,8 +751,7 @@ void GraphCutMrf::setDataCosts(int label, const std::vector<double>& costs)
   if (costs.size() != static_cast<std::size_t>(m.sites))
     fail("setDataCosts", "got " + std::to_string(costs.size()) + " costs for label " + std::to_string(label) +
                              ", expected W·H = " + std::to_string(m.sites));
-  for (const double c : costs)
-    checkCost("setDataCosts", c, false);
+  checkCosts("setDataCosts", costs, false);
   std::copy(costs.begin(), costs.end(), m.data.begin() + static_cast<std::ptrdiff_t>(label) * m.sites);
   m.start_stale = true;
 }
@@ -620,8 +762,7 @@ void GraphCutMrf::setDataCosts(const std::vector<double>& costs)
   if (costs.size() != m.data.size())
     fail("setDataCosts",
          "got " + std::to_string(costs.size()) + " costs, expected W·H·L = " + std::to_string(m.data.size()));
-  for (const double c : costs)
-    checkCost("setDataCosts", c, false);
+  checkCosts("setDataCosts", costs, false);
   for (int s = 0; s < m.sites; ++s)
     for (int l = 0; l < m.label_count; ++l)
       m.dataCost(s, l) = costs[static_cast<std::size_t>(s) * m.label_count + l];
@@ -647,10 +788,8 @@ void GraphCutMrf::setEdgeWeights(const std::vector<double>& horizontal, const st
     fail("setEdgeWeights", "got " + std::to_string(horizontal.size()) + " horizontal and " +
                                std::to_string(vertical.size()) + " vertical weights, expected (W-1)·H = " +
                                std::to_string(horizontal_size) + " and W·(H-1) = " + std::to_string(vertical_size));
-  for (const double w : horizontal)
-    checkCost("setEdgeWeights", w, true);
-  for (const double w : vertical)
-    checkCost("setEdgeWeights", w, true);
+  checkCosts("setEdgeWeights", horizontal, true);
+  checkCosts("setEdgeWeights", vertical, true);
   m.per_edge = true;
   m.horizontal = horizontal;
   m.vertical = vertical;
@@ -684,7 +823,8 @@ GraphCutMrf::Summary GraphCutMrf::solve(int max_cycles)
   Impl& m = *impl_;
   m.chooseScale();
   m.prepareCuts();
-  std::vector<int> labelling = m.startingLabels();
+  std::vector<int>& labelling = m.working;
+  m.startingLabels(labelling);
   Summary summary;
   summary.initial_energy = summary.energy = m.energyOfMove(labelling);
   if (m.label_count == 2)

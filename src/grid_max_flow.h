@@ -21,6 +21,10 @@ namespace detail {
 /// from the index and only the residual capacity is stored. Extra arcs (to and from the extra nodes) are explicit,
 /// in pairs 2k, 2k + 1 after the grid's, linked per node. Terminal arcs are one signed residual per node: > 0 from
 /// the source, < 0 to the sink. The buffers are sized by setGrid() and reused by every cut that follows.
+///
+/// A cut's graph holds only the sites addSite() names (and the extra nodes): setting it up, the flow's start and
+/// reading the cut cost time in those sites alone, so an expansion that can move only a part of the grid pays for
+/// that part.
 class GridMaxFlow
 {
 public:
@@ -32,10 +36,9 @@ public:
     kDown = 1
   };
 
-  /// \brief The graph's shape: a \p width × \p height grid with arcs between active 4-neighbours (mask entries
-  /// != 0), \p extra_nodes more nodes and room for \p max_extra_edges addEdge() calls per cut.
-  void setGrid(int width, int height, const std::vector<std::uint8_t>& active, int extra_nodes,
-               std::size_t max_extra_edges)
+  /// \brief The graph's shape: a \p width × \p height grid, \p extra_nodes more nodes and room for
+  /// \p max_extra_edges addEdge() calls per cut.
+  void setGrid(int width, int height, int extra_nodes, std::size_t max_extra_edges)
   {
     sites_ = width * height;
     delta_[kRight] = 1;
@@ -43,45 +46,52 @@ public:
     delta_[kLeft] = -1;
     delta_[kUp] = -width;
     nodes_.assign(static_cast<std::size_t>(sites_ + extra_nodes), Node{});
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int s = v * width + u;
-        if (!active[s])
-          continue;
-        const bool neighbour[4] = {u + 1 < width && active[s + 1], v + 1 < height && active[s + width],
-                                   u > 0 && active[s - 1], v > 0 && active[s - width]};
-        for (int d = 0; d < 4; ++d)
-          if (neighbour[d])
-            nodes_[s].grid_arcs |= static_cast<std::uint8_t>(1u << d);
-      }
     grid_arc_end_ = extra_end_ = 4 * sites_;
     residual_.assign(static_cast<std::size_t>(grid_arc_end_) + 2 * max_extra_edges, 0);
     extra_head_.resize(2 * max_extra_edges);
     extra_next_.resize(2 * max_extra_edges);
+    cut_sites_.clear();
+    cut_sites_.reserve(static_cast<std::size_t>(sites_));
     orphans_.clear();
     orphans_.reserve(nodes_.size());
   }
 
-  /// \brief Starts a new cut: no extra arcs, the extra nodes' terminal arcs 0. The sites' terminal arcs and the grid
-  /// arcs keep what the last cut left in them: setTerminal() and setGridEdge() must set every one again.
+  /// \brief Starts a new cut: no sites, no extra arcs, the extra nodes' terminal arcs 0. The sites of a cut are
+  /// those addSite() names; the others are not part of its graph, whatever an earlier cut left in them.
   void clear()
   {
-    if (extra_end_ != grid_arc_end_)
-      for (Node& n : nodes_)
-        n.first_extra = kNone;
+    if (extra_end_ != grid_arc_end_) {
+      for (const int s : cut_sites_)
+        nodes_[s].first_extra = kNone;
+      for (std::size_t i = static_cast<std::size_t>(sites_); i < nodes_.size(); ++i)
+        nodes_[i].first_extra = kNone;
+    }
     for (std::size_t i = static_cast<std::size_t>(sites_); i < nodes_.size(); ++i)
       nodes_[i].terminal = 0;
+    cut_sites_.clear();
     extra_end_ = grid_arc_end_;
   }
 
-  /// \brief The arc source → node with \p capacity if > 0, node → sink with -capacity if < 0. A node's source and
-  /// sink arcs cancel to their difference, which shifts the flow by a constant and leaves the cut alone.
+  /// \brief Makes \p site a node of this cut with the terminal arc setTerminal() describes and the grid arcs of the
+  /// directions in \p arcs (bit d: direction d, whose neighbour must be a site of this cut too). The capacities of
+  /// those arcs come from setGridEdge(), called once per pair by either end.
+  void addSite(int site, Capacity terminal, unsigned arcs)
+  {
+    Node& n = nodes_[site];
+    n.terminal = terminal;
+    n.grid_arcs = static_cast<std::uint8_t>(arcs);
+    cut_sites_.push_back(site);
+  }
+
+  /// \brief The arc source → node with \p capacity if > 0, node → sink with -capacity if < 0, for an extra node. A
+  /// node's source and sink arcs cancel to their difference, which shifts the flow by a constant and leaves the
+  /// cut alone.
   void setTerminal(int node, Capacity capacity) { nodes_[node].terminal = capacity; }
-  /// \brief Adds \p capacity to the terminal arcs as setTerminal() sets them.
+  /// \brief Adds \p capacity to the terminal arcs of an extra node as setTerminal() sets them.
   void addTerminal(int node, Capacity capacity) { nodes_[node].terminal += capacity; }
 
   /// \brief The grid arcs between \p site and its neighbour in \p direction: \p capacity away from the site,
-  /// \p reverse_capacity towards it. Only between two active sites.
+  /// \p reverse_capacity towards it. Only between two sites of this cut.
   void setGridEdge(int site, Direction direction, Capacity capacity, Capacity reverse_capacity)
   {
     const int arc = 4 * site + direction;
@@ -90,7 +100,7 @@ public:
   }
 
   /// \brief The arcs from → to with \p capacity and to → from with \p reverse_capacity (both >= 0), one of the nodes
-  /// an extra one.
+  /// an extra one, the other an extra node or a site of this cut.
   void addEdge(int from, int to, Capacity capacity, Capacity reverse_capacity)
   {
     const int forward = extra_end_;
@@ -122,8 +132,9 @@ public:
     return flow;
   }
 
-  /// \brief After maxFlow(): whether \p node is on the sink side of the cut. Only the nodes that can still reach the
-  /// sink are; that set is the same whichever maximum flow the algorithm found.
+  /// \brief After maxFlow(): whether \p node (a site of this cut or an extra node) is on the sink side of the cut.
+  /// Only the nodes that can still reach the sink are; that set is the same whichever maximum flow the algorithm
+  /// found.
   bool isSinkSide(int node) const { return nodes_[node].tree == kSink; }
 
 private:
@@ -194,7 +205,7 @@ private:
   Capacity pushShortPaths()
   {
     Capacity flow = 0;
-    for (int s = 0; s < sites_; ++s) {
+    for (const int s : cut_sites_) {
       Node& n = nodes_[s];
       for (unsigned bits = n.grid_arcs; bits != 0 && n.terminal > 0; bits &= bits - 1) {
         const int d = __builtin_ctz(bits);
@@ -218,20 +229,26 @@ private:
   {
     active_head_ = active_tail_ = kNone;
     time_ = 0;
-    for (int i = 0; i < static_cast<int>(nodes_.size()); ++i) {
-      Node& n = nodes_[i];
-      n.next_active = kNone;
-      n.timestamp = 0;
-      n.distance = 1;
-      if (n.terminal == 0) {
-        n.tree = kFree;
-        n.parent = kNone;
-        continue;
-      }
-      n.tree = n.terminal > 0 ? kSource : kSink;
-      n.parent = kTerminal;
-      pushActive(i);
+    for (const int s : cut_sites_)
+      initNode(s);
+    for (int i = sites_; i < static_cast<int>(nodes_.size()); ++i)
+      initNode(i);
+  }
+
+  void initNode(int node)
+  {
+    Node& n = nodes_[node];
+    n.next_active = kNone;
+    n.timestamp = 0;
+    n.distance = 1;
+    if (n.terminal == 0) {
+      n.tree = kFree;
+      n.parent = kNone;
+      return;
     }
+    n.tree = n.terminal > 0 ? kSource : kSink;
+    n.parent = kTerminal;
+    pushActive(node);
   }
 
   void pushActive(int node)
@@ -444,6 +461,7 @@ private:
   std::vector<Node> nodes_;
   std::vector<Capacity> residual_;            // grid arcs 4·s + d, then extra arcs
   std::vector<int> extra_head_, extra_next_;  // extra arc k = grid_arc_end_ + k
+  std::vector<int> cut_sites_;                // the sites of this cut, in addSite() order
   std::vector<int> orphans_;                  // FIFO: read from the front, appended to during adoption
   int active_head_ = kNone, active_tail_ = kNone;
   int time_ = 0;

@@ -137,13 +137,66 @@ TEST(FacadeLabeler, RefitMovesAPlaneOntoItsPixels)
   EXPECT_EQ(plain.planes[0].coefficients(), off.coefficients());
 }
 
+TEST(FacadeLabeler, AReusedLabelerGivesWhatNewOnesGive)
+{
+  // A labeler keeps its MRFs' buffers between calls: frames of two sizes, in turn, must come out as they do from a
+  // new labeler, and so must a copy's (it shares the buffers).
+  const TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  cv::Mat small_disparity = scene.disparity(cv::Rect(20, 10, 60, 30)).clone();
+  cv::Mat small_building = building(cv::Rect(20, 10, 60, 30)).clone();
+  small_building(cv::Rect(0, 0, 10, 10)).setTo(0);
+  cv::Mat probability(scene.disparity.size(), CV_32FC1);
+  cv::randu(probability, 0.0, 1.0);
+  const std::vector<facade::Plane> planes = {scene.left, scene.right};
+  const FacadeLabeler reused(FacadeLabeler::Options::defaults());
+  const FacadeLabeler copy = reused;
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& [disparity, mask] : {std::pair{scene.disparity, building}, {small_disparity, small_building}}) {
+      const auto expected = FacadeLabeler(FacadeLabeler::Options::defaults()).labelFacades(disparity, mask, planes);
+      const auto got = (round == 0 ? reused : copy).labelFacades(disparity, mask, planes);
+      EXPECT_EQ(cv::countNonZero(got.labels != expected.labels), 0);
+      EXPECT_EQ(got.energy, expected.energy);
+      EXPECT_EQ(got.pixels, expected.pixels);
+    }
+    const auto expected = FacadeLabeler(FacadeLabeler::Options::defaults()).labelBuilding(probability);
+    const auto got = reused.labelBuilding(probability);
+    EXPECT_EQ(cv::countNonZero(got.mask != expected.mask), 0);
+    EXPECT_EQ(got.energy, expected.energy);
+  }
+}
+
+TEST(FacadeLabeler, DroppingUnusedPlanesAndEarlyRefitsKeepTheLabelsConverged)
+{
+  // A third candidate no pixel wants: the labelling after the refit offers only the two planes used, the first
+  // labelling runs one cycle, and the result is still a converged labelling whose planes fit its labels.
+  const TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  const facade::Plane stray(0.0, 0.0, 200.0);
+  FacadeLabeler::Options o = FacadeLabeler::Options::defaults();
+  ASSERT_TRUE(o.drop_unused_planes);
+  ASSERT_EQ(o.cycles_before_refit, 1);
+  const auto result = FacadeLabeler(o).labelFacades(scene.disparity, building, {scene.left, stray, scene.right});
+  ASSERT_EQ(result.planes.size(), 3u);
+  EXPECT_EQ(result.pixels[1], 0);
+  EXPECT_EQ(result.planes[1].coefficients(), stray.coefficients());  // dropped, not refitted
+  EXPECT_TRUE(result.summary.converged);
+  EXPECT_EQ(result.labellings, 2);
+  // Offering every plane and converging each labelling finds the same labels here.
+  o.drop_unused_planes = false;
+  o.cycles_before_refit = 0;
+  const auto full = FacadeLabeler(o).labelFacades(scene.disparity, building, {scene.left, stray, scene.right});
+  EXPECT_EQ(cv::countNonZero(full.labels != result.labels), 0);
+  EXPECT_EQ(full.pixels, result.pixels);
+}
+
 TEST(FacadeLabeler, BackgroundStaysLabelZeroUnderDefault)
 {
   const TwoPlanes scene;
   cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
   building(cv::Rect(10, 10, 15, 20)).setTo(0);  // a tree in front of the left facade
-  const auto result =
-      FacadeLabeler(FacadeLabeler::Options::defaults()).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  const auto result = FacadeLabeler(FacadeLabeler::Options::defaults())
+                          .labelFacades(scene.disparity, building, {scene.left, scene.right});
   EXPECT_EQ(cv::countNonZero(result.labels(cv::Rect(10, 10, 15, 20))), 0);
 }
 
@@ -157,14 +210,15 @@ TEST(FacadeLabeler, HighLevelEnergyIsEquation20)
   o.gamma_high = 0.25;
   const auto result = FacadeLabeler(o).labelFacades(disparity, building, {plane});
   double expected = 0.0;
-  const double costs[2][2][2] = {  // [v][u][label]
-      {{std::exp(1.0), std::exp(0.1)}, {std::exp(1.0), std::exp(0.0)}},
-      {{1.0, 1.0}, {1.0, std::exp(0.1)}}};
+  const double costs[2][2][2] = {// [v][u][label]
+                                 {{std::exp(1.0), std::exp(0.1)}, {std::exp(1.0), std::exp(0.0)}},
+                                 {{1.0, 1.0}, {1.0, std::exp(0.1)}}};
   for (int v = 0; v < 2; ++v)
     for (int u = 0; u < 2; ++u)
       expected += costs[v][u][result.labels.at<std::uint16_t>(v, u)];
   const auto l = [&](int u, int v) { return result.labels.at<std::uint16_t>(v, u); };
-  expected += o.gamma_high * ((l(0, 0) != l(1, 0)) + (l(0, 1) != l(1, 1)) + (l(0, 0) != l(0, 1)) + (l(1, 0) != l(1, 1)));
+  expected +=
+      o.gamma_high * ((l(0, 0) != l(1, 0)) + (l(0, 1) != l(1, 1)) + (l(0, 0) != l(0, 1)) + (l(1, 0) != l(1, 1)));
   EXPECT_NEAR(result.energy, expected, 1e-6);
   // And it is the optimum of the 2^4 labellings.
   double best = std::numeric_limits<double>::infinity();
@@ -209,6 +263,9 @@ TEST(FacadeLabeler, OptionsAreValidated)
   EXPECT_THROW(o.validate(), facade::InputError);
   o = FacadeLabeler::Options();
   o.max_cycles = 0;
+  EXPECT_THROW(o.validate(), facade::InputError);
+  o = FacadeLabeler::Options();
+  o.cycles_before_refit = -1;
   EXPECT_THROW(o.validate(), facade::InputError);
   EXPECT_NO_THROW(FacadeLabeler::Options::defaults().validate());
 }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -85,9 +86,9 @@ Problem randomProblem(unsigned seed, int width, int height, int labels, const Sh
   return p;
 }
 
-GraphCutMrf makeMrf(const Problem& p, MaxFlow backend = MaxFlow::Grid)
+/// Sets \p p on \p mrf (of p's shape).
+void load(GraphCutMrf& mrf, const Problem& p, MaxFlow backend)
 {
-  GraphCutMrf mrf(p.width, p.height, p.labels);
   mrf.setDataCosts(p.data);
   if (p.per_edge)
     mrf.setEdgeWeights(p.horizontal, p.vertical);
@@ -97,6 +98,12 @@ GraphCutMrf makeMrf(const Problem& p, MaxFlow backend = MaxFlow::Grid)
     mrf.setLabelCost(l, p.label_costs[l]);
   mrf.setActiveMask(p.mask);
   mrf.setMaxFlow(backend);
+}
+
+GraphCutMrf makeMrf(const Problem& p, MaxFlow backend = MaxFlow::Grid)
+{
+  GraphCutMrf mrf(p.width, p.height, p.labels);
+  load(mrf, p, backend);
   return mrf;
 }
 
@@ -312,6 +319,32 @@ TEST(GraphCutMrf, MovesAreExactWhenMostSitesCannotSwitch)
       }
     }
   }
+}
+
+TEST(GraphCutMrf, ResetSolvesAsANewMrfDoes)
+{
+  // One MRF through problems of other shapes, label counts, masks and weights (as a labeler's, frame after frame):
+  // each solve must give what a new MRF gives, whatever the last one left in the buffers.
+  GraphCutMrf reused(1, 1, 2);
+  unsigned seed = 700;
+  for (const Shape& shape : allShapes())
+    for (const auto& [width, height, labels] : {std::tuple{4, 3, 3}, {3, 4, 2}, {4, 3, 4}, {2, 5, 3}})
+      for (const MaxFlow backend : {MaxFlow::Grid, MaxFlow::Boost}) {
+        const Problem p = randomProblem(++seed, width, height, labels, shape);
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << name(backend));
+        GraphCutMrf fresh = makeMrf(p, backend);
+        reused.reset(width, height, labels);
+        load(reused, p, backend);
+        const GraphCutMrf::Summary expected = fresh.solve(), got = reused.solve();
+        EXPECT_EQ(got.energy, expected.energy);
+        EXPECT_EQ(got.energies, expected.energies);
+        EXPECT_EQ(reused.labels(), fresh.labels());
+      }
+  reused.reset(3, 2, 2);
+  EXPECT_EQ(reused.siteCount(), 6);
+  EXPECT_EQ(reused.energy(), 0.0);  // costs back to 0
+  EXPECT_THROW(reused.reset(0, 2, 2), facade::InputError);
+  EXPECT_THROW(reused.reset(2, 2, 1), facade::InputError);
 }
 
 TEST(GraphCutMrf, ExpansionStartsFromTheInitialLabels)
@@ -628,11 +661,19 @@ template <class Flow>
 std::pair<RandomGraph::Capacity, std::vector<bool>> cut(Flow& flow, const RandomGraph& g)
 {
   flow.clear();
+  const int sites = g.width * g.height;
   for (int i = 0; i < g.nodes(); ++i) {
-    if (i < g.width * g.height)
-      flow.setTerminal(i, g.terminal[i]);
-    else
+    if (i >= sites) {
       flow.addTerminal(i, g.terminal[i]);
+      continue;
+    }
+    if (!g.active[i])
+      continue;
+    const int u = i % g.width, v = i / g.width;
+    const unsigned arcs = (u + 1 < g.width && g.active[i + 1] ? 1u : 0u) |
+                          (v + 1 < g.height && g.active[i + g.width] ? 2u : 0u) | (u > 0 && g.active[i - 1] ? 4u : 0u) |
+                          (v > 0 && g.active[i - g.width] ? 8u : 0u);
+    flow.addSite(i, g.terminal[i], arcs);
   }
   for (std::size_t k = 0; k < g.grid_arcs.size(); k += 2) {
     const RandomGraph::Arc& a = g.grid_arcs[k];
@@ -643,7 +684,7 @@ std::pair<RandomGraph::Capacity, std::vector<bool>> cut(Flow& flow, const Random
   const RandomGraph::Capacity value = flow.maxFlow();
   std::vector<bool> sink_side(g.nodes());
   for (int i = 0; i < g.nodes(); ++i)
-    sink_side[i] = flow.isSinkSide(i);
+    sink_side[i] = (i >= sites || g.active[i]) && flow.isSinkSide(i);
   return {value, sink_side};
 }
 
@@ -671,7 +712,7 @@ TEST(GraphCutMrf, GridMaxFlowsCutAreMinimalOnRandomGraphs)
   constexpr int kSide = 3, kExtra = 3;
   std::mt19937 rng(11);
   facade::detail::GridMaxFlow bk;
-  bk.setGrid(kSide, kSide, std::vector<std::uint8_t>(kSide * kSide, 1), kExtra, 3 * kExtra);
+  bk.setGrid(kSide, kSide, kExtra, 3 * kExtra);
   for (int trial = 0; trial < 120; ++trial) {
     const RandomGraph g = randomGraph(rng, kSide, kSide, kExtra, false);
     std::vector<bool> side(g.nodes());

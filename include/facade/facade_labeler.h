@@ -3,6 +3,7 @@
 /// \brief The paper's two-layer MRF (§4.3-4.4): the mid-level Ising energy of Eq. 18 (building or not) and the
 /// high-level energy of Eqs. 19-20 (which candidate plane, or none), solved in that order with GraphCutMrf.
 
+#include <memory>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -15,7 +16,7 @@ namespace facade {
 /// \brief The mid-level result: the building mask and how the cut went.
 struct BuildingLabels
 {
-  cv::Mat mask;  ///< CV_8UC1, 255 = building (x_s = 1, b_s = 1), 0 = background
+  cv::Mat mask;         ///< CV_8UC1, 255 = building (x_s = 1, b_s = 1), 0 = background
   double energy = 0.0;  ///< E of Eq. 18 for the mask, Ising constant included (-γ_m per edge)
   GraphCutMrf::Summary summary;
   double ms = 0.0;
@@ -24,10 +25,10 @@ struct BuildingLabels
 /// \brief The high-level result: a plane label per pixel, and the planes the labels refer to.
 struct FacadeLabels
 {
-  cv::Mat labels;             ///< CV_16UC1, 0 = no plane, k = planes[k - 1]
-  std::vector<Plane> planes;  ///< the candidate planes (refitted to their labelled pixels when Options ask)
-  std::vector<int> pixels;    ///< pixels labelled k, at index k - 1
-  double energy = 0.0;        ///< E of Eq. 20 for the final labels and planes (δ(y_s ≠ y_t) as Potts)
+  cv::Mat labels;                ///< CV_16UC1, 0 = no plane, k = planes[k - 1]
+  std::vector<Plane> planes;     ///< the candidate planes (refitted to their labelled pixels when Options ask)
+  std::vector<int> pixels;       ///< pixels labelled k, at index k - 1
+  double energy = 0.0;           ///< E of Eq. 20 for the final labels and planes (δ(y_s ≠ y_t) as Potts)
   GraphCutMrf::Summary summary;  ///< of the last labelling
   int labellings = 0;            ///< high-level solves
   double ms = 0.0;
@@ -65,6 +66,15 @@ public:
     /// the candidates as given (paper).
     int refit_iterations = 0;
     double refit_inlier_px = 0.5;
+    /// Alpha-expansion cycles of a labelling that a refit and another labelling follow (0: as many as
+    /// max_cycles allows). The next labelling starts from its labels and the last one runs to convergence, so the
+    /// labels returned are converged either way; a labelling that is not converged and whose refit moves no plane
+    /// is followed by one more.
+    int cycles_before_refit = 0;
+    /// After a refit, the next labelling offers only the planes the last one used: the re-estimation step of PEARL
+    /// (Isack, Boykov 2012), which drops the models that explain no data. The planes dropped stay in
+    /// FacadeLabels::planes, with no pixels.
+    bool drop_unused_planes = false;
     /// h of every plane label (GraphCutMrf label cost): a plane must explain enough pixels to be worth keeping.
     double plane_label_cost = 0.0;
     int max_cycles = 100;  ///< alpha-expansion cycles per labelling
@@ -79,8 +89,8 @@ public:
     static Options defaults();
   };
 
-  FacadeLabeler() = default;
-  explicit FacadeLabeler(const Options& options) : options_(options) {}
+  FacadeLabeler();
+  explicit FacadeLabeler(const Options& options);
 
   const Options& options() const { return options_; }
   void setOptions(const Options& options) { options_ = options; }
@@ -96,7 +106,13 @@ public:
                             const std::vector<Plane>& planes) const;
 
 private:
+  /// The buffers one call leaves to the next (the two MRFs' graphs and the cost arrays): a robot labels frame after
+  /// frame of one size, and fresh buffers would cost it page faults worth a cut on every frame. Copies of a labeler
+  /// share them; a call that finds them in use (another thread's call) takes buffers of its own, so concurrent calls
+  /// are safe and give the same results.
+  struct Workspace;
   Options options_;
+  std::shared_ptr<Workspace> workspace_;
 };
 
 }  // namespace facade

@@ -23,13 +23,13 @@ namespace facade {
 /// \brief One segmented facade: the pixels labelled with one plane, and that plane.
 struct SegmentedFacade
 {
-  int id = 0;            ///< 1..n, the value in FacadeSegmentation::facades
-  int candidate_id = 0;  ///< the PlaneCandidate it started from
-  Plane plane;           ///< D = a'u + b'v + c' (pixels)
-  Eigen::Vector3d normal_uvd;         ///< unit normal in (u, v, -depth_scale·D), n_d > 0
-  std::optional<MetricPlane> metric;  ///< when calibrated
-  Eigen::Matrix3d covariance;  ///< of (a', b', c'), least squares on `inliers` (NaN: too few)
-  double residual_rms_px = 0.0;  ///< RMS disparity residual of that fit (NaN: too few)
+  int id = 0;                           ///< 1..n, the value in FacadeSegmentation::facades
+  int candidate_id = 0;                 ///< the PlaneCandidate it started from
+  Plane plane;                          ///< D = a'u + b'v + c' (pixels)
+  Eigen::Vector3d normal_uvd;           ///< unit normal in (u, v, -depth_scale·D), n_d > 0
+  std::optional<MetricPlane> metric;    ///< when calibrated
+  Eigen::Matrix3d covariance;           ///< of (a', b', c'), least squares on `inliers` (NaN: too few)
+  double residual_rms_px = 0.0;         ///< RMS disparity residual of that fit (NaN: too few)
   pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ] as PCL stores the (u, v, -D) plane
   pcl::PointIndices indices;            ///< labelled pixels, lattice indices v·W + u, sorted
   std::size_t inliers = 0;  ///< labelled pixels with valid disparity within the labeler's refit band of the plane
@@ -38,15 +38,18 @@ struct SegmentedFacade
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
 {
-  cv::Mat building;     ///< CV_8UC1, 255 = building (the mid-level labels)
-  cv::Mat facades;      ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
+  cv::Mat building;  ///< CV_8UC1, 255 = building (the mid-level labels)
+  cv::Mat facades;   ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
   std::vector<SegmentedFacade> planes;
-  PlaneCandidates candidates;  ///< the candidate planes the labels chose from
-  double mid_energy = 0.0, high_energy = 0.0;  ///< Eq. 18 and Eq. 20 of the final labels
+  PlaneCandidates candidates;                             ///< the candidate planes the labels chose from
+  double mid_energy = 0.0, high_energy = 0.0;             ///< Eq. 18 and Eq. 20 of the final labels
   std::vector<std::pair<std::string, double>> timing_ms;  ///< per stage, in order, then "total"
 };
 
 /// \brief Candidate planes, building mask and facade segmentation of one frame, from its disparity and P(building).
+///
+/// Keep one segmenter for a stream of frames: the first frame allocates the MRFs' graphs, the frames after it reuse
+/// them (docs/benchmarks.md has both costs). Concurrent calls on one segmenter are safe (FacadeLabeler says how).
 ///
 /// \code
 /// facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
@@ -73,10 +76,15 @@ public:
   };
 
   FacadeSegmenter() = default;
-  explicit FacadeSegmenter(const Options& options) : options_(options) {}
+  explicit FacadeSegmenter(const Options& options) : options_(options), labeler_(options.labeler) {}
 
   const Options& options() const { return options_; }
-  void setOptions(const Options& options) { options_ = options; }
+  /// \brief New options; the buffers earlier frames left (FacadeLabeler's) stay.
+  void setOptions(const Options& options)
+  {
+    options_ = options;
+    labeler_.setOptions(options.labeler);
+  }
 
   /// \brief The whole chain on a CV_32F disparity map (pixels, NaN invalid) and a CV_32F P(building) in [0, 1] of
   /// the same size. Throws facade::InputError for a wrong type or size; an all-invalid disparity, an all-background
@@ -86,6 +94,7 @@ public:
 
 private:
   Options options_;
+  FacadeLabeler labeler_;  // one for every frame: it keeps the MRFs' buffers from one frame to the next
 };
 
 }  // namespace facade

@@ -42,11 +42,11 @@ public:
   /// \brief What solve() did.
   struct Summary
   {
-    double energy = 0.0;          ///< E of the final labelling
-    double initial_energy = 0.0;  ///< E of the labelling solve() started from
-    int cycles = 0;               ///< expansion cycles over all labels (1 for the binary cut)
-    int moves = 0;                ///< expansion moves that lowered the energy
-    bool converged = false;       ///< a whole cycle lowered nothing (always true for the binary cut)
+    double energy = 0.0;           ///< E of the final labelling
+    double initial_energy = 0.0;   ///< E of the labelling solve() started from
+    int cycles = 0;                ///< expansion cycles over all labels (1 for the binary cut)
+    int moves = 0;                 ///< expansion moves that lowered the energy
+    bool converged = false;        ///< a whole cycle lowered nothing (always true for the binary cut)
     std::vector<double> energies;  ///< E after each expansion tried, in order (one entry for the binary cut)
   };
 
@@ -55,6 +55,11 @@ public:
   ~GraphCutMrf();
   GraphCutMrf(GraphCutMrf&&) noexcept;
   GraphCutMrf& operator=(GraphCutMrf&&) noexcept;
+
+  /// \brief Starts over as GraphCutMrf(width, height, labels) would (all costs 0, every site active, no initial
+  /// labels), keeping the memory of the buffers this one holds and its max-flow choice. Solving frame after frame
+  /// with one GraphCutMrf spares each frame the allocation of its graph, whose fresh pages cost as much as a cut.
+  void reset(int width, int height, int labels);
 
   int width() const;
   int height() const;

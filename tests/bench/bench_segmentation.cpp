@@ -68,12 +68,14 @@ facade::FacadeLabeler::Options labelerOptions(const std::string& preset, facade:
   return options;
 }
 
-void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow)
+void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow,
+                bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler labeler(labelerOptions(preset, max_flow));
+  const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
   facade::BuildingLabels result;
   for (auto _ : state) {
+    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
     result = labeler.labelBuilding(f.probability);
     benchmark::DoNotOptimize(result.mask.data);
   }
@@ -81,12 +83,16 @@ void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, f
   state.counters["building_px"] = cv::countNonZero(result.mask);
 }
 
-void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow)
+/// \p cold: a new labeler per frame, which allocates its buffers anew (a first frame); otherwise one labeler for
+/// every frame, as a robot runs it.
+void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow,
+                 bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler labeler(labelerOptions(preset, max_flow));
+  const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
   facade::FacadeLabels result;
   for (auto _ : state) {
+    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
     result = labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
     benchmark::DoNotOptimize(result.labels.data);
   }
@@ -119,16 +125,22 @@ void registerAll()
       const std::string suffix = "/" + preset + "/" + kSizes[i].name;
       for (const auto& [flow_name, flow] : flows) {
         const auto flow_value = flow;
-        benchmark::RegisterBenchmark(("BM_MidLevel" + flow_name + suffix).c_str(),
-                                     [=](benchmark::State& s) { bmMidLevel(s, i, preset, flow_value); })
-            ->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("BM_HighLevel" + flow_name + suffix).c_str(),
-                                     [=](benchmark::State& s) { bmHighLevel(s, i, preset, flow_value); })
-            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("BM_MidLevel" + flow_name + suffix).c_str(), [=](benchmark::State& s) {
+          bmMidLevel(s, i, preset, flow_value, false);
+        })->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("BM_HighLevel" + flow_name + suffix).c_str(), [=](benchmark::State& s) {
+          bmHighLevel(s, i, preset, flow_value, false);
+        })->Unit(benchmark::kMillisecond);
       }
-      benchmark::RegisterBenchmark(("BM_EndToEnd" + suffix).c_str(),
-                                   [=](benchmark::State& s) { bmEndToEnd(s, i, preset); })
-          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_MidLevelCold" + suffix).c_str(), [=](benchmark::State& s) {
+        bmMidLevel(s, i, preset, MaxFlow::Grid, true);
+      })->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_HighLevelCold" + suffix).c_str(), [=](benchmark::State& s) {
+        bmHighLevel(s, i, preset, MaxFlow::Grid, true);
+      })->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_EndToEnd" + suffix).c_str(), [=](benchmark::State& s) {
+        bmEndToEnd(s, i, preset);
+      })->Unit(benchmark::kMillisecond);
     }
 }
 

@@ -53,8 +53,11 @@ int main(int argc, char** argv)
       variant("default, planes on background too", [](Options& o) { o.labeler.planes_on_building_only = false; }),
       variant("default, no refit", [](Options& o) { o.labeler.refit_iterations = 0; }),
       variant("default, one label-and-refit round", [](Options& o) { o.labeler.refit_iterations = 1; }),
+      variant("default, converged before the refit", [](Options& o) { o.labeler.cycles_before_refit = 0; }),
+      variant("default, unused planes kept", [](Options& o) { o.labeler.drop_unused_planes = false; }),
       variant("default, plane label cost 20", [](Options& o) { o.labeler.plane_label_cost = 20.0; }),
-      variant("default, paper's candidates", [](Options& o) { o.candidates = facade::PlaneCandidateExtractor::Options::paper(16.0); }),
+      variant("default, paper's candidates",
+              [](Options& o) { o.candidates = facade::PlaneCandidateExtractor::Options::paper(16.0); }),
   };
   // DETECTION_ROWS=a,b,...: only the rows whose name is one of these (e.g. "paper,default").
   if (const char* only = std::getenv("DETECTION_ROWS")) {
@@ -79,11 +82,13 @@ int main(int argc, char** argv)
 
   facade::test::MaskScore thresholded;
   for (const auto& frame : frames)
-    thresholded.add(facade::test::scoreMask(facade::test::thresholdProbability(frame.probability), frame.scene.building));
-  std::printf("Seeds %u-%u (%d %s scenes, 500×312), P(building) from noisyBuildingProbability (seed = scene seed).\n"
-              "Thresholded P > 0.5: building F = %.3f. Facades scored: their pixels with valid disparity cover >= 2 %% "
-              "of the frame.\n\n",
-              first, first + scenes - 1, scenes, sgbm ? "SGBM" : "noisy", thresholded.fScore());
+    thresholded.add(
+        facade::test::scoreMask(facade::test::thresholdProbability(frame.probability), frame.scene.building));
+  std::printf(
+      "Seeds %u-%u (%d %s scenes, 500×312), P(building) from noisyBuildingProbability (seed = scene seed).\n"
+      "Thresholded P > 0.5: building F = %.3f. Facades scored: their pixels with valid disparity cover >= 2 %% "
+      "of the frame.\n\n",
+      first, first + scenes - 1, scenes, sgbm ? "SGBM" : "noisy", thresholded.fScore());
   std::printf(
       "| setting | mask F | detected (>= 5 %% covered) | detected, largest segment within 3° | largest segment "
       "median angle | labels per facade | all facades >= 2 %% of the frame: detected within 3° | clutter in front "
@@ -95,12 +100,14 @@ int main(int argc, char** argv)
     long clutter = 0, clutter_labelled = 0;
     std::vector<double> angles;
     double mrf_ms = 0.0, total_ms = 0.0;
+    facade::FacadeSegmenter segmenter;  // one for the row's frames, as a robot keeps one for its stream
     for (std::size_t i = 0; i < frames.size(); ++i) {
       Options options = row.options;
       options.candidates.seed = first + static_cast<unsigned>(i);
+      segmenter.setOptions(options);
       const auto start = std::chrono::steady_clock::now();
-      const facade::FacadeSegmentation result = facade::FacadeSegmenter(options).segment(
-          frames[i].scene.disparity, frames[i].probability, frames[i].scene.calibration);
+      const facade::FacadeSegmentation result =
+          segmenter.segment(frames[i].scene.disparity, frames[i].probability, frames[i].scene.calibration);
       total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       for (const auto& [stage, ms] : result.timing_ms)
         if (stage == "mid_level" || stage == "high_level")
