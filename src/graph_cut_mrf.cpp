@@ -201,6 +201,7 @@ struct GraphCutMrf::Impl
   double scale = 1.0;
   Capacity uniform_weight_q = 0;
   std::vector<Capacity> horizontal_q, vertical_q, label_costs_q;
+  bool label_costs_on = false;           // some label cost quantises above 0
   std::vector<int> label_use;            // active sites per label in the labelling being expanded
   std::vector<std::uint8_t> label_seen;  // terms()' scratch during a solve
   std::vector<int> active_sites;         // the active sites in row order, kept by indexActive()
@@ -398,6 +399,7 @@ struct GraphCutMrf::Impl
     quantiseAll(horizontal, horizontal_q);
     quantiseAll(vertical, vertical_q);
     quantiseAll(label_costs, label_costs_q);
+    label_costs_on = std::any_of(label_costs_q.begin(), label_costs_q.end(), [](Capacity h) { return h > 0; });
   }
 
   /// The binary energy of expanding \p alpha from \p from (Kolmogorov, Zabih 2004), x_s = 1 (the sink side) when
@@ -416,8 +418,9 @@ struct GraphCutMrf::Impl
   void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
   {
     label_use.assign(static_cast<std::size_t>(label_count), 0);
-    for (const int s : active_sites)
-      ++label_use[from[s]];
+    if (label_costs_on)
+      for (const int s : active_sites)
+        ++label_use[from[s]];
     // h_α·[some site switches to α] = min_z h_α·z + Σ_s h_α·(1 - z)·x_s: paid unless no site switches. Only while
     // α is unused; once used, its cost is a constant.
     const Capacity alpha_cost = label_use[alpha] == 0 ? label_costs_q[alpha] : 0;
@@ -429,19 +432,39 @@ struct GraphCutMrf::Impl
     // nothing for a fixed site of another label (cut before and after). Fixing a site lowers its neighbours'
     // bounds, which may fix them in turn.
     flow.clear();
-    kept_sites.clear();
+    free_sites.clear();
     for (const int s : active_sites) {
       const int label = from[s];
-      if (label == alpha) {
-        free_site[s] = 0;
+      free_site[s] = 0;
+      if (label == alpha)
         continue;
-      }
       move_cost[s] = quantise(dataCost(s, alpha) - dataCost(s, label));
-      most_saved[s] = edge_sum_q[s] + label_costs_q[label];
-      free_site[s] = move_cost[s] > most_saved[s] ? 0 : 1;
-      if (!free_site[s])
+      if (move_cost[s] <= edge_sum_q[s] + label_costs_q[label]) {
+        free_site[s] = 1;
+        free_sites.push_back(s);
+      }
+    }
+    // The bound of each site left, now that its fixed neighbours are known; those it fixes are fixed together.
+    kept_sites.clear();
+    for (const int s : free_sites) {
+      const int label = from[s];
+      const unsigned around = neighbours[s];
+      Capacity bound = label_costs_q[label];
+      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp})
+        if ((around & bit(d)) != 0) {
+          const int t = s + step[d];
+          if (free_site[t] || from[t] == alpha)
+            bound += weightQ(s, d);
+          else if (from[t] == label)
+            bound -= weightQ(s, d);
+        }
+      most_saved[s] = bound;
+      if (move_cost[s] > bound)
         kept_sites.push_back(s);
     }
+    for (const int k : kept_sites)
+      free_site[k] = 0;
+    // Then each site fixed lowers the bounds of its neighbours still free, which may fix them in turn.
     for (std::size_t i = 0; i < kept_sites.size(); ++i) {
       const int k = kept_sites[i];
       const unsigned around = neighbours[k];
@@ -459,14 +482,13 @@ struct GraphCutMrf::Impl
         }
       }
     }
-    free_sites.clear();
-    for (const int s : active_sites)
-      if (free_site[s])
-        free_sites.push_back(s);
-    // h_l·y·(1 - x_s) for a kept site s (x_s = 0): the auxiliary node's arc from the source.
-    for (const int s : kept_sites)
-      if (label_costs_q[from[s]] > 0)
-        flow.addTerminal(sites + from[s], label_costs_q[from[s]]);
+    free_sites.erase(std::remove_if(free_sites.begin(), free_sites.end(), [this](int s) { return !free_site[s]; }),
+                     free_sites.end());
+    // h_l·y·(1 - x_s) for a fixed site s of a label l ≠ α (x_s = 0): the auxiliary node's arc from the source.
+    if (label_costs_on)
+      for (const int s : active_sites)
+        if (from[s] != alpha && !free_site[s] && label_costs_q[from[s]] > 0)
+          flow.addTerminal(sites + from[s], label_costs_q[from[s]]);
 
     for (const int s : free_sites) {
       const int label = from[s];
