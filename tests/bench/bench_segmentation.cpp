@@ -3,7 +3,8 @@
 /// 500×312 and at 2× and 4× the pixel count, single-threaded, with both max-flow implementations of GraphCutMrf.
 ///
 /// The frame is bench_candidates' (noisy mode, seed 14) with the P(building) of noisyBuildingProbability; the
-/// high-level stage gets the frame's own candidate planes and mid-level mask, computed once outside the timing.
+/// high-level stage gets the frame's own candidate planes and mid-level mask, computed once outside the timing. The
+/// stages run warm (one labeler for every call, as a robot keeps one) and, with Grid, cold (a new labeler per call).
 /// Results and command lines: docs/benchmarks.md.
 
 #include <array>
