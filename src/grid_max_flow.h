@@ -112,7 +112,11 @@ public:
   /// \brief Runs the flow to its maximum; returns it (less the constants addTerminal() cancelled).
   Capacity maxFlow()
   {
-    Capacity flow = pushShortPaths();
+    // Rows, then columns, then single arcs: on the binary cut of the mid level this halves the time the trees take
+    // (docs/benchmarks.md); a second round of rows and columns measured slower.
+    Capacity flow = pushRunPaths(kRight, kLeft);
+    flow += pushRunPaths(kDown, kUp);
+    flow += pushShortPaths();
     initTrees();
     int current = kNone;  // a node that touched the other tree stays current until its arcs are exhausted
     while (true) {
@@ -197,6 +201,86 @@ private:
   Capacity growResidual(std::uint8_t tree, int arc, int arc_head) const
   {
     return tree == kSource ? residual_[arc] : residual_[sister(arc, arc_head)];
+  }
+
+  /// Sends flow along the grid's straight lines before the trees grow: in every run of sites joined by arcs in
+  /// \p forward's direction, from the sites with source capacity to those with sink capacity, that way and then back
+  /// (pushAlong()). Like pushShortPaths() it spares the trees the many augmentations of short paths and the orphans
+  /// each leaves; any flow sent is part of a maximum flow's worth.
+  Capacity pushRunPaths(int forward, int backward)
+  {
+    Capacity flow = 0;
+    for (const int first : cut_sites_) {
+      if ((nodes_[first].grid_arcs & (1u << backward)) != 0)
+        continue;  // not the first site of its run
+      int length = 1;
+      for (int s = first; (nodes_[s].grid_arcs & (1u << forward)) != 0; s += delta_[forward])
+        ++length;
+      if (length > 1) {
+        flow += pushAlong(first, length, forward);
+        flow += pushAlong(first + (length - 1) * delta_[forward], length, backward);
+      }
+    }
+    return flow;
+  }
+
+  /// The flow from the source through the sites first, first + δ, ... (\p length of them, δ the step of
+  /// \p direction, joined by arcs that way) to the sink, one sweep: each site's source capacity joins a supply that
+  /// travels on, the sites' sink capacity takes from the nearest supply first, and where an arc holds less than the
+  /// supply passing it the farthest part stays behind. Every unit of supply is sent at most once, to a sink it
+  /// reaches within every arc's capacity (the flow through an arc is what crosses it from the supply that passed
+  /// it), so the sweep is linear in the run.
+  Capacity pushAlong(int first, int length, int direction)
+  {
+    const int step = delta_[direction];
+    supply_.clear();
+    std::size_t oldest = 0;  // supply_[oldest, end): unsent supply, farthest first
+    Capacity total = 0;      // of the unsent supply
+    crossing_.assign(static_cast<std::size_t>(length), 0);
+    Capacity flow = 0;
+    for (int k = 0; k < length; ++k) {
+      const int site = first + k * step;
+      if (k > 0) {
+        const Capacity room = residual_[4 * (site - step) + direction];
+        while (total > room) {
+          Supply& far = supply_[oldest];
+          const Capacity drop = std::min(far.amount, total - room);
+          far.amount -= drop;
+          total -= drop;
+          if (far.amount == 0)
+            ++oldest;
+        }
+      }
+      Node& n = nodes_[site];
+      while (n.terminal < 0 && total > 0) {
+        Supply& near = supply_.back();
+        const Capacity sent = std::min(near.amount, -n.terminal);
+        near.amount -= sent;
+        total -= sent;
+        n.terminal += sent;
+        nodes_[first + near.position * step].terminal -= sent;
+        crossing_[static_cast<std::size_t>(near.position)] += sent;  // from near.position's arc on
+        crossing_[static_cast<std::size_t>(k)] -= sent;              // up to site k
+        flow += sent;
+        if (near.amount == 0)
+          supply_.pop_back();
+      }
+      if (n.terminal > 0) {
+        supply_.push_back({k, n.terminal});
+        total += n.terminal;
+      }
+    }
+    Capacity through = 0;
+    for (int k = 0; k + 1 < length; ++k) {
+      through += crossing_[static_cast<std::size_t>(k)];
+      if (through == 0)
+        continue;
+      const int site = first + k * step;
+      const int arc = 4 * site + direction;
+      residual_[arc] -= through;
+      residual_[sister(arc, site + step)] += through;
+    }
+    return flow;
   }
 
   /// Saturates the paths source → s → t → sink along single grid arcs before the trees grow. On a noisy grid most of
@@ -462,7 +546,14 @@ private:
   std::vector<Capacity> residual_;            // grid arcs 4·s + d, then extra arcs
   std::vector<int> extra_head_, extra_next_;  // extra arc k = grid_arc_end_ + k
   std::vector<int> cut_sites_;                // the sites of this cut, in addSite() order
-  std::vector<int> orphans_;                  // FIFO: read from the front, appended to during adoption
+  struct Supply
+  {
+    int position;     // in the run pushAlong() sweeps
+    Capacity amount;  // not yet sent
+  };
+  std::vector<Supply> supply_;      // pushAlong()'s scratch
+  std::vector<Capacity> crossing_;  // pushAlong()'s scratch: flow changes per arc, summed along the run
+  std::vector<int> orphans_;        // FIFO: read from the front, appended to during adoption
   int active_head_ = kNone, active_tail_ = kNone;
   int time_ = 0;
 };
