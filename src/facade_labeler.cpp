@@ -128,6 +128,33 @@ public:
     return exp_(std::abs(plane.disparityAt(u, v) - d) * inverse_max_);
   }
 
+  /// costs[s] for every site with active[s] != 0 (every site when active is empty): label 0's where \p plane is
+  /// null, else the plane's plus per_neighbour · neighbours[s] (when neighbours is not empty). Row by row, as
+  /// noPlaneCost() and planeCost() would give them one at a time.
+  void fillCosts(const Plane* plane, const std::vector<std::uint8_t>& active,
+                 const std::vector<std::uint8_t>& neighbours, double per_neighbour, std::vector<double>& costs) const
+  {
+    const int width = disparity_.cols;
+    for (int v = 0; v < disparity_.rows; ++v) {
+      const float* d = disparity_.ptr<float>(v);
+      const std::uint8_t* b = building_.ptr<std::uint8_t>(v);
+      const std::size_t row = static_cast<std::size_t>(v) * width;
+      for (int u = 0; u < width; ++u) {
+        const std::size_t s = row + static_cast<std::size_t>(u);
+        if (!active.empty() && active[s] == 0)
+          continue;
+        if (plane == nullptr) {
+          costs[s] = isValidDisparity(d[u]) && b[u] != 0 ? kE : 1.0;
+          continue;
+        }
+        double cost = isValidDisparity(d[u]) ? exp_(std::abs(plane->disparityAt(u, v) - d[u]) * inverse_max_) : 1.0;
+        if (!neighbours.empty())
+          cost += per_neighbour * neighbours[s];
+        costs[s] = cost;
+      }
+    }
+  }
+
   double cost(int u, int v, int label, const std::vector<Plane>& planes) const
   {
     return label == 0 ? noPlaneCost(u, v) : planeCost(u, v, planes[static_cast<std::size_t>(label - 1)]);
@@ -153,7 +180,13 @@ private:
   const cv::Mat& disparity_;
   const cv::Mat& building_;
   double inverse_max_, gamma_;
-  ExpTable exp_;
+  const ExpTable& exp_ = table();
+
+  static const ExpTable& table()
+  {
+    static const ExpTable exps;
+    return exps;
+  }
 };
 
 }  // namespace
@@ -333,15 +366,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       mrf.setLabelCost(l, options_.plane_label_cost);
     for (int l = 0; l < labels; ++l) {
       const Plane* plane = l == 0 ? nullptr : &result.planes[offered[static_cast<std::size_t>(l - 1)]];
-      for (int v = 0; v < height; ++v)
-        for (int u = 0; u < width; ++u) {
-          const std::size_t s = static_cast<std::size_t>(v) * width + u;
-          if (!isActive(u, v))
-            continue;
-          costs[s] = plane == nullptr ? energy.noPlaneCost(u, v)
-                                      : energy.planeCost(u, v, *plane) +
-                                            (fixed_background ? options_.gamma_high * background_neighbours[s] : 0.0);
-        }
+      energy.fillCosts(plane, active, background_neighbours, options_.gamma_high, costs);
       mrf.setDataCosts(l, costs);
     }
     if (!previous.empty()) {
@@ -361,11 +386,14 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     ++result.labellings;
     const std::vector<int>& mrf_labels = mrf.labels();
     previous.resize(sites);
-    for (std::size_t s = 0; s < sites; ++s) {
-      const int l = mrf_labels[s];
-      previous[s] = l <= 0 ? l : static_cast<int>(offered[static_cast<std::size_t>(l - 1)]) + 1;
-      result.labels.at<std::uint16_t>(static_cast<int>(s / width), static_cast<int>(s % width)) =
-          static_cast<std::uint16_t>(std::max(previous[s], 0));
+    for (int v = 0; v < height; ++v) {
+      std::uint16_t* row = result.labels.ptr<std::uint16_t>(v);
+      for (int u = 0; u < width; ++u) {
+        const std::size_t s = static_cast<std::size_t>(v) * width + u;
+        const int l = mrf_labels[s];
+        previous[s] = l <= 0 ? l : static_cast<int>(offered[static_cast<std::size_t>(l - 1)]) + 1;
+        row[u] = static_cast<std::uint16_t>(std::max(previous[s], 0));
+      }
     }
     if (options_.refit_iterations == 0)
       break;

@@ -212,7 +212,6 @@ struct GraphCutMrf::Impl
   std::vector<int> free_sites, kept_sites;
   std::vector<std::uint8_t> free_site;
   std::vector<Capacity> move_cost, most_saved;
-  int step[4] = {0, 0, 0, 0};          // site index steps towards kToRight .. kToUp
   std::vector<int> switched;           // expand()'s result: the sites its cut moves to α
   std::vector<int> working, proposal;  // solve()'s labelling and solveBinary()'s cut, kept for their memory
   detail::GridMaxFlow grid;
@@ -308,6 +307,21 @@ struct GraphCutMrf::Impl
         fail(where, "label " + std::to_string(l[s]) + " of site " + std::to_string(s) + " is out of range " +
                         range(label_count));
     }
+  }
+
+  /// Calls visit(t, d) for each neighbour t of site \p s towards d among \p around's bits; d is a constant at each
+  /// call, so weightQ() and the like fold to one load.
+  template <class Visit>
+  void forEachNeighbour(int s, unsigned around, Visit&& visit) const
+  {
+    if ((around & bit(kToRight)) != 0)
+      visit(s + 1, kToRight);
+    if ((around & bit(kToDown)) != 0)
+      visit(s + width, kToDown);
+    if ((around & bit(kToLeft)) != 0)
+      visit(s - 1, kToLeft);
+    if ((around & bit(kToUp)) != 0)
+      visit(s - width, kToUp);
   }
 
   /// w of the edge from site \p s towards \p d, and its quantised value; the neighbour must exist.
@@ -417,6 +431,17 @@ struct GraphCutMrf::Impl
   template <class Flow>
   void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
   {
+    if (per_edge)
+      buildExpansion<Flow, false>(flow, alpha, from);
+    else
+      buildExpansion<Flow, true>(flow, alpha, from);
+  }
+
+  /// \p kUniform: every edge weighs uniform_weight_q (the weight's loads and branch out of the loops).
+  template <class Flow, bool kUniform>
+  void buildExpansion(Flow& flow, int alpha, const std::vector<int>& from)
+  {
+    const auto weightQ = [this](int s, Towards d) { return kUniform ? uniform_weight_q : this->weightQ(s, d); };
     label_use.assign(static_cast<std::size_t>(label_count), 0);
     if (label_costs_on)
       for (const int s : active_sites)
@@ -450,14 +475,12 @@ struct GraphCutMrf::Impl
       const int label = from[s];
       const unsigned around = neighbours[s];
       Capacity bound = label_costs_q[label];
-      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp})
-        if ((around & bit(d)) != 0) {
-          const int t = s + step[d];
-          if (free_site[t] || from[t] == alpha)
-            bound += weightQ(s, d);
-          else if (from[t] == label)
-            bound -= weightQ(s, d);
-        }
+      forEachNeighbour(s, around, [&](int t, Towards d) {
+        if (free_site[t] || from[t] == alpha)
+          bound += weightQ(s, d);
+        else if (from[t] == label)
+          bound -= weightQ(s, d);
+      });
       most_saved[s] = bound;
       if (move_cost[s] > bound)
         kept_sites.push_back(s);
@@ -467,20 +490,16 @@ struct GraphCutMrf::Impl
     // Then each site fixed lowers the bounds of its neighbours still free, which may fix them in turn.
     for (std::size_t i = 0; i < kept_sites.size(); ++i) {
       const int k = kept_sites[i];
-      const unsigned around = neighbours[k];
-      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp}) {
-        if ((around & bit(d)) == 0)
-          continue;
-        const int t = k + step[d];
+      forEachNeighbour(k, neighbours[k], [&](int t, Towards d) {
         if (!free_site[t])
-          continue;
+          return;
         const Capacity w = weightQ(k, d);
         most_saved[t] -= from[t] == from[k] ? 2 * w : w;
         if (move_cost[t] > most_saved[t]) {
           free_site[t] = 0;
           kept_sites.push_back(t);
         }
-      }
+      });
     }
     free_sites.erase(std::remove_if(free_sites.begin(), free_sites.end(), [this](int s) { return !free_site[s]; }),
                      free_sites.end());
@@ -605,18 +624,12 @@ struct GraphCutMrf::Impl
     edge_sum_q.resize(static_cast<std::size_t>(sites));
     for (const int s : active_sites) {
       Capacity sum = 0;
-      for (const Towards d : {kToRight, kToDown, kToLeft, kToUp})
-        if ((neighbours[s] & bit(d)) != 0)
-          sum += weightQ(s, d);
+      forEachNeighbour(s, neighbours[s], [&](int, Towards d) { sum += weightQ(s, d); });
       edge_sum_q[s] = sum;
     }
     free_site.assign(static_cast<std::size_t>(sites), 0);
     move_cost.resize(static_cast<std::size_t>(sites));
     most_saved.resize(static_cast<std::size_t>(sites));
-    step[kToRight] = 1;
-    step[kToDown] = width;
-    step[kToLeft] = -1;
-    step[kToUp] = -width;
     switch (max_flow) {
       case MaxFlow::Grid:
         grid.setGrid(width, height, label_count, maxAuxEdges());

@@ -40,14 +40,22 @@ public:
   /// \p max_extra_edges addEdge() calls per cut.
   void setGrid(int width, int height, int extra_nodes, std::size_t max_extra_edges)
   {
-    sites_ = width * height;
+    const std::size_t node_count = static_cast<std::size_t>(width * height + extra_nodes);
+    if (width * height == sites_ && node_count == nodes_.size() && delta_[kDown] == width) {
+      // The same shape: only the last cut's nodes hold what a new cut reads before it sets it (their extra-arc
+      // lists); rewriting every node and arc would cost more than most cuts.
+      clear();
+    } else {
+      sites_ = width * height;
+      nodes_.assign(node_count, Node{});
+    }
     delta_[kRight] = 1;
     delta_[kDown] = width;
     delta_[kLeft] = -1;
     delta_[kUp] = -width;
-    nodes_.assign(static_cast<std::size_t>(sites_ + extra_nodes), Node{});
     grid_arc_end_ = extra_end_ = 4 * sites_;
-    residual_.assign(static_cast<std::size_t>(grid_arc_end_) + 2 * max_extra_edges, 0);
+    // Grid arcs are set by setGridEdge() before a cut reads them, extra arcs by addEdge().
+    residual_.resize(static_cast<std::size_t>(grid_arc_end_) + 2 * max_extra_edges);
     extra_head_.resize(2 * max_extra_edges);
     extra_next_.resize(2 * max_extra_edges);
     cut_sites_.clear();
