@@ -128,29 +128,58 @@ public:
     return exp_(std::abs(plane.disparityAt(u, v) - d) * inverse_max_);
   }
 
-  /// costs[s] for every site with active[s] != 0 (every site when active is empty): label 0's where \p plane is
-  /// null, else the plane's plus per_neighbour · neighbours[s] (when neighbours is not empty). Row by row, as
-  /// noPlaneCost() and planeCost() would give them one at a time.
-  void fillCosts(const Plane* plane, const std::vector<std::uint8_t>& active,
-                 const std::vector<std::uint8_t>& neighbours, double per_neighbour, std::vector<double>& costs) const
+  /// A row's stretch of sites [begin, end) that take part in the labelling.
+  struct Run
   {
+    int v, begin, end;
+  };
+
+  /// The runs of active[s] != 0, every whole row when active is empty.
+  std::vector<Run> runs(const std::vector<std::uint8_t>& active) const
+  {
+    std::vector<Run> out;
     const int width = disparity_.cols;
     for (int v = 0; v < disparity_.rows; ++v) {
-      const float* d = disparity_.ptr<float>(v);
-      const std::uint8_t* b = building_.ptr<std::uint8_t>(v);
-      const std::size_t row = static_cast<std::size_t>(v) * width;
-      for (int u = 0; u < width; ++u) {
-        const std::size_t s = row + static_cast<std::size_t>(u);
-        if (!active.empty() && active[s] == 0)
-          continue;
-        if (plane == nullptr) {
-          costs[s] = isValidDisparity(d[u]) && b[u] != 0 ? kE : 1.0;
+      if (active.empty()) {
+        out.push_back({v, 0, width});
+        continue;
+      }
+      const std::uint8_t* a = active.data() + static_cast<std::size_t>(v) * width;
+      for (int u = 0; u < width;) {
+        if (a[u] == 0) {
+          ++u;
           continue;
         }
-        double cost = isValidDisparity(d[u]) ? exp_(std::abs(plane->disparityAt(u, v) - d[u]) * inverse_max_) : 1.0;
-        if (!neighbours.empty())
-          cost += per_neighbour * neighbours[s];
-        costs[s] = cost;
+        const int begin = u;
+        while (u < width && a[u] != 0)
+          ++u;
+        out.push_back({v, begin, u});
+      }
+    }
+    return out;
+  }
+
+  /// costs[s] for every site of \p runs: label 0's where \p plane is null, else the plane's plus
+  /// per_neighbour · neighbours[s] (when neighbours is not empty); as noPlaneCost() and planeCost() give them.
+  void fillCosts(const Plane* plane, const std::vector<Run>& runs, const std::vector<std::uint8_t>& neighbours,
+                 double per_neighbour, std::vector<double>& costs) const
+  {
+    const std::size_t width = static_cast<std::size_t>(disparity_.cols);
+    for (const Run& run : runs) {
+      const float* d = disparity_.ptr<float>(run.v);
+      const std::uint8_t* b = building_.ptr<std::uint8_t>(run.v);
+      double* c = costs.data() + static_cast<std::size_t>(run.v) * width;
+      if (plane == nullptr) {
+        for (int u = run.begin; u < run.end; ++u)
+          c[u] = isValidDisparity(d[u]) && b[u] != 0 ? kE : 1.0;
+        continue;
+      }
+      for (int u = run.begin; u < run.end; ++u)
+        c[u] = isValidDisparity(d[u]) ? exp_(std::abs(plane->disparityAt(u, run.v) - d[u]) * inverse_max_) : 1.0;
+      if (!neighbours.empty()) {
+        const std::uint8_t* n = neighbours.data() + static_cast<std::size_t>(run.v) * width;
+        for (int u = run.begin; u < run.end; ++u)
+          c[u] += per_neighbour * n[u];
       }
     }
   }
@@ -346,6 +375,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
           background_neighbours[static_cast<std::size_t>(v) * width + u] =
               static_cast<std::uint8_t>((u > 0 && !isActive(u - 1, v)) + (u + 1 < width && !isActive(u + 1, v)) +
                                         (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
+  const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
   const Lease<Workspace> workspace(*workspace_);
   std::vector<double>& costs = workspace->costs;  // one label's, for every site: no W·H·L array on this side
@@ -366,7 +396,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       mrf.setLabelCost(l, options_.plane_label_cost);
     for (int l = 0; l < labels; ++l) {
       const Plane* plane = l == 0 ? nullptr : &result.planes[offered[static_cast<std::size_t>(l - 1)]];
-      energy.fillCosts(plane, active, background_neighbours, options_.gamma_high, costs);
+      energy.fillCosts(plane, runs, background_neighbours, options_.gamma_high, costs);
       mrf.setDataCosts(l, costs);
     }
     if (!previous.empty()) {
