@@ -58,10 +58,9 @@ private:
 };
 
 /// The quantile q of the valid disparities (q = 1: the maximum); 1 when there are none.
-double disparityQuantile(const cv::Mat& disparity, double q)
+double disparityQuantile(const cv::Mat& disparity, double q, std::vector<float>& valid)
 {
-  std::vector<float> valid;
-  valid.reserve(disparity.total());
+  valid.clear();
   for (int v = 0; v < disparity.rows; ++v) {
     const float* row = disparity.ptr<float>(v);
     for (int u = 0; u < disparity.cols; ++u)
@@ -246,6 +245,9 @@ struct FacadeLabeler::Workspace
   std::mutex mutex;
   std::optional<GraphCutMrf> mid, high;
   std::vector<double> costs, more_costs;
+  std::vector<float> valid_disparities;
+  std::vector<std::uint8_t> active, background_neighbours;
+  std::vector<int> previous, start;
 };
 
 FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
@@ -338,7 +340,9 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   const auto start = Clock::now();
   const int width = disparity_px.cols, height = disparity_px.rows;
   const std::size_t sites = static_cast<std::size_t>(width) * height;
-  const double max_disparity = disparityQuantile(disparity_px, options_.max_disparity_quantile);
+  const Lease<Workspace> workspace(*workspace_);
+  const double max_disparity =
+      disparityQuantile(disparity_px, options_.max_disparity_quantile, workspace->valid_disparities);
   const HighLevelEnergy energy(disparity_px, building_mask, max_disparity, options_.gamma_high);
 
   FacadeLabels result;
@@ -355,7 +359,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   // building pixel with a background neighbour becomes a unary cost γ_h on every plane label, so the energy
   // minimised is still the whole frame's.
   const bool fixed_background = options_.planes_on_building_only;
-  std::vector<std::uint8_t> active;
+  std::vector<std::uint8_t>& active = workspace->active;
+  active.clear();
   if (fixed_background) {
     active.resize(sites);
     for (int v = 0; v < height; ++v)
@@ -367,7 +372,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   };
 
   // Background neighbours of each building pixel: their Potts terms become unary costs on the plane labels.
-  std::vector<std::uint8_t> background_neighbours(fixed_background ? sites : 0, 0);
+  std::vector<std::uint8_t>& background_neighbours = workspace->background_neighbours;
+  background_neighbours.assign(fixed_background ? sites : 0, 0);
   if (fixed_background)
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u)
@@ -377,13 +383,14 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
                                         (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
   const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
-  const Lease<Workspace> workspace(*workspace_);
   std::vector<double>& costs = workspace->costs;  // one label's, for every site: no W·H·L array on this side
   costs.assign(sites, 0.0);
   // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
   std::vector<std::size_t> offered(planes.size());
   std::iota(offered.begin(), offered.end(), std::size_t{0});
-  std::vector<int> previous;  // the last labelling's labels, as plane index + 1 (0: no plane, -1: inactive)
+  // The last labelling's labels, as plane index + 1 (0: no plane, -1: inactive).
+  std::vector<int>& previous = workspace->previous;
+  previous.clear();
   for (int round = 0;; ++round) {
     // One MRF (and one set of max-flow buffers) for every labelling and frame: reset() keeps its memory.
     const int labels = static_cast<int>(offered.size()) + 1;
@@ -403,7 +410,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       std::vector<int> label_of(planes.size() + 1, 0);  // plane index + 1 → MRF label
       for (std::size_t k = 0; k < offered.size(); ++k)
         label_of[offered[k] + 1] = static_cast<int>(k) + 1;
-      std::vector<int> start(previous.size());
+      std::vector<int>& start = workspace->start;
+      start.resize(previous.size());
       std::transform(previous.begin(), previous.end(), start.begin(),
                      [&](int p) { return p < 0 ? -1 : label_of[static_cast<std::size_t>(p)]; });
       mrf.setInitialLabels(start);

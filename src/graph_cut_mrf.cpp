@@ -180,7 +180,8 @@ struct GraphCutMrf::Impl
   }
 
   int width = 0, height = 0, label_count = 0, sites = 0;
-  std::vector<std::uint8_t> active;  // 1: the site takes part
+  std::vector<std::uint8_t> active;       // 1: the site takes part
+  std::vector<std::uint8_t> next_active;  // setActiveMask()'s scratch
   // D_s(l) at l·N + s: label-major, so that an expansion reads D(α) and D(l_s) in near-sequential runs rather than
   // two scattered entries of every site's L.
   std::vector<double> data;
@@ -755,7 +756,8 @@ void GraphCutMrf::setActiveMask(const std::vector<std::uint8_t>& mask)
   if (!mask.empty() && static_cast<int>(mask.size()) != m.sites)
     fail("setActiveMask",
          "the mask has " + std::to_string(mask.size()) + " entries, expected W·H = " + std::to_string(m.sites));
-  std::vector<std::uint8_t> active(static_cast<std::size_t>(m.sites), 1);
+  std::vector<std::uint8_t>& active = m.next_active;  // checked before it replaces the mask; both keep their memory
+  active.assign(static_cast<std::size_t>(m.sites), 1);
   if (!mask.empty())
     std::transform(mask.begin(), mask.end(), active.begin(), [](std::uint8_t a) { return a != 0 ? 1 : 0; });
   if (!m.initial.empty())
