@@ -161,13 +161,13 @@ public:
   /// costs[s] for every site of \p runs: label 0's where \p plane is null, else the plane's plus
   /// per_neighbour · neighbours[s] (when neighbours is not empty); as noPlaneCost() and planeCost() give them.
   void fillCosts(const Plane* plane, const std::vector<Run>& runs, const std::vector<std::uint8_t>& neighbours,
-                 double per_neighbour, std::vector<double>& costs) const
+                 double per_neighbour, double* costs) const
   {
     const std::size_t width = static_cast<std::size_t>(disparity_.cols);
     for (const Run& run : runs) {
       const float* d = disparity_.ptr<float>(run.v);
       const std::uint8_t* b = building_.ptr<std::uint8_t>(run.v);
-      double* c = costs.data() + static_cast<std::size_t>(run.v) * width;
+      double* c = costs + static_cast<std::size_t>(run.v) * width;
       if (plane == nullptr) {
         for (int u = run.begin; u < run.end; ++u)
           c[u] = isValidDisparity(d[u]) && b[u] != 0 ? kE : 1.0;
@@ -244,7 +244,6 @@ struct FacadeLabeler::Workspace
 {
   std::mutex mutex;
   std::optional<GraphCutMrf> mid, high;
-  std::vector<double> costs, more_costs;
   std::vector<float> valid_disparities;
   std::vector<std::uint8_t> active, background_neighbours;
   std::vector<int> previous, start;
@@ -292,10 +291,8 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   const Lease<Workspace> workspace(*workspace_);
   GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
   mrf.setMaxFlow(options_.max_flow);
-  std::vector<double>& background = workspace->costs;
-  std::vector<double>& building = workspace->more_costs;
-  background.resize(static_cast<std::size_t>(width) * height);
-  building.resize(background.size());
+  double* background = mrf.dataCosts(0);
+  double* building = mrf.dataCosts(1);
   for (int v = 0; v < height; ++v) {
     const float* row = probability.ptr<float>(v);
     for (int u = 0; u < width; ++u) {
@@ -304,8 +301,6 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
       building[s] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
     }
   }
-  mrf.setDataCosts(0, background);
-  mrf.setDataCosts(1, building);
   // -γ_m x_s x_t is -γ_m on an uncut edge and +γ_m on a cut one: a Potts weight of 2γ_m and a constant.
   mrf.setSmoothness(2.0 * options_.gamma_mid);
   BuildingLabels result;
@@ -383,8 +378,6 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
                                         (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
   const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
-  std::vector<double>& costs = workspace->costs;  // one label's, for every site: no W·H·L array on this side
-  costs.assign(sites, 0.0);
   // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
   std::vector<std::size_t> offered(planes.size());
   std::iota(offered.begin(), offered.end(), std::size_t{0});
@@ -403,8 +396,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       mrf.setLabelCost(l, options_.plane_label_cost);
     for (int l = 0; l < labels; ++l) {
       const Plane* plane = l == 0 ? nullptr : &result.planes[offered[static_cast<std::size_t>(l - 1)]];
-      energy.fillCosts(plane, runs, background_neighbours, options_.gamma_high, costs);
-      mrf.setDataCosts(l, costs);
+      // Straight into the MRF's own array: no W·H·L array on this side, no copy.
+      energy.fillCosts(plane, runs, background_neighbours, options_.gamma_high, mrf.dataCosts(l));
     }
     if (!previous.empty()) {
       std::vector<int> label_of(planes.size() + 1, 0);  // plane index + 1 → MRF label

@@ -386,11 +386,15 @@ struct GraphCutMrf::Impl
   void chooseScale()
   {
     double total = 0.0;
+    double probe = 0.0;  // Σ (c - c): 0 unless some cost is not finite (dataCosts() writes are checked here)
     for (const int s : active_sites) {
       double lowest = dataCost(s, 0), highest = lowest;
+      probe += lowest - lowest;
       for (int l = 1; l < label_count; ++l) {
-        lowest = std::min(lowest, dataCost(s, l));
-        highest = std::max(highest, dataCost(s, l));
+        const double c = dataCost(s, l);
+        probe += c - c;
+        lowest = std::min(lowest, c);
+        highest = std::max(highest, c);
       }
       total += highest - lowest;
       if ((neighbours[s] & bit(kToRight)) != 0)
@@ -402,6 +406,12 @@ struct GraphCutMrf::Impl
     for (const double h : label_costs)
       label_total += h;
     total += label_total * (static_cast<double>(active_sites.size()) + 1.0);
+    if (probe != 0.0)
+      for (const int s : active_sites)
+        for (int l = 0; l < label_count; ++l)
+          if (!std::isfinite(dataCost(s, l)))
+            fail("solve", "data cost " + std::to_string(dataCost(s, l)) + " of label " + std::to_string(l) +
+                              " at site " + std::to_string(s) + " is not finite");
     if (!std::isfinite(total))
       fail("solve", "the costs are too large to quantise (their sum overflows a double)");
     scale = total > 0.0 ? std::ldexp(1.0, std::min(kCapacityBits - 1 - std::ilogb(total), kMaxScaleExponent)) : 1.0;
@@ -791,6 +801,15 @@ void GraphCutMrf::setDataCosts(int label, const std::vector<double>& costs)
   checkCosts("setDataCosts", costs, false);
   std::copy(costs.begin(), costs.end(), m.data.begin() + static_cast<std::ptrdiff_t>(label) * m.sites);
   m.start_stale = true;
+}
+
+double* GraphCutMrf::dataCosts(int label)
+{
+  Impl& m = *impl_;
+  if (label < 0 || label >= m.label_count)
+    fail("dataCosts", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  m.start_stale = true;
+  return m.data.data() + static_cast<std::ptrdiff_t>(label) * m.sites;
 }
 
 void GraphCutMrf::setDataCosts(const std::vector<double>& costs)

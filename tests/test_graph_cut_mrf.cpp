@@ -399,6 +399,36 @@ TEST(GraphCutMrf, LabelsBeforeSolveAreWhereSolveStarts)
   EXPECT_EQ(mrf.labels(), (std::vector<int>{2, 0, 2}));
 }
 
+TEST(GraphCutMrf, DataCostsWrittenInPlaceEqualTheSetOnes)
+{
+  const Problem p = randomProblem(78, 5, 4, 3, Shape{false, true, false, true});
+  GraphCutMrf set = makeMrf(p);
+  GraphCutMrf in_place = makeMrf(p);
+  in_place.reset(p.width, p.height, p.labels);
+  load(in_place, p, MaxFlow::Grid);
+  for (int l = 0; l < p.labels; ++l) {
+    double* costs = in_place.dataCosts(l);
+    for (int s = 0; s < p.sites(); ++s)
+      costs[s] = -1.0;  // overwritten below: what solve() reads is the last write
+    for (int s = 0; s < p.sites(); ++s)
+      costs[s] = p.data[s * p.labels + l];
+  }
+  const auto a = set.solve(), b = in_place.solve();
+  EXPECT_EQ(a.energy, b.energy);
+  EXPECT_EQ(set.labels(), in_place.labels());
+
+  // A non-finite cost written in place is caught by solve(), on an active site only.
+  int active_site = 0;
+  while (!p.active(active_site))
+    ++active_site;
+  in_place.dataCosts(1)[active_site] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(in_place.solve(), facade::InputError);
+  in_place.dataCosts(1)[active_site] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(in_place.solve(), facade::InputError);
+  EXPECT_THROW(in_place.dataCosts(p.labels), facade::InputError);
+  EXPECT_THROW(in_place.dataCosts(-1), facade::InputError);
+}
+
 TEST(GraphCutMrf, DataCostsByLabelEqualTheSiteMajorOnes)
 {
   const Problem p = randomProblem(77, 5, 4, 3, Shape{false, false, false, false});

@@ -106,10 +106,10 @@ public:
                             const std::vector<Plane>& planes) const;
 
 private:
-  /// The buffers one call leaves to the next (the two MRFs' graphs and the cost arrays): a robot labels frame after
-  /// frame of one size, and fresh buffers would cost it page faults worth a cut on every frame. Copies of a labeler
-  /// share them; a call that finds them in use (another thread's call) takes buffers of its own, so concurrent calls
-  /// are safe and give the same results.
+  /// The buffers one call leaves to the next (the two MRFs with their graphs and data costs, the per-call arrays): a
+  /// robot labels frame after frame of one size, and fresh buffers would cost it page faults worth a cut on every
+  /// frame. Copies of a labeler share them; a call that finds them in use (another thread's call) takes buffers of
+  /// its own, so concurrent calls are safe and give the same results.
   struct Workspace;
   Options options_;
   std::shared_ptr<Workspace> workspace_;

@@ -76,6 +76,10 @@ public:
   /// \brief The data costs of \p label at every site: costs[s] = D_s(label). Size W·H. Filling one label at a time
   /// needs no W·H·L array on the caller's side.
   void setDataCosts(int label, const std::vector<double>& costs);
+  /// \brief \p label's data costs in place, W·H of them (D_s(label) at [s]), to be written without a copy; valid
+  /// until reset() or the MRF's end. solve() checks them (facade::InputError for a non-finite cost on an active
+  /// site); labels() before solve() reads them as written.
+  double* dataCosts(int label);
 
   /// \brief Uniform Potts weight w on every edge (the default is 0).
   void setSmoothness(double weight);
