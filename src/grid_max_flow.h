@@ -60,6 +60,7 @@ public:
     extra_next_.resize(2 * max_extra_edges);
     cut_sites_.clear();
     cut_sites_.reserve(static_cast<std::size_t>(sites_));
+    dense_sites_ = 0;
     orphans_.clear();
     orphans_.reserve(nodes_.size());
   }
@@ -77,6 +78,7 @@ public:
     for (std::size_t i = static_cast<std::size_t>(sites_); i < nodes_.size(); ++i)
       nodes_[i].terminal = 0;
     cut_sites_.clear();
+    dense_sites_ = 0;
     extra_end_ = grid_arc_end_;
   }
 
@@ -89,6 +91,7 @@ public:
     n.terminal = terminal;
     n.grid_arcs = static_cast<std::uint8_t>(arcs);
     cut_sites_.push_back(site);
+    dense_sites_ += terminal != 0 ? 1 : 0;
   }
 
   /// \brief The arc source → node with \p capacity if > 0, node → sink with -capacity if < 0, for an extra node. A
@@ -120,10 +123,15 @@ public:
   /// \brief Runs the flow to its maximum; returns it (less the constants addTerminal() cancelled).
   Capacity maxFlow()
   {
-    // Rows, then columns, then single arcs: on the binary cut of the mid level this halves the time the trees take
-    // (docs/benchmarks.md); a second round of rows and columns measured slower.
-    Capacity flow = pushRunPaths(kRight, kLeft);
-    flow += pushRunPaths(kDown, kUp);
+    // Rows, then columns, then single arcs. The lines pay where most sites hold terminal capacity, so that flow
+    // crosses many sites on its way (the binary cuts: half the trees' time, docs/benchmarks.md); where few do (an
+    // expansion under a weak smoothness, most of whose sites neither gain nor lose), the single arcs take nearly all
+    // of it and sweeping the lines costs more than it saves. A second round of rows and columns measured slower.
+    Capacity flow = 0;
+    if (4 * dense_sites_ >= 3 * cut_sites_.size()) {
+      flow += pushRunPaths(kRight, kLeft);
+      flow += pushRunPaths(kDown, kUp);
+    }
     flow += pushShortPaths();
     initTrees();
     int current = kNone;  // a node that touched the other tree stays current until its arcs are exhausted
@@ -554,6 +562,7 @@ private:
   std::vector<Capacity> residual_;            // grid arcs 4·s + d, then extra arcs
   std::vector<int> extra_head_, extra_next_;  // extra arc k = grid_arc_end_ + k
   std::vector<int> cut_sites_;                // the sites of this cut, in addSite() order
+  std::size_t dense_sites_ = 0;               // those with a terminal arc
   struct Supply
   {
     int position;     // in the run pushAlong() sweeps
