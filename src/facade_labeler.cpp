@@ -113,18 +113,13 @@ public:
   /// exp(χ_D E_0(s)) = exp(b_s) where the disparity is valid, 1 where not.
   double noPlaneCost(int u, int v) const
   {
-    if (!isValidDisparity(disparity_.at<float>(v, u)))
-      return 1.0;
-    return building_.at<std::uint8_t>(v, u) != 0 ? kE : 1.0;
+    return noPlaneCostOf(disparity_.at<float>(v, u), building_.at<std::uint8_t>(v, u));
   }
 
   /// exp(χ_D E_p(s)) = exp(|a'u + b'v + c' - D| / D_max) where the disparity is valid, 1 where not.
   double planeCost(int u, int v, const Plane& plane) const
   {
-    const float d = disparity_.at<float>(v, u);
-    if (!isValidDisparity(d))
-      return 1.0;
-    return exp_(std::abs(plane.disparityAt(u, v) - d) * inverse_max_);
+    return planeCostOf(plane.disparityAt(u, v), disparity_.at<float>(v, u));
   }
 
   /// A row's stretch of sites [begin, end) that take part in the labelling.
@@ -170,11 +165,11 @@ public:
       double* c = costs + static_cast<std::size_t>(run.v) * width;
       if (plane == nullptr) {
         for (int u = run.begin; u < run.end; ++u)
-          c[u] = isValidDisparity(d[u]) && b[u] != 0 ? kE : 1.0;
+          c[u] = noPlaneCostOf(d[u], b[u]);
         continue;
       }
       for (int u = run.begin; u < run.end; ++u)
-        c[u] = isValidDisparity(d[u]) ? exp_(std::abs(plane->disparityAt(u, run.v) - d[u]) * inverse_max_) : 1.0;
+        c[u] = planeCostOf(plane->disparityAt(u, run.v), d[u]);
       if (!neighbours.empty()) {
         const std::uint8_t* n = neighbours.data() + static_cast<std::size_t>(run.v) * width;
         for (int u = run.begin; u < run.end; ++u)
@@ -205,6 +200,14 @@ public:
 
 private:
   static constexpr double kE = 2.718281828459045;
+
+  /// The two costs from a pixel's disparity \p d (and building flag \p b, or the plane's disparity there).
+  static double noPlaneCostOf(float d, std::uint8_t b) { return isValidDisparity(d) && b != 0 ? kE : 1.0; }
+  double planeCostOf(double at_plane, float d) const
+  {
+    return isValidDisparity(d) ? exp_(std::abs(at_plane - d) * inverse_max_) : 1.0;
+  }
+
   const cv::Mat& disparity_;
   const cv::Mat& building_;
   double inverse_max_, gamma_;

@@ -220,6 +220,12 @@ struct GraphCutMrf::Impl
 
   bool isActive(int site) const { return active[site] != 0; }
 
+  void checkLabel(const char* where, int label) const
+  {
+    if (label < 0 || label >= label_count)
+      fail(where, "label " + std::to_string(label) + " is out of range " + range(label_count));
+  }
+
   /// Lists the active sites and their active neighbours: every pass over the grid after this reads only these.
   void indexActive()
   {
@@ -783,8 +789,7 @@ void GraphCutMrf::setDataCost(int site, int label, double cost)
   Impl& m = *impl_;
   if (site < 0 || site >= m.sites)
     fail("setDataCost", "site " + std::to_string(site) + " is out of range " + range(m.sites));
-  if (label < 0 || label >= m.label_count)
-    fail("setDataCost", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  m.checkLabel("setDataCost", label);
   checkCost("setDataCost", cost, false);
   m.dataCost(site, label) = cost;
   m.start_stale = true;
@@ -793,8 +798,7 @@ void GraphCutMrf::setDataCost(int site, int label, double cost)
 void GraphCutMrf::setDataCosts(int label, const std::vector<double>& costs)
 {
   Impl& m = *impl_;
-  if (label < 0 || label >= m.label_count)
-    fail("setDataCosts", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  m.checkLabel("setDataCosts", label);
   if (costs.size() != static_cast<std::size_t>(m.sites))
     fail("setDataCosts", "got " + std::to_string(costs.size()) + " costs for label " + std::to_string(label) +
                              ", expected W·H = " + std::to_string(m.sites));
@@ -806,8 +810,7 @@ void GraphCutMrf::setDataCosts(int label, const std::vector<double>& costs)
 double* GraphCutMrf::dataCosts(int label)
 {
   Impl& m = *impl_;
-  if (label < 0 || label >= m.label_count)
-    fail("dataCosts", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  m.checkLabel("dataCosts", label);
   m.start_stale = true;
   return m.data.data() + static_cast<std::ptrdiff_t>(label) * m.sites;
 }
@@ -854,8 +857,7 @@ void GraphCutMrf::setEdgeWeights(const std::vector<double>& horizontal, const st
 void GraphCutMrf::setLabelCost(int label, double cost)
 {
   Impl& m = *impl_;
-  if (label < 0 || label >= m.label_count)
-    fail("setLabelCost", "label " + std::to_string(label) + " is out of range " + range(m.label_count));
+  m.checkLabel("setLabelCost", label);
   checkCost("setLabelCost", cost, true);
   m.label_costs[label] = cost;
 }

@@ -7,6 +7,22 @@
 
 namespace {
 
+/// Two fits of the same pixels, gathered two ways, solve alike (the RSS is a difference of large sums: 1e-9).
+void expectSameFit(const facade::PlaneFit& x, const facade::PlaneFit& y)
+{
+  facade::Plane a, b;
+  Eigen::Matrix3d ca, cb;
+  double ra = 0.0, rb = 0.0;
+  ASSERT_TRUE(x.solve(a, ca, ra));
+  ASSERT_TRUE(y.solve(b, cb, rb));
+  EXPECT_EQ(x.count(), y.count());
+  EXPECT_NEAR(a.a(), b.a(), 1e-12);
+  EXPECT_NEAR(a.b(), b.b(), 1e-12);
+  EXPECT_NEAR(a.c(), b.c(), 1e-9);
+  EXPECT_NEAR(ra, rb, 1e-9);
+  EXPECT_LT((ca - cb).norm(), 1e-12);
+}
+
 TEST(PlaneFit, RecoversAnExactPlane)
 {
   const facade::Plane truth(0.013, -0.004, 21.5);
@@ -41,17 +57,7 @@ TEST(PlaneFit, RunsEqualPixelByPixel)
     }
     by_run.addRun(x0, x1, step, step * y, d.data());
   }
-  facade::Plane a, b;
-  Eigen::Matrix3d ca, cb;
-  double ra = 0.0, rb = 0.0;
-  ASSERT_TRUE(by_pixel.solve(a, ca, ra));
-  ASSERT_TRUE(by_run.solve(b, cb, rb));
-  EXPECT_EQ(by_pixel.count(), by_run.count());
-  EXPECT_NEAR(a.a(), b.a(), 1e-12);
-  EXPECT_NEAR(a.b(), b.b(), 1e-12);
-  EXPECT_NEAR(a.c(), b.c(), 1e-9);
-  EXPECT_NEAR(ra, rb, 1e-9);
-  EXPECT_LT((ca - cb).norm(), 1e-12);
+  expectSameFit(by_pixel, by_run);
 }
 
 TEST(PlaneFit, CovarianceMatchesTheScatterOfRepeatedFits)
@@ -96,10 +102,6 @@ TEST(PlaneFit, RefusesDegeneratePixels)
   EXPECT_DOUBLE_EQ(plane.a(), 1.0);  // outputs untouched
 }
 
-}  // namespace
-
-namespace {
-
 TEST(PlaneFit, MergeIsTheFitOfTheUnion)
 {
   std::mt19937 rng(4);
@@ -113,15 +115,7 @@ TEST(PlaneFit, MergeIsTheFitOfTheUnion)
       all.add(u, v, d);
     }
   left.merge(right);
-  facade::Plane a, b;
-  Eigen::Matrix3d ca, cb;
-  double ra = 0.0, rb = 0.0;
-  ASSERT_TRUE(left.solve(a, ca, ra));
-  ASSERT_TRUE(all.solve(b, cb, rb));
-  EXPECT_EQ(left.count(), all.count());
-  EXPECT_NEAR(a.a(), b.a(), 1e-12);
-  EXPECT_NEAR(a.c(), b.c(), 1e-9);
-  EXPECT_NEAR(ra, rb, 1e-9);  // the RSS is a difference of large sums
+  expectSameFit(left, all);
 }
 
 }  // namespace
