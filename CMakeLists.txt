@@ -46,6 +46,7 @@ add_library(facade
   src/window_normal_estimation.cpp
   src/sac_model_normal_weighted_plane.cpp
   src/plane_candidates.cpp
+  src/aggregation.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp

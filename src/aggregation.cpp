@@ -1,0 +1,348 @@
+#include "facade/aggregation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "facade/errors.h"
+#include "facade/io.h"
+
+namespace facade {
+
+namespace {
+
+/// The graph one coarsening step reads: node statistics, masses and CSR adjacency.
+struct Graph
+{
+  std::vector<double> statistic;
+  std::vector<double> mass;
+  std::vector<double> x, y;  // centroids
+  std::vector<int> offsets;
+  std::vector<int> neighbours;
+
+  int size() const { return static_cast<int>(statistic.size()); }
+};
+
+/// The 4-connected pixel graph of a CV_32F statistic image.
+Graph pixelGraph(const cv::Mat& statistic)
+{
+  const int w = statistic.cols;
+  const int h = statistic.rows;
+  Graph g;
+  g.statistic.resize(static_cast<std::size_t>(w) * h);
+  g.mass.assign(g.statistic.size(), 1.0);
+  g.x.resize(g.statistic.size());
+  g.y.resize(g.statistic.size());
+  g.offsets.resize(g.statistic.size() + 1);
+  g.neighbours.reserve(4 * g.statistic.size());
+  for (int v = 0; v < h; ++v) {
+    const float* row = statistic.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      const int i = v * w + u;
+      g.statistic[i] = row[u];
+      g.x[i] = u;
+      g.y[i] = v;
+      g.offsets[i] = static_cast<int>(g.neighbours.size());
+      // Ascending order, as every level's adjacency is kept.
+      if (v > 0)
+        g.neighbours.push_back(i - w);
+      if (u > 0)
+        g.neighbours.push_back(i - 1);
+      if (u + 1 < w)
+        g.neighbours.push_back(i + 1);
+      if (v + 1 < h)
+        g.neighbours.push_back(i + w);
+    }
+  }
+  g.offsets.back() = static_cast<int>(g.neighbours.size());
+  return g;
+}
+
+/// One coarsening step of \p fine into \p level (children, mass, statistics, adjacency); returns each fine node's
+/// aggregate.
+std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options& options, double scale,
+                         AggregateLevel& level)
+{
+  const int n = fine.size();
+  // w(u, v) = exp(-|s_u - s_v| / scale) >= max(min_affinity, β max_t w(v, t)) compares differences, no exp():
+  // |s_u - s_v| <= min(floor, min_t |s_v - s_t| + scale · ln(1/β)).
+  const double floor = -scale * std::log(options.min_affinity);
+  const double slack = options.relative_affinity > 0.0 ? -scale * std::log(options.relative_affinity)
+                                                       : std::numeric_limits<double>::infinity();
+  const auto difference = [&](int a, int b) { return std::abs(fine.statistic[a] - fine.statistic[b]); };
+  std::vector<double> relative_allowed(n), allowed(n);
+  for (int v = 0; v < n; ++v) {
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = fine.offsets[v]; k < fine.offsets[v + 1]; ++k)
+      closest = std::min(closest, difference(v, fine.neighbours[k]));
+    relative_allowed[v] = closest + slack;
+    allowed[v] = std::min(floor, relative_allowed[v]);
+  }
+
+  // Growth: each unassigned node in index order seeds an aggregate that takes its most similar qualifying
+  // neighbour until it is full. Equal differences (flat regions) go to the candidate nearest the seed, so flat
+  // regions form compact blobs rather than strips along the rows; then to the lower index.
+  const int max_children = options.maxChildren();
+  std::vector<int> aggregate_of(n, -1);
+  std::vector<int> size;
+  std::vector<int> members;
+  for (int seed = 0; seed < n; ++seed) {
+    if (aggregate_of[seed] >= 0)
+      continue;
+    const int id = static_cast<int>(size.size());
+    aggregate_of[seed] = id;
+    members.assign(1, seed);
+    while (static_cast<int>(members.size()) < max_children) {
+      int best = -1;
+      double best_difference = std::numeric_limits<double>::infinity();
+      double best_distance = 0.0;
+      for (const int u : members)
+        for (int k = fine.offsets[u]; k < fine.offsets[u + 1]; ++k) {
+          const int v = fine.neighbours[k];
+          if (aggregate_of[v] >= 0)
+            continue;
+          const double d = difference(u, v);
+          if (d > allowed[v] || d > best_difference)
+            continue;
+          const double dx = fine.x[v] - fine.x[seed], dy = fine.y[v] - fine.y[seed];
+          const double distance = dx * dx + dy * dy;
+          if (d < best_difference || distance < best_distance || (distance == best_distance && v < best)) {
+            best = v;
+            best_difference = d;
+            best_distance = distance;
+          }
+        }
+      if (best < 0)
+        break;
+      aggregate_of[best] = id;
+      members.push_back(best);
+    }
+    size.push_back(static_cast<int>(members.size()));
+  }
+
+  // A node left alone (its similar neighbours all taken first) joins the most similar qualifying aggregate beside
+  // it that has room; without this, such nodes would be carried up level after level and stall the reduction. A
+  // node of fewer than min_region_px pixels is noise rather than a region: it needs only the relative affinity.
+  for (int v = 0; v < n; ++v) {
+    const int own = aggregate_of[v];
+    if (size[own] != 1)
+      continue;
+    const double limit = fine.mass[v] < options.min_region_px ? relative_allowed[v] : allowed[v];
+    int best = -1;
+    double best_difference = std::numeric_limits<double>::infinity();
+    for (int k = fine.offsets[v]; k < fine.offsets[v + 1]; ++k) {
+      const int t = fine.neighbours[k];
+      const int target = aggregate_of[t];
+      const double d = difference(v, t);
+      if (target == own || size[target] >= max_children || d > limit)
+        continue;
+      if (d < best_difference || (d == best_difference && target < best)) {
+        best = target;
+        best_difference = d;
+      }
+    }
+    if (best >= 0) {
+      size[own] = 0;
+      ++size[best];
+      aggregate_of[v] = best;
+    }
+  }
+
+  // Renumber the aggregates that kept children, in seed order, and list their children.
+  std::vector<int> renumbered(size.size(), -1);
+  int count = 0;
+  for (std::size_t a = 0; a < size.size(); ++a)
+    if (size[a] > 0)
+      renumbered[a] = count++;
+  level.children_offsets.assign(count + 1, 0);
+  for (int v = 0; v < n; ++v) {
+    aggregate_of[v] = renumbered[aggregate_of[v]];
+    ++level.children_offsets[aggregate_of[v] + 1];
+  }
+  for (int a = 0; a < count; ++a)
+    level.children_offsets[a + 1] += level.children_offsets[a];
+  level.children.resize(n);
+  std::vector<int> next(level.children_offsets.begin(), level.children_offsets.end() - 1);
+  for (int v = 0; v < n; ++v)
+    level.children[next[aggregate_of[v]]++] = v;
+
+  level.mass.assign(count, 0.0);
+  level.statistic.assign(count, 0.0);
+  level.x.assign(count, 0.0);
+  level.y.assign(count, 0.0);
+  level.neighbour_offsets.assign(1, 0);
+  level.neighbours.clear();
+  std::vector<int> seen_by(count, -1);
+  for (int a = 0; a < count; ++a) {
+    double mass = 0.0, statistic = 0.0, x = 0.0, y = 0.0;
+    const std::size_t begin = level.neighbours.size();
+    for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c) {
+      const int child = level.children[c];
+      const double m = fine.mass[child];
+      mass += m;
+      statistic += m * fine.statistic[child];
+      x += m * fine.x[child];
+      y += m * fine.y[child];
+      for (int k = fine.offsets[child]; k < fine.offsets[child + 1]; ++k) {
+        const int b = aggregate_of[fine.neighbours[k]];
+        if (b != a && seen_by[b] != a) {
+          seen_by[b] = a;
+          level.neighbours.push_back(b);
+        }
+      }
+    }
+    std::sort(level.neighbours.begin() + static_cast<std::ptrdiff_t>(begin), level.neighbours.end());
+    level.neighbour_offsets.push_back(static_cast<int>(level.neighbours.size()));
+    level.mass[a] = mass;
+    level.statistic[a] = statistic / mass;
+    level.x[a] = x / mass;
+    level.y[a] = y / mass;
+  }
+  return aggregate_of;
+}
+
+/// The graph of \p level, as the next step reads it.
+Graph graphOf(const AggregateLevel& level)
+{
+  return Graph{level.statistic, level.mass, level.x, level.y, level.neighbour_offsets, level.neighbours};
+}
+
+cv::Mat toFloatStatistic(const cv::Mat& statistic)
+{
+  if (statistic.empty())
+    throw InputError("MultilevelAggregation: the statistic image is empty");
+  if (statistic.channels() != 1)
+    throw InputError("MultilevelAggregation: the statistic image has " + std::to_string(statistic.channels()) +
+                     " channels, expected 1");
+  const int depth = statistic.depth();
+  if (depth != CV_8U && depth != CV_16U && depth != CV_32F)
+    throw InputError("MultilevelAggregation: the statistic image must be CV_8U, CV_16U or CV_32F");
+  cv::Mat out;
+  statistic.convertTo(out, CV_32F);
+  if (!cv::checkRange(out))
+    throw InputError("MultilevelAggregation: the statistic image holds a NaN or infinite value");
+  return out;
+}
+
+}  // namespace
+
+cv::Mat AggregateHierarchy::levelImage(int level) const
+{
+  if (level < 0 || level >= levelCount())
+    throw InputError("AggregateHierarchy::levelImage: level " + std::to_string(level) + " outside 0.." +
+                     std::to_string(levelCount() - 1));
+  const cv::Mat& nodes = levels[level].node_of_pixel;
+  cv::Mat image(nodes.size(), CV_8UC1);
+  for (int v = 0; v < nodes.rows; ++v) {
+    const int* in = nodes.ptr<int>(v);
+    auto* out = image.ptr<std::uint8_t>(v);
+    for (int u = 0; u < nodes.cols; ++u) {
+      // A multiplicative hash of the index: neighbouring aggregates (close indices) get distant grays.
+      const std::uint32_t hash = static_cast<std::uint32_t>(in[u]) * 2654435761u;
+      out[u] = static_cast<std::uint8_t>(32 + (hash >> 24) % 224);
+    }
+  }
+  return image;
+}
+
+void MultilevelAggregation::Options::validate() const
+{
+  if (levels < 1 || levels > 32)
+    throw InputError("MultilevelAggregation::Options: levels = " + std::to_string(levels) + ", expected 1-32");
+  if (!(reduction_factor > 0.0 && reduction_factor <= 0.5))
+    throw InputError("MultilevelAggregation::Options: reduction_factor (τ) = " + std::to_string(reduction_factor) +
+                     ", expected in (0, 0.5] (at least two children per aggregate)");
+  if (!(statistic_scale > 0.0) || !std::isfinite(statistic_scale))
+    throw InputError("MultilevelAggregation::Options: statistic_scale must be positive and finite");
+  if (!(min_region_px >= 0.0) || !std::isfinite(min_region_px))
+    throw InputError("MultilevelAggregation::Options: min_region_px must be finite and >= 0");
+  if (!(scale_growth >= 1.0) || !std::isfinite(scale_growth))
+    throw InputError("MultilevelAggregation::Options: scale_growth must be finite and >= 1");
+  if (!(relative_affinity >= 0.0 && relative_affinity <= 1.0))
+    throw InputError("MultilevelAggregation::Options: relative_affinity (β) must be in [0, 1]");
+  if (!(min_affinity >= 0.0 && min_affinity < 1.0))
+    throw InputError("MultilevelAggregation::Options: min_affinity must be in [0, 1)");
+}
+
+int MultilevelAggregation::Options::maxChildren() const
+{
+  return std::max(2, static_cast<int>(std::lround(1.0 / reduction_factor)));
+}
+
+MultilevelAggregation::Options MultilevelAggregation::Options::intensity()
+{
+  return Options{};
+}
+
+MultilevelAggregation::Options MultilevelAggregation::Options::disparity()
+{
+  Options options;
+  options.statistic_scale = 0.5;
+  return options;
+}
+
+MultilevelAggregation::MultilevelAggregation() : MultilevelAggregation(Options{}) {}
+
+MultilevelAggregation::MultilevelAggregation(const Options& options) : options_(options)
+{
+  options_.validate();
+}
+
+void MultilevelAggregation::setOptions(const Options& options)
+{
+  options.validate();
+  options_ = options;
+}
+
+AggregateHierarchy MultilevelAggregation::compute(const cv::Mat& statistic) const
+{
+  const cv::Mat values = toFloatStatistic(statistic);
+  AggregateHierarchy hierarchy;
+  hierarchy.width = values.cols;
+  hierarchy.height = values.rows;
+  hierarchy.levels.resize(options_.levels);
+
+  Graph fine = pixelGraph(values);
+  cv::Mat node_of_pixel(values.size(), CV_32SC1);
+  for (int i = 0; i < fine.size(); ++i)
+    node_of_pixel.at<int>(i / values.cols, i % values.cols) = i;
+  double scale = options_.statistic_scale;
+  for (int l = 0; l < options_.levels; ++l, scale *= options_.scale_growth) {
+    AggregateLevel& level = hierarchy.levels[l];
+    const std::vector<int> aggregate_of = coarsen(fine, options_, scale, level);
+    level.node_of_pixel.create(values.size(), CV_32SC1);
+    const int* from = node_of_pixel.ptr<int>();
+    int* to = level.node_of_pixel.ptr<int>();
+    for (std::size_t i = 0; i < node_of_pixel.total(); ++i)
+      to[i] = aggregate_of[from[i]];
+    node_of_pixel = level.node_of_pixel;
+    fine = graphOf(level);
+  }
+  return hierarchy;
+}
+
+cv::Mat MultilevelAggregation::disparityStatistic(const cv::Mat& disparity_px)
+{
+  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
+    throw InputError("MultilevelAggregation::disparityStatistic: expected a non-empty CV_32FC1 disparity map");
+  cv::Mat out(disparity_px.size(), CV_32FC1);
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* in = disparity_px.ptr<float>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u)
+      o[u] = std::isfinite(in[u]) && in[u] > 0.0f ? in[u] : 0.0f;
+  }
+  return out;
+}
+
+void writeLevelImages(const AggregateHierarchy& hierarchy, const std::string& path_prefix)
+{
+  for (int l = 0; l < hierarchy.levelCount(); ++l)
+    writePng(path_prefix + "_level" + std::to_string(l + 1) + ".png", hierarchy.levelImage(l));
+}
+
+}  // namespace facade
