@@ -47,6 +47,7 @@ add_library(facade
   src/sac_model_normal_weighted_plane.cpp
   src/plane_candidates.cpp
   src/aggregation.cpp
+  src/bma_features.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp
