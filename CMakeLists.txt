@@ -23,7 +23,7 @@ include(CMakePackageConfigHelpers)
 
 # Only the PCL components the library uses: keeps configure and link lean.
 find_package(PCL 1.12 REQUIRED COMPONENTS common sample_consensus features filters io segmentation)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
 
@@ -48,6 +48,8 @@ add_library(facade
   src/plane_candidates.cpp
   src/aggregation.cpp
   src/bma_features.cpp
+  src/bma_classifier.cpp
+  src/dataset.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp
@@ -65,7 +67,7 @@ target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
-  PRIVATE ${PCL_IO_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d nlohmann_json::nlohmann_json)
+  PRIVATE ${PCL_IO_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
 # Boost.Graph (the MRF's reference max-flow) is header-only; find_package(PCL) has found Boost already.
 target_link_libraries(facade PRIVATE Boost::headers)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)

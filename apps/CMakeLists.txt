@@ -4,8 +4,12 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 add_library(facade_app_common STATIC app_common.cpp)
 target_link_libraries(facade_app_common PUBLIC facade Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(facade_app_common PRIVATE ${FACADE_WARNINGS})
+# The shipped classifier model: the installed copy first, then the one in this source tree.
+target_compile_definitions(facade_app_common PRIVATE
+  FACADE_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/facade/bma_default.yml"
+  FACADE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/data/bma_default.yml")
 
-set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth)
+set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth facade_train facade_classify)
 foreach(app IN LISTS FACADE_APPS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cpp)
     message(WARNING "apps/${app}.cpp missing: app not built")
@@ -19,3 +23,6 @@ foreach(app IN LISTS FACADE_APPS)
   set_target_properties(${app} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 install(TARGETS ${FACADE_APPS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(EXISTS ${PROJECT_SOURCE_DIR}/data/bma_default.yml)
+  install(FILES ${PROJECT_SOURCE_DIR}/data/bma_default.yml DESTINATION ${CMAKE_INSTALL_DATADIR}/facade)
+endif()

@@ -148,6 +148,17 @@ void makeOutputDir(const std::string& dir)
     throw IoError(dir + ": cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
 }
 
+std::string modelPath(const po::variables_map& vm)
+{
+  if (vm.count("model"))
+    return vm["model"].as<std::string>();
+  for (const char* candidate : {FACADE_INSTALLED_MODEL, FACADE_SOURCE_MODEL})
+    if (std::filesystem::is_regular_file(candidate))
+      return candidate;
+  throw IoError(std::string("no --model given and the shipped model is at neither ") + FACADE_INSTALLED_MODEL +
+                " nor " + FACADE_SOURCE_MODEL);
+}
+
 int run(const std::string& app_name, const std::function<int()>& body)
 {
   // PCL logs degenerate RANSAC samples as errors; the apps report their own errors, one line each.

@@ -61,6 +61,10 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
                               const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
                               unsigned seed, const std::optional<StereoCalibration>& calibration);
 
+/// --model if given, else the shipped model: the installed copy, or data/bma_default.yml of the source tree
+/// this build came from. IoError naming both places when neither exists.
+std::string modelPath(const boost::program_options::variables_map& vm);
+
 /// Milliseconds since \p start.
 double msSince(std::chrono::steady_clock::time_point start);
 

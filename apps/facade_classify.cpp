@@ -1,0 +1,77 @@
+// facade_classify: P(building) per pixel of one frame by the BMA+D classifier (§3) → probability.png.
+
+#include <chrono>
+#include <iostream>
+#include <string>
+
+#include "app_common.h"
+#include "facade/aggregation.h"
+#include "facade/bma_classifier.h"
+#include "facade/io.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "facade_classify: P(building) per pixel of a stereo frame by the BMA+D classifier (§2-3).\n"
+    "usage: facade_classify --image L.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
+    "                       [--model M.yml] [--levels] --out DIR\n"
+    "writes DIR/probability.png (8-bit, p = v/255) and DIR/timing.json; with --levels also the aggregate levels of\n"
+    "both hierarchies, at the classifier's working width, as DIR/intensity_levelK.png and DIR/disparity_levelK.png\n"
+    "(random gray per aggregate, like the paper's Fig. 3). Without --model, the shipped model is used.";
+
+int run(int argc, char** argv)
+{
+  po::options_description options("options");
+  options.add_options()                                                                                 //
+      ("help,h", "print this help")                                                                     //
+      ("image", po::value<std::string>()->required(), "left image")                                     //
+      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                    //
+      ("right", po::value<std::string>(), "right image, rectified with the left")                       //
+      ("model", po::value<std::string>(), "model file from facade_train (default: the shipped model)")  //
+      ("levels", "also write the aggregate levels as images")                                           //
+      ("out", po::value<std::string>()->required(), "output folder");
+  facade::app::addDisparityEncodingOptions(options);
+  po::variables_map vm;
+  if (!facade::app::parse(argc, argv, options, kUsage, vm))
+    return facade::app::kOk;
+
+  const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
+  std::vector<std::pair<std::string, double>> timing;
+  cv::Mat image;
+  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
+  auto start = std::chrono::steady_clock::now();
+  const facade::BmaClassifier classifier = facade::BmaClassifier::load(facade::app::modelPath(vm));
+  timing.emplace_back("load_model", facade::app::msSince(start));
+  const std::string out = vm["out"].as<std::string>();
+  facade::app::makeOutputDir(out);
+
+  facade::BmaTimings t;
+  const cv::Mat probability = classifier.predict(image, disparity, &t);
+  timing.emplace_back("resize", t.resize_ms);
+  timing.emplace_back("coarsening", t.coarsening_ms);
+  timing.emplace_back("features", t.features_ms);
+  timing.emplace_back("prediction", t.prediction_ms);
+  timing.emplace_back("classify", t.total_ms);
+  facade::writeProbabilityMap(out + "/probability.png", probability);
+  if (vm.count("levels")) {
+    cv::Mat working_image, working_disparity;
+    facade::BmaClassifier::toWorkingResolution(classifier.options().working_width_px, image, disparity, working_image,
+                                               working_disparity);
+    const facade::BmaFrame frame = classifier.features().prepare(working_image, working_disparity);
+    facade::writeLevelImages(frame.intensityHierarchy(), out + "/intensity");
+    facade::writeLevelImages(frame.disparityHierarchy(), out + "/disparity");
+  }
+  facade::writeTimingJson(out + "/timing.json", timing);
+  std::cerr << "facade_classify: " << image.cols << "x" << image.rows << " classified in "
+            << static_cast<int>(t.total_ms + 0.5) << " ms → " << out << "/probability.png\n";
+  return facade::app::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  return facade::app::run("facade_classify", [&] { return run(argc, argv); });
+}

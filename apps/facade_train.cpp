@@ -1,0 +1,116 @@
+// facade_train: trains the BMA+D classifier (§3.4) on a dataset folder's labelled frames → one model file.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/utility.hpp>
+
+#include "app_common.h"
+#include "facade/bma_classifier.h"
+#include "facade/dataset.h"
+#include "facade/errors.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
+    "on every frame of a dataset folder that has NAME_building.png, and writes both models to one file.\n"
+    "usage: facade_train --dataset DIR --out model.yml [--weak-count N] [--max-depth D] [--samples-per-frame N]\n"
+    "                    [--working-width W] [--seed N] [--threads N]";
+
+/// "features 12/40, 31 s left" on one self-overwriting line of stderr.
+class ProgressLine
+{
+public:
+  void operator()(const std::string& stage, int done, int total)
+  {
+    const double elapsed = facade::app::msSince(start_) / 1000.0;
+    std::fprintf(stderr, "\rfacade_train: %s %d/%d", stage.c_str(), done, total);
+    if (stage == "features" && done < total)
+      std::fprintf(stderr, ", about %.0f s left for the features   ", elapsed / done * (total - done));
+    else
+      std::fprintf(stderr, ", %.0f s                               ", elapsed);
+    if (done == total)
+      std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+int run(int argc, char** argv)
+{
+  const facade::BmaClassifier::Options defaults;
+  po::options_description options("options");
+  options.add_options()                                                                                          //
+      ("help,h", "print this help")                                                                              //
+      ("dataset", po::value<std::string>()->required(), "dataset folder (docs/dataset.md)")                      //
+      ("out", po::value<std::string>()->required(), "model file to write (YAML)")                                //
+      ("weak-count", po::value<int>()->default_value(defaults.weak_count), "boosting rounds per model")          //
+      ("max-depth", po::value<int>()->default_value(defaults.max_depth), "depth of each weak tree (1: stumps)")  //
+      ("samples-per-frame", po::value<int>()->default_value(defaults.samples_per_frame),
+       "training pixels drawn per frame and model")  //
+      ("working-width", po::value<int>()->default_value(defaults.working_width_px),
+       "features are computed on frames resized to this width (px)")                        //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")  //
+      ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
+  po::variables_map vm;
+  if (!facade::app::parse(argc, argv, options, kUsage, vm))
+    return facade::app::kOk;
+
+  facade::BmaClassifier::Options train_options;
+  train_options.weak_count = vm["weak-count"].as<int>();
+  train_options.max_depth = vm["max-depth"].as<int>();
+  train_options.samples_per_frame = vm["samples-per-frame"].as<int>();
+  train_options.working_width_px = vm["working-width"].as<int>();
+  train_options.seed = vm["seed"].as<unsigned>();
+  try {
+    train_options.validate();
+  } catch (const facade::InputError& e) {
+    throw facade::app::UsageError(e.what());
+  }
+  if (vm["threads"].as<int>() > 0)
+    cv::setNumThreads(vm["threads"].as<int>());
+
+  const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());
+  dataset.requireBuildingLabels();
+  std::vector<facade::BmaTrainingFrame> frames;
+  for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
+    facade::DatasetFrame frame = dataset.readFrame(i);
+    frames.push_back({frame.image, frame.disparity_px, frame.building, dataset.frames[i].image});
+  }
+  ProgressLine progress;
+  facade::BmaTrainingStats stats;
+  const facade::BmaClassifier classifier = facade::BmaClassifier::train(
+      frames, train_options, &stats,
+      [&](const std::string& stage, int done, int total) { progress(stage, done, total); });
+  classifier.save(vm["out"].as<std::string>());
+
+  std::cerr << "facade_train: " << stats.frames << " frames; suitable pixels " << stats.suitable_disparity_px
+            << " with valid disparity, " << stats.suitable_image_px << " without; trained on "
+            << stats.samples_disparity << " + " << stats.samples_image << " samples; features "
+            << static_cast<int>(stats.features_ms / 1000.0) << " s, boosting "
+            << static_cast<int>(stats.training_ms / 1000.0) << " s → " << vm["out"].as<std::string>() << "\n";
+  for (const bool disparity_model : {true, false}) {
+    const std::vector<std::string> used = classifier.usedFeatures(disparity_model);
+    std::cerr << "  " << (disparity_model ? "image + disparity" : "image-only") << " model: " << used.size()
+              << " features used:";
+    for (std::size_t i = 0; i < used.size() && i < 12; ++i)
+      std::cerr << ' ' << used[i];
+    std::cerr << (used.size() > 12 ? " ...\n" : "\n");
+  }
+  return facade::app::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  return facade::app::run("facade_train", [&] { return run(argc, argv); });
+}

@@ -1,0 +1,139 @@
+#pragma once
+/// \file bma_classifier.h
+/// \brief BMA+D (§3.4): two boosted models over the BmaFeatures of a frame, one on image and disparity features for
+/// pixels with valid disparity, one on image features alone for the rest, giving P(building) per pixel.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "facade/bma_features.h"
+
+namespace cv::ml {
+class Boost;
+}  // namespace cv::ml
+
+namespace facade {
+
+/// \brief One labelled frame to train on.
+struct BmaTrainingFrame
+{
+  cv::Mat image;         ///< CV_8UC1 gray or CV_8UC3 BGR
+  cv::Mat disparity_px;  ///< CV_32FC1, NaN or <= 0 invalid
+  cv::Mat building;      ///< CV_8UC1, non-zero = building
+  std::string name;      ///< for messages
+};
+
+/// \brief What training did.
+struct BmaTrainingStats
+{
+  int frames = 0;
+  long long suitable_disparity_px = 0;  ///< consistent in both hierarchies, valid disparity (Fig. 4), all frames
+  long long suitable_image_px = 0;      ///< consistent in both hierarchies, invalid disparity
+  int samples_disparity = 0;            ///< drawn from them to train the image + disparity model
+  int samples_image = 0;                ///< drawn to train the image-only model
+  double features_ms = 0.0;
+  double training_ms = 0.0;
+};
+
+/// \brief Timings of one prediction.
+struct BmaTimings
+{
+  double resize_ms = 0.0;
+  double coarsening_ms = 0.0;  ///< both hierarchies
+  double features_ms = 0.0;    ///< the tables and values of the features the trees use
+  double prediction_ms = 0.0;  ///< walking the trees
+  double total_ms = 0.0;
+};
+
+/// \brief The BMA+D classifier: train, predict, save, load.
+///
+/// Resolution policy: features are computed on the frame resized to Options::working_width_px (the paper's 500 px;
+/// the image by area averaging, the disparity and labels by nearest neighbour with disparities scaled by the same
+/// factor, since disparity is proportional to the focal length in pixels); the probabilities are resized back.
+/// Every pixel-unit parameter of BmaFeatures::Options is therefore in working pixels, whatever the input width.
+///
+/// Prediction evaluates the trees on the features they use only (read back from the trained cv::ml::Boost models),
+/// a band of rows at a time: it never holds a per-pixel matrix of every feature.
+///
+/// \code
+/// facade::BmaClassifier classifier = facade::BmaClassifier::load("data/bma_default.yml");
+/// const cv::Mat probability = classifier.predict(image, disparity_px);  // CV_32F in [0, 1]
+/// \endcode
+class BmaClassifier
+{
+public:
+  struct Options
+  {
+    BmaFeatures::Options features = BmaFeatures::Options::defaults();
+    int working_width_px = 500;
+    int weak_count = 100;            ///< boosting rounds per model
+    int max_depth = 1;               ///< of each weak tree (1: stumps, OpenCV's default)
+    double weight_trim_rate = 0.95;  ///< OpenCV's default
+    int samples_per_frame = 500;     ///< training pixels drawn per frame and per model, uniformly from the suitable
+    /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
+    /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
+    double label_consistency = 1.0;
+    unsigned seed = 1;
+
+    /// \brief Throws facade::InputError naming the first bad field.
+    void validate() const;
+  };
+
+  /// \brief Called after each frame's features are computed and after each model is trained.
+  using Progress = std::function<void(const std::string& stage, int done, int total)>;
+
+  /// \brief Trains both models. Throws facade::InputError when a frame is malformed or a model would see a single
+  /// class (say which).
+  static BmaClassifier train(const std::vector<BmaTrainingFrame>& frames, const Options& options,
+                             BmaTrainingStats* stats = nullptr, const Progress& progress = {});
+
+  /// \brief Reads a model file written by save(). Throws facade::IoError when it cannot be read and
+  /// facade::InputError when it is not a facade BMA model, has another version or does not match its features.
+  static BmaClassifier load(const std::string& path);
+  /// \brief Writes both models, the feature configuration and the format version (temporary name, then rename).
+  void save(const std::string& path) const;
+
+  /// \brief P(building) per pixel, CV_32FC1 of the image's size. \p image: CV_8UC1 or CV_8UC3; \p disparity_px:
+  /// CV_32FC1 of the same size, NaN or <= 0 invalid.
+  cv::Mat predict(const cv::Mat& image, const cv::Mat& disparity_px, BmaTimings* timings = nullptr) const;
+
+  /// \brief The boosted score F per pixel of one model (before P = 1 / (1 + e^(-2F))), at the working resolution.
+  /// \p disparity_model: true for the image + disparity model; every pixel is scored by it.
+  cv::Mat score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model) const;
+
+  const Options& options() const;
+  const BmaFeatures& features() const;
+  /// \brief Names of the features a model's trees split on, in the order of the catalogue.
+  std::vector<std::string> usedFeatures(bool disparity_model) const;
+  /// \brief The trained OpenCV model (sample columns: columns(disparity_model)), for inspection; do not retrain it.
+  cv::Ptr<cv::ml::Boost> boost(bool disparity_model) const;
+  /// \brief Catalogue ids of a model's sample columns: every feature for the image + disparity model, the image
+  /// features for the other.
+  const std::vector<int>& columns(bool disparity_model) const;
+
+  /// \brief §3.4's training pixels: CV_8UC1, 255 where every aggregate containing the pixel, at every level of
+  /// \p hierarchy, has the pixel's label on at least \p consistency of its pixels.
+  static cv::Mat consistentPixels(const AggregateHierarchy& hierarchy, const cv::Mat& building,
+                                  double consistency = 1.0);
+
+  /// \brief The frame at the working width (see the class comment); identity when it is that wide already.
+  static void toWorkingResolution(int working_width_px, const cv::Mat& image, const cv::Mat& disparity_px,
+                                  cv::Mat& image_out, cv::Mat& disparity_out);
+
+  BmaClassifier(BmaClassifier&&) noexcept;
+  BmaClassifier& operator=(BmaClassifier&&) noexcept;
+  BmaClassifier(const BmaClassifier&);
+  BmaClassifier& operator=(const BmaClassifier&);
+  ~BmaClassifier();
+
+private:
+  struct Impl;
+  explicit BmaClassifier(std::shared_ptr<const Impl> impl);
+  std::shared_ptr<const Impl> impl_;  // immutable once trained or loaded: copies share it
+};
+
+}  // namespace facade

@@ -1,0 +1,70 @@
+#pragma once
+/// \file dataset.h
+/// \brief The dataset folder of DESIGN.md (docs/dataset.md): `dataset.json` and per frame NAME_image.png,
+/// NAME_disparity.png or NAME_right.png, NAME_building.png, NAME_facades.png, NAME_truth.json.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "facade/calibration.h"
+#include "facade/io.h"
+
+namespace facade {
+
+/// \brief The files of one frame; a path is empty when the file is not there.
+struct DatasetFrameFiles
+{
+  std::string name;
+  std::string image;
+  std::string disparity;
+  std::string right;
+  std::string building;
+  std::string facades;
+  std::string truth;
+};
+
+/// \brief One frame read and checked: every map has the image's size.
+struct DatasetFrame
+{
+  std::string name;
+  cv::Mat image;         ///< CV_8UC1 gray
+  cv::Mat disparity_px;  ///< CV_32FC1, NaN invalid (from NAME_disparity.png, else StereoSGBM on the pair)
+  cv::Mat building;      ///< CV_8UC1 0/255, empty when the frame has no NAME_building.png
+  cv::Mat facades;       ///< CV_16UC1 ids, empty when the frame has no NAME_facades.png
+};
+
+/// \brief A dataset folder, validated on load.
+///
+/// \code
+/// const facade::Dataset dataset = facade::Dataset::load("scenes/");
+/// for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
+///   const facade::DatasetFrame frame = dataset.readFrame(i);
+///   ...
+/// }
+/// \endcode
+class Dataset
+{
+public:
+  std::string folder;
+  DisparityEncoding encoding;
+  std::optional<StereoCalibration> calibration;
+  std::vector<DatasetFrameFiles> frames;
+
+  /// \brief Reads \p folder/dataset.json and checks that every frame's required files exist. Throws
+  /// facade::IoError when dataset.json cannot be read and facade::InputError naming the file for a malformed
+  /// dataset.json (wrong format tag, missing or mistyped field, no frames, a frame named twice) or a missing
+  /// NAME_image.png or disparity (neither NAME_disparity.png nor NAME_right.png).
+  static Dataset load(const std::string& folder);
+
+  /// \brief Reads frame \p index; facade::InputError naming the file whose size differs from the image's.
+  DatasetFrame readFrame(std::size_t index) const;
+
+  /// \brief Throws facade::InputError naming the first frame without NAME_building.png (training and scoring the
+  /// classifier need them).
+  void requireBuildingLabels() const;
+};
+
+}  // namespace facade

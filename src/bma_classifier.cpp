@@ -1,0 +1,550 @@
+#include "facade/bma_classifier.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ml.hpp>
+
+#include "facade/errors.h"
+#include "facade/io.h"
+#include "stopwatch.h"
+
+namespace facade {
+
+namespace {
+
+using detail::Clock;
+using detail::msSince;
+
+constexpr const char* kFormat = "facade-bma/1";
+// Pixels scored per call to BmaFeatures::compute: the used features of this many pixels stay in cache.
+constexpr int kBandPixels = 4096;
+
+/// One trained model flattened for evaluation: its trees over the catalogue features it uses.
+struct FlatModel
+{
+  struct Node
+  {
+    int feature = -1;  // index into used_ids; -1 = leaf
+    float threshold = 0.0f;
+    int left = -1;
+    int right = -1;
+    double value = 0.0;
+  };
+  std::vector<Node> nodes;
+  std::vector<int> roots;
+  std::vector<int> used_ids;  // catalogue ids, ascending
+
+  /// F = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM) returns: an ordered
+  /// split sends x <= c to the left child (a NaN would go right; features are always finite here).
+  double sum(const float* x) const
+  {
+    double f = 0.0;
+    for (const int root : roots) {
+      int n = root;
+      while (nodes[n].feature >= 0)
+        n = x[nodes[n].feature] <= nodes[n].threshold ? nodes[n].left : nodes[n].right;
+      f += nodes[n].value;
+    }
+    return f;
+  }
+};
+
+/// The trees of \p boost, whose sample columns are the catalogue ids \p columns.
+FlatModel flatten(const cv::ml::Boost& boost, const std::vector<int>& columns)
+{
+  FlatModel flat;
+  const std::vector<cv::ml::DTrees::Node>& nodes = boost.getNodes();
+  const std::vector<cv::ml::DTrees::Split>& splits = boost.getSplits();
+  std::vector<int> used;
+  for (const cv::ml::DTrees::Node& node : nodes)
+    if (node.split >= 0)
+      used.push_back(columns.at(splits.at(node.split).varIdx));
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  flat.used_ids = used;
+  flat.roots = boost.getRoots();
+  flat.nodes.resize(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    FlatModel::Node& out = flat.nodes[i];
+    out.value = nodes[i].value;
+    out.left = nodes[i].left;
+    out.right = nodes[i].right;
+    if (nodes[i].split < 0)
+      continue;
+    const cv::ml::DTrees::Split& split = splits[nodes[i].split];
+    // OpenCV 4's training never sets `inversed`, and every variable here is ordered (no categorical subsets): a
+    // model that has either was not written by facade_train.
+    if (split.inversed || !boost.getSubsets().empty())
+      throw InputError(
+          "BmaClassifier: a tree holds an inverted or categorical split, which this reader does not evaluate");
+    const int id = columns.at(split.varIdx);
+    out.feature = static_cast<int>(std::lower_bound(used.begin(), used.end(), id) - used.begin());
+    out.threshold = split.c;
+  }
+  return flat;
+}
+
+struct Model
+{
+  cv::Ptr<cv::ml::Boost> boost;
+  std::vector<int> columns;  // catalogue id of each sample column
+  FlatModel flat;
+};
+
+cv::Mat resizedNearest(const cv::Mat& in, cv::Size size)
+{
+  cv::Mat out;
+  cv::resize(in, out, size, 0.0, 0.0, cv::INTER_NEAREST);
+  return out;
+}
+
+void checkFrame(const cv::Mat& image, const cv::Mat& disparity_px, const std::string& what)
+{
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+    throw InputError(what + ": the image must be a non-empty 8-bit gray or BGR image");
+  if (disparity_px.type() != CV_32FC1 || disparity_px.size() != image.size())
+    throw InputError(what + ": the disparity must be CV_32FC1 of the image's size " + std::to_string(image.cols) + "x" +
+                     std::to_string(image.rows));
+}
+
+void writeFeatureOptions(cv::FileStorage& fs, const BmaFeatures::Options& o)
+{
+  const auto aggregation = [&](const char* key, const MultilevelAggregation::Options& a) {
+    fs << key << "{"
+       << "levels" << a.levels << "reduction_factor" << a.reduction_factor << "statistic_scale" << a.statistic_scale
+       << "scale_growth" << a.scale_growth << "relative_affinity" << a.relative_affinity << "min_affinity"
+       << a.min_affinity << "min_region_px" << a.min_region_px << "}";
+  };
+  fs << "features"
+     << "{";
+  aggregation("intensity_aggregation", o.intensity_aggregation);
+  aggregation("disparity_aggregation", o.disparity_aggregation);
+  fs << "patch_sides_px" << o.patch_sides_px << "intensity_bins" << o.intensity_bins << "disparity_bins"
+     << o.disparity_bins << "max_histogram_disparity_px" << o.max_histogram_disparity_px << "gabor_orientations"
+     << o.gabor_orientations << "gabor_wavelength_px" << o.gabor_wavelength_px << "gradient_sigma_px"
+     << o.gradient_sigma_px << "color" << static_cast<int>(o.color) << "color_bins" << o.color_bins << "}";
+}
+
+/// A required entry of a model file, or facade::InputError naming the file and the key.
+cv::FileNode required(const cv::FileNode& parent, const char* key, const std::string& path)
+{
+  const cv::FileNode node = parent[key];
+  if (node.empty())
+    throw InputError(path + ": not a facade BMA model: '" + key + "' is missing");
+  return node;
+}
+
+template <class T>
+T readValue(const cv::FileNode& parent, const char* key, const std::string& path)
+{
+  const cv::FileNode node = required(parent, key, path);
+  if (!node.isReal() && !node.isInt())
+    throw InputError(path + ": '" + key + "' is not a number");
+  T value{};
+  node >> value;
+  return value;
+}
+
+BmaFeatures::Options readFeatureOptions(const cv::FileNode& node, const std::string& path)
+{
+  BmaFeatures::Options o;
+  const auto aggregation = [&](const char* key, MultilevelAggregation::Options& a) {
+    const cv::FileNode n = required(node, key, path);
+    a.levels = readValue<int>(n, "levels", path);
+    a.reduction_factor = readValue<double>(n, "reduction_factor", path);
+    a.statistic_scale = readValue<double>(n, "statistic_scale", path);
+    a.scale_growth = readValue<double>(n, "scale_growth", path);
+    a.relative_affinity = readValue<double>(n, "relative_affinity", path);
+    a.min_affinity = readValue<double>(n, "min_affinity", path);
+    a.min_region_px = readValue<double>(n, "min_region_px", path);
+  };
+  aggregation("intensity_aggregation", o.intensity_aggregation);
+  aggregation("disparity_aggregation", o.disparity_aggregation);
+  o.patch_sides_px.clear();
+  const cv::FileNode sides = required(node, "patch_sides_px", path);
+  for (const cv::FileNode& side : sides)
+    o.patch_sides_px.push_back(static_cast<int>(side));
+  o.intensity_bins = readValue<int>(node, "intensity_bins", path);
+  o.disparity_bins = readValue<int>(node, "disparity_bins", path);
+  o.max_histogram_disparity_px = readValue<double>(node, "max_histogram_disparity_px", path);
+  o.gabor_orientations = readValue<int>(node, "gabor_orientations", path);
+  o.gabor_wavelength_px = readValue<double>(node, "gabor_wavelength_px", path);
+  o.gradient_sigma_px = readValue<double>(node, "gradient_sigma_px", path);
+  o.color = readValue<int>(node, "color", path) != 0;
+  o.color_bins = readValue<int>(node, "color_bins", path);
+  return o;
+}
+
+}  // namespace
+
+struct BmaClassifier::Impl
+{
+  Options options;
+  BmaFeatures features;
+  Model models[2];  // [0] image only, [1] image + disparity
+
+  const Model& model(bool disparity_model) const { return models[disparity_model ? 1 : 0]; }
+
+  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels).
+  void scorePixels(BmaFrame& frame, const Model& model, const std::vector<int>& pixels, cv::Mat& scores,
+                   BmaTimings* timings) const
+  {
+    cv::Mat values;
+    std::vector<int> band;
+    float* out = scores.ptr<float>();
+    for (std::size_t begin = 0; begin < pixels.size(); begin += kBandPixels) {
+      const std::size_t end = std::min(pixels.size(), begin + kBandPixels);
+      band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin),
+                  pixels.begin() + static_cast<std::ptrdiff_t>(end));
+      Clock::time_point start = Clock::now();
+      features.compute(frame, model.flat.used_ids, band, values);
+      if (timings)
+        timings->features_ms += msSince(start);
+      start = Clock::now();
+      for (std::size_t i = 0; i < band.size(); ++i)
+        out[band[i]] = static_cast<float>(model.flat.sum(values.ptr<float>(static_cast<int>(i))));
+      if (timings)
+        timings->prediction_ms += msSince(start);
+    }
+  }
+};
+
+void BmaClassifier::Options::validate() const
+{
+  features.validate();
+  if (working_width_px < 16 || working_width_px > 8192)
+    throw InputError("BmaClassifier::Options: working_width_px = " + std::to_string(working_width_px) +
+                     ", expected 16-8192");
+  if (weak_count < 1 || weak_count > 10000)
+    throw InputError("BmaClassifier::Options: weak_count must be 1-10000");
+  if (max_depth < 1 || max_depth > 16)
+    throw InputError("BmaClassifier::Options: max_depth must be 1-16");
+  if (!(weight_trim_rate >= 0.0 && weight_trim_rate <= 1.0))
+    throw InputError("BmaClassifier::Options: weight_trim_rate must be in [0, 1]");
+  if (samples_per_frame < 1)
+    throw InputError("BmaClassifier::Options: samples_per_frame must be positive");
+  if (!(label_consistency > 0.5 && label_consistency <= 1.0))
+    throw InputError("BmaClassifier::Options: label_consistency must be in (0.5, 1]");
+}
+
+BmaClassifier::BmaClassifier(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+BmaClassifier::BmaClassifier(BmaClassifier&&) noexcept = default;
+BmaClassifier& BmaClassifier::operator=(BmaClassifier&&) noexcept = default;
+BmaClassifier::BmaClassifier(const BmaClassifier&) = default;
+BmaClassifier& BmaClassifier::operator=(const BmaClassifier&) = default;
+BmaClassifier::~BmaClassifier() = default;
+
+const BmaClassifier::Options& BmaClassifier::options() const
+{
+  return impl_->options;
+}
+const BmaFeatures& BmaClassifier::features() const
+{
+  return impl_->features;
+}
+
+cv::Ptr<cv::ml::Boost> BmaClassifier::boost(bool disparity_model) const
+{
+  return impl_->model(disparity_model).boost;
+}
+
+const std::vector<int>& BmaClassifier::columns(bool disparity_model) const
+{
+  return impl_->model(disparity_model).columns;
+}
+
+std::vector<std::string> BmaClassifier::usedFeatures(bool disparity_model) const
+{
+  std::vector<std::string> names;
+  for (const int id : impl_->model(disparity_model).flat.used_ids)
+    names.push_back(impl_->features.specs()[id].name);
+  return names;
+}
+
+cv::Mat BmaClassifier::consistentPixels(const AggregateHierarchy& hierarchy, const cv::Mat& building,
+                                        double consistency)
+{
+  if (building.type() != CV_8UC1 || building.cols != hierarchy.width || building.rows != hierarchy.height)
+    throw InputError("BmaClassifier::consistentPixels: the labels must be CV_8UC1 of the hierarchy's size");
+  const int n = hierarchy.width * hierarchy.height;
+  cv::Mat labels = building != 0;
+  cv::Mat consistent(building.size(), CV_8UC1, cv::Scalar(255));
+  const std::uint8_t* label = labels.ptr<std::uint8_t>();
+  std::uint8_t* out = consistent.ptr<std::uint8_t>();
+  // A tolerance for the fraction, so that "all pixels" (1.0) is not lost to rounding.
+  const double needed = consistency - 1e-12;
+  for (const AggregateLevel& level : hierarchy.levels) {
+    std::vector<double> positive(level.size(), 0.0);
+    const int* node = level.node_of_pixel.ptr<int>();
+    for (int p = 0; p < n; ++p)
+      if (label[p])
+        positive[node[p]] += 1.0;
+    for (int p = 0; p < n; ++p) {
+      const double share = positive[node[p]] / level.mass[node[p]];
+      if ((label[p] ? share : 1.0 - share) < needed)
+        out[p] = 0;
+    }
+  }
+  return consistent;
+}
+
+void BmaClassifier::toWorkingResolution(int working_width_px, const cv::Mat& image, const cv::Mat& disparity_px,
+                                        cv::Mat& image_out, cv::Mat& disparity_out)
+{
+  checkFrame(image, disparity_px, "BmaClassifier");
+  if (image.cols == working_width_px) {
+    image_out = image;
+    disparity_out = disparity_px;
+    return;
+  }
+  const double factor = static_cast<double>(working_width_px) / image.cols;
+  const cv::Size size(working_width_px, std::max(1, static_cast<int>(std::lround(image.rows * factor))));
+  cv::resize(image, image_out, size, 0.0, 0.0, factor < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  // Nearest neighbour keeps invalid pixels invalid; disparity is proportional to the focal length in pixels.
+  disparity_out = resizedNearest(disparity_px, size) * factor;
+}
+
+BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, const Options& options,
+                                   BmaTrainingStats* stats, const Progress& progress)
+{
+  options.validate();
+  if (frames.empty())
+    throw InputError("BmaClassifier::train: no training frames");
+  auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
+  impl->models[1].columns.resize(impl->features.specs().size());
+  for (std::size_t i = 0; i < impl->models[1].columns.size(); ++i)
+    impl->models[1].columns[i] = static_cast<int>(i);
+  impl->models[0].columns = impl->features.imageFeatureIds();
+
+  BmaTrainingStats local;
+  BmaTrainingStats& s = stats ? *stats : local;
+  s = BmaTrainingStats{};
+  std::mt19937 rng(options.seed);
+  cv::Mat samples[2], responses[2];
+  const Clock::time_point features_start = Clock::now();
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const BmaTrainingFrame& frame = frames[f];
+    const std::string what = "BmaClassifier::train: frame " + (frame.name.empty() ? std::to_string(f) : frame.name);
+    checkFrame(frame.image, frame.disparity_px, what);
+    if (frame.building.type() != CV_8UC1 || frame.building.size() != frame.image.size())
+      throw InputError(what + ": the building labels must be CV_8UC1 of the image's size");
+    cv::Mat image, disparity;
+    toWorkingResolution(options.working_width_px, frame.image, frame.disparity_px, image, disparity);
+    const cv::Mat building = resizedNearest(frame.building, image.size());
+    BmaFrame prepared = impl->features.prepare(image, disparity);
+    const cv::Mat consistent = consistentPixels(prepared.intensityHierarchy(), building, options.label_consistency) &
+                               consistentPixels(prepared.disparityHierarchy(), building, options.label_consistency);
+    const cv::Mat& valid = prepared.validDisparity();
+    for (int m = 0; m < 2; ++m) {
+      std::vector<int> suitable;
+      const std::uint8_t* c = consistent.ptr<std::uint8_t>();
+      const std::uint8_t* ok = valid.ptr<std::uint8_t>();
+      for (int p = 0; p < static_cast<int>(consistent.total()); ++p)
+        if (c[p] && (ok[p] != 0) == (m == 1))
+          suitable.push_back(p);
+      (m == 1 ? s.suitable_disparity_px : s.suitable_image_px) += static_cast<long long>(suitable.size());
+      // A uniform sample without replacement (partial Fisher-Yates), in pixel order.
+      const std::size_t take = std::min<std::size_t>(suitable.size(), options.samples_per_frame);
+      for (std::size_t i = 0; i < take; ++i)
+        std::swap(suitable[i], suitable[std::uniform_int_distribution<std::size_t>(i, suitable.size() - 1)(rng)]);
+      suitable.resize(take);
+      std::sort(suitable.begin(), suitable.end());
+      if (suitable.empty())
+        continue;
+      cv::Mat values;
+      impl->features.compute(prepared, impl->models[m].columns, suitable, values);
+      cv::Mat labels(static_cast<int>(suitable.size()), 1, CV_32SC1);
+      for (std::size_t i = 0; i < suitable.size(); ++i)
+        labels.at<int>(static_cast<int>(i)) = building.ptr<std::uint8_t>()[suitable[i]] ? 1 : 0;
+      samples[m].push_back(values);
+      responses[m].push_back(labels);
+    }
+    ++s.frames;
+    if (progress)
+      progress("features", static_cast<int>(f + 1), static_cast<int>(frames.size()));
+  }
+  s.features_ms = msSince(features_start);
+  s.samples_image = samples[0].rows;
+  s.samples_disparity = samples[1].rows;
+
+  const Clock::time_point training_start = Clock::now();
+  for (int m : {1, 0}) {
+    const char* name = m == 1 ? "image + disparity" : "image-only";
+    if (samples[m].empty() || cv::countNonZero(responses[m]) == 0 ||
+        cv::countNonZero(responses[m]) == responses[m].rows)
+      throw InputError(std::string("BmaClassifier::train: the ") + name +
+                       " model has training pixels of one class only (or none): it needs building and background "
+                       "pixels with " +
+                       (m == 1 ? "valid" : "invalid") + " disparity among the frames");
+    cv::Ptr<cv::ml::Boost> boost = cv::ml::Boost::create();
+    boost->setBoostType(cv::ml::Boost::REAL);
+    boost->setWeakCount(options.weak_count);
+    boost->setMaxDepth(options.max_depth);
+    boost->setWeightTrimRate(options.weight_trim_rate);
+    boost->setUseSurrogates(false);
+    boost->train(cv::ml::TrainData::create(samples[m], cv::ml::ROW_SAMPLE, responses[m]));
+    impl->models[m].boost = boost;
+    impl->models[m].flat = flatten(*boost, impl->models[m].columns);
+    if (progress)
+      progress(std::string("model ") + name, m == 1 ? 1 : 2, 2);
+  }
+  s.training_ms = msSince(training_start);
+  return BmaClassifier(std::move(impl));
+}
+
+cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model) const
+{
+  cv::Mat working_image, working_disparity;
+  toWorkingResolution(impl_->options.working_width_px, image, disparity_px, working_image, working_disparity);
+  BmaFrame frame = impl_->features.prepare(working_image, working_disparity);
+  std::vector<int> pixels(working_image.total());
+  for (std::size_t p = 0; p < pixels.size(); ++p)
+    pixels[p] = static_cast<int>(p);
+  cv::Mat scores(working_image.size(), CV_32FC1);
+  impl_->scorePixels(frame, impl_->model(disparity_model), pixels, scores, nullptr);
+  return scores;
+}
+
+cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px, BmaTimings* timings) const
+{
+  const Clock::time_point start = Clock::now();
+  BmaTimings local;
+  BmaTimings& t = timings ? *timings : local;
+  t = BmaTimings{};
+  cv::Mat working_image, working_disparity;
+  toWorkingResolution(impl_->options.working_width_px, image, disparity_px, working_image, working_disparity);
+  t.resize_ms = msSince(start);
+
+  Clock::time_point stage = Clock::now();
+  BmaFrame frame = impl_->features.prepare(working_image, working_disparity);
+  t.coarsening_ms = msSince(stage);
+
+  std::vector<int> pixels[2];
+  const std::uint8_t* valid = frame.validDisparity().ptr<std::uint8_t>();
+  for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
+    pixels[valid[p] ? 1 : 0].push_back(p);
+  cv::Mat scores(working_image.size(), CV_32FC1);
+  for (int m = 0; m < 2; ++m)
+    impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);
+
+  // P = 1 / (1 + e^(-2F)) for Real AdaBoost's F (Friedman, Hastie, Tibshirani 2000).
+  cv::Mat probability;
+  cv::exp(scores * -2.0, probability);
+  probability = 1.0 / (1.0 + probability);
+  if (probability.size() != image.size()) {
+    stage = Clock::now();
+    cv::resize(probability, probability, image.size(), 0.0, 0.0, cv::INTER_LINEAR);
+    cv::min(cv::max(probability, 0.0), 1.0, probability);
+    t.resize_ms += msSince(stage);
+  }
+  t.total_ms = msSince(start);
+  return probability;
+}
+
+void BmaClassifier::save(const std::string& path) const
+{
+  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs << "format" << kFormat;
+  fs << "working_width_px" << impl_->options.working_width_px;
+  writeFeatureOptions(fs, impl_->options.features);
+  fs << "training"
+     << "{"
+     << "weak_count" << impl_->options.weak_count << "max_depth" << impl_->options.max_depth << "weight_trim_rate"
+     << impl_->options.weight_trim_rate << "samples_per_frame" << impl_->options.samples_per_frame
+     << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
+     << "}";
+  for (int m : {1, 0}) {
+    const Model& model = impl_->models[m];
+    std::vector<std::string> names;
+    for (const int id : model.columns)
+      names.push_back(impl_->features.specs()[id].name);
+    fs << (m == 1 ? "disparity_model" : "image_model") << "{";
+    fs << "columns" << names;
+    fs << "boost"
+       << "{";
+    model.boost->write(fs);
+    fs << "}";
+    fs << "}";
+  }
+  writeTextFile(path, fs.releaseAndGetString());
+}
+
+BmaClassifier BmaClassifier::load(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw IoError(path + ": cannot open the model file");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (!in.good() && !in.eof())
+    throw IoError(path + ": cannot read the model file");
+  const std::string text = content.str();
+  if (text.rfind("%YAML", 0) != 0)
+    throw InputError(path + ": not a facade BMA model (expected a YAML file written by facade_train)");
+  try {
+    cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    if (!fs.isOpened())
+      throw InputError(path + ": not a readable YAML model file");
+    const cv::FileNode root = fs.root();
+    const cv::FileNode format = required(root, "format", path);
+    if (!format.isString() || format.string() != kFormat)
+      throw InputError(path + ": format is '" + (format.isString() ? format.string() : std::string("?")) +
+                       "', this build reads '" + kFormat + "'");
+    Options options;
+    options.working_width_px = readValue<int>(root, "working_width_px", path);
+    options.features = readFeatureOptions(required(root, "features", path), path);
+    const cv::FileNode training = required(root, "training", path);
+    options.weak_count = readValue<int>(training, "weak_count", path);
+    options.max_depth = readValue<int>(training, "max_depth", path);
+    options.weight_trim_rate = readValue<double>(training, "weight_trim_rate", path);
+    options.samples_per_frame = readValue<int>(training, "samples_per_frame", path);
+    options.label_consistency = readValue<double>(training, "label_consistency", path);
+    options.seed = static_cast<unsigned>(readValue<int>(training, "seed", path));
+    try {
+      options.validate();
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+    auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
+    for (int m : {1, 0}) {
+      const char* key = m == 1 ? "disparity_model" : "image_model";
+      const cv::FileNode node = required(root, key, path);
+      Model& model = impl->models[m];
+      for (const cv::FileNode& name : required(node, "columns", path)) {
+        const int id = impl->features.idOf(static_cast<std::string>(name));
+        if (id < 0)
+          throw InputError(path + ": " + key + " uses feature '" + static_cast<std::string>(name) +
+                           "', which this build does not compute");
+        model.columns.push_back(id);
+      }
+      model.boost = cv::ml::Boost::create();
+      model.boost->read(required(node, "boost", path));
+      if (!model.boost->isTrained() || model.boost->getRoots().empty() ||
+          model.boost->getVarCount() != static_cast<int>(model.columns.size()))
+        throw InputError(path + ": " + key + " holds no trained boosted model over its " +
+                         std::to_string(model.columns.size()) + " columns");
+      try {
+        model.flat = flatten(*model.boost, model.columns);
+      } catch (const InputError& e) {
+        throw InputError(path + ": " + key + ": " + e.what());
+      }
+    }
+    return BmaClassifier(std::move(impl));
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": corrupt model file (" + e.msg + ")");
+  } catch (const std::out_of_range&) {
+    throw InputError(path + ": corrupt model file (a split refers to a column that does not exist)");
+  }
+}
+
+}  // namespace facade

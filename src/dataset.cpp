@@ -1,0 +1,149 @@
+#include "facade/dataset.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "facade/errors.h"
+#include "facade/stereo.h"
+
+namespace facade {
+
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kDatasetFormat = "facade-dataset/1";
+
+/// A field of dataset.json of the given kind, or facade::InputError naming the file and the field.
+const Json& field(const Json& object, const char* key, bool (Json::*is_kind)() const noexcept, const char* kind,
+                  const std::string& path)
+{
+  const auto found = object.find(key);
+  if (found == object.end() || !((*found).*is_kind)())
+    throw InputError(path + ": field '" + key + "' missing or not " + kind);
+  return *found;
+}
+
+std::string existing(const fs::path& path)
+{
+  return fs::is_regular_file(path) ? path.string() : std::string();
+}
+
+}  // namespace
+
+Dataset Dataset::load(const std::string& folder)
+{
+  const std::string path = (fs::path(folder) / "dataset.json").string();
+  if (!fs::is_directory(folder))
+    throw IoError(folder + ": not a folder");
+  std::ifstream in(path);
+  if (!in)
+    throw IoError(path + ": cannot open (a dataset folder holds dataset.json; see docs/dataset.md)");
+  std::stringstream text;
+  text << in.rdbuf();
+  Json root;
+  try {
+    root = Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!root.is_object())
+    throw InputError(path + ": not a JSON object");
+  const std::string format = field(root, "format", &Json::is_string, "a string", path).get<std::string>();
+  if (format != kDatasetFormat)
+    throw InputError(path + ": format is '" + format + "'; expected '" + kDatasetFormat + "'");
+
+  Dataset dataset;
+  dataset.folder = folder;
+  dataset.encoding.disparity_scale = field(root, "disparity_scale", &Json::is_number, "a number", path).get<double>();
+  if (!(dataset.encoding.disparity_scale > 0.0))
+    throw InputError(path + ": field 'disparity_scale' must be positive");
+  const Json& invalid = field(root, "invalid_value", &Json::is_number_integer, "an integer", path);
+  dataset.encoding.invalid_value = invalid.get<int>();
+  if (dataset.encoding.invalid_value < 0 || dataset.encoding.invalid_value > 65535)
+    throw InputError(path + ": field 'invalid_value' must be 0-65535");
+  const auto calibration = root.find("calibration");
+  if (calibration == root.end())
+    throw InputError(path + ": field 'calibration' missing (null for an uncalibrated camera)");
+  if (!calibration->is_null()) {
+    if (!calibration->is_object())
+      throw InputError(path + ": field 'calibration' must be {f, B, cx, cy} or null");
+    StereoCalibration c;
+    c.focal_px = field(*calibration, "f", &Json::is_number, "a number", path).get<double>();
+    c.baseline_m = field(*calibration, "B", &Json::is_number, "a number", path).get<double>();
+    c.cx_px = field(*calibration, "cx", &Json::is_number, "a number", path).get<double>();
+    c.cy_px = field(*calibration, "cy", &Json::is_number, "a number", path).get<double>();
+    c.validate(path + ": field 'calibration'");
+    dataset.calibration = c;
+  }
+  const Json& frames = field(root, "frames", &Json::is_array, "an array of names", path);
+  if (frames.empty())
+    throw InputError(path + ": field 'frames' is empty");
+  std::set<std::string> seen;
+  for (const Json& name : frames) {
+    if (!name.is_string() || name.get<std::string>().empty())
+      throw InputError(path + ": field 'frames' holds something other than a frame name");
+    DatasetFrameFiles files;
+    files.name = name.get<std::string>();
+    if (!seen.insert(files.name).second)
+      throw InputError(path + ": frame '" + files.name + "' is listed twice");
+    const fs::path prefix = fs::path(folder) / files.name;
+    const auto file = [&](const char* suffix) { return prefix.string() + suffix; };
+    files.image = existing(file("_image.png"));
+    files.disparity = existing(file("_disparity.png"));
+    files.right = existing(file("_right.png"));
+    files.building = existing(file("_building.png"));
+    files.facades = existing(file("_facades.png"));
+    files.truth = existing(file("_truth.json"));
+    if (files.image.empty())
+      throw InputError(file("_image.png") + ": missing (frame '" + files.name + "' of " + path + ")");
+    if (files.disparity.empty() && files.right.empty())
+      throw InputError(file("_disparity.png") + ": missing, and no " + files.name + "_right.png to compute it from");
+    dataset.frames.push_back(std::move(files));
+  }
+  return dataset;
+}
+
+DatasetFrame Dataset::readFrame(std::size_t index) const
+{
+  if (index >= frames.size())
+    throw InputError("Dataset::readFrame: frame " + std::to_string(index) + " of " + std::to_string(frames.size()));
+  const DatasetFrameFiles& files = frames[index];
+  DatasetFrame frame;
+  frame.name = files.name;
+  frame.image = readGrayImage(files.image);
+  const std::string against = "image " + files.image;
+  if (!files.disparity.empty()) {
+    frame.disparity_px = readDisparity(files.disparity, encoding);
+    requireSize(frame.disparity_px, frame.image.size(), files.disparity, against);
+  } else {
+    const cv::Mat right = readGrayImage(files.right);
+    requireSize(right, frame.image.size(), files.right, against);
+    frame.disparity_px = StereoMatcher().compute(frame.image, right);
+  }
+  if (!files.building.empty()) {
+    frame.building = readMask(files.building);
+    requireSize(frame.building, frame.image.size(), files.building, against);
+  }
+  if (!files.facades.empty()) {
+    frame.facades = readLabelMap(files.facades);
+    requireSize(frame.facades, frame.image.size(), files.facades, against);
+  }
+  return frame;
+}
+
+void Dataset::requireBuildingLabels() const
+{
+  for (const DatasetFrameFiles& files : frames)
+    if (files.building.empty())
+      throw InputError((fs::path(folder) / (files.name + "_building.png")).string() +
+                       ": missing (building labels are needed to train or score the classifier)");
+}
+
+}  // namespace facade

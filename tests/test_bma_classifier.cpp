@@ -1,0 +1,225 @@
+#include "facade/bma_classifier.h"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <numeric>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ml.hpp>
+
+#include "facade/errors.h"
+#include "facade/synthetic_scene.h"
+#include "test_support.h"
+
+namespace facade {
+namespace {
+
+SyntheticScene smallScene(unsigned seed)
+{
+  SyntheticSceneGenerator::Options options;
+  options.width = 160;
+  options.height = 100;
+  options.seed = seed;
+  return SyntheticSceneGenerator(options).generate();
+}
+
+BmaTrainingFrame trainingFrame(const SyntheticScene& scene)
+{
+  return BmaTrainingFrame{scene.left, scene.disparity, scene.building, "synthetic"};
+}
+
+BmaClassifier::Options smallOptions()
+{
+  BmaClassifier::Options options;
+  options.working_width_px = 160;
+  options.weak_count = 20;
+  options.samples_per_frame = 400;
+  return options;
+}
+
+/// One classifier for the whole file: training is the slow part.
+const BmaClassifier& trainedClassifier()
+{
+  static const BmaClassifier classifier = [] {
+    std::vector<BmaTrainingFrame> frames;
+    for (unsigned seed : {11u, 12u, 13u, 14u})
+      frames.push_back(trainingFrame(smallScene(seed)));
+    return BmaClassifier::train(frames, smallOptions());
+  }();
+  return classifier;
+}
+
+TEST(BmaClassifier, ConsistentPixelsOnAHandMadeHierarchy)
+{
+  // 4×2 pixels; level 1 pairs them along the rows, level 2 joins the pairs of each row.
+  //   labels:  B B B .      level 1: a0 a0 a1 a1    level 2: A0 A0 A0 A0
+  //            . . . .               a2 a2 a3 a3             A1 A1 A1 A1
+  AggregateHierarchy h;
+  h.width = 4;
+  h.height = 2;
+  h.levels.resize(2);
+  h.levels[0].node_of_pixel = (cv::Mat_<int>(2, 4) << 0, 0, 1, 1, 2, 2, 3, 3);
+  h.levels[0].mass = {2, 2, 2, 2};
+  h.levels[1].node_of_pixel = (cv::Mat_<int>(2, 4) << 0, 0, 0, 0, 1, 1, 1, 1);
+  h.levels[1].mass = {4, 4};
+  const cv::Mat building = (cv::Mat_<std::uint8_t>(2, 4) << 255, 255, 255, 0, 0, 0, 0, 0);
+
+  // Literally consistent: only the bottom row (a2, a3, A1 all background).
+  const cv::Mat strict = BmaClassifier::consistentPixels(h, building, 1.0);
+  EXPECT_EQ(cv::countNonZero(strict.row(0)), 0);
+  EXPECT_EQ(cv::countNonZero(strict.row(1)), 4);
+  // At 70 %: A0 is 75 % building, so the pixels of the pure a0 are consistent; a1 is split 50/50.
+  const cv::Mat relaxed = BmaClassifier::consistentPixels(h, building, 0.7);
+  EXPECT_EQ(relaxed.at<std::uint8_t>(0, 0), 255);
+  EXPECT_EQ(relaxed.at<std::uint8_t>(0, 1), 255);
+  EXPECT_EQ(relaxed.at<std::uint8_t>(0, 2), 0);
+  EXPECT_EQ(relaxed.at<std::uint8_t>(0, 3), 0);
+  EXPECT_EQ(cv::countNonZero(relaxed.row(1)), 4);
+  EXPECT_THROW(BmaClassifier::consistentPixels(h, cv::Mat(3, 4, CV_8UC1), 1.0), InputError);
+}
+
+TEST(BmaClassifier, PredictionFromTheUsedFeaturesEqualsOpenCvsOnTheFullVector)
+{
+  const BmaClassifier& classifier = trainedClassifier();
+  const SyntheticScene scene = smallScene(21);
+  for (const bool disparity_model : {true, false}) {
+    const cv::Mat ours = classifier.score(scene.left, scene.disparity, disparity_model);
+    BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+    std::vector<int> pixels;
+    for (int p = 0; p < 160 * 100; p += 37)
+      pixels.push_back(p);
+    cv::Mat full;
+    classifier.features().compute(frame, classifier.columns(disparity_model), pixels, full);
+    const cv::Ptr<cv::ml::Boost> boost = classifier.boost(disparity_model);
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      const float opencv = boost->predict(full.row(static_cast<int>(i)), cv::noArray(), cv::ml::DTrees::PREDICT_SUM);
+      EXPECT_EQ(ours.ptr<float>()[pixels[i]], opencv) << "pixel " << pixels[i];
+    }
+    // The trees split on features of the model's own set only.
+    const std::vector<std::string> used = classifier.usedFeatures(disparity_model);
+    EXPECT_FALSE(used.empty());
+    EXPECT_LE(used.size(), 20u);
+    for (const std::string& name : used) {
+      const int id = classifier.features().idOf(name);
+      ASSERT_GE(id, 0);
+      if (!disparity_model) {
+        EXPECT_FALSE(classifier.features().specs()[id].uses_disparity) << name;
+      }
+    }
+  }
+}
+
+TEST(BmaClassifier, SeparatesBuildingsOnAHeldOutScene)
+{
+  const BmaClassifier& classifier = trainedClassifier();
+  const SyntheticScene scene = smallScene(22);
+  BmaTimings timings;
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity, &timings);
+  ASSERT_EQ(p.type(), CV_32FC1);
+  ASSERT_EQ(p.size(), scene.left.size());
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(p, &lo, &hi);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  const double on_building = cv::mean(p, scene.building)[0];
+  const double elsewhere = cv::mean(p, scene.building == 0)[0];
+  EXPECT_GT(on_building, elsewhere + 0.3) << "P on building " << on_building << ", elsewhere " << elsewhere;
+  // Thresholded at 0.5, most pixels are right.
+  const cv::Mat predicted = p > 0.5f;
+  const double correct = 1.0 - cv::countNonZero(predicted != scene.building) / static_cast<double>(p.total());
+  EXPECT_GT(correct, 0.85);
+  EXPECT_GT(timings.total_ms, 0.0);
+  EXPECT_GE(timings.total_ms, timings.coarsening_ms + timings.features_ms + timings.prediction_ms - 1e-6);
+}
+
+TEST(BmaClassifier, FramesOfOtherWidthsAreClassifiedAtTheWorkingWidth)
+{
+  const BmaClassifier& classifier = trainedClassifier();
+  const SyntheticScene scene = smallScene(22);
+  cv::Mat big_image, big_disparity;
+  cv::resize(scene.left, big_image, {320, 200}, 0, 0, cv::INTER_LINEAR);
+  cv::resize(scene.disparity, big_disparity, {320, 200}, 0, 0, cv::INTER_NEAREST);
+  big_disparity *= 2.0;  // twice the focal length in pixels: twice the disparity
+  cv::Mat image, disparity;
+  BmaClassifier::toWorkingResolution(160, big_image, big_disparity, image, disparity);
+  ASSERT_EQ(image.size(), cv::Size(160, 100));
+  EXPECT_NEAR(cv::mean(disparity, disparity == disparity)[0],
+              cv::mean(scene.disparity, scene.disparity == scene.disparity)[0],
+              0.05 * cv::mean(scene.disparity, scene.disparity == scene.disparity)[0]);
+  const cv::Mat p = classifier.predict(big_image, big_disparity);
+  ASSERT_EQ(p.size(), cv::Size(320, 200));
+  cv::Mat building;
+  cv::resize(scene.building, building, {320, 200}, 0, 0, cv::INTER_NEAREST);
+  EXPECT_GT(cv::mean(p, building)[0], cv::mean(p, building == 0)[0] + 0.3);
+}
+
+TEST(BmaClassifier, SaveAndLoadGiveIdenticalProbabilities)
+{
+  const BmaClassifier& classifier = trainedClassifier();
+  const test::TempDir dir;
+  classifier.save(dir.file("model.yml"));
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("model.yml"));
+  const SyntheticScene scene = smallScene(23);
+  const cv::Mat a = classifier.predict(scene.left, scene.disparity);
+  const cv::Mat b = loaded.predict(scene.left, scene.disparity);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_EQ(loaded.usedFeatures(true), classifier.usedFeatures(true));
+  EXPECT_EQ(loaded.options().working_width_px, 160);
+  EXPECT_EQ(loaded.features().specs().size(), classifier.features().specs().size());
+}
+
+TEST(BmaClassifier, AWrongOrCorruptModelFileIsAClearError)
+{
+  const test::TempDir dir;
+  EXPECT_THROW(BmaClassifier::load(dir.file("missing.yml")), IoError);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir.file(name)) << text;
+    return dir.file(name);
+  };
+  EXPECT_THROW(BmaClassifier::load(write("plain.txt", "hello")), InputError);
+  EXPECT_THROW(BmaClassifier::load(write("other.yml", "%YAML:1.0\n---\nformat: something-else\n")), InputError);
+
+  trainedClassifier().save(dir.file("model.yml"));
+  std::ifstream in(dir.file("model.yml"));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string good = buffer.str();
+  // Cut in half, a feature renamed, the version changed, a model removed: each names the file.
+  for (const std::string& bad :
+       {good.substr(0, good.size() / 2), std::regex_replace(good, std::regex("point\\.x"), "point.z"),
+        std::regex_replace(good, std::regex("facade-bma/1"), "facade-bma/9"),
+        std::regex_replace(good, std::regex("image_model:"), "other_model:")}) {
+    const std::string path = write("bad.yml", bad);
+    try {
+      BmaClassifier::load(path);
+      ADD_FAILURE() << "a corrupt model loaded";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(BmaClassifier, RejectsTrainingItCannotDo)
+{
+  BmaClassifier::Options options = smallOptions();
+  EXPECT_THROW(BmaClassifier::train({}, options), InputError);
+  SyntheticScene scene = smallScene(11);
+  // No building pixels at all: a model would see one class.
+  BmaTrainingFrame empty{scene.left, scene.disparity, cv::Mat::zeros(scene.left.size(), CV_8UC1), "empty"};
+  EXPECT_THROW(BmaClassifier::train({empty}, options), InputError);
+  BmaTrainingFrame wrong{scene.left, scene.disparity, cv::Mat::zeros(3, 3, CV_8UC1), "wrong"};
+  EXPECT_THROW(BmaClassifier::train({wrong}, options), InputError);
+  options.weak_count = 0;
+  EXPECT_THROW(BmaClassifier::train({trainingFrame(scene)}, options), InputError);
+  EXPECT_THROW(trainedClassifier().predict(scene.left, cv::Mat(4, 4, CV_32FC1)), InputError);
+}
+
+}  // namespace
+}  // namespace facade
