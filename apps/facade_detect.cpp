@@ -1,11 +1,13 @@
-// facade_detect: the main job. One frame (image + disparity, or a rectified pair) and P(building) → building mask,
+// facade_detect: the main job. One frame (image + disparity, or a rectified pair) → P(building), building mask,
 // facade segmentation and the plane of each facade (§4), with every output of DESIGN.md.
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 
-#include "app_common.h"
 #include <opencv2/core.hpp>
+#include "app_common.h"
+#include "facade/bma_classifier.h"
 #include "facade/errors.h"
 #include "facade/facade_segmenter.h"
 #include "facade/io.h"
@@ -19,19 +21,19 @@ namespace {
 constexpr const char* kUsage =
     "facade_detect: building mask, facade segmentation and facade planes of a stereo frame (§4).\n"
     "usage: facade_detect --image I.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
-    "                     [--calib f,B,cx,cy] (--probability P.png | --model M) [--preset paper|default]\n"
+    "                     [--calib f,B,cx,cy] [--probability P.png | --model M.yml] [--preset paper|default]\n"
     "                     [--seed N] --out DIR\n"
     "writes DIR/building.png (255 = building), facades.png (16-bit, k = facade k), probability.png, planes.json,\n"
     "timing.json, overlay.png (facades coloured over the image), cloud.pcd (u, v, -D labelled by facade) and, with\n"
-    "--calib, cloud_metric.pcd. P.png: 8-bit (p = v/255) or 16-bit (p = v/65535) P(building).";
+    "--calib, cloud_metric.pcd. P(building) comes from the BMA+D classifier (--model, else the shipped model) or\n"
+    "from P.png: 8-bit (p = v/255) or 16-bit (p = v/65535).";
 
 facade::PlanesDocument planesDocument(const facade::FacadeSegmentation& result, const cv::Size& size,
                                       const facade::DisparityEncoding& encoding, double depth_scale,
                                       const std::string& preset, unsigned seed,
                                       const std::optional<facade::StereoCalibration>& calibration)
 {
-  facade::PlanesDocument document =
-      facade::app::planesHeader(size, encoding, depth_scale, preset, seed, calibration);
+  facade::PlanesDocument document = facade::app::planesHeader(size, encoding, depth_scale, preset, seed, calibration);
   for (const auto& facade : result.planes) {
     facade::PlaneRecord record;
     record.id = facade.id;
@@ -49,15 +51,15 @@ facade::PlanesDocument planesDocument(const facade::FacadeSegmentation& result, 
 int run(int argc, char** argv)
 {
   po::options_description options("options");
-  options.add_options()                                                                                //
-      ("help,h", "print this help")                                                                    //
-      ("image", po::value<std::string>()->required(), "left image (gray or colour)")                   //
-      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                   //
-      ("right", po::value<std::string>(), "right image, rectified with the left: disparity by SGBM")  //
-      ("probability", po::value<std::string>(), "P(building) map, 8- or 16-bit PNG, the image's size")  //
-      ("model", po::value<std::string>(), "BMA+D classifier model (not available yet: use --probability)")  //
-      ("preset", po::value<std::string>()->default_value("default"), "paper | default")                    //
-      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")              //
+  options.add_options()                                                                                           //
+      ("help,h", "print this help")                                                                               //
+      ("image", po::value<std::string>()->required(), "left image (gray or colour)")                              //
+      ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                              //
+      ("right", po::value<std::string>(), "right image, rectified with the left: disparity by SGBM")              //
+      ("probability", po::value<std::string>(), "P(building) map, 8- or 16-bit PNG, the image's size")            //
+      ("model", po::value<std::string>(), "BMA+D classifier model from facade_train (default: the shipped one)")  //
+      ("preset", po::value<std::string>()->default_value("default"), "paper | default")                           //
+      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")                      //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
   facade::app::addCalibrationOption(options);
@@ -65,11 +67,8 @@ int run(int argc, char** argv)
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
 
-  if (vm.count("probability") == vm.count("model"))
-    throw facade::app::UsageError("give exactly one of --probability and --model");
-  if (vm.count("model"))
-    throw facade::app::UsageError(
-        "--model: the BMA+D classifier is not part of this build yet; give a P(building) map with --probability");
+  if (vm.count("probability") && vm.count("model"))
+    throw facade::app::UsageError("give at most one of --probability and --model");
   const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
   const auto calibration = facade::app::calibration(vm);
   const std::string preset = vm["preset"].as<std::string>();
@@ -85,30 +84,39 @@ int run(int argc, char** argv)
   std::vector<std::pair<std::string, double>> timing;
   cv::Mat image;
   const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
-  const std::string probability_path = vm["probability"].as<std::string>();
-  const cv::Mat probability = facade::readProbabilityMap(probability_path);
-  facade::requireSize(probability, disparity.size(), probability_path, "the disparity map");
+  // P(building): the given map, or the BMA+D classifier's (--model, else the shipped model).
+  cv::Mat probability;
+  std::optional<facade::BmaClassifier> classifier;
+  if (vm.count("probability")) {
+    const std::string probability_path = vm["probability"].as<std::string>();
+    probability = facade::readProbabilityMap(probability_path);
+    facade::requireSize(probability, disparity.size(), probability_path, "the disparity map");
+  } else {
+    const auto load_start = std::chrono::steady_clock::now();
+    classifier = facade::BmaClassifier::load(facade::app::modelPath(vm));
+    timing.emplace_back("load_model", facade::app::msSince(load_start));
+  }
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
 
   const auto start = std::chrono::steady_clock::now();
-  const facade::FacadeSegmentation result =
-      facade::FacadeSegmenter(segmenter_options).segment(disparity, probability, calibration);
+  const facade::FacadeSegmenter segmenter(segmenter_options);
+  const facade::FacadeSegmentation result = classifier ? segmenter.segment(image, disparity, *classifier, calibration)
+                                                       : segmenter.segment(disparity, probability, calibration);
   timing.insert(timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // all but "total"
 
   const double depth_scale = segmenter_options.candidates.depth_scale;
   facade::writePng(out + "/building.png", result.building);
   facade::writePng(out + "/facades.png", result.facades);
-  facade::writeProbabilityMap(out + "/probability.png", probability);
-  facade::writePlanesJson(out + "/planes.json", planesDocument(result, disparity.size(), encoding, depth_scale,
-                                                               preset, seed, calibration));
+  facade::writeProbabilityMap(out + "/probability.png", result.probability);
+  facade::writePlanesJson(out + "/planes.json",
+                          planesDocument(result, disparity.size(), encoding, depth_scale, preset, seed, calibration));
   facade::writePng(out + "/overlay.png", facade::renderLabelOverlay(image, result.facades));
   facade::writePcd(out + "/cloud.pcd",
                    facade::labelledCloud(facade::uvdCloudFromDisparity(disparity, depth_scale), result.facades));
   if (calibration)
-    facade::writePcd(out + "/cloud_metric.pcd", facade::labelledCloud(
-                                                    facade::metricCloudFromDisparity(disparity, *calibration),
-                                                    result.facades));
+    facade::writePcd(out + "/cloud_metric.pcd",
+                     facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), result.facades));
   timing.emplace_back("total", facade::app::msSince(start));
   facade::writeTimingJson(out + "/timing.json", timing);
 

@@ -20,8 +20,8 @@ namespace {
 constexpr const char* kUsage =
     "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
     "on every frame of a dataset folder that has NAME_building.png, and writes both models to one file.\n"
-    "usage: facade_train --dataset DIR --out model.yml [--weak-count N] [--max-depth D] [--samples-per-frame N]\n"
-    "                    [--working-width W] [--seed N] [--threads N]";
+    "usage: facade_train --dataset DIR --out model.yml [--variant bma+d|bma|point+haar] [--weak-count N]\n"
+    "                    [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N] [--threads N]";
 
 /// "features 12/40, 31 s left" on one self-overwriting line of stderr.
 class ProgressLine
@@ -57,8 +57,10 @@ int run(int argc, char** argv)
       ("samples-per-frame", po::value<int>()->default_value(defaults.samples_per_frame),
        "training pixels drawn per frame and model")  //
       ("working-width", po::value<int>()->default_value(defaults.working_width_px),
-       "features are computed on frames resized to this width (px)")                        //
-      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")  //
+       "features are computed on frames resized to this width (px)")  //
+      ("variant", po::value<std::string>()->default_value("bma+d"),
+       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")   //
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
@@ -71,6 +73,7 @@ int run(int argc, char** argv)
   train_options.working_width_px = vm["working-width"].as<int>();
   train_options.seed = vm["seed"].as<unsigned>();
   try {
+    train_options.variant = facade::variantFromString(vm["variant"].as<std::string>());
     train_options.validate();
   } catch (const facade::InputError& e) {
     throw facade::app::UsageError(e.what());

@@ -185,15 +185,60 @@ BmaFeatures::Options readFeatureOptions(const cv::FileNode& node, const std::str
   return o;
 }
 
+const char* modelKey(BmaClassifier::Variant variant, int m)
+{
+  if (variant != BmaClassifier::Variant::BmaD)
+    return "model";
+  return m == 1 ? "disparity_model" : "image_model";
+}
+
 }  // namespace
+
+std::string toString(BmaClassifier::Variant variant)
+{
+  switch (variant) {
+    case BmaClassifier::Variant::BmaD:
+      return "bma+d";
+    case BmaClassifier::Variant::Bma:
+      return "bma";
+    case BmaClassifier::Variant::PointHaar:
+      return "point+haar";
+  }
+  return "?";
+}
+
+BmaClassifier::Variant variantFromString(const std::string& name)
+{
+  for (const BmaClassifier::Variant v :
+       {BmaClassifier::Variant::BmaD, BmaClassifier::Variant::Bma, BmaClassifier::Variant::PointHaar})
+    if (toString(v) == name)
+      return v;
+  throw InputError("classifier variant '" + name + "' is none of bma+d, bma, point+haar");
+}
 
 struct BmaClassifier::Impl
 {
   Options options;
   BmaFeatures features;
-  Model models[2];  // [0] image only, [1] image + disparity
+  Model models[2];  // BmaD: [0] image only, [1] image + disparity; the other variants: [0] only
 
-  const Model& model(bool disparity_model) const { return models[disparity_model ? 1 : 0]; }
+  bool twoModels() const { return options.variant == Variant::BmaD; }
+  const Model& model(bool disparity_model) const { return models[disparity_model && twoModels() ? 1 : 0]; }
+
+  /// The sample columns of model \p m.
+  std::vector<int> columnsOf(int m) const
+  {
+    std::vector<int> columns;
+    for (std::size_t id = 0; id < features.specs().size(); ++id) {
+      const FeatureSpec& spec = features.specs()[id];
+      const bool wanted = options.variant == Variant::PointHaar
+                              ? spec.source == FeatureSource::Pixel && !spec.uses_disparity
+                              : m == 1 || !spec.uses_disparity;
+      if (wanted)
+        columns.push_back(static_cast<int>(id));
+    }
+    return columns;
+  }
 
   /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels).
   void scorePixels(BmaFrame& frame, const Model& model, const std::vector<int>& pixels, cv::Mat& scores,
@@ -321,10 +366,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   if (frames.empty())
     throw InputError("BmaClassifier::train: no training frames");
   auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
-  impl->models[1].columns.resize(impl->features.specs().size());
-  for (std::size_t i = 0; i < impl->models[1].columns.size(); ++i)
-    impl->models[1].columns[i] = static_cast<int>(i);
-  impl->models[0].columns = impl->features.imageFeatureIds();
+  const int model_count = impl->twoModels() ? 2 : 1;
+  for (int m = 0; m < model_count; ++m)
+    impl->models[m].columns = impl->columnsOf(m);
 
   BmaTrainingStats local;
   BmaTrainingStats& s = stats ? *stats : local;
@@ -342,15 +386,20 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     toWorkingResolution(options.working_width_px, frame.image, frame.disparity_px, image, disparity);
     const cv::Mat building = resizedNearest(frame.building, image.size());
     BmaFrame prepared = impl->features.prepare(image, disparity);
-    const cv::Mat consistent = consistentPixels(prepared.intensityHierarchy(), building, options.label_consistency) &
-                               consistentPixels(prepared.disparityHierarchy(), building, options.label_consistency);
+    // §3.4: BMA+D trains on pixels consistent up both hierarchies, split by valid disparity; appearance-only BMA on
+    // pixels consistent up the intensity hierarchy; point + Haar boosting, which has no aggregates, on all pixels.
+    cv::Mat consistent(image.size(), CV_8UC1, cv::Scalar(255));
+    if (options.variant != Variant::PointHaar)
+      consistent = consistentPixels(prepared.intensityHierarchy(), building, options.label_consistency);
+    if (options.variant == Variant::BmaD)
+      consistent &= consistentPixels(prepared.disparityHierarchy(), building, options.label_consistency);
     const cv::Mat& valid = prepared.validDisparity();
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < model_count; ++m) {
       std::vector<int> suitable;
       const std::uint8_t* c = consistent.ptr<std::uint8_t>();
       const std::uint8_t* ok = valid.ptr<std::uint8_t>();
       for (int p = 0; p < static_cast<int>(consistent.total()); ++p)
-        if (c[p] && (ok[p] != 0) == (m == 1))
+        if (c[p] && (model_count == 1 || (ok[p] != 0) == (m == 1)))
           suitable.push_back(p);
       (m == 1 ? s.suitable_disparity_px : s.suitable_image_px) += static_cast<long long>(suitable.size());
       // A uniform sample without replacement (partial Fisher-Yates), in pixel order.
@@ -378,14 +427,17 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   s.samples_disparity = samples[1].rows;
 
   const Clock::time_point training_start = Clock::now();
-  for (int m : {1, 0}) {
-    const char* name = m == 1 ? "image + disparity" : "image-only";
+  for (int m = model_count - 1; m >= 0; --m) {
+    const char* name = m == 1 ? "image + disparity" : model_count == 2 ? "image-only" : "single";
     if (samples[m].empty() || cv::countNonZero(responses[m]) == 0 ||
         cv::countNonZero(responses[m]) == responses[m].rows)
       throw InputError(std::string("BmaClassifier::train: the ") + name +
                        " model has training pixels of one class only (or none): it needs building and background "
-                       "pixels with " +
-                       (m == 1 ? "valid" : "invalid") + " disparity among the frames");
+                       "pixels" +
+                       (model_count == 1 ? ""
+                        : m == 1         ? " with valid disparity"
+                                         : " with invalid disparity") +
+                       " among the frames");
     cv::Ptr<cv::ml::Boost> boost = cv::ml::Boost::create();
     boost->setBoostType(cv::ml::Boost::REAL);
     boost->setWeakCount(options.weak_count);
@@ -396,7 +448,7 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     impl->models[m].boost = boost;
     impl->models[m].flat = flatten(*boost, impl->models[m].columns);
     if (progress)
-      progress(std::string("model ") + name, m == 1 ? 1 : 2, 2);
+      progress(std::string("model ") + name, model_count - m, model_count);
   }
   s.training_ms = msSince(training_start);
   return BmaClassifier(std::move(impl));
@@ -434,8 +486,13 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
     pixels[valid[p] ? 1 : 0].push_back(p);
   cv::Mat scores(working_image.size(), CV_32FC1);
-  for (int m = 0; m < 2; ++m)
-    impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);
+  if (impl_->twoModels()) {
+    for (int m = 0; m < 2; ++m)
+      impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);
+  } else {
+    pixels[0].insert(pixels[0].end(), pixels[1].begin(), pixels[1].end());
+    impl_->scorePixels(frame, impl_->models[0], pixels[0], scores, &t);
+  }
 
   // P = 1 / (1 + e^(-2F)) for Real AdaBoost's F (Friedman, Hastie, Tibshirani 2000).
   cv::Mat probability;
@@ -463,12 +520,13 @@ void BmaClassifier::save(const std::string& path) const
      << impl_->options.weight_trim_rate << "samples_per_frame" << impl_->options.samples_per_frame
      << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
      << "}";
-  for (int m : {1, 0}) {
+  fs << "variant" << toString(impl_->options.variant);
+  for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
     const Model& model = impl_->models[m];
     std::vector<std::string> names;
     for (const int id : model.columns)
       names.push_back(impl_->features.specs()[id].name);
-    fs << (m == 1 ? "disparity_model" : "image_model") << "{";
+    fs << modelKey(impl_->options.variant, m) << "{";
     fs << "columns" << names;
     fs << "boost"
        << "{";
@@ -510,14 +568,20 @@ BmaClassifier BmaClassifier::load(const std::string& path)
     options.samples_per_frame = readValue<int>(training, "samples_per_frame", path);
     options.label_consistency = readValue<double>(training, "label_consistency", path);
     options.seed = static_cast<unsigned>(readValue<int>(training, "seed", path));
+    const cv::FileNode variant = required(root, "variant", path);
+    try {
+      options.variant = variantFromString(variant.isString() ? variant.string() : std::string());
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
     try {
       options.validate();
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     }
     auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
-    for (int m : {1, 0}) {
-      const char* key = m == 1 ? "disparity_model" : "image_model";
+    for (int m = impl->twoModels() ? 1 : 0; m >= 0; --m) {
+      const char* key = modelKey(options.variant, m);
       const cv::FileNode node = required(root, key, path);
       Model& model = impl->models[m];
       for (const cv::FileNode& name : required(node, "columns", path)) {

@@ -123,11 +123,25 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
     if (calibration)
       facade.metric = facade.plane.metric(*calibration);
   }
+  result.probability = probability;
   result.timing_ms = {{"candidates", candidates_ms},
                       {"mid_level", building.ms},
                       {"high_level", labels.ms},
                       {"facades", msSince(stage)},
                       {"total", msSince(start)}};
+  return result;
+}
+
+FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat& disparity_px,
+                                            const BmaClassifier& classifier,
+                                            const std::optional<StereoCalibration>& calibration) const
+{
+  const auto start = Clock::now();
+  const cv::Mat probability = classifier.predict(image, disparity_px);
+  const double classify_ms = msSince(start);
+  FacadeSegmentation result = segment(disparity_px, probability, calibration);
+  result.timing_ms.insert(result.timing_ms.begin(), {"classify", classify_ms});
+  result.timing_ms.back().second = msSince(start);
   return result;
 }
 

@@ -34,7 +34,9 @@ protected:
   {
     data_ = new TempDir();
     std::string output;
-    ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + data_->file("set") + " --count 1 --seed 7 --probability", &output), 0)
+    ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + data_->file("set") + " --count 1 --seed 7 --probability",
+                         &output),
+              0)
         << output;
   }
   static void TearDownTestSuite()
@@ -60,9 +62,9 @@ TempDir* Apps::data_ = nullptr;
 
 TEST_F(Apps, SynthWritesTheDatasetFolder)
 {
-  for (const char* file : {"dataset.json", "synth_0007_image.png", "synth_0007_right.png", "synth_0007_disparity.png",
-                           "synth_0007_building.png", "synth_0007_facades.png", "synth_0007_truth.json",
-                           "synth_0007_probability.png"})
+  for (const char* file :
+       {"dataset.json", "synth_0007_image.png", "synth_0007_right.png", "synth_0007_disparity.png",
+        "synth_0007_building.png", "synth_0007_facades.png", "synth_0007_truth.json", "synth_0007_probability.png"})
     EXPECT_TRUE(fs::exists(data_->path() / "set" / file)) << file;
   EXPECT_NE(slurp(data_->path() / "set" / "dataset.json").find("\"facade-dataset/1\""), std::string::npos);
   std::string output;
@@ -191,10 +193,14 @@ TEST_F(Apps, DetectRefusesBadProbabilityMaps)
 {
   const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity");
   std::string output;
-  EXPECT_EQ(detect(base, work_.file("o"), &output), 1) << output;  // neither --probability nor --model
   EXPECT_EQ(detect(base + " --model m.yml --probability " + frame("probability"), work_.file("o"), &output), 1);
-  EXPECT_EQ(detect(base + " --model m.yml", work_.file("o"), &output), 1);
   EXPECT_NE(output.find("--probability"), std::string::npos) << output;
+  EXPECT_EQ(detect(base + " --model " + work_.file("missing.yml"), work_.file("o"), &output), 2);
+  EXPECT_NE(output.find("missing.yml"), std::string::npos) << output;
+  const std::string not_a_model = work_.file("not_a_model.yml");
+  std::ofstream(not_a_model) << "%YAML:1.0\n---\nformat: other\n";
+  EXPECT_EQ(detect(base + " --model " + not_a_model, work_.file("o"), &output), 2);
+  EXPECT_NE(output.find("not_a_model.yml"), std::string::npos) << output;
   const std::string small = work_.file("small.png");
   cv::imwrite(small, cv::Mat(100, 100, CV_8UC1, cv::Scalar(200)));
   const std::string colour = work_.file("colour.png");
@@ -210,6 +216,59 @@ TEST_F(Apps, DetectRefusesBadProbabilityMaps)
   ASSERT_EQ(detect(base + " --probability " + zero, work_.file("z"), &output), 0) << output;
   EXPECT_TRUE(facade::readPlanesJson(work_.file("z/planes.json")).planes.empty());
   EXPECT_EQ(cv::countNonZero(facade::readLabelMap(work_.file("z/facades.png"))), 0);
+}
+
+TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
+{
+  // A small model from the one-frame dataset, then the same frame through facade_classify and facade_detect.
+  const std::string model = work_.file("model.yml");
+  std::string output;
+  ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " + model +
+                           " --weak-count 5 --samples-per-frame 300",
+                       &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("features used"), std::string::npos) << output;
+  ASSERT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+                           frame("disparity") + " --model " + model + " --levels --out " + work_.file("c"),
+                       &output),
+            0)
+      << output;
+  const cv::Mat p = facade::readProbabilityMap(work_.file("c/probability.png"));
+  ASSERT_EQ(p.size(), cv::Size(500, 312));
+  const cv::Mat truth = facade::readMask(frame("building"));
+  EXPECT_GT(cv::mean(p, truth)[0], cv::mean(p, truth == 0)[0] + 0.2);
+  EXPECT_TRUE(fs::exists(work_.path() / "c" / "intensity_level1.png"));
+  EXPECT_TRUE(fs::exists(work_.path() / "c" / "disparity_level6.png"));
+  EXPECT_TRUE(fs::exists(work_.path() / "c" / "timing.json"));
+
+  ASSERT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --model " + model,
+                   work_.file("d"), &output),
+            0)
+      << output;
+  EXPECT_EQ(slurp(work_.path() / "d" / "probability.png"), slurp(work_.path() / "c" / "probability.png"));
+  EXPECT_NE(slurp(work_.path() / "d" / "timing.json").find("\"classify\""), std::string::npos);
+
+  // Without --model or --probability, facade_detect runs the shipped model.
+  ASSERT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity"), work_.file("s"), &output), 0)
+      << output;
+  EXPECT_TRUE(fs::exists(work_.path() / "s" / "probability.png"));
+
+  // Bad input: no dataset, a dataset without labels, no model.
+  EXPECT_EQ(runCommand(appPath("facade_train") + " --dataset " + work_.file("none") + " --out " + model, &output), 2);
+  fs::create_directories(work_.path() / "unlabelled");
+  fs::copy_file(data_->path() / "set" / "dataset.json", work_.path() / "unlabelled" / "dataset.json");
+  for (const char* file : {"image", "disparity"})
+    fs::copy_file(data_->path() / "set" / ("synth_0007_" + std::string(file) + ".png"),
+                  work_.path() / "unlabelled" / ("synth_0007_" + std::string(file) + ".png"));
+  EXPECT_EQ(runCommand(appPath("facade_train") + " --dataset " + work_.file("unlabelled") + " --out " + model, &output),
+            2);
+  EXPECT_NE(output.find("synth_0007_building.png"), std::string::npos) << output;
+  EXPECT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+                           frame("disparity") + " --model " + work_.file("none.yml") + " --out " + work_.file("e"),
+                       &output),
+            2);
+  EXPECT_FALSE(fs::exists(work_.path() / "e" / "probability.png"));
 }
 
 TEST_F(Apps, StereoAndLiftRoundTrip)

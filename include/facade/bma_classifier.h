@@ -66,14 +66,25 @@ struct BmaTimings
 class BmaClassifier
 {
 public:
+  /// \brief The three classifiers of the paper's Table 1.
+  enum class Variant
+  {
+    BmaD,      ///< BMA+D: the two models above (the default)
+    Bma,       ///< appearance-only BMA: one model on the image features, trained on intensity-consistent pixels
+    PointHaar  ///< standard boosting on point (x, y) and patch Haar features of the image, trained on all pixels
+  };
+
   struct Options
   {
+    Variant variant = Variant::BmaD;
     BmaFeatures::Options features = BmaFeatures::Options::defaults();
     int working_width_px = 500;
-    int weak_count = 100;            ///< boosting rounds per model
-    int max_depth = 1;               ///< of each weak tree (1: stumps, OpenCV's default)
-    double weight_trim_rate = 0.95;  ///< OpenCV's default
-    int samples_per_frame = 500;     ///< training pixels drawn per frame and per model, uniformly from the suitable
+    int weak_count = 100;  ///< boosting rounds per model
+    int max_depth = 1;     ///< of each weak tree (1: stumps, OpenCV's default)
+    /// OpenCV's weight trimming (its default 0.95) is off: on 40 synthetic frames it left point + Haar boosting
+    /// splitting on 2 features and scoring F 0.12 (docs/bma.md).
+    double weight_trim_rate = 0.0;
+    int samples_per_frame = 500;  ///< training pixels drawn per frame and per model, uniformly from the suitable
     /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
     /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
     double label_consistency = 1.0;
@@ -110,6 +121,7 @@ public:
   /// \brief Names of the features a model's trees split on, in the order of the catalogue.
   std::vector<std::string> usedFeatures(bool disparity_model) const;
   /// \brief The trained OpenCV model (sample columns: columns(disparity_model)), for inspection; do not retrain it.
+  /// The one-model variants answer with their model for both values of \p disparity_model.
   cv::Ptr<cv::ml::Boost> boost(bool disparity_model) const;
   /// \brief Catalogue ids of a model's sample columns: every feature for the image + disparity model, the image
   /// features for the other.
@@ -135,5 +147,10 @@ private:
   explicit BmaClassifier(std::shared_ptr<const Impl> impl);
   std::shared_ptr<const Impl> impl_;  // immutable once trained or loaded: copies share it
 };
+
+/// \brief "bma+d", "bma" or "point+haar" (the names model files and the apps use).
+std::string toString(BmaClassifier::Variant variant);
+/// \brief The inverse of toString(); facade::InputError for another name.
+BmaClassifier::Variant variantFromString(const std::string& name);
 
 }  // namespace facade

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include "facade/bma_classifier.h"
 #include "facade/calibration.h"
 #include "facade/facade_labeler.h"
 #include "facade/plane.h"
@@ -38,15 +39,17 @@ struct SegmentedFacade
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
 {
-  cv::Mat building;  ///< CV_8UC1, 255 = building (the mid-level labels)
-  cv::Mat facades;   ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
+  cv::Mat probability;  ///< CV_32FC1 P(building): the caller's, or the classifier's
+  cv::Mat building;     ///< CV_8UC1, 255 = building (the mid-level labels)
+  cv::Mat facades;      ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
   std::vector<SegmentedFacade> planes;
   PlaneCandidates candidates;                             ///< the candidate planes the labels chose from
   double mid_energy = 0.0, high_energy = 0.0;             ///< Eq. 18 and Eq. 20 of the final labels
   std::vector<std::pair<std::string, double>> timing_ms;  ///< per stage, in order, then "total"
 };
 
-/// \brief Candidate planes, building mask and facade segmentation of one frame, from its disparity and P(building).
+/// \brief Candidate planes, building mask and facade segmentation of one frame, from its disparity and P(building)
+/// (the caller's, or a BmaClassifier's on the left image).
 ///
 /// Keep one segmenter for a stream of frames: the first frame allocates the MRFs' graphs, the frames after it reuse
 /// them (docs/benchmarks.md has both costs). Concurrent calls on one segmenter are safe (FacadeLabeler says how).
@@ -90,6 +93,11 @@ public:
   /// the same size. Throws facade::InputError for a wrong type or size; an all-invalid disparity, an all-background
   /// probability or a frame without candidate planes gives a valid result with no facades.
   FacadeSegmentation segment(const cv::Mat& disparity_px, const cv::Mat& probability,
+                             const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+
+  /// \brief The whole chain from the left image (CV_8UC1 or CV_8UC3) and its disparity, with P(building) from the
+  /// BMA+D \p classifier (§2-3); timing_ms starts with its "classify" stage.
+  FacadeSegmentation segment(const cv::Mat& image, const cv::Mat& disparity_px, const BmaClassifier& classifier,
                              const std::optional<StereoCalibration>& calibration = std::nullopt) const;
 
 private:
