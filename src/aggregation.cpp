@@ -15,30 +15,20 @@ namespace facade {
 
 namespace {
 
-/// The graph one coarsening step reads: node statistics, masses and CSR adjacency.
-struct Graph
-{
-  std::vector<double> statistic;
-  std::vector<double> mass;
-  std::vector<double> x, y;  // centroids
-  std::vector<int> offsets;
-  std::vector<int> neighbours;
-
-  int size() const { return static_cast<int>(statistic.size()); }
-};
-
-/// The 4-connected pixel graph of a CV_32F statistic image.
-Graph pixelGraph(const cv::Mat& statistic)
+/// The 4-connected pixel graph of a CV_32F statistic image, as the level below level 1: every pixel a node of
+/// mass 1 (children and node_of_pixel are not needed below level 1 and stay empty).
+AggregateLevel pixelGraph(const cv::Mat& statistic)
 {
   const int w = statistic.cols;
   const int h = statistic.rows;
-  Graph g;
-  g.statistic.resize(static_cast<std::size_t>(w) * h);
-  g.mass.assign(g.statistic.size(), 1.0);
-  g.x.resize(g.statistic.size());
-  g.y.resize(g.statistic.size());
-  g.offsets.resize(g.statistic.size() + 1);
-  g.neighbours.reserve(4 * g.statistic.size());
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  AggregateLevel g;
+  g.statistic.resize(n);
+  g.mass.assign(n, 1.0);
+  g.x.resize(n);
+  g.y.resize(n);
+  g.neighbour_offsets.resize(n + 1);
+  g.neighbours.reserve(4 * n);
   for (int v = 0; v < h; ++v) {
     const float* row = statistic.ptr<float>(v);
     for (int u = 0; u < w; ++u) {
@@ -46,7 +36,7 @@ Graph pixelGraph(const cv::Mat& statistic)
       g.statistic[i] = row[u];
       g.x[i] = u;
       g.y[i] = v;
-      g.offsets[i] = static_cast<int>(g.neighbours.size());
+      g.neighbour_offsets[i] = static_cast<int>(g.neighbours.size());
       // Ascending order, as every level's adjacency is kept.
       if (v > 0)
         g.neighbours.push_back(i - w);
@@ -58,13 +48,13 @@ Graph pixelGraph(const cv::Mat& statistic)
         g.neighbours.push_back(i + w);
     }
   }
-  g.offsets.back() = static_cast<int>(g.neighbours.size());
+  g.neighbour_offsets.back() = static_cast<int>(g.neighbours.size());
   return g;
 }
 
 /// One coarsening step of \p fine into \p level (children, mass, statistics, adjacency); returns each fine node's
 /// aggregate.
-std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options& options, double scale,
+std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation::Options& options, double scale,
                          AggregateLevel& level)
 {
   const int n = fine.size();
@@ -77,7 +67,7 @@ std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options
   std::vector<double> relative_allowed(n), allowed(n);
   for (int v = 0; v < n; ++v) {
     double closest = std::numeric_limits<double>::infinity();
-    for (int k = fine.offsets[v]; k < fine.offsets[v + 1]; ++k)
+    for (int k = fine.neighbour_offsets[v]; k < fine.neighbour_offsets[v + 1]; ++k)
       closest = std::min(closest, difference(v, fine.neighbours[k]));
     relative_allowed[v] = closest + slack;
     allowed[v] = std::min(floor, relative_allowed[v]);
@@ -101,7 +91,7 @@ std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options
       double best_difference = std::numeric_limits<double>::infinity();
       double best_distance = 0.0;
       for (const int u : members)
-        for (int k = fine.offsets[u]; k < fine.offsets[u + 1]; ++k) {
+        for (int k = fine.neighbour_offsets[u]; k < fine.neighbour_offsets[u + 1]; ++k) {
           const int v = fine.neighbours[k];
           if (aggregate_of[v] >= 0)
             continue;
@@ -134,7 +124,7 @@ std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options
     const double limit = fine.mass[v] < options.min_region_px ? relative_allowed[v] : allowed[v];
     int best = -1;
     double best_difference = std::numeric_limits<double>::infinity();
-    for (int k = fine.offsets[v]; k < fine.offsets[v + 1]; ++k) {
+    for (int k = fine.neighbour_offsets[v]; k < fine.neighbour_offsets[v + 1]; ++k) {
       const int t = fine.neighbours[k];
       const int target = aggregate_of[t];
       const double d = difference(v, t);
@@ -187,7 +177,7 @@ std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options
       statistic += m * fine.statistic[child];
       x += m * fine.x[child];
       y += m * fine.y[child];
-      for (int k = fine.offsets[child]; k < fine.offsets[child + 1]; ++k) {
+      for (int k = fine.neighbour_offsets[child]; k < fine.neighbour_offsets[child + 1]; ++k) {
         const int b = aggregate_of[fine.neighbours[k]];
         if (b != a && seen_by[b] != a) {
           seen_by[b] = a;
@@ -203,12 +193,6 @@ std::vector<int> coarsen(const Graph& fine, const MultilevelAggregation::Options
     level.y[a] = y / mass;
   }
   return aggregate_of;
-}
-
-/// The graph of \p level, as the next step reads it.
-Graph graphOf(const AggregateLevel& level)
-{
-  return Graph{level.statistic, level.mass, level.x, level.y, level.neighbour_offsets, level.neighbours};
 }
 
 cv::Mat toFloatStatistic(const cv::Mat& statistic)
@@ -306,21 +290,23 @@ AggregateHierarchy MultilevelAggregation::compute(const cv::Mat& statistic) cons
   hierarchy.height = values.rows;
   hierarchy.levels.resize(options_.levels);
 
-  Graph fine = pixelGraph(values);
-  cv::Mat node_of_pixel(values.size(), CV_32SC1);
-  for (int i = 0; i < fine.size(); ++i)
-    node_of_pixel.at<int>(i / values.cols, i % values.cols) = i;
+  const AggregateLevel pixels = pixelGraph(values);
+  const AggregateLevel* fine = &pixels;
+  const std::size_t n = values.total();
   double scale = options_.statistic_scale;
   for (int l = 0; l < options_.levels; ++l, scale *= options_.scale_growth) {
     AggregateLevel& level = hierarchy.levels[l];
-    const std::vector<int> aggregate_of = coarsen(fine, options_, scale, level);
+    const std::vector<int> aggregate_of = coarsen(*fine, options_, scale, level);
     level.node_of_pixel.create(values.size(), CV_32SC1);
-    const int* from = node_of_pixel.ptr<int>();
     int* to = level.node_of_pixel.ptr<int>();
-    for (std::size_t i = 0; i < node_of_pixel.total(); ++i)
-      to[i] = aggregate_of[from[i]];
-    node_of_pixel = level.node_of_pixel;
-    fine = graphOf(level);
+    if (l == 0) {
+      std::copy(aggregate_of.begin(), aggregate_of.end(), to);
+    } else {
+      const int* from = hierarchy.levels[l - 1].node_of_pixel.ptr<int>();
+      for (std::size_t i = 0; i < n; ++i)
+        to[i] = aggregate_of[from[i]];
+    }
+    fine = &level;
   }
   return hierarchy;
 }

@@ -40,15 +40,30 @@ struct FlatModel
     int right = -1;
     double value = 0.0;
   };
+  /// A tree of depth ≤ 1 (the default weak learner), laid out for a branch-free walk.
+  struct Stump
+  {
+    int feature = 0;  // index into used_ids, or -1 for a single leaf (left == right)
+    float threshold = 0.0f;
+    double left = 0.0;
+    double right = 0.0;
+  };
   std::vector<Node> nodes;
   std::vector<int> roots;
   std::vector<int> used_ids;  // catalogue ids, ascending
+  std::vector<Stump> stumps;  // one per tree when every tree is a stump or a leaf, else empty
 
   /// F = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM) returns: an ordered
-  /// split sends x <= c to the left child (a NaN would go right; features are always finite here).
+  /// split sends x <= c to the left child (a NaN would go right; features are always finite here). Summed in double
+  /// in tree order, as OpenCV does, so the two agree to the bit.
   double sum(const float* x) const
   {
     double f = 0.0;
+    if (!stumps.empty()) {
+      for (const Stump& t : stumps)
+        f += t.feature < 0 || x[t.feature] <= t.threshold ? t.left : t.right;
+      return f;
+    }
     for (const int root : roots) {
       int n = root;
       while (nodes[n].feature >= 0)
@@ -90,6 +105,20 @@ FlatModel flatten(const cv::ml::Boost& boost, const std::vector<int>& columns)
     const int id = columns.at(split.varIdx);
     out.feature = static_cast<int>(std::lower_bound(used.begin(), used.end(), id) - used.begin());
     out.threshold = split.c;
+  }
+  for (const int root : flat.roots) {
+    const FlatModel::Node& r = flat.nodes[root];
+    if (r.feature < 0) {
+      flat.stumps.push_back({-1, 0.0f, r.value, r.value});
+      continue;
+    }
+    const FlatModel::Node& left = flat.nodes[r.left];
+    const FlatModel::Node& right = flat.nodes[r.right];
+    if (left.feature >= 0 || right.feature >= 0) {
+      flat.stumps.clear();  // a deeper tree: walk the nodes
+      break;
+    }
+    flat.stumps.push_back({r.feature, r.threshold, left.value, right.value});
   }
   return flat;
 }

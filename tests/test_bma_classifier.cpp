@@ -116,6 +116,33 @@ TEST(BmaClassifier, PredictionFromTheUsedFeaturesEqualsOpenCvsOnTheFullVector)
   }
 }
 
+TEST(BmaClassifier, DeeperTreesAreWalkedAsOpenCvDoes)
+{
+  // Depth-2 trees take the general node walk rather than the stump layout.
+  BmaClassifier::Options options = smallOptions();
+  options.max_depth = 2;
+  options.weak_count = 8;
+  options.variant = BmaClassifier::Variant::Bma;
+  const BmaClassifier classifier =
+      BmaClassifier::train({trainingFrame(smallScene(11)), trainingFrame(smallScene(12))}, options);
+  const SyntheticScene scene = smallScene(21);
+  const cv::Mat ours = classifier.score(scene.left, scene.disparity, false);
+  BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+  std::vector<int> pixels;
+  for (int p = 0; p < 160 * 100; p += 53)
+    pixels.push_back(p);
+  cv::Mat full;
+  classifier.features().compute(frame, classifier.columns(false), pixels, full);
+  int deep = 0;
+  for (const cv::ml::DTrees::Node& node : classifier.boost(false)->getNodes())
+    deep += node.parent >= 0 && node.split >= 0;
+  EXPECT_GT(deep, 0) << "no tree deeper than a stump";
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+    EXPECT_EQ(
+        ours.ptr<float>()[pixels[i]],
+        classifier.boost(false)->predict(full.row(static_cast<int>(i)), cv::noArray(), cv::ml::DTrees::PREDICT_SUM));
+}
+
 TEST(BmaClassifier, SeparatesBuildingsOnAHeldOutScene)
 {
   const BmaClassifier& classifier = trainedClassifier();
