@@ -85,23 +85,29 @@ TEST(BmaClassifier, ConsistentPixelsOnAHandMadeHierarchy)
   EXPECT_THROW(BmaClassifier::consistentPixels(h, cv::Mat(3, 4, CV_8UC1), 1.0), InputError);
 }
 
+/// Our tree walk on the used features against OpenCV's predict(PREDICT_SUM) on the full feature vector, to the bit,
+/// at every \p step-th pixel of \p scene.
+void expectOpenCvSums(const BmaClassifier& classifier, bool disparity_model, const SyntheticScene& scene, int step)
+{
+  const cv::Mat ours = classifier.score(scene.left, scene.disparity, disparity_model);
+  BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+  std::vector<int> pixels;
+  for (int p = 0; p < scene.left.cols * scene.left.rows; p += step)
+    pixels.push_back(p);
+  cv::Mat full;
+  classifier.features().compute(frame, classifier.columns(disparity_model), pixels, full);
+  const cv::Ptr<cv::ml::Boost> boost = classifier.boost(disparity_model);
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const float opencv = boost->predict(full.row(static_cast<int>(i)), cv::noArray(), cv::ml::DTrees::PREDICT_SUM);
+    EXPECT_EQ(ours.ptr<float>()[pixels[i]], opencv) << "pixel " << pixels[i];
+  }
+}
+
 TEST(BmaClassifier, PredictionFromTheUsedFeaturesEqualsOpenCvsOnTheFullVector)
 {
   const BmaClassifier& classifier = trainedClassifier();
-  const SyntheticScene scene = smallScene(21);
   for (const bool disparity_model : {true, false}) {
-    const cv::Mat ours = classifier.score(scene.left, scene.disparity, disparity_model);
-    BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
-    std::vector<int> pixels;
-    for (int p = 0; p < 160 * 100; p += 37)
-      pixels.push_back(p);
-    cv::Mat full;
-    classifier.features().compute(frame, classifier.columns(disparity_model), pixels, full);
-    const cv::Ptr<cv::ml::Boost> boost = classifier.boost(disparity_model);
-    for (std::size_t i = 0; i < pixels.size(); ++i) {
-      const float opencv = boost->predict(full.row(static_cast<int>(i)), cv::noArray(), cv::ml::DTrees::PREDICT_SUM);
-      EXPECT_EQ(ours.ptr<float>()[pixels[i]], opencv) << "pixel " << pixels[i];
-    }
+    expectOpenCvSums(classifier, disparity_model, smallScene(21), 37);
     // The trees split on features of the model's own set only.
     const std::vector<std::string> used = classifier.usedFeatures(disparity_model);
     EXPECT_FALSE(used.empty());
@@ -125,22 +131,11 @@ TEST(BmaClassifier, DeeperTreesAreWalkedAsOpenCvDoes)
   options.variant = BmaClassifier::Variant::Bma;
   const BmaClassifier classifier =
       BmaClassifier::train({trainingFrame(smallScene(11)), trainingFrame(smallScene(12))}, options);
-  const SyntheticScene scene = smallScene(21);
-  const cv::Mat ours = classifier.score(scene.left, scene.disparity, false);
-  BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
-  std::vector<int> pixels;
-  for (int p = 0; p < 160 * 100; p += 53)
-    pixels.push_back(p);
-  cv::Mat full;
-  classifier.features().compute(frame, classifier.columns(false), pixels, full);
   int deep = 0;
   for (const cv::ml::DTrees::Node& node : classifier.boost(false)->getNodes())
     deep += node.parent >= 0 && node.split >= 0;
   EXPECT_GT(deep, 0) << "no tree deeper than a stump";
-  for (std::size_t i = 0; i < pixels.size(); ++i)
-    EXPECT_EQ(
-        ours.ptr<float>()[pixels[i]],
-        classifier.boost(false)->predict(full.row(static_cast<int>(i)), cv::noArray(), cv::ml::DTrees::PREDICT_SUM));
+  expectOpenCvSums(classifier, false, smallScene(21), 53);
 }
 
 TEST(BmaClassifier, SeparatesBuildingsOnAHeldOutScene)
