@@ -44,6 +44,8 @@ int run(int argc, char** argv)
   auto start = std::chrono::steady_clock::now();
   const facade::BmaClassifier classifier = facade::BmaClassifier::load(facade::app::modelPath(vm));
   timing.emplace_back("load_model", facade::app::msSince(start));
+  if (classifier.options().features.color)  // a model with colour features reads the image in colour
+    image = facade::readColorImage(vm["image"].as<std::string>());
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
 

@@ -21,7 +21,8 @@ constexpr const char* kUsage =
     "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
     "on every frame of a dataset folder that has NAME_building.png, and writes both models to one file.\n"
     "usage: facade_train --dataset DIR --out model.yml [--variant bma+d|bma|point+haar] [--weak-count N]\n"
-    "                    [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N] [--threads N]";
+    "                    [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N] [--color]\n"
+    "                    [--threads N]";
 
 /// "features 12/40, 31 s left" on one self-overwriting line of stderr.
 class ProgressLine
@@ -59,8 +60,9 @@ int run(int argc, char** argv)
       ("working-width", po::value<int>()->default_value(defaults.working_width_px),
        "features are computed on frames resized to this width (px)")  //
       ("variant", po::value<std::string>()->default_value("bma+d"),
-       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
-      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")   //
+       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")                    //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")                     //
+      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
@@ -72,6 +74,7 @@ int run(int argc, char** argv)
   train_options.samples_per_frame = vm["samples-per-frame"].as<int>();
   train_options.working_width_px = vm["working-width"].as<int>();
   train_options.seed = vm["seed"].as<unsigned>();
+  train_options.features.color = vm.count("color") > 0;
   try {
     train_options.variant = facade::variantFromString(vm["variant"].as<std::string>());
     train_options.validate();
@@ -85,7 +88,7 @@ int run(int argc, char** argv)
   dataset.requireBuildingLabels();
   std::vector<facade::BmaTrainingFrame> frames;
   for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
-    facade::DatasetFrame frame = dataset.readFrame(i);
+    facade::DatasetFrame frame = dataset.readFrame(i, train_options.features.color);
     frames.push_back({frame.image, frame.disparity_px, frame.building, dataset.frames[i].image});
   }
   ProgressLine progress;

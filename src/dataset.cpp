@@ -110,14 +110,14 @@ Dataset Dataset::load(const std::string& folder)
   return dataset;
 }
 
-DatasetFrame Dataset::readFrame(std::size_t index) const
+DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
 {
   if (index >= frames.size())
     throw InputError("Dataset::readFrame: frame " + std::to_string(index) + " of " + std::to_string(frames.size()));
   const DatasetFrameFiles& files = frames[index];
   DatasetFrame frame;
   frame.name = files.name;
-  frame.image = readGrayImage(files.image);
+  frame.image = color ? readColorImage(files.image) : readGrayImage(files.image);
   const std::string against = "image " + files.image;
   if (!files.disparity.empty()) {
     frame.disparity_px = readDisparity(files.disparity, encoding);
@@ -125,7 +125,7 @@ DatasetFrame Dataset::readFrame(std::size_t index) const
   } else {
     const cv::Mat right = readGrayImage(files.right);
     requireSize(right, frame.image.size(), files.right, against);
-    frame.disparity_px = StereoMatcher().compute(frame.image, right);
+    frame.disparity_px = StereoMatcher().compute(color ? readGrayImage(files.image) : frame.image, right);
   }
   if (!files.building.empty()) {
     frame.building = readMask(files.building);

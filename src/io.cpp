@@ -386,6 +386,18 @@ cv::Mat readGrayImage(const std::string& path)
   return image;
 }
 
+cv::Mat readColorImage(const std::string& path)
+{
+  cv::Mat image = readImage(path, kGrayKind);
+  if (image.channels() == 1)
+    cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+  else if (image.channels() == 4)
+    cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+  if (image.depth() == CV_16U)
+    image.convertTo(image, CV_8U, 1.0 / 257.0);
+  return image;
+}
+
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding)
 {
   validateEncoding(encoding, path);

@@ -249,6 +249,18 @@ TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
   EXPECT_EQ(slurp(work_.path() / "d" / "probability.png"), slurp(work_.path() / "c" / "probability.png"));
   EXPECT_NE(slurp(work_.path() / "d" / "timing.json").find("\"classify\""), std::string::npos);
 
+  // A model with colour features reads the image in colour (here a gray image, replicated).
+  ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " +
+                           work_.file("colour.yml") + " --color --weak-count 3 --samples-per-frame 200",
+                       &output),
+            0)
+      << output;
+  ASSERT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+                           frame("disparity") + " --model " + work_.file("colour.yml") + " --out " + work_.file("cc"),
+                       &output),
+            0)
+      << output;
+
   // Without --model or --probability, facade_detect runs the shipped model.
   ASSERT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity"), work_.file("s"), &output), 0)
       << output;

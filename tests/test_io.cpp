@@ -286,6 +286,25 @@ TEST(Io, GrayFromColourWithAlphaAnd16Bit)
   EXPECT_EQ(gray8.at<uint8_t>(0, 3), 255);
 }
 
+TEST(Io, ColourImagesReadAsBgr)
+{
+  TempDir dir;
+  cv::Mat bgra(1, 2, CV_8UC4);
+  bgra.at<cv::Vec4b>(0, 0) = {10, 100, 200, 0};
+  bgra.at<cv::Vec4b>(0, 1) = {200, 100, 10, 255};
+  ASSERT_TRUE(cv::imwrite(dir.file("bgra.png"), bgra));
+  const cv::Mat bgr = readColorImage(dir.file("bgra.png"));
+  ASSERT_EQ(bgr.type(), CV_8UC3);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 0), cv::Vec3b(10, 100, 200));
+  EXPECT_EQ(bgr.at<cv::Vec3b>(0, 1), cv::Vec3b(200, 100, 10));
+  const cv::Mat gray16 = (cv::Mat_<uint16_t>(1, 2) << 0, 65535);
+  ASSERT_TRUE(cv::imwrite(dir.file("gray16.png"), gray16));
+  const cv::Mat replicated = readColorImage(dir.file("gray16.png"));
+  ASSERT_EQ(replicated.type(), CV_8UC3);
+  EXPECT_EQ(replicated.at<cv::Vec3b>(0, 1), cv::Vec3b(255, 255, 255));
+  expectErrorNaming<IoError>([&] { readColorImage(dir.file("none.png")); }, dir.file("none.png"));
+}
+
 TEST(Io, MaskIsBinarised)
 {
   TempDir dir;

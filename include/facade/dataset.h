@@ -30,7 +30,7 @@ struct DatasetFrameFiles
 struct DatasetFrame
 {
   std::string name;
-  cv::Mat image;         ///< CV_8UC1 gray
+  cv::Mat image;         ///< CV_8UC1 gray, or CV_8UC3 BGR when read with `color`
   cv::Mat disparity_px;  ///< CV_32FC1, NaN invalid (from NAME_disparity.png, else StereoSGBM on the pair)
   cv::Mat building;      ///< CV_8UC1 0/255, empty when the frame has no NAME_building.png
   cv::Mat facades;       ///< CV_16UC1 ids, empty when the frame has no NAME_facades.png
@@ -59,8 +59,9 @@ public:
   /// NAME_image.png or disparity (neither NAME_disparity.png nor NAME_right.png).
   static Dataset load(const std::string& folder);
 
-  /// \brief Reads frame \p index; facade::InputError naming the file whose size differs from the image's.
-  DatasetFrame readFrame(std::size_t index) const;
+  /// \brief Reads frame \p index (the image in colour when \p color, for colour features); facade::InputError naming
+  /// the file whose size differs from the image's.
+  DatasetFrame readFrame(std::size_t index, bool color = false) const;
 
   /// \brief Throws facade::InputError naming the first frame without NAME_building.png (training and scoring the
   /// classifier need them).

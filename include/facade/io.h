@@ -32,6 +32,10 @@ struct DisparityEncoding
 /// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC1 gray (16-bit is scaled by 1/257).
 cv::Mat readGrayImage(const std::string& path);
 
+/// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC3 BGR (gray is replicated, alpha
+/// dropped, 16-bit scaled by 1/257): the input of colour features.
+cv::Mat readColorImage(const std::string& path);
+
 /// \brief Reads a 1-channel 8- or 16-bit PNG/PGM disparity map; returns CV_32F pixels with NaN where invalid.
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding = {});
 

@@ -1,14 +1,18 @@
 // Building masks and facade segmentations of FacadeSegmenter on seeded synthetic scenes with a noisy P(building),
 // per preset and per setting that `default` changes (docs/facade_labeling.md).
-// Usage: detection_accuracy [first seed, default 101] [scenes, default 30] [noisy|sgbm, default noisy]
+// Usage: detection_accuracy [first seed, default 101] [scenes, default 30] [noisy|sgbm, default noisy] [model.yml]
+// With a model file, P(building) is that BMA+D classifier's instead (the whole chain, as facade_detect runs it).
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "facade/bma_classifier.h"
 
 #include "detection_scoring.h"
 
@@ -35,6 +39,10 @@ int main(int argc, char** argv)
   const unsigned first = argc > 1 ? static_cast<unsigned>(std::atoi(argv[1])) : 101;
   const int scenes = argc > 2 ? std::atoi(argv[2]) : 30;
   const bool sgbm = argc > 3 && std::string(argv[3]) == "sgbm";
+  const std::string model_path = argc > 4 ? argv[4] : "";
+  std::optional<facade::BmaClassifier> classifier;
+  if (!model_path.empty())
+    classifier = facade::BmaClassifier::load(model_path);
   const auto variant = [](const std::string& name, const std::function<void(Options&)>& change) {
     Options o = Options::defaults(16.0);
     change(o);
@@ -76,7 +84,8 @@ int main(int argc, char** argv)
     frame.scene = facade::SyntheticSceneGenerator(so).generate();
     facade::ProbabilityNoise noise;
     noise.seed = seed;
-    frame.probability = facade::noisyBuildingProbability(frame.scene.building, noise);
+    frame.probability = classifier ? classifier->predict(frame.scene.left, frame.scene.disparity)
+                                   : facade::noisyBuildingProbability(frame.scene.building, noise);
     frames.push_back(std::move(frame));
   }
 
@@ -85,10 +94,12 @@ int main(int argc, char** argv)
     thresholded.add(
         facade::test::scoreMask(facade::test::thresholdProbability(frame.probability), frame.scene.building));
   std::printf(
-      "Seeds %u-%u (%d %s scenes, 500×312), P(building) from noisyBuildingProbability (seed = scene seed).\n"
+      "Seeds %u-%u (%d %s scenes, 500×312), P(building) from %s.\n"
       "Thresholded P > 0.5: building F = %.3f. Facades scored: their pixels with valid disparity cover >= 2 %% "
       "of the frame.\n\n",
-      first, first + scenes - 1, scenes, sgbm ? "SGBM" : "noisy", thresholded.fScore());
+      first, first + scenes - 1, scenes, sgbm ? "SGBM" : "noisy",
+      classifier ? ("the BMA+D classifier " + model_path).c_str() : "noisyBuildingProbability (seed = scene seed)",
+      thresholded.fScore());
   std::printf(
       "| setting | mask F | detected (>= 5 %% covered) | detected, largest segment within 3° | largest segment "
       "median angle | labels per facade | all facades >= 2 %% of the frame: detected within 3° | clutter in front "
