@@ -374,28 +374,33 @@ void writeJson(const std::string& path, const Json& document)
 
 }  // namespace
 
-cv::Mat readGrayImage(const std::string& path)
+namespace {
+
+/// An 8-bit image of \p channels (1 or 3) from any 8- or 16-bit image with 1, 3 or 4 channels.
+cv::Mat readEightBit(const std::string& path, int channels)
 {
   cv::Mat image = readImage(path, kGrayKind);
-  if (image.channels() == 3)
-    cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
-  else if (image.channels() == 4)
-    cv::cvtColor(image, image, cv::COLOR_BGRA2GRAY);
+  // cvtColor codes by [channels in file][channels wanted / 2]: 1 → {none, gray to BGR}, 3 → {BGR to gray, none}, ...
+  static const int kCodes[5][2] = {{-1, -1}, {-1, cv::COLOR_GRAY2BGR}, {-1, -1}, {cv::COLOR_BGR2GRAY, -1},
+                                   {cv::COLOR_BGRA2GRAY, cv::COLOR_BGRA2BGR}};
+  const int code = kCodes[image.channels()][channels / 2];
+  if (code >= 0)
+    cv::cvtColor(image, image, code);
   if (image.depth() == CV_16U)
     image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
 }
 
+}  // namespace
+
+cv::Mat readGrayImage(const std::string& path)
+{
+  return readEightBit(path, 1);
+}
+
 cv::Mat readColorImage(const std::string& path)
 {
-  cv::Mat image = readImage(path, kGrayKind);
-  if (image.channels() == 1)
-    cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
-  else if (image.channels() == 4)
-    cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
-  if (image.depth() == CV_16U)
-    image.convertTo(image, CV_8U, 1.0 / 257.0);
-  return image;
+  return readEightBit(path, 3);
 }
 
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding)
