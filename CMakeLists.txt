@@ -50,6 +50,7 @@ add_library(facade
   src/bma_features.cpp
   src/bma_classifier.cpp
   src/dataset.cpp
+  src/evaluation.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp

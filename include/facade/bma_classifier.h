@@ -32,9 +32,10 @@ struct BmaTrainingStats
 {
   int frames = 0;
   long long suitable_disparity_px = 0;  ///< consistent in both hierarchies, valid disparity (Fig. 4), all frames
-  long long suitable_image_px = 0;      ///< consistent in both hierarchies, invalid disparity
+  long long suitable_image_px = 0;      ///< consistent in both hierarchies, invalid disparity (the one-model
+                                        ///< variants: every pixel they may train on)
   int samples_disparity = 0;            ///< drawn from them to train the image + disparity model
-  int samples_image = 0;                ///< drawn to train the image-only model
+  int samples_image = 0;                ///< drawn to train the image-only model (or the one-model variants' model)
   double features_ms = 0.0;
   double training_ms = 0.0;
 };

@@ -1,7 +1,7 @@
 /// \file bench_classifier.cpp
 /// \brief BMA+D classification (§2-3) of one synthetic frame, single-threaded (cv::setNumThreads(1)): the two
-/// hierarchies (coarsening), the features the shipped model's trees use, the tree walk, and end to end, at 500×312
-/// and at 2× and 4× the pixel count (frames wider than the model's working width are resized to it first). The
+/// hierarchies (coarsening, at each frame's own size), the features the shipped model's trees use, the tree walk, and
+/// end to end, at 500×312 and at 2× and 4× the pixel count (predict() resizes frames to the working width first). The
 /// end-to-end benchmark reports the process's peak resident memory. Results: docs/benchmarks.md.
 
 #include <array>
@@ -69,15 +69,17 @@ bool ready(benchmark::State& state)
   return true;
 }
 
+/// Both hierarchies of the frame at its own size (no resize to the working width): the coarsening's growth in pixels.
 void BM_Coarsening(benchmark::State& state)
 {
   if (!ready(state))
     return;
-  const facade::SyntheticScene& s = scene(0);
+  const facade::SyntheticScene& s = scene(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
     facade::BmaFrame frame = model()->features().prepare(s.left, s.disparity);
     benchmark::DoNotOptimize(frame.width());
   }
+  state.SetLabel(kSizes[static_cast<std::size_t>(state.range(0))].name);
 }
 
 void BM_UsedFeatures(benchmark::State& state)
@@ -124,7 +126,7 @@ void BM_Classify(benchmark::State& state)
   state.SetLabel(kSizes[static_cast<std::size_t>(state.range(0))].name);
 }
 
-BENCHMARK(BM_Coarsening)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Coarsening)->DenseRange(0, static_cast<int>(kSizes.size()) - 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_UsedFeatures)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Classify)->DenseRange(0, static_cast<int>(kSizes.size()) - 1)->Unit(benchmark::kMillisecond);
 

@@ -1,0 +1,215 @@
+#include "facade/evaluation.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "facade/errors.h"
+
+namespace facade {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A disparity plane whose (u, v, -D) normal (depth_scale 1) is tilted by \p deg about the v axis from (0, 0, 1).
+Plane tiltedPlane(double deg)
+{
+  return Plane(std::tan(deg * kPi / 180.0), 0.0, 10.0);
+}
+
+TEST(Evaluation, ConfusionMatrixOfPerfectAllWrongAndCountedPredictions)
+{
+  cv::Mat truth(10, 10, CV_8UC1, cv::Scalar(0));
+  truth.colRange(0, 4).setTo(255);  // 40 building pixels, 60 background
+  ConfusionMatrix perfect;
+  perfect.add(truth, truth);
+  EXPECT_EQ(perfect.tp, 40);
+  EXPECT_EQ(perfect.tn, 60);
+  EXPECT_DOUBLE_EQ(perfect.fScore(), 1.0);
+  EXPECT_DOUBLE_EQ(perfect.accuracy(), 1.0);
+  EXPECT_DOUBLE_EQ(perfect.buildingRatePercent(), 100.0);
+  EXPECT_DOUBLE_EQ(perfect.backgroundRatePercent(), 100.0);
+
+  ConfusionMatrix wrong;
+  wrong.add(truth == 0, truth);
+  EXPECT_EQ(wrong.fn, 40);
+  EXPECT_EQ(wrong.fp, 60);
+  EXPECT_DOUBLE_EQ(wrong.fScore(), 0.0);
+  EXPECT_DOUBLE_EQ(wrong.accuracy(), 0.0);
+
+  // Building called over columns 2-5: tp 20, fn 20, fp 20, tn 40.
+  cv::Mat predicted(10, 10, CV_8UC1, cv::Scalar(0));
+  predicted.colRange(2, 6).setTo(1);
+  ConfusionMatrix m;
+  m.add(predicted, truth);
+  EXPECT_EQ(m.tp, 20);
+  EXPECT_EQ(m.fn, 20);
+  EXPECT_EQ(m.fp, 20);
+  EXPECT_EQ(m.tn, 40);
+  EXPECT_DOUBLE_EQ(m.fScore(), 0.5);
+  EXPECT_DOUBLE_EQ(m.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(m.buildingRatePercent(), 50.0);
+  EXPECT_NEAR(m.backgroundRatePercent(), 200.0 / 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(m.accuracy(), 0.6);
+  // Only the rows 0-4: half of everything.
+  cv::Mat where(10, 10, CV_8UC1, cv::Scalar(0));
+  where.rowRange(0, 5).setTo(255);
+  ConfusionMatrix half;
+  half.add(predicted, truth, where);
+  EXPECT_EQ(half.total(), 50);
+  half += half;
+  EXPECT_EQ(half.tp, m.tp);
+  EXPECT_TRUE(std::isnan(ConfusionMatrix{}.fScore()));
+  EXPECT_THROW(m.add(predicted, cv::Mat(5, 5, CV_8UC1)), InputError);
+}
+
+TEST(Evaluation, RocOfPerfectRandomAndInvertedScores)
+{
+  cv::Mat truth(20, 20, CV_8UC1, cv::Scalar(0));
+  truth.rowRange(0, 10).setTo(255);
+  cv::Mat p;
+  truth.convertTo(p, CV_32F, 1.0 / 255.0);
+  RocCurve perfect;
+  perfect.add(p, truth);
+  EXPECT_DOUBLE_EQ(perfect.auc(), 1.0);
+  RocCurve inverted;
+  inverted.add(1.0f - p, truth);
+  EXPECT_DOUBLE_EQ(inverted.auc(), 0.0);
+  RocCurve flat;
+  flat.add(cv::Mat(20, 20, CV_32FC1, cv::Scalar(0.5f)), truth);
+  EXPECT_DOUBLE_EQ(flat.auc(), 0.5);  // one tied bin
+  const auto points = perfect.points();
+  EXPECT_EQ(points.front().true_positive_rate, 0.0);
+  EXPECT_EQ(points.back().false_positive_rate, 1.0);
+  EXPECT_EQ(points.back().true_positive_rate, 1.0);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    EXPECT_GE(points[i].false_positive_rate, points[i - 1].false_positive_rate);
+    EXPECT_GE(points[i].true_positive_rate, points[i - 1].true_positive_rate);
+  }
+  cv::Mat bad = p.clone();
+  bad.at<float>(3, 3) = 1.5f;
+  EXPECT_THROW(flat.add(bad, truth), InputError);
+}
+
+TEST(Evaluation, AFacadeSplitInTwoLabelsHasDifferentLargestAndBestSegments)
+{
+  // Truth facade 1: columns 0-9 of a 10×10 frame (100 px), plane tilted 0°. Labels: columns 0-6 → label 1, tilted
+  // 25° (70 px); columns 7-9 → label 2, the exact plane (30 px).
+  cv::Mat truth(10, 20, CV_16UC1, cv::Scalar(0));
+  truth.colRange(0, 10).setTo(1);
+  // Truth facade 2: columns 10-19, with 3 labelled pixels only (3 % < 5 %): not detected.
+  truth.colRange(10, 20).setTo(2);
+  cv::Mat labels(10, 20, CV_16UC1, cv::Scalar(0));
+  labels.colRange(0, 7).setTo(1);
+  labels.colRange(7, 10).setTo(2);
+  labels(cv::Rect(12, 0, 1, 3)).setTo(3);
+  const std::vector<Plane> planes = {tiltedPlane(25.0), tiltedPlane(0.0), tiltedPlane(45.0)};
+  const std::map<int, Plane> truth_planes = {{1, tiltedPlane(0.0)}, {2, tiltedPlane(0.0)}};
+  const FacadeEvaluation e = evaluateFacades(labels, planes, truth, truth_planes);
+  ASSERT_EQ(e.facades.size(), 2u);
+  const FacadeComparison& f = e.facades[0];
+  EXPECT_EQ(f.id, 1);
+  EXPECT_EQ(f.pixels, 100);
+  EXPECT_DOUBLE_EQ(f.covered, 1.0);
+  EXPECT_TRUE(f.detected);
+  EXPECT_EQ(f.segments, 2);
+  EXPECT_EQ(f.largest.label, 1);
+  EXPECT_DOUBLE_EQ(f.largest.share, 0.7);
+  EXPECT_NEAR(f.largest.angle_uvd_deg, 25.0, 1e-9);
+  EXPECT_EQ(f.best.label, 2);
+  EXPECT_DOUBLE_EQ(f.best.share, 0.3);
+  EXPECT_NEAR(f.best.angle_uvd_deg, 0.0, 1e-6);
+  EXPECT_FALSE(f.largest.angle_metric_deg.has_value());
+
+  const FacadeComparison& g = e.facades[1];
+  EXPECT_DOUBLE_EQ(g.covered, 0.03);
+  EXPECT_FALSE(g.detected);
+  EXPECT_DOUBLE_EQ(e.detectionRate(), 0.5);
+
+  // Fig. 8: 70 px at 25°, 30 px at 0°, 3 px at 45°.
+  EXPECT_EQ(e.angle_pixels, 103);
+  EXPECT_EQ(e.angle_histogram[2], 70);
+  EXPECT_EQ(e.angle_histogram[0], 30);
+  EXPECT_EQ(e.angle_histogram[4], 3);
+  EXPECT_NEAR(e.meanAngleDeg(), (70.0 * 25.0 + 3.0 * 45.0) / 103.0, 1e-6);
+  // Table 4: largest (label 1 on facade 1, label 3 on facade 2) and best.
+  const auto largest = e.table4(false);
+  EXPECT_EQ(largest.facades, 2);
+  EXPECT_NEAR(largest.mean_angle_deg, (70.0 * 25.0 + 3.0 * 45.0) / 73.0, 1e-6);
+  EXPECT_NEAR(largest.mean_share_percent, (70.0 + 3.0) / 2.0, 1e-9);
+  const auto best = e.table4(true);
+  EXPECT_NEAR(best.mean_angle_deg, 3.0 * 45.0 / 33.0, 1e-6);
+  EXPECT_NEAR(best.mean_share_percent, (30.0 + 3.0) / 2.0, 1e-9);
+
+  // Accumulating two frames adds the facades and the pixels.
+  FacadeEvaluation both = e;
+  both += e;
+  EXPECT_EQ(both.facades.size(), 4u);
+  EXPECT_EQ(both.angle_pixels, 206);
+  EXPECT_NEAR(both.meanAngleDeg(), e.meanAngleDeg(), 1e-12);
+}
+
+TEST(Evaluation, MetricAnglesWithACalibration)
+{
+  const StereoCalibration calib{412.6, 0.14, 255.9, 155.8};
+  const MetricPlane facing{Eigen::Vector3d(0, 0, 1), 10.0};
+  const MetricPlane yawed{Eigen::Vector3d(std::sin(30.0 * kPi / 180), 0, std::cos(30.0 * kPi / 180)), 10.0};
+  cv::Mat truth(4, 4, CV_16UC1, cv::Scalar(1));
+  cv::Mat labels(4, 4, CV_16UC1, cv::Scalar(1));
+  const FacadeEvaluation e =
+      evaluateFacades(labels, {Plane::fromMetric(yawed, calib)}, truth, {{1, Plane::fromMetric(facing, calib)}}, calib);
+  ASSERT_EQ(e.facades.size(), 1u);
+  ASSERT_TRUE(e.facades[0].largest.angle_metric_deg.has_value());
+  EXPECT_NEAR(*e.facades[0].largest.angle_metric_deg, 30.0, 1e-6);
+  EXPECT_TRUE(e.metric);
+  EXPECT_NEAR(e.meanAngleDeg(), 30.0, 1e-6);
+  FacadeEvaluation uvd =
+      evaluateFacades(labels, {Plane::fromMetric(yawed, calib)}, truth, {{1, Plane::fromMetric(facing, calib)}});
+  FacadeEvaluation mixed = e;
+  EXPECT_THROW(mixed += uvd, InputError);
+}
+
+TEST(Evaluation, TruthPlanesAreFittedByRansacDespiteOutliers)
+{
+  // D = 20 + 0.05 u - 0.02 v on facade 1, with 20 % of its pixels off the plane by 3-8 px, and invalid pixels.
+  cv::Mat disparity(60, 80, CV_32FC1);
+  cv::Mat ids(60, 80, CV_16UC1, cv::Scalar(1));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> offset(3.0f, 8.0f), coin(0.0f, 1.0f);
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u) {
+      float d = 20.0f + 0.05f * u - 0.02f * v;
+      if (coin(rng) < 0.2f)
+        d += offset(rng);
+      if (coin(rng) < 0.1f)
+        d = std::numeric_limits<float>::quiet_NaN();
+      disparity.at<float>(v, u) = d;
+    }
+  ids.colRange(70, 80).setTo(0);
+  ids(cv::Rect(0, 0, 2, 1)).setTo(7);  // two pixels: no plane
+  const std::map<int, Plane> planes = fitTruthPlanes(disparity, ids);
+  ASSERT_EQ(planes.count(1), 1u);
+  EXPECT_EQ(planes.count(7), 0u);
+  EXPECT_NEAR(planes.at(1).a(), 0.05, 1e-4);
+  EXPECT_NEAR(planes.at(1).b(), -0.02, 1e-4);
+  EXPECT_NEAR(planes.at(1).c(), 20.0, 1e-3);
+  EXPECT_EQ(fitTruthPlanes(disparity, ids).at(1).coefficients(), planes.at(1).coefficients());  // seeded
+}
+
+TEST(Evaluation, RejectsMismatchedInput)
+{
+  const cv::Mat ids(4, 4, CV_16UC1, cv::Scalar(1));
+  const cv::Mat labels(4, 4, CV_16UC1, cv::Scalar(2));
+  EXPECT_THROW(evaluateFacades(labels, {Plane()}, ids, {{1, Plane(0, 0, 5)}}), InputError);  // label 2, one plane
+  EXPECT_THROW(evaluateFacades(labels, {Plane(), Plane()}, ids, {}), InputError);            // facade 1 without plane
+  EXPECT_THROW(evaluateFacades(cv::Mat(4, 5, CV_16UC1), {}, ids, {}), InputError);
+  EXPECT_THROW(evaluateFacades(cv::Mat(4, 4, CV_8UC1), {}, ids, {}), InputError);
+  EXPECT_THROW(fitTruthPlanes(cv::Mat(4, 4, CV_8UC1), ids), InputError);
+}
+
+}  // namespace
+}  // namespace facade
