@@ -133,8 +133,8 @@ struct ProbabilityNoise
   unsigned seed = 1;
 };
 
-/// \brief A stand-in for a classifier's P(building) with known errors, for tests and the sample frame until a
-/// trained classifier exists: p = clamp(0.5 ± contrast + smooth + pixel noise, 0, 1) from the true mask (CV_8UC1,
+/// \brief A stand-in for a classifier's P(building) with known errors, so that the MRF's tests and benchmarks do not
+/// depend on the classifier: p = clamp(0.5 ± contrast + smooth + pixel noise, 0, 1) from the true mask (CV_8UC1,
 /// non-zero = building). Returns CV_32FC1. Deterministic for a seed; the correlation length scales with the width.
 cv::Mat noisyBuildingProbability(const cv::Mat& building, const ProbabilityNoise& noise = {});
 
