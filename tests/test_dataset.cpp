@@ -1,0 +1,116 @@
+#include "facade/dataset.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "facade/errors.h"
+#include "facade/io.h"
+#include "test_support.h"
+
+namespace facade {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A two-frame dataset folder written by hand: "a" with a disparity file, "b" with a right image only.
+class DatasetFolder : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    writeJson(R"({"format": "facade-dataset/1", "disparity_scale": 16, "invalid_value": 0,
+                  "calibration": {"f": 400, "B": 0.12, "cx": 20, "cy": 15}, "frames": ["a", "b"]})");
+    cv::Mat image(120, 160, CV_8UC1);
+    cv::randu(image, 0, 255);
+    writePng(file("a_image.png"), image);
+    writePng(file("b_image.png"), image);
+    writePng(file("b_right.png"), image);
+    writeDisparity(file("a_disparity.png"), cv::Mat(120, 160, CV_32FC1, cv::Scalar(7.5f)));
+    writePng(file("a_building.png"), cv::Mat(120, 160, CV_8UC1, cv::Scalar(255)));
+    writePng(file("a_facades.png"), cv::Mat(120, 160, CV_16UC1, cv::Scalar(1)));
+  }
+  std::string file(const std::string& name) const { return dir_.file(name); }
+  void writeJson(const std::string& text) const { std::ofstream(file("dataset.json")) << text; }
+  /// Dataset::load's error, or "" when it loads.
+  std::string loadError() const
+  {
+    try {
+      Dataset::load(dir_.path().string());
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  }
+
+  test::TempDir dir_;
+};
+
+TEST_F(DatasetFolder, LoadsAndReadsFrames)
+{
+  const Dataset d = Dataset::load(dir_.path().string());
+  ASSERT_EQ(d.frames.size(), 2u);
+  EXPECT_EQ(d.encoding.disparity_scale, 16.0);
+  ASSERT_TRUE(d.calibration.has_value());
+  EXPECT_EQ(d.calibration->focal_px, 400.0);
+  EXPECT_TRUE(d.frames[1].disparity.empty());
+  EXPECT_FALSE(d.frames[1].right.empty());
+  const DatasetFrame a = d.readFrame(0);
+  EXPECT_EQ(a.image.type(), CV_8UC1);
+  EXPECT_FLOAT_EQ(a.disparity_px.at<float>(3, 3), 7.5f);
+  EXPECT_EQ(cv::countNonZero(a.building), 120 * 160);
+  EXPECT_EQ(a.facades.type(), CV_16UC1);
+  const DatasetFrame b = d.readFrame(1, /*color=*/true);  // disparity by SGBM from the pair
+  EXPECT_EQ(b.image.type(), CV_8UC3);
+  EXPECT_EQ(b.disparity_px.size(), cv::Size(160, 120));
+  EXPECT_TRUE(b.building.empty());
+  EXPECT_THROW(d.requireBuildingLabels(), InputError);
+  EXPECT_THROW(d.readFrame(2), InputError);
+}
+
+TEST_F(DatasetFolder, EveryWayTheFolderCanBeWrongNamesTheFile)
+{
+  // A mis-sized map: named when the frame is read.
+  writePng(file("a_building.png"), cv::Mat(119, 160, CV_8UC1, cv::Scalar(255)));
+  try {
+    Dataset::load(dir_.path().string()).readFrame(0);
+    ADD_FAILURE() << "a mis-sized mask was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a_building.png"), std::string::npos) << e.what();
+  }
+  // A missing required file.
+  fs::remove(file("a_image.png"));
+  EXPECT_NE(loadError().find("a_image.png"), std::string::npos) << loadError();
+  writePng(file("a_image.png"), cv::Mat(120, 160, CV_8UC1, cv::Scalar(1)));
+  fs::remove(file("b_right.png"));
+  EXPECT_NE(loadError().find("b_disparity.png"), std::string::npos) << loadError();
+  writePng(file("b_right.png"), cv::Mat(120, 160, CV_8UC1, cv::Scalar(1)));
+  EXPECT_EQ(loadError(), "");
+  // Malformed dataset.json, each named.
+  for (const std::string& bad :
+       {std::string("{not json"), std::string(R"({"format": "facade-dataset/2"})"),
+        std::string(R"({"format": "facade-dataset/1", "disparity_scale": -1, "invalid_value": 0, "calibration": null,
+                        "frames": ["a"]})"),
+        std::string(R"({"format": "facade-dataset/1", "disparity_scale": 16, "invalid_value": 0, "frames": ["a"]})"),
+        std::string(R"({"format": "facade-dataset/1", "disparity_scale": 16, "invalid_value": 0, "calibration": null,
+                        "frames": []})"),
+        std::string(R"({"format": "facade-dataset/1", "disparity_scale": 16, "invalid_value": 0, "calibration": null,
+                        "frames": ["a", "a"]})"),
+        std::string(R"({"format": "facade-dataset/1", "disparity_scale": 16, "invalid_value": 0,
+                        "calibration": {"f": 400}, "frames": ["a"]})")}) {
+    writeJson(bad);
+    EXPECT_NE(loadError().find("dataset.json"), std::string::npos) << bad << " → " << loadError();
+  }
+  // An empty folder, and no folder at all.
+  const test::TempDir empty;
+  EXPECT_THROW(Dataset::load(empty.path().string()), IoError);
+  EXPECT_THROW(Dataset::load(empty.file("none")), IoError);
+}
+
+}  // namespace
+}  // namespace facade
