@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app_common.h"
+#include "facade/dataset.h"
 #include "facade/synthetic_scene.h"
 
 namespace po = boost::program_options;
@@ -94,11 +95,12 @@ int main(int argc, char** argv)
         ("seed", po::value<unsigned>()->default_value(defaults.seed),
          "seed of the first frame; frame i uses seed + i and is named synth_<seed>")  //
         ("mode", po::value<std::string>()->default_value("noisy"),
-         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")          //
-        ("width", po::value<int>()->default_value(defaults.width), "frame width, px (f, cx scale with width/500)")  //
+         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")            //
+        ("width", po::value<int>()->default_value(defaults.width), "frame width, px (f, cx scale with width/500)")    //
         ("height", po::value<int>()->default_value(defaults.height), "frame height, px (cy scales with height/312)")  //
-        ("probability", "also write NAME_probability.png: a noisy P(building) from the true mask (a stand-in for "
-                        "the classifier, see noisyBuildingProbability), seeded by the frame's seed");
+        ("probability",
+         "also write NAME_probability.png: a noisy P(building) from the true mask (a stand-in for "
+         "the classifier, see noisyBuildingProbability), seeded by the frame's seed");
 
     po::variables_map vm;
     if (!facade::app::parse(argc, argv, options,
@@ -126,7 +128,7 @@ int main(int argc, char** argv)
     facade::app::makeOutputDir(out);
 
     const facade::DisparityEncoding encoding{kDatasetDisparityScale, kDatasetInvalidValue};
-    Json frames = Json::array();
+    std::vector<std::string> frames;
     facade::StereoCalibration calibration;
     for (int i = 0; i < count; ++i) {
       const unsigned seed = first_seed + static_cast<unsigned>(i);
@@ -144,7 +146,8 @@ int main(int argc, char** argv)
       if (vm.count("probability")) {
         facade::ProbabilityNoise noise;
         noise.seed = seed;
-        facade::writeProbabilityMap(prefix + "_probability.png", facade::noisyBuildingProbability(scene.building, noise));
+        facade::writeProbabilityMap(prefix + "_probability.png",
+                                    facade::noisyBuildingProbability(scene.building, noise));
       }
       frames.push_back(name);
       std::fprintf(stderr, "facade_synth: frame %d/%d %s: %zu facades, %.1f %% invalid disparity\n", i + 1, count,
@@ -152,12 +155,7 @@ int main(int argc, char** argv)
     }
 
     // Written last: a folder whose run failed half-way has no dataset.json and is not mistaken for a dataset.
-    const Json dataset{{"format", "facade-dataset/1"},
-                       {"disparity_scale", kDatasetDisparityScale},
-                       {"invalid_value", encoding.invalid_value},
-                       {"calibration", calibrationJson(calibration)},
-                       {"frames", frames}};
-    facade::writeTextFile(out + "/dataset.json", dataset.dump(2) + "\n");
+    facade::writeDatasetJson(out, encoding, calibration, frames);
     std::cout << "facade_synth: wrote " << count << " frames to " << out << "\n";
     return facade::app::kOk;
   });

@@ -1,5 +1,6 @@
 #include "facade/dataset.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -144,6 +145,72 @@ void Dataset::requireBuildingLabels() const
     if (files.building.empty())
       throw InputError((fs::path(folder) / (files.name + "_building.png")).string() +
                        ": missing (building labels are needed to train or score the classifier)");
+}
+
+void writeDatasetJson(const std::string& folder, const DisparityEncoding& encoding,
+                      const std::optional<StereoCalibration>& calibration, const std::vector<std::string>& frames)
+{
+  nlohmann::ordered_json root{{"format", kDatasetFormat},
+                              {"disparity_scale", encoding.disparity_scale},
+                              {"invalid_value", encoding.invalid_value},
+                              {"calibration", nullptr},
+                              {"frames", frames}};
+  if (calibration)
+    root["calibration"] = {{"f", calibration->focal_px},
+                           {"B", calibration->baseline_m},
+                           {"cx", calibration->cx_px},
+                           {"cy", calibration->cy_px}};
+  writeTextFile((fs::path(folder) / "dataset.json").string(), root.dump(2) + "\n");
+}
+
+StereoCalibration kittiCalibration()
+{
+  return StereoCalibration{721.5377, 0.5327, 609.5593, 172.854};
+}
+
+std::vector<std::string> convertKitti(const std::string& kitti_folder, const std::string& out_folder,
+                                      const StereoCalibration& calibration)
+{
+  calibration.validate("convertKitti: calibration");
+  if (!fs::is_directory(kitti_folder))
+    throw IoError(kitti_folder + ": not a folder");
+  const std::string suffix = "_left_gray.png";
+  std::vector<std::string> names;
+  for (const fs::directory_entry& entry : fs::directory_iterator(kitti_folder)) {
+    const std::string file = entry.path().filename().string();
+    if (file.size() > suffix.size() && file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0)
+      names.push_back(file.substr(0, file.size() - suffix.size()));
+  }
+  if (names.empty())
+    throw InputError(kitti_folder + ": no KITTI frames (NAME" + suffix + ")");
+  std::sort(names.begin(), names.end());
+  std::error_code ec;
+  fs::create_directories(out_folder, ec);
+  if (ec)
+    throw IoError(out_folder + ": cannot create the folder: " + ec.message());
+  // Every frame complete before anything is written.
+  for (const std::string& name : names)
+    for (const char* needed : {"_right_gray.png", "_building_mask.png"}) {
+      const std::string file = (fs::path(kitti_folder) / name).string() + needed;
+      if (!fs::is_regular_file(file))
+        throw InputError(file + ": missing (frame " + name + ")");
+    }
+  const DisparityEncoding encoding{16.0, 0};
+  for (const std::string& name : names) {
+    const std::string in = (fs::path(kitti_folder) / name).string();
+    const std::string out = (fs::path(out_folder) / name).string();
+    const cv::Mat left = readGrayImage(in + suffix);
+    const cv::Mat right = readGrayImage(in + "_right_gray.png");
+    requireSize(right, left.size(), in + "_right_gray.png", "left image " + in + suffix);
+    const cv::Mat building = readMask(in + "_building_mask.png");
+    requireSize(building, left.size(), in + "_building_mask.png", "left image " + in + suffix);
+    writePng(out + "_image.png", left);
+    writePng(out + "_right.png", right);
+    writeDisparity(out + "_disparity.png", StereoMatcher().compute(left, right), encoding);
+    writePng(out + "_building.png", building);
+  }
+  writeDatasetJson(out_folder, encoding, calibration, names);
+  return names;
 }
 
 }  // namespace facade

@@ -120,6 +120,15 @@ TEST_F(Apps, HelpAndUsageErrors)
     EXPECT_NE(output.find("--calib"), std::string::npos) << output;
   }
   EXPECT_FALSE(fs::exists(work_.path() / "o" / "planes.json"));
+  for (const char* app : {"facade_train", "facade_classify", "facade_convert"}) {
+    EXPECT_EQ(runCommand(appPath(app) + " --help", &output), 0) << app;
+    EXPECT_NE(output.find(std::string("usage: ") + app), std::string::npos) << output;
+    EXPECT_EQ(runCommand(appPath(app), &output), 1) << app;  // required flags missing
+  }
+  EXPECT_EQ(
+      runCommand(appPath("facade_convert") + " --kitti " + work_.file("none") + " --out " + work_.file("k"), &output),
+      2);
+  EXPECT_NE(output.find("none"), std::string::npos) << output;
 }
 
 TEST_F(Apps, BadInputFilesExitTwoAndWriteNothing)

@@ -112,5 +112,40 @@ TEST_F(DatasetFolder, EveryWayTheFolderCanBeWrongNamesTheFile)
   EXPECT_THROW(Dataset::load(empty.file("none")), IoError);
 }
 
+TEST(Dataset, KittiFramesConvertToADatasetFolder)
+{
+  // Two fake KITTI frames in the shared data's layout; the real ones are converted in test_kitti.
+  const test::TempDir kitti, out;
+  cv::Mat left(120, 160, CV_8UC1), right;
+  cv::randu(left, 0, 255);
+  right = left.clone();
+  for (const char* name : {"000001_10", "000000_10"}) {
+    writePng(kitti.file(std::string(name) + "_left_gray.png"), left);
+    writePng(kitti.file(std::string(name) + "_right_gray.png"), right);
+    writePng(kitti.file(std::string(name) + "_building_mask.png"), cv::Mat(120, 160, CV_8UC1, cv::Scalar(255)));
+  }
+  const std::vector<std::string> names = convertKitti(kitti.path().string(), out.file("set"));
+  EXPECT_EQ(names, (std::vector<std::string>{"000000_10", "000001_10"}));
+  const Dataset d = Dataset::load(out.file("set"));
+  ASSERT_EQ(d.frames.size(), 2u);
+  EXPECT_EQ(d.calibration->focal_px, kittiCalibration().focal_px);
+  const DatasetFrame f = d.readFrame(1);
+  EXPECT_EQ(f.image.size(), cv::Size(160, 120));
+  EXPECT_EQ(cv::countNonZero(f.building), 160 * 120);
+  EXPECT_TRUE(f.facades.empty());
+
+  fs::remove(kitti.file("000001_10_building_mask.png"));
+  try {
+    convertKitti(kitti.path().string(), out.file("set2"));
+    ADD_FAILURE() << "a frame without its mask was converted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("000001_10_building_mask.png"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fs::path(out.file("set2")) / "000000_10_image.png"));  // checked before writing
+  EXPECT_FALSE(fs::exists(fs::path(out.file("set2")) / "dataset.json"));
+  const test::TempDir empty;
+  EXPECT_THROW(convertKitti(empty.path().string(), out.file("set3")), InputError);
+}
+
 }  // namespace
 }  // namespace facade

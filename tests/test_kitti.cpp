@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 
 #include "disparity_error.h"
+#include "facade/dataset.h"
 #include "facade/io.h"
 #include "facade/plane_candidates.h"
 #include "facade/stereo.h"
@@ -334,6 +335,32 @@ TEST(Kitti, CandidatesFitTheGroundTruth)
     EXPECT_LT(elevationDeg(facade->metric->normal), 15.0);  // 3.3 / – / 2.8°
     EXPECT_GT(static_cast<double>(facade_r.support_on_building) / facade->support.indices.size(),
               0.5);  // 90 / – / 100 % of its support on the building mask
+  }
+}
+
+TEST(Kitti, ConvertedToADatasetFolderTheFramesLoadBack)
+{
+  FACADE_REQUIRE_SHARED_DATA("kitti2015", dir);
+  EXPECT_EQ(kittiCalibration().focal_px, kKittiCalibration.focal_px);
+  const test::TempDir out;
+  const std::vector<std::string> names = convertKitti(dir.string(), out.file("kitti"));
+  ASSERT_EQ(names, (std::vector<std::string>{"000000_10", "000001_10", "000002_10"}));
+  const Dataset dataset = Dataset::load(out.file("kitti"));
+  ASSERT_EQ(dataset.frames.size(), 3u);
+  ASSERT_TRUE(dataset.calibration.has_value());
+  EXPECT_EQ(dataset.calibration->baseline_m, kKittiCalibration.baseline_m);
+  dataset.requireBuildingLabels();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const DatasetFrame frame = dataset.readFrame(i);
+    EXPECT_EQ(frame.image.size(), kKittiSize);
+    EXPECT_TRUE(frame.facades.empty());  // KITTI has no facade ids
+    const cv::Mat mask = readMask((dir / (std::string(kFrames[i]) + "_building_mask.png")).string());
+    EXPECT_EQ(cv::countNonZero(frame.building != mask), 0);
+    // The disparity is the matcher's, written at 1/16 px.
+    const cv::Mat left = readGrayImage((dir / (std::string(kFrames[i]) + "_left_gray.png")).string());
+    const cv::Mat right = readGrayImage((dir / (std::string(kFrames[i]) + "_right_gray.png")).string());
+    const cv::Mat sgbm = StereoMatcher().compute(left, right);
+    EXPECT_EQ(cv::countNonZero((frame.disparity_px == frame.disparity_px) != (sgbm == sgbm)), 0);
   }
 }
 

@@ -68,4 +68,21 @@ public:
   void requireBuildingLabels() const;
 };
 
+/// \brief Writes \p folder/dataset.json for \p frames (temporary name, then rename). Write it after the frames' files,
+/// so that a folder whose writing failed half-way is not taken for a dataset.
+void writeDatasetJson(const std::string& folder, const DisparityEncoding& encoding,
+                      const std::optional<StereoCalibration>& calibration, const std::vector<std::string>& frames);
+
+/// \brief KITTI 2015's camera 2 as ../shared/data/README.md gives it: f = 721.5377 px, B = 0.5327 m,
+/// cx = 609.5593, cy = 172.854.
+StereoCalibration kittiCalibration();
+
+/// \brief Turns a folder of KITTI frames laid out as ../shared/data/kitti2015 (NAME_left_gray.png,
+/// NAME_right_gray.png, NAME_building_mask.png) into a dataset folder: NAME_image.png, NAME_right.png,
+/// NAME_disparity.png (StereoMatcher on the pair, 1/16 px, 0 invalid), NAME_building.png, no facade ids, the
+/// calibration given. Returns the frame names, sorted. facade::InputError when the folder holds no such frames or a
+/// frame lacks its right image or mask; facade::IoError when a file cannot be read or written.
+std::vector<std::string> convertKitti(const std::string& kitti_folder, const std::string& out_folder,
+                                      const StereoCalibration& calibration = kittiCalibration());
+
 }  // namespace facade
