@@ -128,6 +128,12 @@ struct Recipe
 
 using Table = std::vector<std::vector<float>>;  // columns × aggregates
 
+/// Each aggregate's bounding box, [x0, x1] × [y0, y1] in pixels (inclusive), indexed by aggregate.
+struct Boxes
+{
+  std::vector<int> x0, x1, y0, y1;
+};
+
 }  // namespace
 
 namespace detail {
@@ -155,6 +161,7 @@ struct BmaFrameData
   std::vector<cv::Mat> gabor;                         // |response| per orientation, CV_32F
   cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
   std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
+  std::map<std::pair<int, int>, Boxes> boxes;         // (hierarchy, level): shape and relative Haar features
 };
 
 }  // namespace detail
@@ -290,12 +297,35 @@ int histogramBin(const BmaFeatures::Options& o, int h, float s)
   return std::clamp(bin, 0, o.disparity_bins - 1);
 }
 
-Table computeBase(const detail::BmaFrameData& d, int h, const AggregateLevel& level)
+const Boxes& requireBoxes(detail::BmaFrameData& d, int h, int l)
 {
+  const auto key = std::make_pair(h, l);
+  auto found = d.boxes.find(key);
+  if (found != d.boxes.end())
+    return found->second;
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
+  const int count = level.size();
+  Boxes b{std::vector<int>(count, d.width), std::vector<int>(count, -1), std::vector<int>(count, d.height),
+          std::vector<int>(count, -1)};
+  const int* node = level.node_of_pixel.ptr<int>();
+  for (int v = 0, p = 0; v < d.height; ++v)
+    for (int u = 0; u < d.width; ++u, ++p) {
+      const int a = node[p];
+      b.x0[a] = std::min(b.x0[a], u);
+      b.x1[a] = std::max(b.x1[a], u);
+      b.y0[a] = std::min(b.y0[a], v);
+      b.y1[a] = std::max(b.y1[a], v);
+    }
+  return d.boxes.emplace(key, std::move(b)).first->second;
+}
+
+Table computeBase(detail::BmaFrameData& d, int h, int l)
+{
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
+  const Boxes& box = requireBoxes(d, h, l);
   const int count = level.size();
   std::vector<double> s1(count, 0.0), s2(count, 0.0), s3(count, 0.0), x1(count, 0.0), y1(count, 0.0), x2(count, 0.0),
       y2(count, 0.0), xy(count, 0.0);
-  std::vector<int> min_x(count, d.width), max_x(count, -1), min_y(count, d.height), max_y(count, -1);
   const int* node = level.node_of_pixel.ptr<int>();
   for (int v = 0, p = 0; v < d.height; ++v)
     for (int u = 0; u < d.width; ++u, ++p) {
@@ -309,10 +339,6 @@ Table computeBase(const detail::BmaFrameData& d, int h, const AggregateLevel& le
       x2[a] += static_cast<double>(u) * u;
       y2[a] += static_cast<double>(v) * v;
       xy[a] += static_cast<double>(u) * v;
-      min_x[a] = std::min(min_x[a], u);
-      max_x[a] = std::max(max_x[a], u);
-      min_y[a] = std::min(min_y[a], v);
-      max_y[a] = std::max(max_y[a], v);
     }
   const double area = static_cast<double>(d.width) * d.height;
   Table t(kBaseCount, std::vector<float>(count));
@@ -323,7 +349,7 @@ Table computeBase(const detail::BmaFrameData& d, int h, const AggregateLevel& le
     const double mx = x1[a] / m, my = y1[a] / m;
     const double vx = std::max(0.0, x2[a] / m - mx * mx), vy = std::max(0.0, y2[a] / m - my * my);
     const double cxy = xy[a] / m - mx * my;
-    const double w = max_x[a] - min_x[a] + 1.0, hgt = max_y[a] - min_y[a] + 1.0;
+    const double w = box.x1[a] - box.x0[a] + 1.0, hgt = box.y1[a] - box.y0[a] + 1.0;
     // Eigenvalues of the 2×2 spatial covariance.
     const double half_trace = 0.5 * (vx + vy);
     const double root = std::sqrt(std::max(0.0, 0.25 * (vx - vy) * (vx - vy) + cxy * cxy));
@@ -401,25 +427,17 @@ Table meanTable(const detail::BmaFrameData& d, const AggregateLevel& level, cons
   return t;
 }
 
-Table computeRelHaar(detail::BmaFrameData& d, int h, const AggregateLevel& level)
+Table computeRelHaar(detail::BmaFrameData& d, int h, int l)
 {
   requireIntegral(d, h);
-  const int count = level.size();
-  std::vector<int> min_x(count, d.width), max_x(count, -1), min_y(count, d.height), max_y(count, -1);
-  const int* node = level.node_of_pixel.ptr<int>();
-  for (int v = 0, p = 0; v < d.height; ++v)
-    for (int u = 0; u < d.width; ++u, ++p) {
-      const int a = node[p];
-      min_x[a] = std::min(min_x[a], u);
-      max_x[a] = std::max(max_x[a], u);
-      min_y[a] = std::min(min_y[a], v);
-      max_y[a] = std::max(max_y[a], v);
-    }
+  const Boxes& box = requireBoxes(d, h, l);
+  const int count = d.hierarchies[h].levels[l].size();
   const int shapes[3] = {kEdgeH, kEdgeV, kCentre};
   Table t(3, std::vector<float>(count));
   for (int a = 0; a < count; ++a)
     for (int s = 0; s < 3; ++s)
-      t[s][a] = static_cast<float>(haarValue(d.integral[h], shapes[s], min_x[a], min_y[a], max_x[a] + 1, max_y[a] + 1));
+      t[s][a] =
+          static_cast<float>(haarValue(d.integral[h], shapes[s], box.x0[a], box.y0[a], box.x1[a] + 1, box.y1[a] + 1));
   return t;
 }
 
@@ -501,7 +519,7 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
   Table t;
   switch (group) {
     case kBase:
-      t = computeBase(d, h, agg);
+      t = computeBase(d, h, level);
       break;
     case kContext:
       t = computeContext(agg);
@@ -512,7 +530,7 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
       break;
     }
     case kRelHaar:
-      t = computeRelHaar(d, h, agg);
+      t = computeRelHaar(d, h, level);
       break;
     case kGabor:
       t = computeGabor(d, agg);
