@@ -87,17 +87,17 @@ int main(int argc, char** argv)
       all.predict_ms += t.total_ms;
       ++all.frames;
     }
-    const double bg = all.tn + all.fp, bl = all.tp + all.fn;
     const std::size_t used =
         classifier.usedFeatures(true).size() +
         (options.variant == facade::BmaClassifier::Variant::BmaD ? classifier.usedFeatures(false).size() : 0);
     std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.4f | %.4f | %.4f | %.0f | %.0f | %zu |\n", name.c_str(),
-                100 * all.tn / bg, 100 * all.fp / bg, 100 * all.fn / bl, 100 * all.tp / bl, all.fscore(),
-                all.accuracy(), all.auc(), (stats.training_ms + stats.features_ms) / 1000.0,
-                all.predict_ms / all.frames, used);
+                all.confusion.backgroundRatePercent(), 100.0 - all.confusion.backgroundRatePercent(),
+                100.0 - all.confusion.buildingRatePercent(), all.confusion.buildingRatePercent(),
+                all.confusion.fScore(), all.confusion.accuracy(), all.roc.auc(),
+                (stats.training_ms + stats.features_ms) / 1000.0, all.predict_ms / all.frames, used);
     std::fprintf(stderr, "%s: valid-disparity pixels F %.4f acc %.4f; invalid F %.4f acc %.4f; samples %d + %d\n",
-                 name.c_str(), valid.fscore(), valid.accuracy(), invalid.fscore(), invalid.accuracy(),
-                 stats.samples_disparity, stats.samples_image);
+                 name.c_str(), valid.confusion.fScore(), valid.confusion.accuracy(), invalid.confusion.fScore(),
+                 invalid.confusion.accuracy(), stats.samples_disparity, stats.samples_image);
     calibration.emplace_back(name, all);
   }
   std::printf(

@@ -61,10 +61,10 @@ int main(int argc, char** argv)
         std::printf("| %s | %s | %s |\n", frames[held].name.c_str(), facade::toString(variant).c_str(), e.what());
         continue;
       }
-      const double bg = s.tn + s.fp, bl = s.tp + s.fn;
       std::printf("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.4f | %.4f | %.4f |\n", frames[held].name.c_str(),
-                  facade::toString(variant).c_str(), 100 * s.tn / bg, 100 * s.fp / bg, 100 * s.fn / bl, 100 * s.tp / bl,
-                  s.fscore(), s.accuracy(), s.auc());
+                  facade::toString(variant).c_str(), s.confusion.backgroundRatePercent(),
+                  100.0 - s.confusion.backgroundRatePercent(), 100.0 - s.confusion.buildingRatePercent(),
+                  s.confusion.buildingRatePercent(), s.confusion.fScore(), s.confusion.accuracy(), s.roc.auc());
       std::fflush(stdout);
     }
   }
