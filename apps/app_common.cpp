@@ -159,6 +159,17 @@ std::string modelPath(const po::variables_map& vm)
                 " nor " + FACADE_SOURCE_MODEL);
 }
 
+LoadedClassifier loadClassifier(const po::variables_map& vm, const cv::Mat& gray,
+                                std::vector<std::pair<std::string, double>>& timing)
+{
+  const auto start = std::chrono::steady_clock::now();
+  LoadedClassifier loaded{BmaClassifier::load(modelPath(vm)), gray};
+  timing.emplace_back("load_model", msSince(start));
+  if (loaded.classifier.options().features.color)
+    loaded.image = readColorImage(vm["image"].as<std::string>());
+  return loaded;
+}
+
 int run(const std::string& app_name, const std::function<int()>& body)
 {
   // PCL logs degenerate RANSAC samples as errors; the apps report their own errors, one line each.

@@ -10,6 +10,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "facade/bma_classifier.h"
 #include "facade/calibration.h"
 #include "facade/io.h"
 #include "facade/plane_candidates.h"
@@ -64,6 +65,16 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
 /// --model if given, else the shipped model: the installed copy, or data/bma_default.yml of the source tree
 /// this build came from. IoError naming both places when neither exists.
 std::string modelPath(const boost::program_options::variables_map& vm);
+
+/// The classifier of --model (or the shipped one) and the image it classifies: \p gray, or --image read in colour
+/// when the model has colour features. Its load time is appended to \p timing as "load_model".
+struct LoadedClassifier
+{
+  BmaClassifier classifier;
+  cv::Mat image;
+};
+LoadedClassifier loadClassifier(const boost::program_options::variables_map& vm, const cv::Mat& gray,
+                                std::vector<std::pair<std::string, double>>& timing);
 
 /// Milliseconds since \p start.
 double msSince(std::chrono::steady_clock::time_point start);

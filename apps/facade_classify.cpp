@@ -1,6 +1,5 @@
 // facade_classify: P(building) per pixel of one frame by the BMA+D classifier (§3) → probability.png.
 
-#include <chrono>
 #include <iostream>
 #include <string>
 
@@ -41,11 +40,9 @@ int run(int argc, char** argv)
   std::vector<std::pair<std::string, double>> timing;
   cv::Mat image;
   const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
-  auto start = std::chrono::steady_clock::now();
-  const facade::BmaClassifier classifier = facade::BmaClassifier::load(facade::app::modelPath(vm));
-  timing.emplace_back("load_model", facade::app::msSince(start));
-  if (classifier.options().features.color)  // a model with colour features reads the image in colour
-    image = facade::readColorImage(vm["image"].as<std::string>());
+  const facade::app::LoadedClassifier loaded = facade::app::loadClassifier(vm, image, timing);
+  const facade::BmaClassifier& classifier = loaded.classifier;
+  image = loaded.image;
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
 

@@ -86,18 +86,13 @@ int run(int argc, char** argv)
   const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
   // P(building): the given map, or the BMA+D classifier's (--model, else the shipped model).
   cv::Mat probability;
-  std::optional<facade::BmaClassifier> classifier;
-  cv::Mat classifier_image = image;
+  std::optional<facade::app::LoadedClassifier> classifier;
   if (vm.count("probability")) {
     const std::string probability_path = vm["probability"].as<std::string>();
     probability = facade::readProbabilityMap(probability_path);
     facade::requireSize(probability, disparity.size(), probability_path, "the disparity map");
   } else {
-    const auto load_start = std::chrono::steady_clock::now();
-    classifier = facade::BmaClassifier::load(facade::app::modelPath(vm));
-    timing.emplace_back("load_model", facade::app::msSince(load_start));
-    if (classifier->options().features.color)  // a model with colour features reads the image in colour
-      classifier_image = facade::readColorImage(vm["image"].as<std::string>());
+    classifier = facade::app::loadClassifier(vm, image, timing);
   }
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
@@ -105,7 +100,7 @@ int run(int argc, char** argv)
   const auto start = std::chrono::steady_clock::now();
   const facade::FacadeSegmenter segmenter(segmenter_options);
   const facade::FacadeSegmentation result =
-      classifier ? segmenter.segment(classifier_image, disparity, *classifier, calibration)
+      classifier ? segmenter.segment(classifier->image, disparity, classifier->classifier, calibration)
                  : segmenter.segment(disparity, probability, calibration);
   timing.insert(timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // all but "total"
 
