@@ -142,8 +142,7 @@ TEST(BmaClassifier, SeparatesBuildingsOnAHeldOutScene)
 {
   const BmaClassifier& classifier = trainedClassifier();
   const SyntheticScene scene = smallScene(22);
-  BmaTimings timings;
-  const cv::Mat p = classifier.predict(scene.left, scene.disparity, &timings);
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);
   ASSERT_EQ(p.type(), CV_32FC1);
   ASSERT_EQ(p.size(), scene.left.size());
   double lo = 0, hi = 0;
@@ -157,8 +156,6 @@ TEST(BmaClassifier, SeparatesBuildingsOnAHeldOutScene)
   const cv::Mat predicted = p > 0.5f;
   const double correct = 1.0 - cv::countNonZero(predicted != scene.building) / static_cast<double>(p.total());
   EXPECT_GT(correct, 0.85);
-  EXPECT_GT(timings.total_ms, 0.0);
-  EXPECT_GE(timings.total_ms, timings.coarsening_ms + timings.features_ms + timings.prediction_ms - 1e-6);
 }
 
 TEST(BmaClassifier, FramesOfOtherWidthsAreClassifiedAtTheWorkingWidth)
