@@ -26,6 +26,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common sample_consensus features filte
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
+find_package(Threads REQUIRED)
 
 if(FACADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -51,6 +52,9 @@ add_library(facade
   src/bma_classifier.cpp
   src/dataset.cpp
   src/evaluation.cpp
+  src/dataset_evaluation.cpp
+  src/evaluation_report.cpp
+  src/pcl_baselines.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp
@@ -68,7 +72,7 @@ target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
-  PRIVATE ${PCL_IO_LIBRARIES} opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
+  PRIVATE ${PCL_IO_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} Threads::Threads opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
 # Boost.Graph (the MRF's reference max-flow) is header-only; find_package(PCL) has found Boost already.
 target_link_libraries(facade PRIVATE Boost::headers)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)

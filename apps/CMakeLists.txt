@@ -9,7 +9,7 @@ target_compile_definitions(facade_app_common PRIVATE
   FACADE_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/facade/bma_default.yml"
   FACADE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/data/bma_default.yml")
 
-set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth facade_train facade_classify facade_convert)
+set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth facade_train facade_classify facade_convert facade_eval)
 foreach(app IN LISTS FACADE_APPS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cpp)
     message(WARNING "apps/${app}.cpp missing: app not built")

@@ -7,6 +7,7 @@ packages=(
   libpcl-dev libopencv-dev libeigen3-dev libflann-dev
   libboost-program-options-dev libboost-graph-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

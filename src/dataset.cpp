@@ -8,6 +8,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
@@ -31,6 +32,48 @@ const Json& field(const Json& object, const char* key, bool (Json::*is_kind)() c
   return *found;
 }
 
+/// The JSON object in \p path: facade::IoError (with \p hint) when it cannot be read, facade::InputError when it is
+/// not a JSON object.
+Json readJsonObject(const std::string& path, const std::string& hint)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw IoError(path + ": cannot open" + hint);
+  std::stringstream text;
+  text << in.rdbuf();
+  Json root;
+  try {
+    root = Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!root.is_object())
+    throw InputError(path + ": not a JSON object");
+  return root;
+}
+
+/// The exact planes of NAME_truth.json ("facade-truth/1", written by facade_synth).
+std::map<int, Plane> readTruthPlanes(const std::string& path)
+{
+  const Json root = readJsonObject(path, "");
+  const Json& format = field(root, "format", &Json::is_string, "a string", path);
+  if (format.get<std::string>() != "facade-truth/1")
+    throw InputError(path + ": format is '" + format.get<std::string>() + "'; expected 'facade-truth/1'");
+  std::map<int, Plane> planes;
+  for (const Json& facade : field(root, "facades", &Json::is_array, "an array", path)) {
+    if (!facade.is_object())
+      throw InputError(path + ": field 'facades' holds something other than an object");
+    const Json& id = field(facade, "id", &Json::is_number_integer, "an integer", path);
+    const Json& plane = field(facade, "disparity_plane", &Json::is_array, "an array of 3 numbers", path);
+    if (plane.size() != 3 || !std::all_of(plane.begin(), plane.end(), [](const Json& x) { return x.is_number(); }))
+      throw InputError(path + ": field 'disparity_plane' must hold 3 numbers");
+    if (id.get<int>() < 1 || id.get<int>() > 65535 || planes.count(id.get<int>()))
+      throw InputError(path + ": facade id " + id.dump() + " is out of 1-65535 or listed twice");
+    planes[id.get<int>()] = Plane(plane[0].get<double>(), plane[1].get<double>(), plane[2].get<double>());
+  }
+  return planes;
+}
+
 std::string existing(const fs::path& path)
 {
   return fs::is_regular_file(path) ? path.string() : std::string();
@@ -43,19 +86,7 @@ Dataset Dataset::load(const std::string& folder)
   const std::string path = (fs::path(folder) / "dataset.json").string();
   if (!fs::is_directory(folder))
     throw IoError(folder + ": not a folder");
-  std::ifstream in(path);
-  if (!in)
-    throw IoError(path + ": cannot open (a dataset folder holds dataset.json; see docs/dataset.md)");
-  std::stringstream text;
-  text << in.rdbuf();
-  Json root;
-  try {
-    root = Json::parse(text.str());
-  } catch (const Json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
-  if (!root.is_object())
-    throw InputError(path + ": not a JSON object");
+  const Json root = readJsonObject(path, " (a dataset folder holds dataset.json; see docs/dataset.md)");
   const std::string format = field(root, "format", &Json::is_string, "a string", path).get<std::string>();
   if (format != kDatasetFormat)
     throw InputError(path + ": format is '" + format + "'; expected '" + kDatasetFormat + "'");
@@ -135,6 +166,19 @@ DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
   if (!files.facades.empty()) {
     frame.facades = readLabelMap(files.facades);
     requireSize(frame.facades, frame.image.size(), files.facades, against);
+  }
+  if (!files.truth.empty()) {
+    frame.exact_planes = readTruthPlanes(files.truth);
+    if (!frame.facades.empty()) {
+      double max_id = 0.0;
+      cv::minMaxLoc(frame.facades, nullptr, &max_id);
+      std::vector<bool> present(static_cast<std::size_t>(max_id) + 1, false);
+      for (auto it = frame.facades.begin<std::uint16_t>(); it != frame.facades.end<std::uint16_t>(); ++it)
+        present[*it] = true;
+      for (std::size_t id = 1; id < present.size(); ++id)
+        if (present[id] && !frame.exact_planes.count(static_cast<int>(id)))
+          throw InputError(files.truth + ": no plane for facade id " + std::to_string(id) + " of " + files.facades);
+    }
   }
   return frame;
 }

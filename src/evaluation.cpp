@@ -116,6 +116,18 @@ void RocCurve::add(const cv::Mat& probability, const cv::Mat& truth, const cv::M
     }
 }
 
+RocCurve& RocCurve::operator+=(const RocCurve& other)
+{
+  if (other.building_.size() != building_.size())
+    throw InputError("RocCurve: cannot add a curve of " + std::to_string(other.building_.size()) + " bins to one of " +
+                     std::to_string(building_.size()));
+  for (std::size_t b = 0; b < building_.size(); ++b) {
+    building_[b] += other.building_[b];
+    background_[b] += other.background_[b];
+  }
+  return *this;
+}
+
 std::vector<RocCurve::Point> RocCurve::points() const
 {
   const int bins = static_cast<int>(building_.size());
@@ -147,9 +159,9 @@ double RocCurve::auc() const
   return ratio(area, positives * negatives);
 }
 
-double FacadeEvaluation::meanAngleDeg() const
+double FacadeEvaluation::meanAngleDeg(bool uvd) const
 {
-  return ratio(angle_sum_deg, static_cast<double>(angle_pixels));
+  return ratio(uvd ? uvd_angle_sum_deg : angle_sum_deg, static_cast<double>(angle_pixels));
 }
 
 double FacadeEvaluation::detectionRate() const
@@ -159,7 +171,7 @@ double FacadeEvaluation::detectionRate() const
   return ratio(static_cast<double>(detected), static_cast<double>(facades.size()));
 }
 
-FacadeEvaluation::Table4Row FacadeEvaluation::table4(bool best) const
+FacadeEvaluation::Table4Row FacadeEvaluation::table4(bool best, bool uvd) const
 {
   Table4Row row;
   double weighted = 0.0, weight = 0.0, share = 0.0;
@@ -167,7 +179,7 @@ FacadeEvaluation::Table4Row FacadeEvaluation::table4(bool best) const
     const FacadeComparison::Choice& c = best ? f.best : f.largest;
     if (c.label == 0)
       continue;
-    const double angle = metric && c.angle_metric_deg ? *c.angle_metric_deg : c.angle_uvd_deg;
+    const double angle = metric && c.angle_metric_deg && !uvd ? *c.angle_metric_deg : c.angle_uvd_deg;
     weighted += angle * static_cast<double>(c.pixels);
     weight += static_cast<double>(c.pixels);
     share += c.share;
@@ -187,9 +199,12 @@ FacadeEvaluation& FacadeEvaluation::operator+=(const FacadeEvaluation& other)
     metric = other.metric;
   }
   facades.insert(facades.end(), other.facades.begin(), other.facades.end());
-  for (std::size_t b = 0; b < angle_histogram.size(); ++b)
+  for (std::size_t b = 0; b < angle_histogram.size(); ++b) {
     angle_histogram[b] += other.angle_histogram[b];
+    uvd_angle_histogram[b] += other.uvd_angle_histogram[b];
+  }
   angle_sum_deg += other.angle_sum_deg;
+  uvd_angle_sum_deg += other.uvd_angle_sum_deg;
   angle_pixels += other.angle_pixels;
   return *this;
 }
@@ -257,6 +272,8 @@ FacadeEvaluation evaluateFacades(const cv::Mat& labels, const std::vector<Plane>
       result.angle_histogram[std::min<std::size_t>(8, static_cast<std::size_t>(angle / 10.0))] += count;
       result.angle_sum_deg += angle * static_cast<double>(count);
       result.angle_pixels += count;
+      result.uvd_angle_histogram[std::min<std::size_t>(8, static_cast<std::size_t>(c.angle_uvd_deg / 10.0))] += count;
+      result.uvd_angle_sum_deg += c.angle_uvd_deg * static_cast<double>(count);
       if (share < options.min_segment_share)
         continue;
       ++f.segments;

@@ -292,6 +292,58 @@ TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
   EXPECT_FALSE(fs::exists(work_.path() / "e" / "probability.png"));
 }
 
+TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
+{
+  // Three small frames, 3-fold cross-validation with a quick classifier, one preset, the PCL baselines.
+  const std::string set = work_.file("eval_set");
+  std::string output;
+  ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + set + " --count 3 --seed 31 --width 250 --height 156",
+                       &output),
+            0)
+      << output;
+  const std::string eval = appPath("facade_eval") + " --dataset " + set +
+                           " --weak-count 4 --samples-per-frame 100 --working-width 250 --presets default --jobs 2";
+  ASSERT_EQ(runCommand(eval + " --folds 3 --out " + work_.file("report"), &output), 0) << output;
+  EXPECT_NE(output.find("frames 3/3"), std::string::npos) << output;
+  EXPECT_NE(output.find("pcl-omps"), std::string::npos) << output;
+  for (const char* file : {"report.md", "metrics.json", "frames.csv", "roc.png", "angles.png"})
+    EXPECT_TRUE(fs::exists(work_.path() / "report" / file)) << file << "\n" << output;
+  EXPECT_NE(slurp(work_.path() / "report" / "report.md").find("3-fold cross-validation"), std::string::npos);
+  // A given model instead of folds.
+  ASSERT_EQ(runCommand(appPath("facade_eval") + " --dataset " + set + " --model " +
+                           std::string(FACADE_SOURCE_DIR) + "/data/bma_default.yml --no-baselines --no-plots --out " +
+                           work_.file("report_model"),
+                       &output),
+            0)
+      << output;
+  EXPECT_NE(slurp(work_.path() / "report_model" / "report.md").find("bma_default.yml"), std::string::npos);
+
+  // Bad datasets: exit 2, the problem named, no report folder.
+  const auto refused = [&](const std::string& dataset, const std::string& args, const std::string& named) {
+    const std::string out = work_.file("refused");
+    EXPECT_EQ(runCommand(appPath("facade_eval") + " --dataset " + dataset + " " + args + " --out " + out, &output), 2)
+        << dataset << " " << args << "\n" << output;
+    EXPECT_NE(output.find(named), std::string::npos) << output;
+    EXPECT_FALSE(fs::exists(out)) << dataset;
+  };
+  refused(set, "--folds 4", "3 frames cannot make 4 folds");
+  fs::create_directories(work_.path() / "empty");
+  refused(work_.file("empty"), "", "dataset.json");
+  const fs::path broken = work_.path() / "broken";
+  fs::copy(set, broken);
+  std::ofstream(broken / "dataset.json") << "{\"format\": \"facade-dataset/1\", \"frames\": ";
+  refused(broken.string(), "", "dataset.json");
+  fs::remove_all(broken);
+  fs::copy(set, broken);
+  fs::remove(broken / "synth_0032_image.png");
+  refused(broken.string(), "", "synth_0032_image.png");
+  fs::remove_all(broken);
+  fs::copy(set, broken);
+  facade::writePng((broken / "synth_0033_building.png").string(), cv::Mat(100, 100, CV_8UC1, cv::Scalar(255)));
+  refused(broken.string(), "--folds 3", "synth_0033_building.png");
+  EXPECT_EQ(runCommand(eval + " --folds 3 --model x.yml --out " + work_.file("x"), &output), 1) << output;
+}
+
 TEST_F(Apps, StereoAndLiftRoundTrip)
 {
   std::string output;

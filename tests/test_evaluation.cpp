@@ -93,6 +93,17 @@ TEST(Evaluation, RocOfPerfectRandomAndInvertedScores)
   cv::Mat bad = p.clone();
   bad.at<float>(3, 3) = 1.5f;
   EXPECT_THROW(flat.add(bad, truth), InputError);
+
+  // Summing curves is adding their pixels: perfect + inverted on the same pixels is a coin toss.
+  RocCurve sum = perfect;
+  sum += inverted;
+  EXPECT_DOUBLE_EQ(sum.auc(), 0.5);
+  RocCurve direct;
+  direct.add(p, truth);
+  direct.add(1.0f - p, truth);
+  EXPECT_DOUBLE_EQ(sum.auc(), direct.auc());
+  RocCurve coarse(10);
+  EXPECT_THROW(sum += coarse, InputError);
 }
 
 TEST(Evaluation, AFacadeSplitInTwoLabelsHasDifferentLargestAndBestSegments)
@@ -136,6 +147,8 @@ TEST(Evaluation, AFacadeSplitInTwoLabelsHasDifferentLargestAndBestSegments)
   EXPECT_EQ(e.angle_histogram[0], 30);
   EXPECT_EQ(e.angle_histogram[4], 3);
   EXPECT_NEAR(e.meanAngleDeg(), (70.0 * 25.0 + 3.0 * 45.0) / 103.0, 1e-6);
+  EXPECT_EQ(e.uvd_angle_histogram, e.angle_histogram);  // uncalibrated: both are (u, v, -D)
+  EXPECT_DOUBLE_EQ(e.meanAngleDeg(true), e.meanAngleDeg());
   // Table 4: largest (label 1 on facade 1, label 3 on facade 2) and best.
   const auto largest = e.table4(false);
   EXPECT_EQ(largest.facades, 2);
@@ -169,6 +182,11 @@ TEST(Evaluation, MetricAnglesWithACalibration)
   EXPECT_NEAR(e.meanAngleDeg(), 30.0, 1e-6);
   FacadeEvaluation uvd =
       evaluateFacades(labels, {Plane::fromMetric(yawed, calib)}, truth, {{1, Plane::fromMetric(facing, calib)}});
+  // The calibrated evaluation carries the (u, v, -D) angles too, equal to the uncalibrated one's.
+  EXPECT_NEAR(e.meanAngleDeg(true), uvd.meanAngleDeg(), 1e-9);
+  EXPECT_EQ(e.uvd_angle_histogram, uvd.angle_histogram);
+  EXPECT_NEAR(e.table4(false, true).mean_angle_deg, uvd.table4(false).mean_angle_deg, 1e-9);
+  EXPECT_GT(std::abs(e.meanAngleDeg() - e.meanAngleDeg(true)), 1.0);
   FacadeEvaluation mixed = e;
   EXPECT_THROW(mixed += uvd, InputError);
 }

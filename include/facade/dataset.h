@@ -3,6 +3,7 @@
 /// \brief The dataset folder of DESIGN.md (docs/dataset.md): `dataset.json` and per frame NAME_image.png,
 /// NAME_disparity.png or NAME_right.png, NAME_building.png, NAME_facades.png, NAME_truth.json.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "facade/calibration.h"
 #include "facade/io.h"
+#include "facade/plane.h"
 
 namespace facade {
 
@@ -34,6 +36,7 @@ struct DatasetFrame
   cv::Mat disparity_px;  ///< CV_32FC1, NaN invalid (from NAME_disparity.png, else StereoSGBM on the pair)
   cv::Mat building;      ///< CV_8UC1 0/255, empty when the frame has no NAME_building.png
   cv::Mat facades;       ///< CV_16UC1 ids, empty when the frame has no NAME_facades.png
+  std::map<int, Plane> exact_planes;  ///< facade id → exact disparity plane, from NAME_truth.json (else empty)
 };
 
 /// \brief A dataset folder, validated on load.
@@ -60,7 +63,8 @@ public:
   static Dataset load(const std::string& folder);
 
   /// \brief Reads frame \p index (the image in colour when \p color, for colour features); facade::InputError naming
-  /// the file whose size differs from the image's.
+  /// the file whose size differs from the image's, or a NAME_truth.json that is malformed or has no plane for a
+  /// facade id of NAME_facades.png.
   DatasetFrame readFrame(std::size_t index, bool color = false) const;
 
   /// \brief Throws facade::InputError naming the first frame without NAME_building.png (training and scoring the

@@ -62,6 +62,9 @@ public:
   /// within a bin counted one half. NaN without pixels of both classes.
   double auc() const;
 
+  /// \brief Adds another curve's pixels; facade::InputError when its bin count differs.
+  RocCurve& operator+=(const RocCurve& other);
+
 private:
   std::vector<double> building_, background_;
 };
@@ -107,20 +110,26 @@ struct FacadeEvaluation
   double angle_sum_deg = 0.0;
   long long angle_pixels = 0;
   bool metric = false;  ///< the angles above are metric
+  /// The same histogram and sum in (u, v, -depth_scale·D) whether calibrated or not (equal to the above without a
+  /// calibration).
+  std::array<long long, 9> uvd_angle_histogram{};
+  double uvd_angle_sum_deg = 0.0;
 
-  /// \brief The pixel-weighted mean angular error (§5.3's 24.07° measure); NaN without such pixels.
-  double meanAngleDeg() const;
+  /// \brief The pixel-weighted mean angular error (§5.3's 24.07° measure), metric when calibrated, or with \p uvd
+  /// always in (u, v, -depth_scale·D); NaN without such pixels.
+  double meanAngleDeg(bool uvd = false) const;
   /// \brief Detected facades / facades.
   double detectionRate() const;
   /// \brief Table 4 for the largest or the best segment: the mean angle weighted by the chosen segment's pixels,
-  /// and the mean share of the facade it covers (in %), over the facades that have a segment.
+  /// and the mean share of the facade it covers (in %), over the facades that have a segment. Angles metric when
+  /// calibrated, unless \p uvd; the best segment is the one of smallest metric angle either way.
   struct Table4Row
   {
     double mean_angle_deg = 0.0;
     double mean_share_percent = 0.0;
     int facades = 0;
   };
-  Table4Row table4(bool best) const;
+  Table4Row table4(bool best, bool uvd = false) const;
 
   FacadeEvaluation& operator+=(const FacadeEvaluation& other);
 };

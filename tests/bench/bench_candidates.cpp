@@ -11,23 +11,18 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
-#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <pcl/common/angles.h>
 #include <pcl/console/print.h>
-#include <pcl/features/integral_image_normal.h>
-#include <pcl/segmentation/organized_multi_plane_segmentation.h>
-#include <pcl/segmentation/sac_segmentation.h>
 #include <Eigen/Core>
 #include <opencv2/core/utility.hpp>
 
+#include "facade/pcl_baselines.h"
 #include "facade/plane.h"
 #include "facade/plane_candidates.h"
 #include "facade/synthetic_scene.h"
@@ -41,7 +36,6 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Normals = pcl::PointCloud<pcl::Normal>;
-using Clock = std::chrono::steady_clock;
 using Extractor = facade::PlaneCandidateExtractor;
 
 // ---- the frame ----
@@ -58,27 +52,7 @@ constexpr double kMinScoredSeparationDeg = 20.0;
 
 using facade::bench::kSizes;
 
-// ---- PCL baselines (metric cloud, metres); the reasons for each value are in docs/benchmarks.md ----
-// IntegralImageNormalEstimation, COVARIANCE_MATRIX.
-constexpr float kIntegralMaxDepthChangeFactor = 0.2f;  // neighbour depth step > 0.2·(z + 1)·2 m is an edge
-constexpr float kIntegralNormalSmoothingPx = 20.0f;    // window side in pixels (PCL's default: 10)
-// OrganizedMultiPlaneSegmentation.
-constexpr double kOrganizedMinInliersFraction = 0.005;  // of the frame's pixels: 780 at 500×312
-constexpr double kOrganizedAngularThresholdDeg = 5.0;
-constexpr double kOrganizedDistanceThresholdM = 0.02;  // PCL's default; OMPS scales it by z² (depth-dependent)
-constexpr double kOrganizedMaxCurvature = 0.2;
-// Iterated SACSegmentationFromNormals, SACMODEL_NORMAL_PLANE, SAC_RANSAC, on the integral-image normals.
-constexpr double kSacDistanceThresholdM = 0.4;
-constexpr double kSacNormalDistanceWeight = 0.1;
-constexpr int kSacMaxIterations = 1000;
-constexpr double kSacMinInliersFraction = 0.01;  // stop below this share of the frame's pixels: 1560 at 500×312
-constexpr int kSacMaxPlanes = 12;                // the extractor's cap under `paper` (Options::max_planes)
-constexpr int kPclSerial = -1;                   // PCL's "no OpenMP" thread count for sample consensus
-
-double msSince(Clock::time_point start)
-{
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+// ---- PCL baselines: facade::PclPlaneBaseline with its stated parameters (docs/benchmarks.md) ----
 
 /// One rendered frame and everything the benchmarks need from it, built once per size.
 struct Frame
@@ -256,121 +230,26 @@ void bmCandidates(benchmark::State& state, std::size_t size_index, const Extract
 
 // ---- PCL's pipelines on the metric cloud ----
 
-void computeIntegralImageNormals(const Cloud::ConstPtr& metric, Normals& normals)
-{
-  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
-  estimator.setNormalEstimationMethod(estimator.COVARIANCE_MATRIX);
-  estimator.setMaxDepthChangeFactor(kIntegralMaxDepthChangeFactor);
-  estimator.setNormalSmoothingSize(kIntegralNormalSmoothingPx);
-  estimator.setInputCloud(metric);
-  estimator.compute(normals);
-}
-
-Eigen::Vector3d coefficientNormal(const pcl::ModelCoefficients& coefficients)
-{
-  return Eigen::Vector3d(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
-}
-
-// OrganizedMultiPlaneSegmentation::segment() then refine(): segmentAndRefine() without the boundary polygons, which
-// a plane finder does not need.
-void bmPclOrganizedMultiPlane(benchmark::State& state, std::size_t size_index)
+// PclPlaneBaseline::segment(): the metric back-projection, IntegralImageNormalEstimation, then
+// OrganizedMultiPlaneSegmentation::segment() + refine() or iterated SACSegmentationFromNormals, and the label map.
+void bmPclBaseline(benchmark::State& state, std::size_t size_index, const facade::PclPlaneBaseline::Options& options)
 {
   const Frame* f = frameOrSkip(state, size_index);
   if (!f)
     return;
-  const auto min_inliers = static_cast<unsigned>(kOrganizedMinInliersFraction * f->pixels);
-  std::vector<pcl::ModelCoefficients> coefficients;
-  double normals_ms = 0.0, segment_ms = 0.0, refine_ms = 0.0;
+  const facade::PclPlaneBaseline baseline(options);
+  facade::BaselineSegmentation found;
+  double normals_ms = 0.0, segmentation_ms = 0.0;
   for (auto _ : state) {
-    auto start = Clock::now();
-    auto normals = std::make_shared<Normals>();
-    computeIntegralImageNormals(f->metric, *normals);
-    normals_ms += msSince(start);
-
-    start = Clock::now();
-    pcl::OrganizedMultiPlaneSegmentation<pcl::PointXYZ, pcl::Normal, pcl::Label> segmentation;
-    segmentation.setMinInliers(min_inliers);
-    segmentation.setAngularThreshold(pcl::deg2rad(kOrganizedAngularThresholdDeg));
-    segmentation.setDistanceThreshold(kOrganizedDistanceThresholdM);
-    segmentation.setMaximumCurvature(kOrganizedMaxCurvature);
-    segmentation.setInputNormals(normals);
-    segmentation.setInputCloud(f->metric);
-    std::vector<pcl::PointIndices> inliers, label_indices;
-    std::vector<Eigen::Vector4f, Eigen::aligned_allocator<Eigen::Vector4f>> centroids;
-    std::vector<Eigen::Matrix3f, Eigen::aligned_allocator<Eigen::Matrix3f>> covariances;
-    auto labels = std::make_shared<pcl::PointCloud<pcl::Label>>();
-    coefficients.clear();
-    segmentation.segment(coefficients, inliers, centroids, covariances, *labels, label_indices);
-    segment_ms += msSince(start);
-
-    start = Clock::now();
-    segmentation.refine(coefficients, inliers, labels, label_indices);
-    refine_ms += msSince(start);
-    benchmark::DoNotOptimize(inliers.data());
+    found = baseline.segment(f->scene.disparity, f->scene.calibration);
+    normals_ms += found.normals_ms;
+    segmentation_ms += found.segmentation_ms;
   }
   state.counters["normals_ms"] = perIteration(normals_ms);
-  state.counters["segment_ms"] = perIteration(segment_ms);
-  state.counters["refine_ms"] = perIteration(refine_ms);
+  state.counters["segment_ms"] = perIteration(segmentation_ms);
   std::vector<Eigen::Vector3d> normals;
-  for (const auto& c : coefficients)
-    normals.push_back(coefficientNormal(c));
-  reportAccuracy(state, *f, normals);
-}
-
-// Iterated SACSegmentationFromNormals: extract the best plane, remove its inliers, repeat until the best plane has
-// fewer than kSacMinInliersFraction of the frame's pixels or kSacMaxPlanes planes were found.
-void bmPclSacNormalPlane(benchmark::State& state, std::size_t size_index)
-{
-  const Frame* f = frameOrSkip(state, size_index);
-  if (!f)
-    return;
-  const auto min_inliers = static_cast<std::size_t>(kSacMinInliersFraction * f->pixels);
-  std::vector<pcl::ModelCoefficients> planes;
-  double normals_ms = 0.0, sac_ms = 0.0;
-  for (auto _ : state) {
-    auto start = Clock::now();
-    auto normals = std::make_shared<Normals>();
-    computeIntegralImageNormals(f->metric, *normals);
-    normals_ms += msSince(start);
-
-    start = Clock::now();
-    auto remaining = std::make_shared<pcl::Indices>();
-    for (std::size_t i = 0; i < f->metric->size(); ++i)
-      if (std::isfinite((*f->metric)[i].z) && std::isfinite((*normals)[i].normal_x))
-        remaining->push_back(static_cast<pcl::index_t>(i));
-    planes.clear();
-    while (static_cast<int>(planes.size()) < kSacMaxPlanes && remaining->size() >= min_inliers) {
-      pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> segmentation;
-      segmentation.setModelType(pcl::SACMODEL_NORMAL_PLANE);
-      segmentation.setMethodType(pcl::SAC_RANSAC);
-      segmentation.setDistanceThreshold(kSacDistanceThresholdM);
-      segmentation.setNormalDistanceWeight(kSacNormalDistanceWeight);
-      segmentation.setMaxIterations(kSacMaxIterations);
-      segmentation.setOptimizeCoefficients(true);
-      segmentation.setNumberOfThreads(kPclSerial);
-      segmentation.setInputCloud(f->metric);
-      segmentation.setInputNormals(normals);
-      segmentation.setIndices(remaining);
-      pcl::PointIndices inliers;
-      pcl::ModelCoefficients coefficients;
-      segmentation.segment(inliers, coefficients);
-      if (inliers.indices.size() < min_inliers)
-        break;
-      planes.push_back(coefficients);
-      std::sort(inliers.indices.begin(), inliers.indices.end());
-      auto rest = std::make_shared<pcl::Indices>();
-      rest->reserve(remaining->size() - inliers.indices.size());
-      std::set_difference(remaining->begin(), remaining->end(), inliers.indices.begin(), inliers.indices.end(),
-                          std::back_inserter(*rest));
-      remaining = rest;
-    }
-    sac_ms += msSince(start);
-  }
-  state.counters["normals_ms"] = perIteration(normals_ms);
-  state.counters["sac_ms"] = perIteration(sac_ms);
-  std::vector<Eigen::Vector3d> normals;
-  for (const auto& c : planes)
-    normals.push_back(coefficientNormal(c));
+  for (const facade::MetricPlane& plane : found.metric)
+    normals.push_back(plane.normal);
   reportAccuracy(state, *f, normals);
 }
 
@@ -391,8 +270,12 @@ void registerAll()
         [default_options](benchmark::State& state, std::size_t s) { bmCandidates(state, s, default_options); });
     add("BM_CandidatesPaper", i,
         [paper_options](benchmark::State& state, std::size_t s) { bmCandidates(state, s, paper_options); });
-    add("BM_PclOrganizedMultiPlane", i, bmPclOrganizedMultiPlane);
-    add("BM_PclSacNormalPlane", i, bmPclSacNormalPlane);
+    add("BM_PclOrganizedMultiPlane", i, [](benchmark::State& state, std::size_t s) {
+      bmPclBaseline(state, s, facade::PclPlaneBaseline::Options::organized());
+    });
+    add("BM_PclSacNormalPlane", i, [](benchmark::State& state, std::size_t s) {
+      bmPclBaseline(state, s, facade::PclPlaneBaseline::Options::sacNormals());
+    });
   }
 }
 

@@ -1,0 +1,193 @@
+// facade_eval: §5's experiments over a dataset folder (k-fold cross-validation or a given model, both presets, the
+// PCL baselines) → a report folder (report.md, metrics.json, frames.csv, PNG plots).
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+#include "app_common.h"
+#include "facade/dataset_evaluation.h"
+#include "facade/errors.h"
+#include "facade/evaluation_report.h"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "facade_eval: evaluates the whole chain on a dataset folder as the paper's §5 does: the BMA+D classifier by\n"
+    "k-fold cross-validation (trained inside each fold) or a given model, FacadeSegmenter under each preset, and\n"
+    "PCL's plane segmentations on the same frames; writes report.md, metrics.json, frames.csv and PNG plots.\n"
+    "usage: facade_eval --dataset DIR --out DIR [--folds K | --model M] [--presets paper,default] [--no-baselines]\n"
+    "                   [--min-coverage C] [--seed N] [--jobs N] [--no-plots] [training flags of facade_train]";
+
+std::string duration(double seconds)
+{
+  const long s = std::lround(seconds);
+  std::ostringstream out;
+  if (s >= 60)
+    out << s / 60 << " min " << s % 60 << " s";
+  else
+    out << s << " s";
+  return out.str();
+}
+
+/// "training 2/6, about 3 min 10 s left" on one self-overwriting line of stderr; the estimate is the stage's.
+class ProgressLine
+{
+public:
+  void operator()(const std::string& stage, int done, int total)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    if (stage != stage_) {
+      stage_ = stage;
+      stage_start_ = last_;
+    }
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
+    // On a terminal one line overwrites itself; in a log, a line per tenth of the stage.
+    if (!tty_ && done < total && (done * 10 / total) == ((done - 1) * 10 / total))
+      return;
+    std::fprintf(stderr, tty_ ? "\rfacade_eval: %s %d/%d" : "facade_eval: %s %d/%d", stage.c_str(), done, total);
+    if (done < total)
+      std::fprintf(stderr, ", about %s left for this stage%s", duration(elapsed / done * (total - done)).c_str(),
+                   tty_ ? "      " : "\n");
+    else
+      std::fprintf(stderr, ", done in %s                          \n", duration(elapsed).c_str());
+    std::fflush(stderr);
+  }
+
+private:
+  bool tty_ = ::isatty(::fileno(stderr)) != 0;
+  std::string stage_;
+  std::chrono::steady_clock::time_point stage_start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_ = stage_start_;
+};
+
+std::vector<std::string> splitList(const std::string& text)
+{
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty())
+      items.push_back(item);
+  return items;
+}
+
+std::string figure(double value, int decimals)
+{
+  if (!std::isfinite(value))
+    return "–";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << value;
+  return out.str();
+}
+
+int run(int argc, char** argv)
+{
+  const facade::DatasetEvaluationOptions defaults;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  po::options_description options("options");
+  options.add_options()                                                                                           //
+      ("help,h", "print this help")                                                                               //
+      ("dataset", po::value<std::string>()->required(), "dataset folder (docs/dataset.md)")                       //
+      ("out", po::value<std::string>()->required(), "report folder to write (replaced if it holds a report)")     //
+      ("folds", po::value<int>()->default_value(defaults.folds), "k of k-fold cross-validation")                  //
+      ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
+      ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")   //
+      ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")               //
+      ("min-coverage", po::value<double>()->default_value(defaults.facade.min_coverage),
+       "a facade is detected when plane labels cover this share of its pixels")  //
+      ("uvd-depth-scale", po::value<double>()->default_value(defaults.facade.depth_scale),
+       "k of the (u, v, -k·D) angles reported beside the metric ones")                                            //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "candidate sampling and truth-plane seed")    //
+      ("jobs", po::value<int>()->default_value(static_cast<int>(cores)), "folds / frames processed at once")      //
+      ("no-plots", "write the plot data and plots.gp but do not run gnuplot")                                     //
+      ("weak-count", po::value<int>()->default_value(defaults.training.weak_count), "boosting rounds per model")  //
+      ("max-depth", po::value<int>()->default_value(defaults.training.max_depth), "depth of each weak tree")      //
+      ("samples-per-frame", po::value<int>()->default_value(defaults.training.samples_per_frame),
+       "training pixels drawn per frame and model")  //
+      ("working-width", po::value<int>()->default_value(defaults.training.working_width_px),
+       "features are computed at this width (px)")                                               //
+      ("variant", po::value<std::string>()->default_value("bma+d"), "bma+d | bma | point+haar")  //
+      ("color", "train with the Lab colour features (needs colour images)");
+  po::variables_map vm;
+  if (!facade::app::parse(argc, argv, options, kUsage, vm))
+    return facade::app::kOk;
+
+  facade::DatasetEvaluationOptions eval;
+  eval.folds = vm["folds"].as<int>();
+  eval.presets = splitList(vm["presets"].as<std::string>());
+  eval.baselines = vm.count("no-baselines") == 0;
+  eval.facade.min_coverage = vm["min-coverage"].as<double>();
+  eval.facade.depth_scale = vm["uvd-depth-scale"].as<double>();
+  eval.seed = vm["seed"].as<unsigned>();
+  eval.jobs = vm["jobs"].as<int>();
+  eval.training.weak_count = vm["weak-count"].as<int>();
+  eval.training.max_depth = vm["max-depth"].as<int>();
+  eval.training.samples_per_frame = vm["samples-per-frame"].as<int>();
+  eval.training.working_width_px = vm["working-width"].as<int>();
+  eval.training.features.color = vm.count("color") > 0;
+  try {
+    eval.training.variant = facade::variantFromString(vm["variant"].as<std::string>());
+    eval.validate();
+  } catch (const facade::InputError& e) {
+    throw facade::app::UsageError(e.what());
+  }
+  if (vm.count("model") && !vm["folds"].defaulted())
+    throw facade::app::UsageError("--folds and --model exclude each other");
+
+  const std::string out = vm["out"].as<std::string>();
+  const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());
+  ProgressLine line;
+  const facade::EvaluationProgress progress = [&](const std::string& stage, int done, int total) {
+    line(stage, done, total);
+  };
+  facade::DatasetEvaluation evaluation;
+  if (vm.count("model")) {
+    const std::string path = vm["model"].as<std::string>();
+    const facade::BmaClassifier classifier = facade::BmaClassifier::load(path);
+    evaluation = facade::evaluateWithModel(dataset, classifier, path, eval, progress);
+  } else {
+    std::cerr << "facade_eval: " << dataset.frames.size() << " frames, " << eval.folds << "-fold cross-validation, "
+              << eval.jobs << " job(s)\n";
+    evaluation = facade::crossValidate(dataset, eval, progress);
+  }
+  facade::EvaluationReportOptions report;
+  report.plots = vm.count("no-plots") == 0;
+  for (const std::string& warning : facade::writeEvaluationReport(evaluation, out, report))
+    std::cerr << "facade_eval: warning: " << warning << "\n";
+
+  std::cerr << "facade_eval: " << evaluation.frames.size() << " frames in " << duration(evaluation.wall_ms / 1000.0)
+            << " → " << out << "/report.md\n";
+  if (evaluation.classifier)
+    std::cerr << "  BMA+D classifier: building F " << figure(evaluation.classifier->fScore(), 3) << ", AUC "
+              << figure(evaluation.roc->auc(), 3) << "\n";
+  for (std::size_t m = 0; m < evaluation.methods.size(); ++m) {
+    const facade::MethodTotals& t = evaluation.totals[m];
+    std::cerr << "  " << evaluation.methods[m] << ":";
+    if (t.mask)
+      std::cerr << " mask F " << figure(t.mask->fScore(), 3) << ";";
+    if (const auto& f = t.fitted ? t.fitted : t.exact)
+      std::cerr << " detected " << figure(100.0 * f->detectionRate(), 1) << " %, mean angle "
+                << figure(f->meanAngleDeg(), 2) << "° (" << (t.fitted ? "fitted" : "exact") << " truth)";
+    std::cerr << "\n";
+  }
+  return facade::app::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  return facade::app::run("facade_eval", [&] { return run(argc, argv); });
+}

@@ -1,0 +1,544 @@
+#include "facade/evaluation_report.h"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "facade/errors.h"
+#include "facade/io.h"
+
+namespace facade {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+/// Segment sizes of Fig. 10, in % of the frame: [0, 1), [1, 2), [2, 5), [5, 10), [10, 20), [20, 100].
+constexpr std::array<double, 6> kSizeBinsPercent{0.0, 1.0, 2.0, 5.0, 10.0, 20.0};
+
+std::string fixed(double value, int decimals)
+{
+  if (!std::isfinite(value))
+    return "–";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(decimals) << value;
+  return out.str();
+}
+
+Json number(double value)
+{
+  return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+
+std::string percent(double fraction)
+{
+  return fixed(100.0 * fraction, 1);
+}
+
+/// The facade scores a report shows: against the fitted truth planes when there are any, else the exact ones.
+const std::optional<FacadeEvaluation>& plotted(const MethodTotals& t)
+{
+  return t.fitted ? t.fitted : t.exact;
+}
+
+std::string angleFrame(const DatasetEvaluation& e)
+{
+  return e.metric ? "metric" : "(u, v, -" + fixed(e.options.facade.depth_scale, 2) + "·D)";
+}
+
+int sizeBin(double frame_share)
+{
+  int bin = 0;
+  for (std::size_t b = 1; b < kSizeBinsPercent.size(); ++b)
+    if (100.0 * frame_share >= kSizeBinsPercent[b])
+      bin = static_cast<int>(b);
+  return bin;
+}
+
+std::string sizeBinName(std::size_t b)
+{
+  std::ostringstream out;
+  out << kSizeBinsPercent[b] << (b + 1 < kSizeBinsPercent.size() ? "-" + fixed(kSizeBinsPercent[b + 1], 0) : "+")
+      << " %";
+  return out.str();
+}
+
+double chosenAngle(const FacadeComparison::Choice& c)
+{
+  return c.angle_metric_deg ? *c.angle_metric_deg : c.angle_uvd_deg;
+}
+
+Json confusionJson(const std::optional<ConfusionMatrix>& m)
+{
+  if (!m)
+    return nullptr;
+  return Json{{"tp", m->tp},
+              {"fn", m->fn},
+              {"fp", m->fp},
+              {"tn", m->tn},
+              {"building_recognised_percent", number(m->buildingRatePercent())},
+              {"background_recognised_percent", number(m->backgroundRatePercent())},
+              {"precision", number(m->precision())},
+              {"recall", number(m->recall())},
+              {"f_score", number(m->fScore())},
+              {"accuracy", number(m->accuracy())}};
+}
+
+Json table4Json(const FacadeEvaluation& e, bool best)
+{
+  const FacadeEvaluation::Table4Row row = e.table4(best);
+  const FacadeEvaluation::Table4Row uvd = e.table4(best, true);
+  return Json{{"mean_angle_deg", number(row.mean_angle_deg)},
+              {"mean_angle_uvd_deg", number(uvd.mean_angle_deg)},
+              {"mean_share_percent", number(row.mean_share_percent)},
+              {"facades", row.facades}};
+}
+
+Json facadesJson(const std::optional<FacadeEvaluation>& e)
+{
+  if (!e)
+    return nullptr;
+  const auto detected =
+      std::count_if(e->facades.begin(), e->facades.end(), [](const FacadeComparison& f) { return f.detected; });
+  return Json{{"facades", e->facades.size()},
+              {"detected", detected},
+              {"detection_rate", number(e->detectionRate())},
+              {"angles", e->metric ? "metric" : "uvd"},
+              {"mean_angle_deg", number(e->meanAngleDeg())},
+              {"mean_angle_uvd_deg", number(e->meanAngleDeg(true))},
+              {"angle_pixels", e->angle_pixels},
+              {"angle_histogram", e->angle_histogram},
+              {"uvd_angle_histogram", e->uvd_angle_histogram},
+              {"largest", table4Json(*e, false)},
+              {"best", table4Json(*e, true)}};
+}
+
+std::string csvField(const std::string& text)
+{
+  if (text.find_first_of(",\"\n") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (const char c : text)
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string shellQuote(const std::string& text)
+{
+  std::string quoted = "'";
+  for (const char c : text)
+    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+/// Fig. 10 as a table: chosen segments per (size bin, 10° angle bin).
+void segmentTable(std::ostringstream& md, const FacadeEvaluation& e, bool best)
+{
+  std::vector<std::array<int, 9>> counts(kSizeBinsPercent.size(), std::array<int, 9>{});
+  for (const FacadeComparison& f : e.facades) {
+    const FacadeComparison::Choice& c = best ? f.best : f.largest;
+    if (c.label == 0)
+      continue;
+    ++counts[sizeBin(c.frame_share)][std::min(8, static_cast<int>(chosenAngle(c) / 10.0))];
+  }
+  md << "| " << (best ? "best" : "largest") << " segment, size \\ error |";
+  for (int a = 0; a < 9; ++a)
+    md << " " << 10 * a << "-" << 10 * (a + 1) << "° |";
+  md << "\n|---|";
+  for (int a = 0; a < 9; ++a)
+    md << "---:|";
+  md << "\n";
+  for (std::size_t b = 0; b < counts.size(); ++b) {
+    md << "| " << sizeBinName(b) << " |";
+    for (const int n : counts[b])
+      md << " " << n << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void facadeTable(std::ostringstream& md, const DatasetEvaluation& e, bool exact)
+{
+  const std::string frame = angleFrame(e);
+  md << "| method | facades | detected | rate | mean angle, " << frame << (e.metric ? " | mean angle, (u, v, -D)" : "")
+     << " | largest: angle | largest: % of facade | best: angle | best: % of facade | planes / frame | ms / frame |\n"
+     << "|---|---:|---:|---:|---:|" << (e.metric ? "---:|" : "") << "---:|---:|---:|---:|---:|---:|\n";
+  const double frames = static_cast<double>(e.frames.size());
+  for (std::size_t m = 0; m < e.methods.size(); ++m) {
+    const std::optional<FacadeEvaluation>& f = exact ? e.totals[m].exact : e.totals[m].fitted;
+    if (!f)
+      continue;
+    const auto detected =
+        std::count_if(f->facades.begin(), f->facades.end(), [](const FacadeComparison& c) { return c.detected; });
+    const FacadeEvaluation::Table4Row largest = f->table4(false), best = f->table4(true);
+    md << "| " << e.methods[m] << " | " << f->facades.size() << " | " << detected << " | "
+       << percent(f->detectionRate()) << " % | " << fixed(f->meanAngleDeg(), 2) << "° | ";
+    if (e.metric)
+      md << fixed(f->meanAngleDeg(true), 2) << "° | ";
+    md << fixed(largest.mean_angle_deg, 2) << "° | " << fixed(largest.mean_share_percent, 1) << " | "
+       << fixed(best.mean_angle_deg, 2) << "° | " << fixed(best.mean_share_percent, 1) << " | "
+       << fixed(static_cast<double>(e.totals[m].planes) / frames, 1) << " | " << fixed(e.totals[m].time_ms / frames, 0)
+       << " |\n";
+  }
+  md << "\n";
+}
+
+void confusionRow(std::ostringstream& md, const std::string& name, const ConfusionMatrix& m, const std::string& auc)
+{
+  md << "| " << name << " | " << fixed(m.backgroundRatePercent(), 2) << " | "
+     << fixed(100.0 - m.backgroundRatePercent(), 2) << " | " << fixed(100.0 - m.buildingRatePercent(), 2) << " | "
+     << fixed(m.buildingRatePercent(), 2) << " | " << fixed(m.fScore(), 4) << " | " << fixed(100.0 * m.accuracy(), 2)
+     << " | " << auc << " |\n";
+}
+
+bool anyFacades(const DatasetEvaluation& e)
+{
+  for (const MethodTotals& t : e.totals)
+    if (plotted(t) && !plotted(t)->facades.empty())
+      return true;
+  return false;
+}
+
+/// Writes the data files and plots.gp; false when there is nothing to plot.
+bool writePlotFiles(const DatasetEvaluation& e, const fs::path& dir)
+{
+  std::ostringstream gp;
+  gp << "# Draws the report's PNGs from the .dat files beside it: gnuplot plots.gp\n"
+     << "set terminal pngcairo size 800,560 font ',11'\n"
+     << "set grid\n";
+  bool any = false;
+  if (e.roc) {
+    std::ostringstream dat;
+    dat << "# threshold false_positive_rate true_positive_rate\n";
+    const std::vector<RocCurve::Point> points = e.roc->points();
+    for (std::size_t i = 0; i < points.size(); i += std::max<std::size_t>(1, points.size() / 500))
+      dat << points[i].threshold << " " << points[i].false_positive_rate << " " << points[i].true_positive_rate << "\n";
+    dat << points.back().threshold << " " << points.back().false_positive_rate << " "
+        << points.back().true_positive_rate << "\n";
+    writeTextFile((dir / "roc.dat").string(), dat.str());
+    gp << "set output 'roc.png'\n"
+       << "set title 'ROC of the classifier P(building) over all pixels (Fig. 6)'\n"
+       << "set xlabel 'false positive rate'\nset ylabel 'true positive rate'\n"
+       << "set xrange [0:1]\nset yrange [0:1]\nset key bottom right\n"
+       << "plot 'roc.dat' using 2:3 with lines lw 2 title 'BMA+D, AUC " << fixed(e.roc->auc(), 3) << "', "
+       << "x with lines dt 2 lc 'gray' title 'chance'\n"
+       << "unset xrange\nunset yrange\n";
+    any = true;
+  }
+  if (anyFacades(e)) {
+    std::ostringstream dat;
+    dat << "# angle_bin";
+    for (const std::string& m : e.methods)
+      dat << " " << m;
+    dat << "   (% of the labelled facade pixels, " << angleFrame(e) << " angles)\n";
+    for (int b = 0; b < 9; ++b) {
+      dat << 10 * b << "-" << 10 * (b + 1);
+      for (const MethodTotals& t : e.totals) {
+        const auto& f = plotted(t);
+        dat << " " << (f && f->angle_pixels > 0 ? 100.0 * f->angle_histogram[b] / f->angle_pixels : 0.0);
+      }
+      dat << "\n";
+    }
+    writeTextFile((dir / "angles.dat").string(), dat.str());
+    const bool fitted = e.totals.front().fitted.has_value();
+    gp << "set output 'angles.png'\n"
+       << "set title 'Pixels per angular error, " << angleFrame(e) << ", against the " << (fitted ? "fitted" : "exact")
+       << " truth planes (Fig. 8)'\n"
+       << "set xlabel 'angle between the labelled plane and the truth facade (deg)'\n"
+       << "set ylabel '% of labelled facade pixels'\nset key top right\n"
+       << "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
+       << "plot for [i=2:" << e.methods.size() + 1 << "] 'angles.dat' using i:xtic(1) title word('";
+    for (std::size_t m = 0; m < e.methods.size(); ++m)
+      gp << (m ? " " : "") << e.methods[m];
+    gp << "', i - 1)\n"
+       << "set style data points\n";
+    for (const bool best : {false, true}) {
+      std::ostringstream seg;
+      seg << "# size_percent_of_frame angle_deg, one block per method (" << (best ? "best" : "largest")
+          << " segment of each truth facade)\n";
+      for (std::size_t m = 0; m < e.totals.size(); ++m) {
+        const MethodTotals& t = e.totals[m];
+        if (m > 0)
+          seg << "\n\n";
+        bool wrote = false;
+        if (const auto& f = plotted(t))
+          for (const FacadeComparison& c : f->facades) {
+            const FacadeComparison::Choice& ch = best ? c.best : c.largest;
+            if (ch.label != 0) {
+              seg << 100.0 * ch.frame_share << " " << chosenAngle(ch) << "\n";
+              wrote = true;
+            }
+          }
+        if (!wrote)
+          seg << "nan nan\n";  // keeps one block per method for gnuplot's index
+      }
+      const std::string name = best ? "segments_best" : "segments_largest";
+      writeTextFile((dir / (name + ".dat")).string(), seg.str());
+      gp << "set output '" << name << ".png'\n"
+         << "set title 'Error and size of the " << (best ? "most accurate" : "largest")
+         << " segment of each truth facade (Fig. 10)'\n"
+         << "set logscale x\nset xlabel 'segment size (% of the frame)'\nset ylabel 'angular error (deg), "
+         << angleFrame(e) << "'\nset yrange [0:90]\nset key top right\n"
+         << "plot for [i=0:" << e.methods.size() - 1 << "] '" << name
+         << ".dat' index i using 1:2 with points pt i + 5 ps 1.2 title word('";
+      for (std::size_t m = 0; m < e.methods.size(); ++m)
+        gp << (m ? " " : "") << e.methods[m];
+      gp << "', i + 1)\nunset logscale x\nunset yrange\n";
+    }
+    any = true;
+  }
+  if (any)
+    writeTextFile((dir / "plots.gp").string(), gp.str());
+  return any;
+}
+
+}  // namespace
+
+std::string reportMarkdown(const DatasetEvaluation& e)
+{
+  std::ostringstream md;
+  const DatasetEvaluationOptions& o = e.options;
+  md << "# facade_eval report: " << e.dataset << "\n\n"
+     << "- Frames: " << e.frames.size() << "; calibration: " << (e.metric ? "yes (angles in metres)" : "none") << ".\n";
+  if (e.folds > 0) {
+    md << "- Classifier: BMA+D, " << e.folds << "-fold cross-validation, trained inside each fold on the other folds' "
+       << "frames (" << toString(o.training.variant) << ", " << o.training.weak_count << " rounds, depth "
+       << o.training.max_depth << ", " << o.training.samples_per_frame << " samples per frame and model, seed "
+       << o.training.seed << ").\n";
+  } else {
+    md << "- Classifier: the given model `" << e.model << "`, for every frame.\n";
+  }
+  md << "- Methods: ";
+  for (std::size_t m = 0; m < e.methods.size(); ++m)
+    md << (m ? ", " : "") << "`" << e.methods[m] << "`";
+  md << " (presets of FacadeSegmenter; `pcl-omps`: IntegralImageNormalEstimation + OrganizedMultiPlaneSegmentation, "
+        "`pcl-sac`: iterated SACSegmentationFromNormals, both on the metric cloud, each pixel labelled by its plane's "
+        "inliers). Seed "
+     << o.seed << ".\n"
+     << "- A truth facade is detected when plane labels cover at least " << percent(o.facade.min_coverage)
+     << " % of its pixels; a label is one of its segments from " << percent(o.facade.min_segment_share)
+     << " % of them. Angles are dihedral angles between plane normals, " << angleFrame(e)
+     << (e.metric ? "; the (u, v, -D) column uses depth_scale " + fixed(o.facade.depth_scale, 2) : "")
+     << ". Fitted truth planes: RANSAC (" << fixed(o.truth_inlier_px, 2)
+     << " px) on each truth facade's valid disparities, as §5.3; exact planes: the synthetic scene's.\n"
+     << "- Wall time: " << fixed(e.wall_ms / 1000.0, 1) << " s with " << o.jobs << " job(s).\n"
+     << "- Definitions: docs/evaluation.md. These figures come from this dataset, not the paper's.\n\n";
+
+  md << "## Pixel classification (Tables 1 and 3)\n\n";
+  if (e.classifier) {
+    md << "Row-normalised % of pixels (true class → predicted), building F-score, accuracy and ROC area, over every "
+          "labelled pixel of every frame. The classifier's call is P(building) ≥ "
+       << fixed(o.probability_threshold, 2) << ".\n\n"
+       << "| labels | BG → BG | BG → building | building → BG | building → building | building F | accuracy % | AUC "
+          "|\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    confusionRow(md, "BMA+D classifier", *e.classifier, e.roc ? fixed(e.roc->auc(), 4) : "–");
+    for (std::size_t m = 0; m < e.methods.size(); ++m)
+      if (e.totals[m].mask)
+        confusionRow(md, "mid-level MRF, " + e.methods[m], *e.totals[m].mask, "–");
+    md << "\n![ROC](roc.png)\n\n";
+  } else {
+    md << "Not scored: no frame has building labels.\n\n";
+  }
+
+  if (anyFacades(e)) {
+    for (const bool exact : {false, true}) {
+      bool present = false;
+      for (const MethodTotals& t : e.totals)
+        present = present || (exact ? t.exact.has_value() : t.fitted.has_value());
+      if (!present)
+        continue;
+      md << "## Facades against the " << (exact ? "exact" : "fitted (RANSAC)") << " truth planes (§5.3, Table 4)\n\n"
+         << "Mean angle: over every pixel with a truth facade and a plane label (§5.3's 24.07° measure). Largest / "
+            "best: the segment with most of the facade's pixels / the smallest angle, mean angle weighted by its "
+            "pixels and mean share of the facade it covers (Table 4).\n\n";
+      facadeTable(md, e, exact);
+    }
+    md << "## Angular error per pixel (Fig. 8)\n\n% of the labelled facade pixels per 10° bin, " << angleFrame(e)
+       << ", against the " << (e.totals.front().fitted ? "fitted" : "exact") << " truth planes.\n\n| method |";
+    for (int b = 0; b < 9; ++b)
+      md << " " << 10 * b << "-" << 10 * (b + 1) << "° |";
+    md << "\n|---|";
+    for (int b = 0; b < 9; ++b)
+      md << "---:|";
+    md << "\n";
+    for (std::size_t m = 0; m < e.methods.size(); ++m) {
+      const auto& f = plotted(e.totals[m]);
+      if (!f)
+        continue;
+      md << "| " << e.methods[m] << " |";
+      for (int b = 0; b < 9; ++b)
+        md << " " << (f->angle_pixels > 0 ? fixed(100.0 * f->angle_histogram[b] / f->angle_pixels, 1) : "–") << " |";
+      md << "\n";
+    }
+    md << "\n![angular error histogram](angles.png)\n\n"
+       << "## Segment size and error (Fig. 10)\n\nChosen segments per size (% of the frame) and angular error.\n\n";
+    for (std::size_t m = 0; m < e.methods.size(); ++m) {
+      const auto& f = plotted(e.totals[m]);
+      if (!f)
+        continue;
+      md << "### " << e.methods[m] << "\n\n";
+      segmentTable(md, *f, false);
+      segmentTable(md, *f, true);
+    }
+    md << "![largest segments](segments_largest.png)\n\n![best segments](segments_best.png)\n\n";
+  } else {
+    md << "## Facades\n\nNot scored: no frame has facade ids (NAME_facades.png).\n\n";
+  }
+
+  if (!e.training.empty()) {
+    md << "## Training per fold\n\n| fold | frames | samples, image + disparity | samples, image only | features s | "
+          "training s |\n|---:|---:|---:|---:|---:|---:|\n";
+    for (std::size_t f = 0; f < e.training.size(); ++f) {
+      const BmaTrainingStats& s = e.training[f];
+      md << "| " << f + 1 << " | " << s.frames << " | " << s.samples_disparity << " | " << s.samples_image << " | "
+         << fixed(s.features_ms / 1000.0, 1) << " | " << fixed(s.training_ms / 1000.0, 1) << " |\n";
+    }
+    md << "\n";
+  }
+  if (!e.notes.empty()) {
+    md << "## Notes\n\n";
+    for (const std::string& note : e.notes)
+      md << "- " << note << "\n";
+    md << "\n";
+  }
+  md << "Per frame: frames.csv. Every figure: metrics.json. Plots: plots.gp over the .dat files (gnuplot plots.gp).\n";
+  return md.str();
+}
+
+std::string metricsJson(const DatasetEvaluation& e)
+{
+  const DatasetEvaluationOptions& o = e.options;
+  Json methods = Json::object();
+  for (std::size_t m = 0; m < e.methods.size(); ++m) {
+    const MethodTotals& t = e.totals[m];
+    const double frames = static_cast<double>(e.frames.size());
+    methods[e.methods[m]] = Json{{"mask", confusionJson(t.mask)},
+                                 {"fitted", facadesJson(t.fitted)},
+                                 {"exact", facadesJson(t.exact)},
+                                 {"planes_per_frame", t.planes / frames},
+                                 {"ms_per_frame", t.time_ms / frames}};
+  }
+  Json training = Json::array();
+  for (const BmaTrainingStats& s : e.training)
+    training.push_back(Json{{"frames", s.frames},
+                            {"samples_disparity", s.samples_disparity},
+                            {"samples_image", s.samples_image},
+                            {"features_ms", s.features_ms},
+                            {"training_ms", s.training_ms}});
+  Json root{{"format", "facade-eval/1"},
+            {"dataset", e.dataset},
+            {"frames", e.frames.size()},
+            {"folds", e.folds},
+            {"model", e.model},
+            {"methods", e.methods},
+            {"angles", e.metric ? "metric" : "uvd"},
+            {"seed", o.seed},
+            {"min_coverage", o.facade.min_coverage},
+            {"min_segment_share", o.facade.min_segment_share},
+            {"uvd_depth_scale", o.facade.depth_scale},
+            {"truth_inlier_px", o.truth_inlier_px},
+            {"probability_threshold", o.probability_threshold},
+            {"classifier", confusionJson(e.classifier)},
+            {"auc", e.roc ? number(e.roc->auc()) : Json(nullptr)},
+            {"results", methods},
+            {"training", training},
+            {"notes", e.notes},
+            {"wall_s", e.wall_ms / 1000.0},
+            {"jobs", o.jobs}};
+  return root.dump(2) + "\n";
+}
+
+std::string framesCsv(const DatasetEvaluation& e)
+{
+  std::ostringstream csv;
+  csv << "frame,fold,classify_ms,classifier_f,auc,method,mask_f,mask_accuracy,planes,facades,detected,"
+         "angle_fitted_deg,angle_fitted_uvd_deg,angle_exact_deg,angle_exact_uvd_deg,time_ms\n";
+  const auto value = [](double v, int decimals) { return std::isfinite(v) ? fixed(v, decimals) : std::string(); };
+  for (const FrameScore& f : e.frames)
+    for (std::size_t m = 0; m < f.methods.size(); ++m) {
+      const MethodFrameScore& s = f.methods[m];
+      const std::optional<FacadeEvaluation>& scored = s.fitted ? s.fitted : s.exact;
+      const auto detected = scored ? std::count_if(scored->facades.begin(), scored->facades.end(),
+                                                   [](const FacadeComparison& c) { return c.detected; })
+                                   : 0;
+      csv << csvField(f.name) << "," << f.fold << "," << fixed(f.classify_ms, 1) << ","
+          << (f.classifier ? value(f.classifier->fScore(), 4) : "") << "," << (f.roc ? value(f.roc->auc(), 4) : "")
+          << "," << e.methods[m] << "," << (s.mask ? value(s.mask->fScore(), 4) : "") << ","
+          << (s.mask ? value(s.mask->accuracy(), 4) : "") << "," << s.planes << ","
+          << (scored ? std::to_string(scored->facades.size()) : "") << "," << (scored ? std::to_string(detected) : "")
+          << "," << (s.fitted ? value(s.fitted->meanAngleDeg(), 2) : "") << ","
+          << (s.fitted ? value(s.fitted->meanAngleDeg(true), 2) : "") << ","
+          << (s.exact ? value(s.exact->meanAngleDeg(), 2) : "") << ","
+          << (s.exact ? value(s.exact->meanAngleDeg(true), 2) : "") << "," << fixed(s.time_ms, 1) << "\n";
+    }
+  return csv.str();
+}
+
+std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluation, const std::string& folder,
+                                               const EvaluationReportOptions& options)
+{
+  const fs::path target(folder);
+  const auto replaceable = [&] {
+    std::error_code ec;
+    if (!fs::exists(target, ec))
+      return true;
+    if (!fs::is_directory(target, ec))
+      return false;
+    return fs::is_empty(target, ec) || fs::exists(target / "metrics.json", ec);
+  };
+  if (!replaceable())
+    throw IoError(folder + ": exists and is not a facade_eval report folder (no metrics.json); choose another --out");
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  const fs::path temp = parent / (target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(temp, ec);
+  if (!fs::create_directory(temp, ec))
+    throw IoError(temp.string() + ": cannot create the report folder: " + ec.message());
+  std::vector<std::string> warnings;
+  try {
+    writeTextFile((temp / "report.md").string(), reportMarkdown(evaluation));
+    writeTextFile((temp / "metrics.json").string(), metricsJson(evaluation));
+    writeTextFile((temp / "frames.csv").string(), framesCsv(evaluation));
+    if (writePlotFiles(evaluation, temp) && options.plots) {
+      const std::string command =
+          "cd " + shellQuote(temp.string()) + " && " + shellQuote(options.gnuplot) + " plots.gp > gnuplot.log 2>&1";
+      const int status = std::system(command.c_str());
+      const int code = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      if (code == 0) {
+        fs::remove(temp / "gnuplot.log", ec);
+      } else if (code == 127) {
+        warnings.push_back(options.gnuplot +
+                           " not found: the plots were not drawn (install gnuplot-nox, then run "
+                           "gnuplot plots.gp in " +
+                           folder + ")");
+        fs::remove(temp / "gnuplot.log", ec);
+      } else {
+        warnings.push_back(options.gnuplot + " failed on plots.gp (exit " + std::to_string(code) +
+                           "): see gnuplot.log in " + folder);
+      }
+    }
+    if (!replaceable())
+      throw IoError(folder + ": appeared while the report was written and is not a report folder");
+    fs::remove_all(target, ec);
+    fs::rename(temp, target, ec);
+    if (ec)
+      throw IoError(folder + ": cannot move the report into place: " + ec.message());
+  } catch (...) {
+    fs::remove_all(temp, ec);
+    throw;
+  }
+  return warnings;
+}
+
+}  // namespace facade

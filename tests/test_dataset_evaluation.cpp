@@ -1,0 +1,293 @@
+#include "facade/dataset_evaluation.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "facade/errors.h"
+#include "facade/evaluation_report.h"
+#include "facade/io.h"
+#include "facade/synthetic_scene.h"
+#include "test_support.h"
+
+namespace facade {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kWidth = 250, kHeight = 156;  // half the paper's frame: the whole chain in seconds
+
+std::string slurp(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// A dataset folder of \p count synthetic frames (seeds 201...), written with the library's writers, as
+/// facade_synth lays it out; without \p labels no NAME_building.png.
+void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true)
+{
+  fs::create_directories(folder);
+  std::vector<std::string> names;
+  StereoCalibration calibration;
+  for (int i = 0; i < count; ++i) {
+    SyntheticSceneGenerator::Options o;
+    o.width = kWidth;
+    o.height = kHeight;
+    o.seed = 201 + static_cast<unsigned>(i);
+    const SyntheticScene s = SyntheticSceneGenerator(o).generate();
+    calibration = s.calibration;
+    const std::string name = "f" + std::to_string(i);
+    const std::string prefix = (folder / name).string();
+    writePng(prefix + "_image.png", s.left);
+    writeDisparity(prefix + "_disparity.png", s.disparity);
+    if (labels)
+      writePng(prefix + "_building.png", s.building);
+    writePng(prefix + "_facades.png", s.facade_ids);
+    nlohmann::json facades = nlohmann::json::array();
+    for (const SyntheticFacade& f : s.facades) {
+      const Eigen::Vector3d& c = f.disparity_plane.coefficients();
+      facades.push_back({{"id", f.id}, {"disparity_plane", {c[0], c[1], c[2]}}});
+    }
+    writeTextFile(prefix + "_truth.json", nlohmann::json{{"format", "facade-truth/1"}, {"facades", facades}}.dump());
+    names.push_back(name);
+  }
+  writeDatasetJson(folder.string(), DisparityEncoding{}, calibration, names);
+}
+
+DatasetEvaluationOptions smallOptions()
+{
+  DatasetEvaluationOptions o;
+  o.folds = 2;
+  o.presets = {"default", "paper"};
+  o.training.working_width_px = kWidth;
+  o.training.weak_count = 8;
+  o.training.samples_per_frame = 150;
+  return o;
+}
+
+/// One 4-frame dataset and its 2-fold evaluation, made once for the cases below.
+class DatasetEvaluationTest : public ::testing::Test
+{
+protected:
+  static void SetUpTestSuite()
+  {
+    dir_ = new test::TempDir();
+    writeSyntheticDataset(dir_->path() / "set", 4);
+    evaluation_ = new DatasetEvaluation(crossValidate(Dataset::load(dir_->file("set")), smallOptions()));
+  }
+  static void TearDownTestSuite()
+  {
+    delete evaluation_;
+    delete dir_;
+  }
+  static test::TempDir* dir_;
+  static DatasetEvaluation* evaluation_;
+};
+test::TempDir* DatasetEvaluationTest::dir_ = nullptr;
+DatasetEvaluation* DatasetEvaluationTest::evaluation_ = nullptr;
+
+TEST(DatasetEvaluation, FoldsAreContiguousBlocksOfNearlyEqualSize)
+{
+  for (const std::size_t n : {6u, 7u, 20u, 101u})
+    for (const int k : {2, 3, 6}) {
+      std::vector<int> sizes(k, 0);
+      int previous = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const int fold = foldOf(i, n, k);
+        ASSERT_GE(fold, previous);
+        ASSERT_LT(fold, k);
+        previous = fold;
+        ++sizes[fold];
+      }
+      EXPECT_LE(*std::max_element(sizes.begin(), sizes.end()) - *std::min_element(sizes.begin(), sizes.end()), 1);
+    }
+}
+
+TEST_F(DatasetEvaluationTest, EveryFrameIsTestedOnceByAClassifierThatDidNotSeeIt)
+{
+  const DatasetEvaluation& e = *evaluation_;
+  EXPECT_EQ(e.folds, 2);
+  EXPECT_TRUE(e.metric);
+  ASSERT_EQ(e.methods, (std::vector<std::string>{"default", "paper", "pcl-omps", "pcl-sac"}));
+  ASSERT_EQ(e.frames.size(), 4u);
+  ASSERT_EQ(e.training.size(), 2u);
+  for (const BmaTrainingStats& t : e.training)
+    EXPECT_EQ(t.frames, 2);  // the other fold's two frames
+  for (std::size_t i = 0; i < e.frames.size(); ++i) {
+    EXPECT_EQ(e.frames[i].name, "f" + std::to_string(i));
+    EXPECT_EQ(e.frames[i].fold, static_cast<int>(i) / 2);
+    ASSERT_TRUE(e.frames[i].classifier.has_value());
+    EXPECT_EQ(e.frames[i].classifier->total(), kWidth * kHeight);
+    ASSERT_EQ(e.frames[i].methods.size(), 4u);
+    for (std::size_t m = 0; m < 4; ++m) {
+      const MethodFrameScore& s = e.frames[i].methods[m];
+      EXPECT_EQ(s.mask.has_value(), m < 2) << e.methods[m];  // only the presets make a building mask
+      ASSERT_TRUE(s.fitted.has_value());
+      ASSERT_TRUE(s.exact.has_value());
+      EXPECT_FALSE(s.exact->facades.empty());
+    }
+  }
+  // The totals are the frames' sums.
+  ConfusionMatrix classifier;
+  for (const FrameScore& f : e.frames)
+    classifier += *f.classifier;
+  EXPECT_EQ(e.classifier->tp, classifier.tp);
+  EXPECT_EQ(e.classifier->total(), 4 * kWidth * kHeight);
+  for (std::size_t m = 0; m < e.methods.size(); ++m) {
+    std::size_t facades = 0;
+    long long pixels = 0, planes = 0;
+    for (const FrameScore& f : e.frames) {
+      facades += f.methods[m].exact->facades.size();
+      pixels += f.methods[m].exact->angle_pixels;
+      planes += f.methods[m].planes;
+    }
+    EXPECT_EQ(e.totals[m].exact->facades.size(), facades);
+    EXPECT_EQ(e.totals[m].exact->angle_pixels, pixels);
+    EXPECT_EQ(e.totals[m].planes, planes);
+  }
+  // The classifier separates the classes on frames it never saw, and the `default` chain finds facades.
+  EXPECT_GT(e.roc->auc(), 0.8);
+  EXPECT_GT(e.totals[e.methodIndex("default")].exact->detectionRate(), 0.5);
+  EXPECT_THROW(e.methodIndex("none"), InputError);
+}
+
+TEST_F(DatasetEvaluationTest, ParallelJobsGiveTheSameScores)
+{
+  DatasetEvaluationOptions o = smallOptions();
+  o.jobs = 2;
+  o.baselines = false;
+  o.presets = {"default"};
+  const Dataset dataset = Dataset::load(dir_->file("set"));
+  const DatasetEvaluation parallel = crossValidate(dataset, o);
+  o.jobs = 1;
+  const DatasetEvaluation serial = crossValidate(dataset, o);
+  ASSERT_EQ(parallel.frames.size(), serial.frames.size());
+  for (std::size_t i = 0; i < serial.frames.size(); ++i) {
+    EXPECT_EQ(parallel.frames[i].classifier->tp, serial.frames[i].classifier->tp);
+    EXPECT_EQ(parallel.frames[i].classifier->fp, serial.frames[i].classifier->fp);
+    EXPECT_EQ(parallel.frames[i].methods[0].mask->tp, serial.frames[i].methods[0].mask->tp);
+    EXPECT_EQ(parallel.frames[i].methods[0].exact->angle_sum_deg, serial.frames[i].methods[0].exact->angle_sum_deg);
+  }
+  // The `default` preset scores the same as in the four-method run: each method is independent of the others.
+  EXPECT_EQ(serial.totals[0].mask->tp, evaluation_->totals[evaluation_->methodIndex("default")].mask->tp);
+}
+
+TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndReplacesOnlyAReport)
+{
+  const fs::path out = dir_->path() / "report";
+  const std::vector<std::string> warnings = writeEvaluationReport(*evaluation_, out.string());
+  for (const char* file : {"report.md", "metrics.json", "frames.csv", "plots.gp", "roc.dat", "angles.dat",
+                           "segments_largest.dat", "segments_best.dat"})
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  const bool gnuplot = test::runCommand("gnuplot --version") == 0;
+  for (const char* png : {"roc.png", "angles.png", "segments_largest.png", "segments_best.png"})
+    EXPECT_EQ(fs::exists(out / png), gnuplot) << png;
+  EXPECT_EQ(warnings.empty(), gnuplot);
+
+  const std::string md = slurp(out / "report.md");
+  for (const char* heading :
+       {"Tables 1 and 3", "Table 4", "Fig. 8", "Fig. 10", "2-fold cross-validation", "| pcl-sac |", "| default |",
+        "mid-level MRF, paper", "exact truth planes", "fitted (RANSAC) truth planes"})
+    EXPECT_NE(md.find(heading), std::string::npos) << heading;
+  const nlohmann::json metrics = nlohmann::json::parse(slurp(out / "metrics.json"));
+  EXPECT_EQ(metrics["format"], "facade-eval/1");
+  EXPECT_EQ(metrics["frames"], 4);
+  EXPECT_EQ(metrics["classifier"]["tp"], evaluation_->classifier->tp);
+  EXPECT_EQ(metrics["results"]["default"]["exact"]["facades"], evaluation_->totals[0].exact->facades.size());
+  std::istringstream csv(slurp(out / "frames.csv"));
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);)
+    ++rows;
+  EXPECT_EQ(rows, 1 + 4 * 4);
+
+  // Written again over the earlier report; but never over a folder that is not one, which stays as it was.
+  EXPECT_NO_THROW(writeEvaluationReport(*evaluation_, out.string(), {false, "gnuplot"}));
+  EXPECT_FALSE(fs::exists(out / "roc.png"));  // replaced as a whole: no plots this time
+  const fs::path other = dir_->path() / "notes";
+  fs::create_directories(other);
+  writeTextFile((other / "mine.txt").string(), "keep");
+  EXPECT_THROW(writeEvaluationReport(*evaluation_, other.string()), IoError);
+  EXPECT_EQ(slurp(other / "mine.txt"), "keep");
+  for (const auto& entry : fs::directory_iterator(dir_->path()))
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos) << entry.path();
+
+  // Without gnuplot the report is whole and says how to draw the plots.
+  const std::vector<std::string> missing =
+      writeEvaluationReport(*evaluation_, (dir_->path() / "r2").string(), {true, "/nonexistent/gnuplot"});
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_NE(missing[0].find("plots.gp"), std::string::npos) << missing[0];
+  EXPECT_TRUE(fs::exists(dir_->path() / "r2" / "report.md"));
+}
+
+TEST(DatasetEvaluation, AGivenModelScoresUnlabelledFramesWithoutPixelScores)
+{
+  const test::TempDir dir;
+  writeSyntheticDataset(dir.path() / "train", 2);
+  writeSyntheticDataset(dir.path() / "test", 2, /*labels=*/false);
+  const Dataset train = Dataset::load(dir.file("train"));
+  std::vector<BmaTrainingFrame> frames;
+  for (std::size_t i = 0; i < train.frames.size(); ++i) {
+    const DatasetFrame f = train.readFrame(i);
+    frames.push_back({f.image, f.disparity_px, f.building, f.name});
+  }
+  DatasetEvaluationOptions o = smallOptions();
+  o.baselines = false;
+  const BmaClassifier classifier = BmaClassifier::train(frames, o.training);
+  const DatasetEvaluation e = evaluateWithModel(Dataset::load(dir.file("test")), classifier, "in-test", o);
+  EXPECT_EQ(e.folds, 0);
+  EXPECT_EQ(e.model, "in-test");
+  EXPECT_FALSE(e.classifier.has_value());
+  EXPECT_FALSE(e.totals[0].mask.has_value());
+  ASSERT_TRUE(e.totals[0].exact.has_value());
+  EXPECT_FALSE(e.notes.empty());
+  for (const FrameScore& f : e.frames)
+    EXPECT_EQ(f.fold, -1);
+  EXPECT_NE(reportMarkdown(e).find("the given model `in-test`"), std::string::npos);
+  // Cross-validation needs the labels.
+  EXPECT_THROW(crossValidate(Dataset::load(dir.file("test")), o), InputError);
+}
+
+TEST(DatasetEvaluation, RefusesMoreFoldsThanFramesAndBadOptions)
+{
+  const test::TempDir dir;
+  writeSyntheticDataset(dir.path() / "set", 3);
+  DatasetEvaluationOptions o = smallOptions();
+  o.folds = 6;
+  try {
+    crossValidate(Dataset::load(dir.file("set")), o);
+    ADD_FAILURE() << "6 folds of 3 frames were accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("3 frames cannot make 6 folds"), std::string::npos) << e.what();
+  }
+  for (const auto& change : std::vector<std::function<void(DatasetEvaluationOptions&)>>{
+           [](DatasetEvaluationOptions& x) { x.folds = 1; }, [](DatasetEvaluationOptions& x) { x.presets = {"fast"}; },
+           [](DatasetEvaluationOptions& x) { x.jobs = 0; },
+           [](DatasetEvaluationOptions& x) { x.facade.min_coverage = 0.0; },
+           [](DatasetEvaluationOptions& x) { x.probability_threshold = 1.0; },
+           [](DatasetEvaluationOptions& x) { x.training.weak_count = 0; }}) {
+    DatasetEvaluationOptions bad = smallOptions();
+    change(bad);
+    EXPECT_THROW(bad.validate(), InputError);
+  }
+  // A truth file without a plane for a facade id present in the map: named when the frame is read.
+  writeTextFile(dir.file("set/f0_truth.json"), R"({"format": "facade-truth/1", "facades": []})");
+  try {
+    Dataset::load(dir.file("set")).readFrame(0);
+    ADD_FAILURE() << "a truth file without planes was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("f0_truth.json"), std::string::npos) << e.what();
+  }
+  writeTextFile(dir.file("set/f0_truth.json"), R"({"format": "facade-truth/1", "facades": [{"id": 1}]})");
+  EXPECT_THROW(Dataset::load(dir.file("set")).readFrame(0), InputError);
+}
+
+}  // namespace
+}  // namespace facade
