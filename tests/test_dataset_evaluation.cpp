@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -31,8 +32,8 @@ std::string slurp(const fs::path& path)
 }
 
 /// A dataset folder of \p count synthetic frames (seeds 201...), written with the library's writers, as
-/// facade_synth lays it out; without \p labels no NAME_building.png.
-void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true)
+/// facade_synth lays it out; without \p labels no NAME_building.png, without \p calibrated a null calibration.
+void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true, bool calibrated = true)
 {
   fs::create_directories(folder);
   std::vector<std::string> names;
@@ -59,7 +60,8 @@ void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true
     writeTextFile(prefix + "_truth.json", nlohmann::json{{"format", "facade-truth/1"}, {"facades", facades}}.dump());
     names.push_back(name);
   }
-  writeDatasetJson(folder.string(), DisparityEncoding{}, calibration, names);
+  writeDatasetJson(folder.string(), DisparityEncoding{},
+                   calibrated ? std::optional<StereoCalibration>(calibration) : std::nullopt, names);
 }
 
 DatasetEvaluationOptions smallOptions()
@@ -227,21 +229,24 @@ TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndReplacesOnlyAReport)
   EXPECT_TRUE(fs::exists(dir_->path() / "r2" / "report.md"));
 }
 
-TEST(DatasetEvaluation, AGivenModelScoresUnlabelledFramesWithoutPixelScores)
+TEST(DatasetEvaluation, AGivenModelScoresUnlabelledUncalibratedFramesInUvdWithoutPixelScoresOrBaselines)
 {
   const test::TempDir dir;
   writeSyntheticDataset(dir.path() / "train", 2);
-  writeSyntheticDataset(dir.path() / "test", 2, /*labels=*/false);
+  writeSyntheticDataset(dir.path() / "test", 2, /*labels=*/false, /*calibrated=*/false);
   const Dataset train = Dataset::load(dir.file("train"));
   std::vector<BmaTrainingFrame> frames;
   for (std::size_t i = 0; i < train.frames.size(); ++i) {
     const DatasetFrame f = train.readFrame(i);
     frames.push_back({f.image, f.disparity_px, f.building, f.name});
   }
-  DatasetEvaluationOptions o = smallOptions();
-  o.baselines = false;
+  const DatasetEvaluationOptions o = smallOptions();  // baselines asked for, but they need a calibration
   const BmaClassifier classifier = BmaClassifier::train(frames, o.training);
   const DatasetEvaluation e = evaluateWithModel(Dataset::load(dir.file("test")), classifier, "in-test", o);
+  EXPECT_EQ(e.methods, (std::vector<std::string>{"default", "paper"}));
+  EXPECT_FALSE(e.metric);
+  EXPECT_FALSE(e.totals[0].exact->metric);
+  EXPECT_DOUBLE_EQ(e.totals[0].exact->meanAngleDeg(), e.totals[0].exact->meanAngleDeg(true));
   EXPECT_EQ(e.folds, 0);
   EXPECT_EQ(e.model, "in-test");
   EXPECT_FALSE(e.classifier.has_value());
@@ -250,7 +255,10 @@ TEST(DatasetEvaluation, AGivenModelScoresUnlabelledFramesWithoutPixelScores)
   EXPECT_FALSE(e.notes.empty());
   for (const FrameScore& f : e.frames)
     EXPECT_EQ(f.fold, -1);
-  EXPECT_NE(reportMarkdown(e).find("the given model `in-test`"), std::string::npos);
+  const std::string md = reportMarkdown(e);
+  EXPECT_NE(md.find("the given model `in-test`"), std::string::npos);
+  EXPECT_NE(md.find("PCL baselines not run"), std::string::npos);
+  EXPECT_NE(md.find("Not scored: no frame has building labels"), std::string::npos);
   // Cross-validation needs the labels.
   EXPECT_THROW(crossValidate(Dataset::load(dir.file("test")), o), InputError);
 }
