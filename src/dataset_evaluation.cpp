@@ -204,9 +204,14 @@ DatasetEvaluation run(const Dataset& dataset, const std::vector<DatasetFrame>& f
   evaluation.options = options;
   evaluation.metric = dataset.calibration.has_value();
   evaluation.methods = options.presets;
-  const bool baselines = options.baselines && dataset.calibration;
+  // The baselines make planes only, so they are run where there are facades to score them against.
+  const bool any_facades =
+      std::any_of(frames.begin(), frames.end(), [](const DatasetFrame& f) { return !f.facades.empty(); });
+  const bool baselines = options.baselines && dataset.calibration && any_facades;
   if (options.baselines && !dataset.calibration)
     evaluation.notes.push_back("PCL baselines not run: the dataset has no calibration (they work on the metric cloud)");
+  else if (options.baselines && !any_facades)
+    evaluation.notes.push_back("PCL baselines not run: no frame has facade ids to score their planes against");
   if (baselines) {
     evaluation.methods.push_back(toString(PclPlaneBaseline::Method::OrganizedMultiPlane));
     evaluation.methods.push_back(toString(PclPlaneBaseline::Method::SacNormalPlane));
@@ -252,6 +257,14 @@ DatasetEvaluation run(const Dataset& dataset, const std::vector<DatasetFrame>& f
   if (with_ids < n && !evaluation.methods.empty())
     evaluation.notes.push_back(std::to_string(n - with_ids) + " of " + std::to_string(n) +
                                " frames have no NAME_facades.png: facades not scored there");
+  if (!evaluation.totals.empty() && evaluation.totals.front().fitted && evaluation.totals.front().exact) {
+    const auto unfitted = static_cast<long long>(evaluation.totals.front().exact->facades.size()) -
+                          static_cast<long long>(evaluation.totals.front().fitted->facades.size());
+    if (unfitted > 0)
+      evaluation.notes.push_back(std::to_string(unfitted) +
+                                 " truth facades have fewer than 3 valid disparities: no fitted plane, so they are "
+                                 "scored against their exact planes only");
+  }
   if (with_exact > 0 && with_exact < with_ids)
     evaluation.notes.push_back(std::to_string(with_ids - with_exact) + " frames with facade ids have no exact planes");
   return evaluation;
