@@ -31,6 +31,10 @@ find_package(Threads REQUIRED)
 if(FACADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under ASan and frees through its own offset header; then memory
+  # that uninstrumented Debian PCL allocated for an Eigen-aligned container (OrganizedMultiPlaneSegmentation's
+  # covariances) is freed here the other way. Keep PCL's choice: glibc's and ASan's malloc are 16-byte aligned.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 set(FACADE_WARNINGS -Wall -Wextra)
