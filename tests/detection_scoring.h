@@ -7,41 +7,12 @@
 #include <map>
 #include <vector>
 
+#include "facade/evaluation.h"
 #include "facade/facade_segmenter.h"
 #include <opencv2/core.hpp>
 #include "facade/synthetic_scene.h"
 
 namespace facade::test {
-
-/// Pixel counts of a building / background prediction against the true mask.
-struct MaskScore
-{
-  long true_positive = 0, false_positive = 0, false_negative = 0, true_negative = 0;
-
-  void add(const MaskScore& other)
-  {
-    true_positive += other.true_positive, false_positive += other.false_positive;
-    false_negative += other.false_negative, true_negative += other.true_negative;
-  }
-  double fScore() const
-  {
-    const double denominator = 2.0 * true_positive + false_positive + false_negative;
-    return denominator > 0.0 ? 2.0 * true_positive / denominator : 1.0;
-  }
-};
-
-/// \p predicted: CV_8UC1 non-zero = building.
-inline MaskScore scoreMask(const cv::Mat& predicted, const cv::Mat& truth)
-{
-  MaskScore score;
-  for (int v = 0; v < truth.rows; ++v)
-    for (int u = 0; u < truth.cols; ++u) {
-      const bool p = predicted.at<std::uint8_t>(v, u) != 0, t = truth.at<std::uint8_t>(v, u) != 0;
-      score.true_positive += p && t, score.false_positive += p && !t;
-      score.false_negative += !p && t, score.true_negative += !p && !t;
-    }
-  return score;
-}
 
 /// P(building) > 0.5 as a mask: what the MRF's mask is compared against.
 inline cv::Mat thresholdProbability(const cv::Mat& probability)

@@ -14,7 +14,7 @@ TEST(FacadeDetection, DefaultMeetsTheIssueFiguresOnHeldOutScenes)
   // Seeds 101-124: `default` was chosen on seeds 1-30.
   constexpr unsigned kFirst = 101;
   constexpr int kScenes = 24;
-  facade::test::MaskScore mrf, thresholded;
+  facade::ConfusionMatrix mrf, thresholded;
   int scored = 0, detected = 0, labels = 0;
   long clutter = 0, clutter_labelled = 0, clutter_in_mask = 0;
   for (unsigned seed = kFirst; seed < kFirst + kScenes; ++seed) {
@@ -27,8 +27,8 @@ TEST(FacadeDetection, DefaultMeetsTheIssueFiguresOnHeldOutScenes)
     auto options = facade::FacadeSegmenter::Options::defaults(16.0);
     options.candidates.seed = seed;
     const auto result = facade::FacadeSegmenter(options).segment(scene.disparity, probability, scene.calibration);
-    mrf.add(facade::test::scoreMask(result.building, scene.building));
-    thresholded.add(facade::test::scoreMask(facade::test::thresholdProbability(probability), scene.building));
+    mrf.add(result.building, scene.building);
+    thresholded.add(facade::test::thresholdProbability(probability), scene.building);
     for (const auto& f : facade::test::scoreFacades(result, scene)) {
       // Scored: facades whose pixels with valid disparity cover >= 2 % of the frame (the rule of test_gold_planes;
       // far facades the matcher barely sees have no plane to find — docs/facade_labeling.md counts them too).

@@ -89,10 +89,9 @@ int main(int argc, char** argv)
     frames.push_back(std::move(frame));
   }
 
-  facade::test::MaskScore thresholded;
+  facade::ConfusionMatrix thresholded;
   for (const auto& frame : frames)
-    thresholded.add(
-        facade::test::scoreMask(facade::test::thresholdProbability(frame.probability), frame.scene.building));
+    thresholded.add(facade::test::thresholdProbability(frame.probability), frame.scene.building);
   std::printf(
       "Seeds %u-%u (%d %s scenes, 500×312), P(building) from %s.\n"
       "Thresholded P > 0.5: building F = %.3f. Facades scored: their pixels with valid disparity cover >= 2 %% "
@@ -106,7 +105,7 @@ int main(int argc, char** argv)
       "labelled | ms per frame (MRF) |\n"
       "|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& row : rows) {
-    facade::test::MaskScore mask;
+    facade::ConfusionMatrix mask;
     int scored = 0, detected = 0, within = 0, labels = 0, all = 0, all_within = 0;
     long clutter = 0, clutter_labelled = 0;
     std::vector<double> angles;
@@ -123,7 +122,7 @@ int main(int argc, char** argv)
       for (const auto& [stage, ms] : result.timing_ms)
         if (stage == "mid_level" || stage == "high_level")
           mrf_ms += ms;
-      mask.add(facade::test::scoreMask(result.building, frames[i].scene.building));
+      mask.add(result.building, frames[i].scene.building);
       for (const auto& f : facade::test::scoreFacades(result, frames[i].scene)) {
         if (f.frame_share >= 0.02) {
           ++all;
