@@ -411,6 +411,10 @@ std::string reportMarkdown(const DatasetEvaluation& e)
       md << "- " << note << "\n";
     md << "\n";
   }
+  md << "## For orientation: the paper's own figures\n\n"
+        "From its 141-frame dataset (500×312, onboard disparity, 251 facades), not from these frames: building F "
+        "0.7421 (BMA+D) and 0.7773 (mid-level MRF) (Tables 1 and 3); 84 % of facades detected; mean angle "
+        "24.07°; Table 4 largest segment 21.97° over 66.57 % of the facade, best segment 13.77° over 53.00 %.\n\n";
   md << "Per frame: frames.csv. Every figure: metrics.json. Plots: plots.gp over the .dat files (gnuplot plots.gp).\n";
   return md.str();
 }
