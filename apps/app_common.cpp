@@ -50,6 +50,38 @@ std::optional<StereoCalibration> calibration(const po::variables_map& vm)
   }
 }
 
+void addTrainingOptions(po::options_description& options)
+{
+  const BmaClassifier::Options defaults;
+  options.add_options()                                                                                          //
+      ("weak-count", po::value<int>()->default_value(defaults.weak_count), "boosting rounds per model")          //
+      ("max-depth", po::value<int>()->default_value(defaults.max_depth), "depth of each weak tree (1: stumps)")  //
+      ("samples-per-frame", po::value<int>()->default_value(defaults.samples_per_frame),
+       "training pixels drawn per frame and model")  //
+      ("working-width", po::value<int>()->default_value(defaults.working_width_px),
+       "features are computed on frames resized to this width (px)")  //
+      ("variant", po::value<std::string>()->default_value("bma+d"),
+       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
+      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)");
+}
+
+BmaClassifier::Options trainingOptions(const po::variables_map& vm)
+{
+  BmaClassifier::Options options;
+  options.weak_count = vm["weak-count"].as<int>();
+  options.max_depth = vm["max-depth"].as<int>();
+  options.samples_per_frame = vm["samples-per-frame"].as<int>();
+  options.working_width_px = vm["working-width"].as<int>();
+  options.features.color = vm.count("color") > 0;
+  try {
+    options.variant = variantFromString(vm["variant"].as<std::string>());
+    options.validate();
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+  return options;
+}
+
 bool parse(int argc, char** argv, const po::options_description& options, const std::string& usage,
            po::variables_map& vm)
 {

@@ -41,6 +41,13 @@ void addCalibrationOption(boost::program_options::options_description& options);
 /// The parsed --calib value, if given; a malformed value is a UsageError naming the flag.
 std::optional<StereoCalibration> calibration(const boost::program_options::variables_map& vm);
 
+/// Adds the classifier's training flags, shared by facade_train and facade_eval: --weak-count, --max-depth,
+/// --samples-per-frame, --working-width, --variant, --color (defaults from BmaClassifier::Options).
+void addTrainingOptions(boost::program_options::options_description& options);
+/// BmaClassifier::Options from those flags (seed and the rest at their defaults), validated; a bad value is a
+/// UsageError naming it.
+BmaClassifier::Options trainingOptions(const boost::program_options::variables_map& vm);
+
 /// Parses argv against \p options. Prints \p usage and the options for --help (returns false: exit 0).
 /// Throws UsageError for unknown flags, missing required ones or bad values.
 bool parse(int argc, char** argv, const boost::program_options::options_description& options, const std::string& usage,

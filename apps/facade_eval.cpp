@@ -71,6 +71,14 @@ private:
   std::chrono::steady_clock::time_point last_ = stage_start_;
 };
 
+/// \p value with 6 significant digits ("0.05", not 0.050000000000000003), for --help.
+std::string shortest(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
 std::vector<std::string> splitList(const std::string& text)
 {
   std::vector<std::string> items;
@@ -105,21 +113,15 @@ int run(int argc, char** argv)
       ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
       ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")   //
       ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")               //
-      ("min-coverage", po::value<double>()->default_value(defaults.facade.min_coverage),
+      ("min-coverage",
+       po::value<double>()->default_value(defaults.facade.min_coverage, shortest(defaults.facade.min_coverage)),
        "a facade is detected when plane labels cover this share of its pixels")  //
       ("uvd-depth-scale", po::value<double>()->default_value(defaults.facade.depth_scale),
-       "k of the (u, v, -k·D) angles reported beside the metric ones")                                            //
-      ("seed", po::value<unsigned>()->default_value(defaults.seed), "candidate sampling and truth-plane seed")    //
-      ("jobs", po::value<int>()->default_value(static_cast<int>(cores)), "folds / frames processed at once")      //
-      ("no-plots", "write the plot data and plots.gp but do not run gnuplot")                                     //
-      ("weak-count", po::value<int>()->default_value(defaults.training.weak_count), "boosting rounds per model")  //
-      ("max-depth", po::value<int>()->default_value(defaults.training.max_depth), "depth of each weak tree")      //
-      ("samples-per-frame", po::value<int>()->default_value(defaults.training.samples_per_frame),
-       "training pixels drawn per frame and model")  //
-      ("working-width", po::value<int>()->default_value(defaults.training.working_width_px),
-       "features are computed at this width (px)")                                               //
-      ("variant", po::value<std::string>()->default_value("bma+d"), "bma+d | bma | point+haar")  //
-      ("color", "train with the Lab colour features (needs colour images)");
+       "k of the (u, v, -k·D) angles reported beside the metric ones")                                          //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "candidate sampling and truth-plane seed")  //
+      ("jobs", po::value<int>()->default_value(static_cast<int>(cores)), "folds / frames processed at once")    //
+      ("no-plots", "write the plot data and plots.gp but do not run gnuplot");
+  facade::app::addTrainingOptions(options);
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
@@ -132,13 +134,8 @@ int run(int argc, char** argv)
   eval.facade.depth_scale = vm["uvd-depth-scale"].as<double>();
   eval.seed = vm["seed"].as<unsigned>();
   eval.jobs = vm["jobs"].as<int>();
-  eval.training.weak_count = vm["weak-count"].as<int>();
-  eval.training.max_depth = vm["max-depth"].as<int>();
-  eval.training.samples_per_frame = vm["samples-per-frame"].as<int>();
-  eval.training.working_width_px = vm["working-width"].as<int>();
-  eval.training.features.color = vm.count("color") > 0;
+  eval.training = facade::app::trainingOptions(vm);
   try {
-    eval.training.variant = facade::variantFromString(vm["variant"].as<std::string>());
     eval.validate();
   } catch (const facade::InputError& e) {
     throw facade::app::UsageError(e.what());

@@ -49,38 +49,19 @@ int run(int argc, char** argv)
 {
   const facade::BmaClassifier::Options defaults;
   po::options_description options("options");
-  options.add_options()                                                                                          //
-      ("help,h", "print this help")                                                                              //
-      ("dataset", po::value<std::string>()->required(), "dataset folder (docs/dataset.md)")                      //
-      ("out", po::value<std::string>()->required(), "model file to write (YAML)")                                //
-      ("weak-count", po::value<int>()->default_value(defaults.weak_count), "boosting rounds per model")          //
-      ("max-depth", po::value<int>()->default_value(defaults.max_depth), "depth of each weak tree (1: stumps)")  //
-      ("samples-per-frame", po::value<int>()->default_value(defaults.samples_per_frame),
-       "training pixels drawn per frame and model")  //
-      ("working-width", po::value<int>()->default_value(defaults.working_width_px),
-       "features are computed on frames resized to this width (px)")  //
-      ("variant", po::value<std::string>()->default_value("bma+d"),
-       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")                    //
-      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")                     //
-      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
+  options.add_options()                                                                      //
+      ("help,h", "print this help")                                                          //
+      ("dataset", po::value<std::string>()->required(), "dataset folder (docs/dataset.md)")  //
+      ("out", po::value<std::string>()->required(), "model file to write (YAML)")            //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")   //
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
+  facade::app::addTrainingOptions(options);
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
 
-  facade::BmaClassifier::Options train_options;
-  train_options.weak_count = vm["weak-count"].as<int>();
-  train_options.max_depth = vm["max-depth"].as<int>();
-  train_options.samples_per_frame = vm["samples-per-frame"].as<int>();
-  train_options.working_width_px = vm["working-width"].as<int>();
+  facade::BmaClassifier::Options train_options = facade::app::trainingOptions(vm);
   train_options.seed = vm["seed"].as<unsigned>();
-  train_options.features.color = vm.count("color") > 0;
-  try {
-    train_options.variant = facade::variantFromString(vm["variant"].as<std::string>());
-    train_options.validate();
-  } catch (const facade::InputError& e) {
-    throw facade::app::UsageError(e.what());
-  }
   if (vm["threads"].as<int>() > 0)
     cv::setNumThreads(vm["threads"].as<int>());
 
