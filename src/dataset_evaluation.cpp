@@ -108,17 +108,14 @@ struct Workers
 Workers makeWorkers(const DatasetEvaluationOptions& options, double disparity_scale, bool baselines)
 {
   Workers w;
-  for (const std::string& preset : options.presets)
-    w.segmenters.emplace_back(FacadeSegmenter::Options::preset(preset, disparity_scale));
+  for (const std::string& preset : options.presets) {
+    FacadeSegmenter::Options o = FacadeSegmenter::Options::preset(preset, disparity_scale);
+    o.candidates.seed = options.seed;  // the presets' candidate sampling seed is the evaluation's
+    w.segmenters.emplace_back(o);
+  }
   if (baselines) {
     w.baselines.emplace_back(PclPlaneBaseline::Options::organized());
     w.baselines.emplace_back(PclPlaneBaseline::Options::sacNormals());
-  }
-  // The presets' candidate sampling seed is the evaluation's.
-  for (FacadeSegmenter& s : w.segmenters) {
-    FacadeSegmenter::Options o = s.options();
-    o.candidates.seed = options.seed;
-    s.setOptions(o);
   }
   return w;
 }

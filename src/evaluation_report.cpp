@@ -1,5 +1,6 @@
 #include "facade/evaluation_report.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -73,6 +75,39 @@ std::string sizeBinName(std::size_t b)
   return out.str();
 }
 
+/// Fig. 8's 10° bins, as FacadeEvaluation::angle_histogram holds them.
+constexpr int kAngleBins = static_cast<int>(std::tuple_size<decltype(FacadeEvaluation::angle_histogram)>::value);
+
+std::string angleBinName(int b)
+{
+  return std::to_string(10 * b) + "-" + std::to_string(10 * (b + 1));
+}
+
+/// The header cells of a markdown table whose columns after the first are the angle bins, and its rule.
+void angleBinColumns(std::ostringstream& md)
+{
+  for (int b = 0; b < kAngleBins; ++b)
+    md << " " << angleBinName(b) << "° |";
+  md << "\n|---|";
+  for (int b = 0; b < kAngleBins; ++b)
+    md << "---:|";
+  md << "\n";
+}
+
+/// The methods' names separated by spaces, for gnuplot's word().
+std::string methodWords(const DatasetEvaluation& e)
+{
+  std::string words;
+  for (const std::string& m : e.methods)
+    words += (words.empty() ? "" : " ") + m;
+  return words;
+}
+
+long long detectedFacades(const FacadeEvaluation& e)
+{
+  return std::count_if(e.facades.begin(), e.facades.end(), [](const FacadeComparison& f) { return f.detected; });
+}
+
 double chosenAngle(const FacadeComparison::Choice& c)
 {
   return c.angle_metric_deg ? *c.angle_metric_deg : c.angle_uvd_deg;
@@ -108,8 +143,7 @@ Json facadesJson(const std::optional<FacadeEvaluation>& e)
 {
   if (!e)
     return nullptr;
-  const auto detected =
-      std::count_if(e->facades.begin(), e->facades.end(), [](const FacadeComparison& f) { return f.detected; });
+  const long long detected = detectedFacades(*e);
   return Json{{"facades", e->facades.size()},
               {"detected", detected},
               {"detection_rate", number(e->detectionRate())},
@@ -144,20 +178,15 @@ std::string shellQuote(const std::string& text)
 /// Fig. 10 as a table: chosen segments per (size bin, 10° angle bin).
 void segmentTable(std::ostringstream& md, const FacadeEvaluation& e, bool best)
 {
-  std::vector<std::array<int, 9>> counts(kSizeBinsPercent.size(), std::array<int, 9>{});
+  std::vector<std::array<int, kAngleBins>> counts(kSizeBinsPercent.size(), std::array<int, kAngleBins>{});
   for (const FacadeComparison& f : e.facades) {
     const FacadeComparison::Choice& c = best ? f.best : f.largest;
     if (c.label == 0)
       continue;
-    ++counts[sizeBin(c.frame_share)][std::min(8, static_cast<int>(chosenAngle(c) / 10.0))];
+    ++counts[sizeBin(c.frame_share)][std::min(kAngleBins - 1, static_cast<int>(chosenAngle(c) / 10.0))];
   }
   md << "| " << (best ? "best" : "largest") << " segment, size \\ error |";
-  for (int a = 0; a < 9; ++a)
-    md << " " << 10 * a << "-" << 10 * (a + 1) << "° |";
-  md << "\n|---|";
-  for (int a = 0; a < 9; ++a)
-    md << "---:|";
-  md << "\n";
+  angleBinColumns(md);
   for (std::size_t b = 0; b < counts.size(); ++b) {
     md << "| " << sizeBinName(b) << " |";
     for (const int n : counts[b])
@@ -178,8 +207,7 @@ void facadeTable(std::ostringstream& md, const DatasetEvaluation& e, bool exact)
     const std::optional<FacadeEvaluation>& f = exact ? e.totals[m].exact : e.totals[m].fitted;
     if (!f)
       continue;
-    const auto detected =
-        std::count_if(f->facades.begin(), f->facades.end(), [](const FacadeComparison& c) { return c.detected; });
+    const long long detected = detectedFacades(*f);
     const FacadeEvaluation::Table4Row largest = f->table4(false), best = f->table4(true);
     md << "| " << e.methods[m] << " | " << f->facades.size() << " | " << detected << " | "
        << percent(f->detectionRate()) << " % | " << fixed(f->meanAngleDeg(), 2) << "° | ";
@@ -241,8 +269,8 @@ bool writePlotFiles(const DatasetEvaluation& e, const fs::path& dir)
     for (const std::string& m : e.methods)
       dat << " " << m;
     dat << "   (% of the labelled facade pixels, " << angleFrame(e) << " angles)\n";
-    for (int b = 0; b < 9; ++b) {
-      dat << 10 * b << "-" << 10 * (b + 1);
+    for (int b = 0; b < kAngleBins; ++b) {
+      dat << angleBinName(b);
       for (const MethodTotals& t : e.totals) {
         const auto& f = plotted(t);
         dat << " " << (f && f->angle_pixels > 0 ? 100.0 * f->angle_histogram[b] / f->angle_pixels : 0.0);
@@ -257,10 +285,8 @@ bool writePlotFiles(const DatasetEvaluation& e, const fs::path& dir)
        << "set xlabel 'angle between the labelled plane and the truth facade (deg)'\n"
        << "set ylabel '% of labelled facade pixels'\nset key top right\n"
        << "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
-       << "plot for [i=2:" << e.methods.size() + 1 << "] 'angles.dat' using i:xtic(1) title word('";
-    for (std::size_t m = 0; m < e.methods.size(); ++m)
-      gp << (m ? " " : "") << e.methods[m];
-    gp << "', i - 1)\n"
+       << "plot for [i=2:" << e.methods.size() + 1 << "] 'angles.dat' using i:xtic(1) title word('" << methodWords(e)
+       << "', i - 1)\n"
        << "set style data points\n";
     for (const bool best : {false, true}) {
       std::ostringstream seg;
@@ -290,10 +316,8 @@ bool writePlotFiles(const DatasetEvaluation& e, const fs::path& dir)
          << "set logscale x\nset xlabel 'segment size (% of the frame)'\nset ylabel 'angular error (deg), "
          << angleFrame(e) << "'\nset yrange [0:90]\nset key top right\n"
          << "plot for [i=0:" << e.methods.size() - 1 << "] '" << name
-         << ".dat' index i using 1:2 with points pt i + 5 ps 1.2 title word('";
-      for (std::size_t m = 0; m < e.methods.size(); ++m)
-        gp << (m ? " " : "") << e.methods[m];
-      gp << "', i + 1)\nunset logscale x\nunset yrange\n";
+         << ".dat' index i using 1:2 with points pt i + 5 ps 1.2 title word('" << methodWords(e)
+         << "', i + 1)\nunset logscale x\nunset yrange\n";
     }
     any = true;
   }
@@ -365,18 +389,13 @@ std::string reportMarkdown(const DatasetEvaluation& e)
     }
     md << "## Angular error per pixel (Fig. 8)\n\n% of the labelled facade pixels per 10° bin, " << angleFrame(e)
        << ", against the " << (e.totals.front().fitted ? "fitted" : "exact") << " truth planes.\n\n| method |";
-    for (int b = 0; b < 9; ++b)
-      md << " " << 10 * b << "-" << 10 * (b + 1) << "° |";
-    md << "\n|---|";
-    for (int b = 0; b < 9; ++b)
-      md << "---:|";
-    md << "\n";
+    angleBinColumns(md);
     for (std::size_t m = 0; m < e.methods.size(); ++m) {
       const auto& f = plotted(e.totals[m]);
       if (!f)
         continue;
       md << "| " << e.methods[m] << " |";
-      for (int b = 0; b < 9; ++b)
+      for (int b = 0; b < kAngleBins; ++b)
         md << " " << (f->angle_pixels > 0 ? fixed(100.0 * f->angle_histogram[b] / f->angle_pixels, 1) : "–") << " |";
       md << "\n";
     }
@@ -472,9 +491,7 @@ std::string framesCsv(const DatasetEvaluation& e)
     for (std::size_t m = 0; m < f.methods.size(); ++m) {
       const MethodFrameScore& s = f.methods[m];
       const std::optional<FacadeEvaluation>& scored = s.fitted ? s.fitted : s.exact;
-      const auto detected = scored ? std::count_if(scored->facades.begin(), scored->facades.end(),
-                                                   [](const FacadeComparison& c) { return c.detected; })
-                                   : 0;
+      const long long detected = scored ? detectedFacades(*scored) : 0;
       csv << csvField(f.name) << "," << f.fold << "," << fixed(f.classify_ms, 1) << ","
           << (f.classifier ? value(f.classifier->fScore(), 4) : "") << "," << (f.roc ? value(f.roc->auc(), 4) : "")
           << "," << e.methods[m] << "," << (s.mask ? value(s.mask->fScore(), 4) : "") << ","
