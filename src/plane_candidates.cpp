@@ -35,6 +35,12 @@ constexpr double kMinRegionShare = 0.5;
 // at least kMinSharedEdges lattice edges.
 constexpr double kMergeF = 10.0;
 constexpr int kMinSharedEdges = 5;
+// A candidate is split in two when the F statistic of fitting its support with two planes instead of one exceeds
+// kSplitF (one facade measures below 10, two far facades sharing a candidate 60-1400), each part holding at least
+// kMinSplitShare of the candidate's pixels and kMinSplitPoints coarse lattice points (and min_support_px).
+constexpr double kSplitF = 50.0;
+constexpr double kMinSplitShare = 0.1;
+constexpr std::size_t kMinSplitPoints = 30;
 // Refit passes but the last run on every kCoarseStride-th pixel in each direction: the planes converge just as well
 // on a quarter of the pixels; the final support and covariance use them all.
 constexpr int kCoarseStride = 2;
@@ -192,10 +198,13 @@ struct PassBuffers
 /// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
 /// whose local-mean residual is below that candidate's \p gate_px (when the lattice has local means). A pixel goes
 /// to one candidate only, and by priority rather than to the nearest plane: two candidates close to the same facade
-/// would otherwise split its pixels by the sign of their noise and bias both. Fills the owner of each pixel (-1:
-/// none) and its local-mean residual in \p buffers.
+/// would otherwise split its pixels by the sign of their noise and bias both. The exception is the two halves of a
+/// split candidate (\p sibling: the other half of each plane, -1 for none), two surfaces known to differ: a pixel
+/// both accept goes to the one nearer its local mean, or the first half would take back what the second explains
+/// better. Fills the owner of each pixel (-1: none) and its local-mean residual in \p buffers.
 void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
-                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order, PassBuffers& buffers)
+                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
+                  const std::vector<int>& sibling, PassBuffers& buffers)
 {
   const bool gated = !lattice.local_mean.empty();
   const int width = lattice.disparity.cols;
@@ -204,6 +213,12 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
   const std::size_t n = order.size();
   std::vector<float> slope_u(n), slope_v(n), offset(n), gate(n), row_offset(n);
+  std::vector<int> position(planes.size(), -1), sibling_at(n, -1);  // order positions
+  for (std::size_t j = 0; j < n; ++j)
+    position[order[j]] = static_cast<int>(j);
+  for (std::size_t j = 0; j < n; ++j)
+    if (sibling[order[j]] >= 0)
+      sibling_at[j] = position[static_cast<std::size_t>(sibling[order[j]])];
   for (std::size_t j = 0; j < n; ++j) {
     const Plane& plane = planes[order[j]];
     slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
@@ -229,8 +244,17 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
         const float at_plane = slope_u[j] * fx + row_offset[j];
         const float residual = mean - at_plane;
         if (std::abs(at_plane - d) < threshold && std::abs(residual) < gate[j]) {
-          owner_row[x] = static_cast<int>(order[j]);
-          residual_row[x] = gated ? residual : 0.0f;
+          std::size_t taker = j;
+          float taken_residual = residual;
+          if (const int other = sibling_at[j]; other >= 0) {
+            const float at_other = slope_u[other] * fx + row_offset[other];
+            const float other_residual = mean - at_other;
+            if (std::abs(at_other - d) < threshold && std::abs(other_residual) < gate[other] &&
+                std::abs(other_residual) < std::abs(residual))
+              taker = static_cast<std::size_t>(other), taken_residual = other_residual;
+          }
+          owner_row[x] = static_cast<int>(order[taker]);
+          residual_row[x] = gated ? taken_residual : 0.0f;
           break;
         }
       }
@@ -311,10 +335,10 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
 /// Fills the pixels of each plane in \p support and its local-mean residuals into \p gates when asked.
 std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
                                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
-                                 PassBuffers& buffers, std::vector<pcl::Indices>* support,
+                                 const std::vector<int>& sibling, PassBuffers& buffers, std::vector<pcl::Indices>* support,
                                  std::vector<GateEstimate>* gates)
 {
-  assignOwners(lattice, planes, threshold_px, gate_px, order, buffers);
+  assignOwners(lattice, planes, threshold_px, gate_px, order, sibling, buffers);
   const int width = lattice.disparity.cols;
   keepMainRegions(buffers, width, planes.size());
   std::vector<PlaneFit> fits(planes.size());
@@ -420,6 +444,7 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
   options.max_planes = 20;
   options.refit = true;
   options.rounds = 2;
+  options.split = true;          // far facades at similar disparity share one candidate otherwise
   options.min_support_px = 300;  // 0.2 % of a 500×312 frame
   return options;
 }
@@ -572,27 +597,132 @@ public:
     // Every refit starts afresh from extraction order and the full threshold: planes that gained neighbours in a
     // new round are judged again with them.
     gate_.assign(planes.size(), threshold_);
+    sibling_.resize(planes.size(), -1);
     order_.resize(planes.size());
     for (std::size_t k = 0; k < order_.size(); ++k)
       order_[k] = k;
-    const int passes = options_.refit ? options_.refit_iterations : 0;
     last_fits_.clear();
-    for (int pass = 0; pass < passes; ++pass) {
-      last_fits_ = fitSupport(coarse, planes, threshold_, gate_, order_, buffers_, nullptr, &gates_);
-      const auto& fits = last_fits_;
-      for (std::size_t k = 0; k < planes.size(); ++k) {
-        Plane refitted;
-        Eigen::Matrix3d covariance;
-        double rms = 0.0;
-        if (fits[k].solve(refitted, covariance, rms))
-          planes[k] = refitted;
-        if (!gates_[k].empty())
-          gate_[k] = gates_[k].gate();
+    passes(coarse, planes);
+  }
+
+  /// Splits candidates whose support is two planes, after refit(): two far facades at similar disparity (or a far
+  /// facade and the ground) fit one plane within the inlier threshold, and the refit cannot pull them apart. The
+  /// two parts are those of the best straight cut of the candidate's pixels on the last pass's lattice, between
+  /// two columns or two rows: facades are vertical, so the edge between two of them is near-vertical in the image,
+  /// and where a facade meets the ground near-horizontal. The cut is the one with the largest F statistic of two
+  /// planes against one; above kSplitF (the converse of the merge test) the candidate keeps the first part's plane
+  /// and the second part becomes a new candidate. The two halves are siblings from then on: they share pixels by
+  /// the nearer local mean (assignOwners). Consensus samples go to the nearer plane. The
+  /// next passes() go on from the current gates, the split planes first with the noise of their local means as gate.
+  /// Returns whether any split.
+  bool splitCompound(const Lattice& coarse, std::vector<Plane>& planes, std::vector<pcl::Indices>& consensus,
+                     const Lattice& lattice)
+  {
+    if (!options_.refit || !options_.split || coarse.local_mean.empty() || last_fits_.size() != planes.size() ||
+        buffers_.owner.size() != coarse.disparity.total())
+      return false;
+    const std::size_t n = planes.size();
+    const int width = coarse.disparity.cols, height = coarse.disparity.rows;
+    const double stride = coarse.stride;
+    std::vector<std::vector<int>> members(n);
+    for (std::size_t i = 0; i < buffers_.owner.size(); ++i)
+      if (buffers_.owner[i] >= 0)
+        members[static_cast<std::size_t>(buffers_.owner[i])].push_back(static_cast<int>(i));
+    const auto disparity = [&](int i) { return static_cast<double>(coarse.disparity.ptr<float>()[i]); };
+    const auto rss = [](const PlaneFit& fit) {
+      Plane plane;
+      Eigen::Matrix3d covariance;
+      double rms = 0.0;
+      return fit.solve(plane, covariance, rms) ? rms * rms * static_cast<double>(fit.count())
+                                               : std::numeric_limits<double>::infinity();
+    };
+    const std::size_t min_part =
+        std::max<std::size_t>(options_.min_support_px / (coarse.stride * coarse.stride), kMinSplitPoints);
+    std::vector<std::size_t> split_from;
+    std::vector<double> split_gate;
+    for (std::size_t k = 0; k < n && static_cast<int>(planes.size()) < options_.max_planes; ++k) {
+      const std::vector<int>& pixels = members[k];
+      const std::size_t min_size = std::max(min_part, static_cast<std::size_t>(kMinSplitShare * pixels.size()));
+      if (pixels.size() < 2 * min_size)
+        continue;
+      Plane whole;
+      Eigen::Matrix3d covariance;
+      double rms = 0.0;
+      if (!last_fits_[k].solve(whole, covariance, rms))
+        continue;
+      // The fits of the candidate's pixels in each lattice column and row; a cut between two columns (rows) splits
+      // them into the fits of the prefix and the suffix.
+      std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), rows(static_cast<std::size_t>(height));
+      for (const int i : pixels) {
+        const int x = i % width, y = i / width;
+        columns[static_cast<std::size_t>(x)].add(stride * x, stride * y, disparity(i));
+        rows[static_cast<std::size_t>(y)].add(stride * x, stride * y, disparity(i));
       }
-      // A plane that cuts through clutter and a facade at an angle has a wide spread of local-mean residuals and
-      // must not keep pixels a true facade plane explains closely.
-      std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return gate_[a] < gate_[b]; });
+      // The best cut leaves the least residual sum of squares in its two parts (the largest F).
+      double best_rss = std::numeric_limits<double>::infinity();
+      PlaneFit first, second;
+      bool cut_columns = true;
+      std::size_t cut = 0;  // the first part is lines [0, cut]
+      for (const auto* lines : {&columns, &rows}) {
+        std::vector<PlaneFit> suffix(lines->size() + 1);
+        for (std::size_t c = lines->size(); c-- > 0;) {
+          suffix[c] = suffix[c + 1];
+          suffix[c].merge((*lines)[c]);
+        }
+        PlaneFit prefix;
+        for (std::size_t c = 0; c + 1 < lines->size(); ++c) {
+          prefix.merge((*lines)[c]);
+          if ((*lines)[c].count() == 0 || prefix.count() < min_size || suffix[c + 1].count() < min_size)
+            continue;
+          const double parts = rss(prefix) + rss(suffix[c + 1]);
+          if (parts < best_rss) {
+            best_rss = parts, first = prefix, second = suffix[c + 1];
+            cut_columns = lines == &columns, cut = c;
+          }
+        }
+      }
+      const double tolerance = std::max(kGateSigmas * rms / options_.smoothing_px, kMinGatePx);
+      Plane first_plane, second_plane;
+      if (first.count() < min_size || second.count() < min_size || !first.solve(first_plane) ||
+          !second.solve(second_plane) || !(twoPlaneStatistic(last_fits_[k], first, second) >= kSplitF))
+        continue;
+      // The second part's pixels change owner, so that the merge sees the split candidates as they are.
+      const int second_index = static_cast<int>(planes.size());
+      for (const int i : pixels)
+        if (static_cast<std::size_t>(cut_columns ? i % width : i / width) > cut)
+          buffers_.owner[static_cast<std::size_t>(i)] = second_index;
+      planes[k] = first_plane;
+      planes.push_back(second_plane);
+      last_fits_[k] = first;
+      last_fits_.push_back(second);
+      split_from.push_back(k);
+      split_gate.push_back(tolerance);
+      // Each consensus sample goes to the plane nearer its full-resolution local mean.
+      pcl::Indices keep, moved;
+      for (const auto i : consensus[k]) {
+        const float local = lattice.local_mean.ptr<float>()[i];
+        const double mean = std::isfinite(local) ? local : lattice.disparity.ptr<float>()[i];
+        const double u = i % lattice.frame_width, v = i / lattice.frame_width;
+        (std::abs(mean - first_plane.disparityAt(u, v)) <= std::abs(mean - second_plane.disparityAt(u, v)) ? keep
+                                                                                                          : moved)
+            .push_back(i);
+      }
+      consensus[k].swap(keep);
+      consensus.push_back(std::move(moved));
     }
+    if (split_from.empty())
+      return false;
+    gate_.resize(planes.size(), threshold_);
+    sibling_.resize(planes.size(), -1);
+    for (std::size_t s = 0; s < split_from.size(); ++s) {
+      gate_[split_from[s]] = split_gate[s];
+      gate_[n + s] = split_gate[s];
+      sibling_[split_from[s]] = static_cast<int>(n + s);
+      sibling_[n + s] = static_cast<int>(split_from[s]);
+      order_.push_back(n + s);
+    }
+    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return gate_[a] < gate_[b]; });
+    return true;
   }
 
   /// Merges candidates that are one plane, after refit(): two candidates whose supports touch on the lattice of
@@ -625,6 +755,7 @@ public:
       }
     std::vector<PlaneFit> fits = last_fits_;
     std::vector<bool> alive(n, true);
+    sibling_.resize(n, -1);
     bool merged_any = false;
     for (;;) {
       double best_f = kMergeF;
@@ -641,6 +772,7 @@ public:
         break;
       fits[best_a].merge(fits[best_b]);
       fits[best_a].solve(planes[best_a]);
+      gate_[best_a] = std::max(gate_[best_a], gate_[best_b]);
       alive[best_b] = false;
       for (std::size_t c = 0; c < n; ++c) {
         // best_b's boundaries become best_a's.
@@ -654,23 +786,61 @@ public:
     }
     if (!merged_any)
       return false;
+    // Survivors move down, keeping their gates and order; a split half whose other half merged away (into it or
+    // elsewhere) is a plain candidate. passes() goes on from there.
+    std::vector<int> moved_to(n, -1);
     std::size_t kept = 0;
     for (std::size_t k = 0; k < n; ++k)
       if (alive[k]) {
         planes[kept] = planes[k];
         consensus[kept] = std::move(consensus[k]);
-        ++kept;
+        gate_[kept] = gate_[k];
+        moved_to[k] = static_cast<int>(kept++);
       }
+    std::vector<int> siblings(kept, -1);
+    for (std::size_t k = 0; k < n; ++k)
+      if (alive[k] && sibling_[k] >= 0)
+        siblings[static_cast<std::size_t>(moved_to[k])] = moved_to[static_cast<std::size_t>(sibling_[k])];
+    sibling_ = std::move(siblings);
+    std::vector<std::size_t> order;
+    for (const std::size_t k : order_)
+      if (alive[k])
+        order.push_back(static_cast<std::size_t>(moved_to[k]));
+    order_ = std::move(order);
     planes.resize(kept);
     consensus.resize(kept);
+    gate_.resize(kept);
     return true;
+  }
+
+  /// options_.refit_iterations passes on \p coarse from the current gates and order (after splitCompound() or
+  /// mergeCoplanar()): each fits every plane to the pixels it explains, then follows its gate and the order.
+  void passes(const Lattice& coarse, std::vector<Plane>& planes)
+  {
+    const int count = options_.refit ? options_.refit_iterations : 0;
+    for (int pass = 0; pass < count; ++pass) {
+      last_fits_ = fitSupport(coarse, planes, threshold_, gate_, order_, sibling_, buffers_, nullptr, &gates_);
+      const auto& fits = last_fits_;
+      for (std::size_t k = 0; k < planes.size(); ++k) {
+        Plane refitted;
+        Eigen::Matrix3d covariance;
+        double rms = 0.0;
+        if (fits[k].solve(refitted, covariance, rms))
+          planes[k] = refitted;
+        if (!gates_[k].empty())
+          gate_[k] = gates_[k].gate();
+      }
+      // A plane that cuts through clutter and a facade at an angle has a wide spread of local-mean residuals and
+      // must not keep pixels a true facade plane explains closely.
+      std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return gate_[a] < gate_[b]; });
+    }
   }
 
   /// Support (frame lattice indices) and least-squares fits of every plane on \p lattice.
   std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
                                 std::vector<pcl::Indices>& support)
   {
-    return fitSupport(lattice, planes, threshold_, gate_, order_, buffers_, &support, nullptr);
+    return fitSupport(lattice, planes, threshold_, gate_, order_, sibling_, buffers_, &support, nullptr);
   }
 
 private:
@@ -678,25 +848,35 @@ private:
   double threshold_;
   std::vector<double> gate_;
   std::vector<std::size_t> order_;
-  /// The F statistic of fitting \p a's and \p b's pixels with one plane instead of two (infinite when either
-  /// cannot be fitted).
+  std::vector<int> sibling_;  ///< the other half of each split candidate, -1: none
+
+
+  /// The F statistic of fitting \p whole's pixels, the union of \p first's and \p second's, with two planes
+  /// instead of one: (ΔRSS / 3) / (RSS / (n - 6)). NaN when either part or the whole cannot be fitted.
+  static double twoPlaneStatistic(const PlaneFit& whole, const PlaneFit& first, const PlaneFit& second)
+  {
+    Plane plane;
+    Eigen::Matrix3d covariance;
+    double rms_whole = 0.0, rms_first = 0.0, rms_second = 0.0;
+    if (!whole.solve(plane, covariance, rms_whole) || !first.solve(plane, covariance, rms_first) ||
+        !second.solve(plane, covariance, rms_second))
+      return std::numeric_limits<double>::quiet_NaN();
+    const double rss_apart = rms_first * rms_first * first.count() + rms_second * rms_second * second.count();
+    const double rss_together = rms_whole * rms_whole * whole.count();
+    const double dof = static_cast<double>(whole.count()) - 6.0;
+    if (dof <= 0.0 || rss_apart <= 0.0)
+      return std::numeric_limits<double>::quiet_NaN();
+    return ((rss_together - rss_apart) / 3.0) / (rss_apart / dof);
+  }
+
+  /// twoPlaneStatistic of \p a's and \p b's union (NaN, never merged, when it cannot be computed).
   static double mergeStatistic(const PlaneFit& a, const PlaneFit& b)
   {
     PlaneFit both = a;
     both.merge(b);
-    Plane plane;
-    Eigen::Matrix3d covariance;
-    double rms_a = 0.0, rms_b = 0.0, rms_both = 0.0;
-    if (!a.solve(plane, covariance, rms_a) || !b.solve(plane, covariance, rms_b) ||
-        !both.solve(plane, covariance, rms_both))
-      return std::numeric_limits<double>::infinity();
-    const double rss_apart = rms_a * rms_a * a.count() + rms_b * rms_b * b.count();
-    const double rss_together = rms_both * rms_both * both.count();
-    const double dof = static_cast<double>(both.count()) - 6.0;
-    if (dof <= 0.0 || rss_apart <= 0.0)
-      return std::numeric_limits<double>::infinity();
-    return ((rss_together - rss_apart) / 3.0) / (rss_apart / dof);
+    return twoPlaneStatistic(both, a, b);
   }
+
 
   PassBuffers buffers_;
   std::vector<GateEstimate> gates_;
@@ -776,9 +956,15 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       break;
   }
   start = Clock::now();
-  // Candidates that are one plane are merged once the rounds are over, and the merged planes refitted with the rest.
-  if (refitter.mergeCoplanar(coarse, planes, consensus))
-    refitter.refit(coarse, planes);
+  // Candidates that are two planes are split, and those that are one plane merged, once the rounds are over; then
+  // the refit passes go on from there.
+  const bool split = refitter.splitCompound(coarse, planes, consensus, lattice);
+  if (refitter.mergeCoplanar(coarse, planes, consensus) || split)
+    refitter.passes(coarse, planes);
+  // A split that a few stray pixels caused (a strip of wall at the foot of the ground's band) leaves two halves of
+  // one plane once the passes have shed them: those merge back.
+  if (split && refitter.mergeCoplanar(coarse, planes, consensus))
+    refitter.passes(coarse, planes);
   const std::vector<PlaneFit> fits = refitter.support(lattice, planes, support);
   result.refit_ms += msSince(start);
   std::sort(result.samples.begin(), result.samples.end());
@@ -793,11 +979,15 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     candidate.plane = planes[k];
     candidate.sample_inliers.indices = std::move(consensus[k]);
     candidate.support.indices = std::move(support[k]);
-    // Under `paper` the plane stays RANSAC's; the covariance still describes a least-squares fit of its support.
+    // With the refit, the plane is the least-squares fit of its full-resolution support, the fit the covariance
+    // describes (the passes before ran on the coarse lattice, a quarter of the pixels: keeping their plane beside
+    // this covariance would understate its spread fourfold). Under `paper` the plane stays RANSAC's; the
+    // covariance still describes a least-squares fit of its support.
     Plane support_fit;
     candidate.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
     candidate.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
-    fits[k].solve(support_fit, candidate.covariance, candidate.residual_rms_px);
+    if (fits[k].solve(support_fit, candidate.covariance, candidate.residual_rms_px) && options_.refit)
+      candidate.plane = support_fit;
     candidate.normal_uvd = candidate.plane.uvdNormal(options_.depth_scale);
     candidate.coefficients = candidate.plane.toModelCoefficients(options_.depth_scale);
     if (calibration)

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -162,6 +163,111 @@ TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
   std::printf("clutter share of the wall's support: %.4f with the local-mean gate and regions, %.4f without the gate\n",
               gated, ungated);
   EXPECT_GT(ungated, 3.0 * gated);
+}
+
+// A near wall on the left, the ground, and on the right the convex corner of a far building: two walls 80° apart,
+// 22 m away, with sky around them (\p corner false: the first far wall alone, across the same pixels). Noise σ = 0.2 px, quantised to 1/16 px. At 2 px of disparity the two far walls
+// stay within the inlier threshold of one plane through both.
+struct CornerScene
+{
+  cv::Mat disparity;
+  cv::Mat wall;  ///< 1: near wall, 2, 3: the far walls, 0: ground or sky
+  facade::MetricPlane near_wall, left, right;
+};
+
+CornerScene makeCorner(unsigned seed, bool corner = true)
+{
+  CornerScene scene;
+  scene.near_wall = facadeAt(20.0, 8.0);
+  scene.left = facadeAt(50.0, 22.0);
+  scene.right = facadeAt(corner ? -30.0 : 50.0, 22.0);
+  const facade::Plane near_wall = facade::Plane::fromMetric(scene.near_wall, kCalib);
+  const facade::Plane left = facade::Plane::fromMetric(scene.left, kCalib);
+  const facade::Plane right = facade::Plane::fromMetric(scene.right, kCalib);
+  const facade::Plane ground = facade::Plane::fromMetric({Eigen::Vector3d::UnitY(), 1.3}, kCalib);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  scene.disparity = cv::Mat(312, 500, CV_32FC1, cv::Scalar(kNaN));
+  scene.wall = cv::Mat(312, 500, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < 312; ++v)
+    for (int u = 0; u < 500; ++u) {
+      double truth = kNaN;
+      std::uint8_t wall = 0;
+      if (v >= 200) {
+        truth = ground.disparityAt(u, v);
+      } else if (u < 200) {
+        truth = near_wall.disparityAt(u, v), wall = 1;
+      } else if (u >= 260 && u < 420 && v >= 40) {
+        // Seen from outside, a convex corner shows the farther wall at each pixel.
+        const double dl = left.disparityAt(u, v), dr = right.disparityAt(u, v);
+        truth = std::min(dl, dr), wall = dl < dr ? 2 : 3;
+      }
+      scene.wall.at<std::uint8_t>(v, u) = wall;
+      if (std::isfinite(truth))
+        scene.disparity.at<float>(v, u) = static_cast<float>(std::round((truth + noise(rng)) * 16.0) / 16.0);
+    }
+  return scene;
+}
+
+/// The `default` candidates of \p scene without and with the split step.
+std::pair<facade::PlaneCandidates, facade::PlaneCandidates> withoutAndWithSplit(const CornerScene& scene,
+                                                                                unsigned seed)
+{
+  auto options = Extractor::Options::defaults(16.0);
+  options.seed = seed;
+  options.split = false;
+  auto without = Extractor(options).extract(scene.disparity, kCalib);
+  options.split = true;
+  return {std::move(without), Extractor(options).extract(scene.disparity, kCalib)};
+}
+
+TEST(PlaneCandidateExtractor, SplitSeparatesTwoFarWallsSharingACandidate)
+{
+  double sum_with = 0.0;
+  constexpr int kSeeds = 5;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    const CornerScene scene = makeCorner(seed);
+    const auto [without, with] = withoutAndWithSplit(scene, seed);
+    // Measured: without the split one candidate about 30° off both walls holds them; with it each wall has its own
+    // candidate, 0.2-3.7° off, and the near wall keeps its plane.
+    std::printf("seed %u: best angles left / right %.2f° / %.2f° without the split, %.2f° / %.2f° with it\n", seed,
+                bestAngleDeg(without, scene.left), bestAngleDeg(without, scene.right), bestAngleDeg(with, scene.left),
+                bestAngleDeg(with, scene.right));
+    EXPECT_GT(bestAngleDeg(without, scene.left), 20.0);
+    EXPECT_GT(bestAngleDeg(without, scene.right), 20.0);
+    EXPECT_LT(bestAngleDeg(with, scene.left), 5.0);
+    EXPECT_LT(bestAngleDeg(with, scene.right), 5.0);
+    EXPECT_LT(bestAngleDeg(with, scene.near_wall), 1.0);
+    sum_with += bestAngleDeg(with, scene.left) + bestAngleDeg(with, scene.right);
+    // The candidate holding most of each far wall is its own plane, not the other wall's.
+    for (const std::uint8_t wall : {2, 3}) {
+      const facade::PlaneCandidate* owner = nullptr;
+      std::size_t most = 0;
+      for (const auto& c : with.planes) {
+        std::size_t on = 0;
+        for (const auto i : c.support.indices)
+          on += scene.wall.ptr<std::uint8_t>()[i] == wall ? 1 : 0;
+        if (on > most)
+          most = on, owner = &c;
+      }
+      ASSERT_NE(owner, nullptr);
+      const auto& truth = wall == 2 ? scene.left : scene.right;
+      EXPECT_LT(facade::dihedralAngleDeg(owner->metric->normal, truth.normal), 5.0) << "wall " << int(wall);
+    }
+  }
+  EXPECT_LT(sum_with / (2 * kSeeds), 2.0);
+}
+
+TEST(PlaneCandidateExtractor, SplitLeavesASingleFarWallAlone)
+{
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const CornerScene scene = makeCorner(seed, false);
+    const auto [without, with] = withoutAndWithSplit(scene, seed);
+    ASSERT_EQ(with.planes.size(), without.planes.size());
+    for (std::size_t k = 0; k < with.planes.size(); ++k)
+      EXPECT_EQ(with.planes[k].plane.coefficients(), without.planes[k].plane.coefficients());
+    EXPECT_LT(bestAngleDeg(with, scene.left), 2.0);
+  }
 }
 
 TEST(PlaneCandidateExtractor, SameSeedSameCandidates)

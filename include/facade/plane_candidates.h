@@ -66,7 +66,10 @@ struct PlaneCandidates
 /// then refitted by least squares on its support: the valid pixels within the inlier threshold of it whose local-mean
 /// disparity (`smoothing_px` window) lies within the candidate's own robust gate, one candidate per pixel by
 /// priority (extraction order, then tightest gate first), in the 4-connected regions holding at least half its
-/// largest region. Later `rounds` sample again among the pixels no candidate supports. Without `refit` the plane is
+/// largest region. Later `rounds` sample again among the pixels no candidate supports. With `split`, a candidate
+/// whose support two planes explain far better than one (two far facades at similar disparity) becomes two; then
+/// candidates that one plane explains as well as two are merged. The final plane of each candidate is the
+/// least-squares fit of its full-resolution support, the fit its covariance describes. Without `refit` the plane is
 /// RANSAC's minimal-sample model. docs/plane_candidates.md gives the reasons and the measurements.
 ///
 /// \code
@@ -94,6 +97,7 @@ public:
     bool refit = true;  ///< least-squares refit on all lattice pixels within the threshold
     int refit_iterations = 3;
     int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
+    bool split = false;    ///< with refit and smoothing: split a candidate whose support is two planes (F-test)
     int rounds = 1;        ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
     std::size_t min_unsupported_px = 2000;  ///< a later round needs at least this many unsupported valid pixels
     std::size_t min_support_px = 0;         ///< candidates with less final support are dropped (ids stay 1..n)

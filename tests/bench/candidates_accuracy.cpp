@@ -25,7 +25,7 @@ struct Row
 
 struct Tally
 {
-  int near = 0, near_2deg = 0, far = 0, far_3sigma = 0, far_2deg = 0;
+  int near = 0, near_2deg = 0, near_3sigma = 0, far = 0, far_3sigma = 0, far_2deg = 0;
   std::vector<double> near_angles;
   double ms = 0.0;
   int planes = 0;
@@ -51,6 +51,7 @@ int main(int argc, char** argv)
       variant("default, 80 % clustered, 12 planes", [](Options& o) { o.clustered_fraction = 0.8, o.max_planes = 12; }),
       variant("default, no local-mean gate", [](Options& o) { o.smoothing_px = 0; }),
       variant("default, one round", [](Options& o) { o.rounds = 1; }),
+      variant("default, no split", [](Options& o) { o.split = false; }),
       variant("default, no refit", [](Options& o) { o.refit = false; }),
   };
   std::vector<facade::SyntheticScene> cache;
@@ -62,8 +63,8 @@ int main(int argc, char** argv)
   std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades whose valid-disparity pixels cover >= 2 %% of the frame; near = within 15 m.\n\n",
               first, first + scenes - 1, scenes);
   std::printf(
-      "| setting | near within 2° | near median / 90th pct angle | far within 3σ | far within 2° | "
-      "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|\n");
+      "| setting | near within 2° | near median / 90th pct angle | near within 3σ | far within 3σ | far within 2° | "
+      "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|---|\n");
   for (const auto& row : rows) {
     Tally t;
     for (std::size_t s = 0; s < cache.size(); ++s) {
@@ -78,24 +79,27 @@ int main(int argc, char** argv)
         if (facade::test::observedPixels(scene, truth) < 0.02 * static_cast<double>(scene.disparity.total()))
           continue;
         const double best = facade::test::bestAngleDeg(found, truth);
+        const bool within_3sigma =
+            facade::test::sigmasFromTruth(facade::test::owningCandidate(found, scene, truth), truth) <= 3.0;
         if (truth.distance_m <= 15.0) {
           ++t.near;
           t.near_2deg += best < 2.0;
+          t.near_3sigma += within_3sigma;
           t.near_angles.push_back(best);
           continue;
         }
         ++t.far;
         t.far_2deg += best < 2.0;
-        t.far_3sigma += facade::test::sigmasFromTruth(facade::test::owningCandidate(found, scene, truth), truth) <= 3.0;
+        t.far_3sigma += within_3sigma;
       }
     }
     std::sort(t.near_angles.begin(), t.near_angles.end());
     const auto pct = [&](double q) {
       return t.near_angles.empty() ? NAN : t.near_angles[static_cast<std::size_t>(q * (t.near_angles.size() - 1))];
     };
-    std::printf("| %s | %d/%d | %.2f° / %.2f° | %d/%d | %d/%d | %.1f | %.1f |\n", row.name.c_str(), t.near_2deg, t.near,
-                pct(0.5), pct(0.9), t.far_3sigma, t.far, t.far_2deg, t.far, static_cast<double>(t.planes) / scenes,
-                t.ms / scenes);
+    std::printf("| %s | %d/%d | %.2f° / %.2f° | %d/%d | %d/%d | %d/%d | %.1f | %.1f |\n", row.name.c_str(), t.near_2deg,
+                t.near, pct(0.5), pct(0.9), t.near_3sigma, t.near, t.far_3sigma, t.far, t.far_2deg, t.far,
+                static_cast<double>(t.planes) / scenes, t.ms / scenes);
     std::fflush(stdout);
   }
   return 0;
