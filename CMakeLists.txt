@@ -70,6 +70,11 @@ target_include_directories(facade PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_options(facade PRIVATE ${FACADE_WARNINGS})
+# RANSAC's inner loop (SampleConsensusModelNormalWeightedPlane::countWithinDistance) clamps a cosine with std::min;
+# GCC vectorises that only when it may evaluate comparisons speculatively, i.e. without trapping math. The flag
+# changes no result (no reassociation, no contraction): it only states that nothing here relies on FP exceptions.
+set_source_files_properties(src/sac_model_normal_weighted_plane.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>")
 # PCL's CMake exports plain variables, not targets: public because the PCL-style class headers include PCL.
 target_include_directories(facade SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})

@@ -554,6 +554,7 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
     pcl::Indices inliers;
     if (remaining.size() >= options.min_inliers) {
       model->setIndices(remaining);
+      model->prepareScoring();
       if (ransac.computeModel())
         ransac.getInliers(inliers);
     }

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -151,6 +152,40 @@ TEST(SampleConsensusModelNormalWeightedPlane, InliersAreIndicesOfTheInputCloud)
   ASSERT_FALSE(inliers.empty());
   for (const auto i : inliers)
     EXPECT_EQ(i % 2, 1) << "inlier " << i << " is not from the subset";
+}
+
+// prepareScoring()'s flat copy scores exactly as the clouds read through the indices, NaN normals included, and is
+// never read once the indices have changed.
+TEST(SampleConsensusModelNormalWeightedPlane, PreparedScoringCountsAsTheIndexedClouds)
+{
+  Scene s = makeScene(5);
+  for (std::size_t i = 0; i < s.normals->size(); i += 7)
+    (*s.normals)[i].normal_x = std::numeric_limits<float>::quiet_NaN();
+  const auto plain = makeModel(s), prepared = makeModel(s);
+  pcl::Indices subset;
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t>(s.cloud->size()); i += 3)
+    subset.push_back(i);
+  plain->setIndices(subset);
+  prepared->setIndices(subset);
+  prepared->prepareScoring();
+  std::mt19937 rng(9);
+  std::normal_distribution<float> jitter(0.0f, 0.01f);
+  for (int trial = 0; trial < 50; ++trial) {
+    Eigen::VectorXf model = coefficientsOf(s.plane);
+    for (int k = 0; k < 4; ++k)
+      model[k] += jitter(rng) * (k == 3 ? 10.0f : 1.0f);
+    for (const double threshold : {0.05, 0.2, 1.0})
+      EXPECT_EQ(prepared->countWithinDistance(model, threshold), plain->countWithinDistance(model, threshold));
+  }
+  // New indices: the copy is of the old ones, so the clouds are read again.
+  pcl::Indices first_half;
+  for (pcl::index_t i = 0; i < static_cast<pcl::index_t>(s.inliers / 2); ++i)
+    first_half.push_back(i);
+  prepared->setIndices(first_half);
+  plain->setIndices(first_half);
+  const Eigen::VectorXf truth = coefficientsOf(s.plane);
+  EXPECT_EQ(prepared->countWithinDistance(truth, 0.2), plain->countWithinDistance(truth, 0.2));
+  EXPECT_GT(plain->countWithinDistance(truth, 0.2), 0u);
 }
 
 TEST(SampleConsensusModelNormalWeightedPlane, OptimizeIsDisparityLeastSquares)

@@ -2,6 +2,8 @@
 /// \file sac_model_normal_weighted_plane.h
 /// \brief The paper's RANSAC plane model (§4.2.2, Eq. 17): a disparity residual weighted by local normal agreement.
 
+#include <vector>
+
 #include <pcl/sample_consensus/sac_model_plane.h>
 
 namespace facade {
@@ -58,6 +60,13 @@ public:
   /// \brief Reseeds the generator that draws the minimal samples.
   void setSeed(unsigned seed) { this->rng_alg_.seed(seed); }
 
+  /// \brief Copies the points and normals of the current indices into flat arrays, which countWithinDistance()
+  /// (RANSAC's inner loop, run for every hypothesis) then scores several at a time. Call it after setIndices()
+  /// and setInputNormals(); the copy is used only while the input cloud, the normals and the indices are the very
+  /// objects it was made from (PCL's setIndices() always makes a new one), so a stale copy is never read — the
+  /// clouds are read through the indices instead.
+  void prepareScoring();
+
   /// \brief The error E of point \p index (an index of the input cloud) under \p model_coefficients, in pixels.
   double pointError(const Eigen::VectorXf& model_coefficients, pcl::index_t index) const;
 
@@ -94,6 +103,17 @@ private:
   /// least as large), which spares the normal term for the clear outliers.
   float error(const Scoring& scoring, pcl::index_t index, float cutoff) const;
   bool checkInputs(const char* caller) const;
+
+  /// The points and normals of the indices prepareScoring() saw, one array per coordinate; a NaN normal is stored
+  /// as zero, whose cosine with any plane is 0 (no agreement), as error() treats it.
+  struct FlatSamples
+  {
+    pcl::IndicesConstPtr indices;
+    PointCloudConstPtr cloud;
+    typename pcl::PointCloud<PointNT>::ConstPtr normals;
+    std::vector<float> x, y, z, nx, ny, nz;
+  };
+  FlatSamples flat_;
 
   double depth_scale_ = 1.0;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <pcl/common/point_tests.h>
 #include <Eigen/Dense>
@@ -129,6 +130,30 @@ void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::selectWithinDista
 }
 
 template <typename PointT, typename PointNT>
+void SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::prepareScoring()
+{
+  flat_ = FlatSamples();
+  if (!this->input_ || !this->indices_ || !checkInputs("prepareScoring"))
+    return;
+  flat_.indices = this->indices_;
+  flat_.cloud = this->input_;
+  flat_.normals = this->normals_;
+  const std::size_t n = this->indices_->size();
+  for (auto* v : {&flat_.x, &flat_.y, &flat_.z, &flat_.nx, &flat_.ny, &flat_.nz})
+    v->resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto index = (*this->indices_)[k];
+    const PointT& p = (*this->input_)[index];
+    const PointNT& q = (*this->normals_)[index];
+    flat_.x[k] = p.x, flat_.y[k] = p.y, flat_.z[k] = p.z;
+    const bool finite = std::isfinite(q.normal_x) && std::isfinite(q.normal_y) && std::isfinite(q.normal_z);
+    flat_.nx[k] = finite ? q.normal_x : 0.0f;
+    flat_.ny[k] = finite ? q.normal_y : 0.0f;
+    flat_.nz[k] = finite ? q.normal_z : 0.0f;
+  }
+}
+
+template <typename PointT, typename PointNT>
 std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithinDistance(
     const Eigen::VectorXf& model_coefficients, const double threshold) const
 {
@@ -139,9 +164,30 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
   // The count is the same, as E >= the disparity residual.
   const Scoring s = scoring(model_coefficients);
   const auto cutoff = static_cast<float>(threshold);
+  std::size_t count = 0;
+  if (flat_.indices == this->indices_ && flat_.cloud == this->input_ && flat_.normals == this->normals_) {
+    // The prepared arrays: no gathers and no branches, so the compiler scores four points per instruction (with
+    // -fno-trapping-math, see CMakeLists.txt).
+    const float a = s.normal.x(), b = s.normal.y(), c = s.normal.z();
+    const float* x = flat_.x.data();
+    const float* y = flat_.y.data();
+    const float* z = flat_.z.data();
+    const float* nx = flat_.nx.data();
+    const float* ny = flat_.ny.data();
+    const float* nz = flat_.nz.data();
+    const std::size_t n = flat_.x.size();
+    const float offset = s.offset, px_per_unit = s.px_per_unit, weight = s.weight;
+    unsigned within = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const float residual_px = std::abs(a * x[k] + b * y[k] + c * z[k] + offset) * px_per_unit;
+      const float agreement = std::min(std::abs(a * nx[k] + b * ny[k] + c * nz[k]), 1.0f);
+      const float e = (1.0f + weight * (1.0f - agreement)) * residual_px;
+      within += static_cast<unsigned>(e < cutoff);
+    }
+    return within;
+  }
   const auto& points = *this->input_;
   const auto& normals = *this->normals_;
-  std::size_t count = 0;
   for (const auto index : *this->indices_) {
     const auto p = points[index].getVector3fMap();
     const auto n = normals[index].getNormalVector3fMap();
