@@ -8,6 +8,9 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
@@ -195,6 +198,43 @@ struct PassBuffers
   std::vector<int> region_size;        ///< pixels of each root run's region
 };
 
+/// The planes of one row of assignOwners(), in priority order, padded to a multiple of kLanes with planes that accept
+/// nothing (gate -1), so that firstAccepting() tests kLanes of them at once.
+struct RowPlanes
+{
+  static constexpr std::size_t kLanes = 4;
+  std::vector<float> slope_u, row_offset, gate;
+
+  /// The first plane (in priority order) within \p threshold of disparity \p d at column \p fx whose gate holds the
+  /// local mean \p mean, or -1. Exactly the scalar test |a'u + (b'v + c') - d| < threshold and |mean - plane| < gate,
+  /// four planes per instruction where SSE2 is there.
+  int firstAccepting(float fx, float d, float mean, float threshold) const
+  {
+    const std::size_t padded = gate.size();
+#if defined(__SSE2__)
+    const __m128 u = _mm_set1_ps(fx), disparity = _mm_set1_ps(d), local = _mm_set1_ps(mean);
+    const __m128 limit = _mm_set1_ps(threshold);
+    const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    for (std::size_t j = 0; j < padded; j += kLanes) {
+      const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(&slope_u[j]), u), _mm_loadu_ps(&row_offset[j]));
+      const __m128 off_plane = _mm_and_ps(_mm_sub_ps(at, disparity), magnitude);
+      const __m128 off_mean = _mm_and_ps(_mm_sub_ps(local, at), magnitude);
+      const int accepted = _mm_movemask_ps(
+          _mm_and_ps(_mm_cmplt_ps(off_plane, limit), _mm_cmplt_ps(off_mean, _mm_loadu_ps(&gate[j]))));
+      if (accepted != 0)
+        return static_cast<int>(j) + __builtin_ctz(static_cast<unsigned>(accepted));
+    }
+#else
+    for (std::size_t j = 0; j < padded; ++j) {
+      const float at = slope_u[j] * fx + row_offset[j];
+      if (std::abs(at - d) < threshold && std::abs(mean - at) < gate[j])
+        return static_cast<int>(j);
+    }
+#endif
+    return -1;
+  }
+};
+
 /// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
 /// whose local-mean residual is below that candidate's \p gate_px (when the lattice has local means). A pixel goes
 /// to one candidate only, and by priority rather than to the nearest plane: two candidates close to the same facade
@@ -212,7 +252,12 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   buffers.residual.assign(lattice.disparity.total(), 0.0f);
   // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
   const std::size_t n = order.size();
-  std::vector<float> slope_u(n), slope_v(n), offset(n), gate(n), row_offset(n);
+  const std::size_t padded = (n + RowPlanes::kLanes - 1) / RowPlanes::kLanes * RowPlanes::kLanes;
+  RowPlanes row_planes;
+  row_planes.slope_u.assign(padded, 0.0f);
+  row_planes.row_offset.assign(padded, 0.0f);
+  row_planes.gate.assign(padded, -1.0f);
+  std::vector<float> slope_v(n), offset(n);
   std::vector<int> position(planes.size(), -1), sibling_at(n, -1);  // order positions
   for (std::size_t j = 0; j < n; ++j)
     position[order[j]] = static_cast<int>(j);
@@ -221,15 +266,18 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
       sibling_at[j] = position[static_cast<std::size_t>(sibling[order[j]])];
   for (std::size_t j = 0; j < n; ++j) {
     const Plane& plane = planes[order[j]];
-    slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
+    row_planes.slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
     slope_v[j] = static_cast<float>(plane.b() * lattice.stride);
     offset[j] = static_cast<float>(plane.c());
-    gate[j] = gated ? static_cast<float>(gate_px[order[j]]) : std::numeric_limits<float>::infinity();
+    row_planes.gate[j] = gated ? static_cast<float>(gate_px[order[j]]) : std::numeric_limits<float>::infinity();
   }
   const auto threshold = static_cast<float>(threshold_px);
+  const auto& slope_u = row_planes.slope_u;
+  const auto& row_offset = row_planes.row_offset;
+  const auto& gate = row_planes.gate;
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     for (std::size_t j = 0; j < n; ++j)
-      row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
+      row_planes.row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
     const float* row = lattice.disparity.ptr<float>(y);
     const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
     int* owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
@@ -240,24 +288,20 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
       if (!std::isfinite(d) || !std::isfinite(mean))
         continue;
       const auto fx = static_cast<float>(x);
-      for (std::size_t j = 0; j < n; ++j) {
-        const float at_plane = slope_u[j] * fx + row_offset[j];
-        const float residual = mean - at_plane;
-        if (std::abs(at_plane - d) < threshold && std::abs(residual) < gate[j]) {
-          std::size_t taker = j;
-          float taken_residual = residual;
-          if (const int other = sibling_at[j]; other >= 0) {
-            const float at_other = slope_u[other] * fx + row_offset[other];
-            const float other_residual = mean - at_other;
-            if (std::abs(at_other - d) < threshold && std::abs(other_residual) < gate[other] &&
-                std::abs(other_residual) < std::abs(residual))
-              taker = static_cast<std::size_t>(other), taken_residual = other_residual;
-          }
-          owner_row[x] = static_cast<int>(order[taker]);
-          residual_row[x] = gated ? taken_residual : 0.0f;
-          break;
-        }
+      const int j = row_planes.firstAccepting(fx, d, mean, threshold);
+      if (j < 0)
+        continue;
+      int taker = j;
+      float taken_residual = mean - (slope_u[j] * fx + row_offset[j]);
+      if (const int other = sibling_at[j]; other >= 0) {
+        const float at_other = slope_u[other] * fx + row_offset[other];
+        const float other_residual = mean - at_other;
+        if (std::abs(at_other - d) < threshold && std::abs(other_residual) < gate[other] &&
+            std::abs(other_residual) < std::abs(taken_residual))
+          taker = other, taken_residual = other_residual;
       }
+      owner_row[x] = static_cast<int>(order[static_cast<std::size_t>(taker)]);
+      residual_row[x] = gated ? taken_residual : 0.0f;
     }
   }
 }
