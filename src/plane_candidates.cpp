@@ -674,13 +674,6 @@ public:
       if (buffers_.owner[i] >= 0)
         members[static_cast<std::size_t>(buffers_.owner[i])].push_back(static_cast<int>(i));
     const auto disparity = [&](int i) { return static_cast<double>(coarse.disparity.ptr<float>()[i]); };
-    const auto rss = [](const PlaneFit& fit) {
-      Plane plane;
-      Eigen::Matrix3d covariance;
-      double rms = 0.0;
-      return fit.solve(plane, covariance, rms) ? rms * rms * static_cast<double>(fit.count())
-                                               : std::numeric_limits<double>::infinity();
-    };
     const std::size_t min_part =
         std::max<std::size_t>(options_.min_support_px / (coarse.stride * coarse.stride), kMinSplitPoints);
     std::vector<std::size_t> split_from;
@@ -719,7 +712,7 @@ public:
           prefix.merge((*lines)[c]);
           if ((*lines)[c].count() == 0 || prefix.count() < min_size || suffix[c + 1].count() < min_size)
             continue;
-          const double parts = rss(prefix) + rss(suffix[c + 1]);
+          const double parts = residualSumOfSquares(prefix) + residualSumOfSquares(suffix[c + 1]);
           if (parts < best_rss) {
             best_rss = parts, first = prefix, second = suffix[c + 1];
             cut_columns = lines == &columns, cut = c;
@@ -895,21 +888,24 @@ private:
   std::vector<std::size_t> order_;
   std::vector<int> sibling_;  ///< the other half of each split candidate, -1: none
 
+  /// The residual sum of squares of \p fit's least-squares plane; +inf when its pixels do not determine a plane.
+  static double residualSumOfSquares(const PlaneFit& fit)
+  {
+    Plane plane;
+    Eigen::Matrix3d covariance;
+    double rms = 0.0;
+    return fit.solve(plane, covariance, rms) ? rms * rms * static_cast<double>(fit.count())
+                                             : std::numeric_limits<double>::infinity();
+  }
 
   /// The F statistic of fitting \p whole's pixels, the union of \p first's and \p second's, with two planes
   /// instead of one: (ΔRSS / 3) / (RSS / (n - 6)). NaN when either part or the whole cannot be fitted.
   static double twoPlaneStatistic(const PlaneFit& whole, const PlaneFit& first, const PlaneFit& second)
   {
-    Plane plane;
-    Eigen::Matrix3d covariance;
-    double rms_whole = 0.0, rms_first = 0.0, rms_second = 0.0;
-    if (!whole.solve(plane, covariance, rms_whole) || !first.solve(plane, covariance, rms_first) ||
-        !second.solve(plane, covariance, rms_second))
-      return std::numeric_limits<double>::quiet_NaN();
-    const double rss_apart = rms_first * rms_first * first.count() + rms_second * rms_second * second.count();
-    const double rss_together = rms_whole * rms_whole * whole.count();
+    const double rss_together = residualSumOfSquares(whole);
+    const double rss_apart = residualSumOfSquares(first) + residualSumOfSquares(second);
     const double dof = static_cast<double>(whole.count()) - 6.0;
-    if (dof <= 0.0 || rss_apart <= 0.0)
+    if (!std::isfinite(rss_together) || !std::isfinite(rss_apart) || dof <= 0.0 || rss_apart <= 0.0)
       return std::numeric_limits<double>::quiet_NaN();
     return ((rss_together - rss_apart) / 3.0) / (rss_apart / dof);
   }
@@ -921,7 +917,6 @@ private:
     both.merge(b);
     return twoPlaneStatistic(both, a, b);
   }
-
 
   PassBuffers buffers_;
   std::vector<GateEstimate> gates_;

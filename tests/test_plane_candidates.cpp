@@ -9,6 +9,7 @@
 
 #include "facade/errors.h"
 #include "facade/plane_candidates.h"
+#include "facade/plane_fit.h"
 #include "facade/uvd_cloud.h"
 
 namespace {
@@ -92,6 +93,16 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     EXPECT_GT(c.metric->distance_m, 0.0);
     EXPECT_TRUE(c.covariance.allFinite());
     EXPECT_GT(c.covariance.determinant(), 0.0);
+    // With the refit the plane is the least-squares fit of the support, the fit its covariance describes.
+    facade::PlaneFit support_fit;
+    for (const auto i : c.support.indices)
+      support_fit.add(i % 500, i / 500, scene.disparity.at<float>(i / 500, i % 500));
+    facade::Plane refitted;
+    Eigen::Matrix3d covariance;
+    double rms_px = 0.0;
+    ASSERT_TRUE(support_fit.solve(refitted, covariance, rms_px));
+    EXPECT_LT((refitted.coefficients() - c.plane.coefficients()).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((covariance - c.covariance).cwiseAbs().maxCoeff(), 1e-9 * c.covariance.cwiseAbs().maxCoeff());
     EXPECT_LT(c.residual_rms_px, found.threshold_px);
     // Consensus set: sampled lattice pixels.
     for (const auto i : c.sample_inliers.indices)

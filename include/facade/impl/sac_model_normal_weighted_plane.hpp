@@ -164,7 +164,6 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
   // The count is the same, as E >= the disparity residual.
   const Scoring s = scoring(model_coefficients);
   const auto cutoff = static_cast<float>(threshold);
-  std::size_t count = 0;
   if (flat_.indices == this->indices_ && flat_.cloud == this->input_ && flat_.normals == this->normals_) {
     // The prepared arrays: no gathers and no branches, so the compiler scores four points per instruction (with
     // -fno-trapping-math, see CMakeLists.txt).
@@ -188,6 +187,7 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
   }
   const auto& points = *this->input_;
   const auto& normals = *this->normals_;
+  std::size_t count = 0;
   for (const auto index : *this->indices_) {
     const auto p = points[index].getVector3fMap();
     const auto n = normals[index].getNormalVector3fMap();
