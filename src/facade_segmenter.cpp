@@ -117,7 +117,8 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
     Plane fitted;
     facade.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
     facade.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
-    fits[i].solve(fitted, facade.covariance, facade.residual_rms_px);
+    if (fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
+      facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, options_.labeler.refit_inlier_px);
     facade.normal_uvd = facade.plane.uvdNormal(depth_scale);
     facade.coefficients = facade.plane.toModelCoefficients(depth_scale);
     if (calibration)

@@ -73,6 +73,46 @@ bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) 
   return true;
 }
 
+namespace {
+
+/// (P - 2kφ(k)) / P: the variance of a standard normal cut to |r| < k, over 1.
+double bandVarianceRatio(double k)
+{
+  const double inside = std::erf(k / std::sqrt(2.0));
+  const double density = std::exp(-0.5 * k * k) / std::sqrt(2.0 * M_PI);
+  return (inside - 2.0 * k * density) / inside;
+}
+
+// The narrowest band, in noise σ, that the factor is computed for: below it s tells nothing more about σ (the spread
+// in the band is within 3.3 % of a uniform one) and the factor, 154 there and rising as 9/k⁴, says only that the
+// fit is unreliable.
+constexpr double kMinBandSigmas = 0.5;
+constexpr double kMaxBandSigmas = 8.0;  // beyond it the band cuts off less than 1e-14 of the noise: factor 1
+
+}  // namespace
+
+double bandLimitedCovarianceFactor(double rms_px, double band_px)
+{
+  if (!(band_px > 0.0) || !std::isfinite(band_px) || !(rms_px >= 0.0))
+    return 1.0;
+  // s²/t² = ratio(k)/k² falls from 1/3 (k → 0) to 0 (k → ∞): bisection on k.
+  const double target = (rms_px / band_px) * (rms_px / band_px);
+  const auto spread = [](double k) { return bandVarianceRatio(k) / (k * k); };
+  if (target >= spread(kMinBandSigmas)) {
+    const double g = bandVarianceRatio(kMinBandSigmas);
+    return 1.0 / (g * g);
+  }
+  if (target <= spread(kMaxBandSigmas))
+    return 1.0;
+  double low = kMinBandSigmas, high = kMaxBandSigmas;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (low + high);
+    (spread(mid) > target ? low : high) = mid;
+  }
+  const double g = bandVarianceRatio(0.5 * (low + high));
+  return 1.0 / (g * g);
+}
+
 bool PlaneFit::solve(Plane& plane) const
 {
   Eigen::Matrix3d covariance;

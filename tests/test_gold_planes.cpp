@@ -59,7 +59,7 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
   ASSERT_GE(outcome.near, 30);
   // Every near facade (46/46 on these seeds, docs/plane_candidates.md).
   EXPECT_EQ(outcome.near_within_2deg, outcome.near);
-  // Every far facade (3/3 on these seeds). On the larger held-out set 301-400 it is 9/16: far facades remain the
+  // Every far facade (3/3 on these seeds). On the larger held-out set 301-400 it is 10/16: far facades remain the
   // open problem of this stage (docs/plane_candidates.md).
   EXPECT_EQ(outcome.far_within_3sigma, outcome.far);
 }

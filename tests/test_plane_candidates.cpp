@@ -93,7 +93,8 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     EXPECT_GT(c.metric->distance_m, 0.0);
     EXPECT_TRUE(c.covariance.allFinite());
     EXPECT_GT(c.covariance.determinant(), 0.0);
-    // With the refit the plane is the least-squares fit of the support, the fit its covariance describes.
+    // With the refit the plane is the least-squares fit of the support, the fit its covariance describes (times the
+    // factor for a support chosen by the threshold, plane_fit.h).
     facade::PlaneFit support_fit;
     for (const auto i : c.support.indices)
       support_fit.add(i % 500, i / 500, scene.disparity.at<float>(i / 500, i % 500));
@@ -102,7 +103,9 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     double rms_px = 0.0;
     ASSERT_TRUE(support_fit.solve(refitted, covariance, rms_px));
     EXPECT_LT((refitted.coefficients() - c.plane.coefficients()).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_LT((covariance - c.covariance).cwiseAbs().maxCoeff(), 1e-9 * c.covariance.cwiseAbs().maxCoeff());
+    const double factor = facade::bandLimitedCovarianceFactor(rms_px, found.threshold_px);
+    EXPECT_GE(factor, 1.0);
+    EXPECT_LT((factor * covariance - c.covariance).cwiseAbs().maxCoeff(), 1e-9 * c.covariance.cwiseAbs().maxCoeff());
     EXPECT_LT(c.residual_rms_px, found.threshold_px);
     // Consensus set: sampled lattice pixels.
     for (const auto i : c.sample_inliers.indices)

@@ -1,4 +1,7 @@
+#include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -86,6 +89,86 @@ TEST(PlaneFit, CovarianceMatchesTheScatterOfRepeatedFits)
   for (const double c : offsets)
     var += (c - mean) * (c - mean) / (offsets.size() - 1);
   EXPECT_NEAR(std::sqrt(var) / reported, 1.0, 0.15);
+}
+
+/// The plane a band-limited fit settles on: starting from \p start, refit the pixels within \p band_px of the plane
+/// until it stops moving (what a candidate's refit does), with the RMS residual of the last fit.
+facade::PlaneFit bandLimitedFit(const std::vector<double>& disparity, int width, int height, double band_px,
+                                facade::Plane start, facade::Plane& plane)
+{
+  facade::PlaneFit fit;
+  plane = start;
+  for (int pass = 0; pass < 200; ++pass) {
+    fit = facade::PlaneFit();
+    for (int v = 0; v < height; ++v)
+      for (int u = 0; u < width; ++u) {
+        const double d = disparity[static_cast<std::size_t>(v) * width + u];
+        if (std::abs(d - plane.disparityAt(u, v)) < band_px)
+          fit.add(u, v, d);
+      }
+    facade::Plane next;
+    if (!fit.solve(next))
+      break;
+    const bool settled = (next.coefficients() - plane.coefficients()).norm() < 1e-12;
+    plane = next;
+    if (settled)
+      break;
+  }
+  return fit;
+}
+
+TEST(PlaneFit, BandLimitedCovarianceMatchesTheScatterOfBandLimitedFits)
+{
+  // A plane fitted to the pixels within a band of itself scatters more than the least-squares covariance of those
+  // pixels says: their residuals are cut short. With the correction of bandLimitedCovarianceFactor() the squared
+  // Mahalanobis distance from the exact plane averages 3 (three parameters); without it, 3 times the factor. At
+  // 2σ (a far facade under `default`: 0.5 px against 0.25 px) and at 1.25σ (the paper's threshold).
+  for (const double band_sigmas : {2.0, 1.25}) {
+    constexpr double kSigma = 0.25;
+    constexpr int kWidth = 60, kHeight = 40, kTrials = 300;
+    const facade::Plane truth(0.004, -0.001, 2.5);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, kSigma);
+    double plain = 0.0, corrected = 0.0, factor_sum = 0.0;
+    std::vector<double> disparity(kWidth * kHeight);
+    for (int trial = 0; trial < kTrials; ++trial) {
+      for (int v = 0; v < kHeight; ++v)
+        for (int u = 0; u < kWidth; ++u)
+          disparity[static_cast<std::size_t>(v) * kWidth + u] = truth.disparityAt(u, v) + noise(rng);
+      facade::Plane plane;
+      const facade::PlaneFit fit = bandLimitedFit(disparity, kWidth, kHeight, band_sigmas * kSigma, truth, plane);
+      facade::Plane solved;
+      Eigen::Matrix3d covariance;
+      double rms = 0.0;
+      ASSERT_TRUE(fit.solve(solved, covariance, rms));
+      const double factor = facade::bandLimitedCovarianceFactor(rms, band_sigmas * kSigma);
+      plain += facade::mahalanobisSquared(solved, covariance, truth) / kTrials;
+      corrected += facade::mahalanobisSquared(solved, factor * covariance, truth) / kTrials;
+      factor_sum += factor / kTrials;
+    }
+    SCOPED_TRACE("band " + std::to_string(band_sigmas) + " sigma");
+    // The expected factor: 1.67 at 2σ, 5.64 at 1.25σ (plane_fit.h); estimated from each fit's own RMS.
+    EXPECT_NEAR(factor_sum, band_sigmas == 2.0 ? 1.67 : 5.64, band_sigmas == 2.0 ? 0.1 : 0.6);
+    EXPECT_NEAR(corrected, 3.0, 0.5);
+    EXPECT_GT(plain, 1.4 * corrected);
+  }
+}
+
+TEST(PlaneFit, BandLimitedCovarianceFactorLimits)
+{
+  EXPECT_EQ(facade::bandLimitedCovarianceFactor(0.1, 0.0), 1.0);  // no band
+  EXPECT_EQ(facade::bandLimitedCovarianceFactor(0.1, std::numeric_limits<double>::infinity()), 1.0);
+  EXPECT_NEAR(facade::bandLimitedCovarianceFactor(0.001, 1.0), 1.0, 1e-12);  // the band cuts nothing off
+  // A spread as wide as the band allows: the largest factor, 154, whatever the spread beyond it.
+  EXPECT_NEAR(facade::bandLimitedCovarianceFactor(0.6, 1.0), facade::bandLimitedCovarianceFactor(0.9, 1.0), 1e-9);
+  EXPECT_NEAR(facade::bandLimitedCovarianceFactor(0.6, 1.0), 154.0, 1.0);
+  // Monotone in the spread between.
+  double previous = 1.0;
+  for (double rms = 0.05; rms < 0.57; rms += 0.01) {
+    const double f = facade::bandLimitedCovarianceFactor(rms, 1.0);
+    EXPECT_GE(f, previous) << rms;
+    previous = f;
+  }
 }
 
 TEST(PlaneFit, RefusesDegeneratePixels)

@@ -43,4 +43,18 @@ private:
   double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
 };
 
+/// \brief The factor by which a least-squares covariance understates the spread of a plane fitted to the pixels
+/// within \p band_px of itself, given the fit's RMS residual \p rms_px over those pixels.
+///
+/// Such a fit (a candidate's support is every pixel within the inlier threshold of its plane, and the plane is the
+/// fit of its support) is the fixed point of an M-estimator with ψ(r) = r·[|r| < t]. Under Gaussian noise σ, with
+/// k = t/σ, P = P(|r| < t) and φ the standard normal density, its covariance is σ²·P / (P - 2kφ(k)) times the
+/// inverse normal matrix of the pixels in the band, while the plain least-squares covariance uses the residual
+/// variance of those pixels, s² = σ²·(P - 2kφ(k)) / P, which the band cuts short. The ratio is
+/// (P / (P - 2kφ(k)))²: 1.06 at k = 3, 1.7 at k = 2, 5.6 at k = 1.25. σ is found from s and t by solving
+/// s² / t² = (P - 2kφ(k)) / (P·k²) for k. Returns 1 when \p band_px is not finite or not above 0 (no band), and at
+/// most the factor at k = 0.5, 154: s is then within 3.3 % of t/√3, the spread of a uniform residual, so the noise
+/// is much wider than the band and s cannot tell how much.
+double bandLimitedCovarianceFactor(double rms_px, double band_px);
+
 }  // namespace facade
