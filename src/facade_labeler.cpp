@@ -220,6 +220,65 @@ private:
   }
 };
 
+/// Gives each 4-connected region of building pixels left out of the MRF (\p active 0) the one label that costs its
+/// border least under the Potts term: the most frequent label across the edges from the region to the pixels the
+/// MRF labelled and to the background (label 0; ties: the lowest label). A region that touches neither keeps 0.
+///
+/// Also gives, for the MRF over those regions, each pixel's region (\p region_of, -1 outside them) and each region's
+/// border labels (\p border_labels[r], ascending).
+void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std::vector<std::uint8_t>& active,
+                        int label_count, std::vector<std::uint8_t>& seen, std::vector<int>& region,
+                        std::vector<int>& votes, std::vector<int>& region_of,
+                        std::vector<std::vector<int>>& border_labels)
+{
+  region_of.assign(active.size(), -1);
+  border_labels.clear();
+  const int width = labels.cols, height = labels.rows;
+  auto* label = labels.ptr<std::uint16_t>();
+  const std::uint8_t* building = building_mask.ptr<std::uint8_t>();
+  seen.assign(active.begin(), active.end());
+  votes.assign(static_cast<std::size_t>(label_count), 0);
+  for (int first = 0; first < width * height; ++first) {
+    if (seen[static_cast<std::size_t>(first)] != 0 || building[first] == 0)
+      continue;
+    // One region, breadth first, counting the labels across its border.
+    region.assign(1, first);
+    seen[static_cast<std::size_t>(first)] = 1;
+    for (std::size_t head = 0; head < region.size(); ++head) {
+      const int s = region[head];
+      const int u = s % width, v = s / width;
+      const auto visit = [&](int t) {
+        if (active[static_cast<std::size_t>(t)] != 0 || building[t] == 0) {
+          ++votes[label[t]];  // a background pixel: label 0
+        } else if (seen[static_cast<std::size_t>(t)] == 0) {
+          seen[static_cast<std::size_t>(t)] = 1;
+          region.push_back(t);
+        }
+      };
+      if (u > 0)
+        visit(s - 1);
+      if (u + 1 < width)
+        visit(s + 1);
+      if (v > 0)
+        visit(s - width);
+      if (v + 1 < height)
+        visit(s + width);
+    }
+    const auto best = std::max_element(votes.begin(), votes.end());  // the first of the largest
+    const auto fill = static_cast<std::uint16_t>(*best > 0 ? best - votes.begin() : 0);
+    const int r = static_cast<int>(border_labels.size());
+    for (const int s : region) {
+      label[s] = fill;
+      region_of[static_cast<std::size_t>(s)] = r;
+    }
+    border_labels.emplace_back();
+    for (int l = 0; l < label_count; ++l)
+      if (votes[static_cast<std::size_t>(l)] > 0 || l == fill)
+        border_labels.back().push_back(l);
+    std::fill(votes.begin(), votes.end(), 0);
+  }
+}
+
 }  // namespace
 
 void FacadeLabeler::Options::validate() const
@@ -241,6 +300,8 @@ void FacadeLabeler::Options::validate() const
     fail("max_cycles must be >= 1");
   if (cycles_before_refit < 0)
     fail("cycles_before_refit must be >= 0");
+  if (fill_invalid_regions && !planes_on_building_only)
+    fail("fill_invalid_regions needs planes_on_building_only (the background is then fixed at label 0)");
 }
 
 struct FacadeLabeler::Workspace
@@ -250,6 +311,9 @@ struct FacadeLabeler::Workspace
   std::vector<float> valid_disparities;
   std::vector<std::uint8_t> active, background_neighbours;
   std::vector<int> previous, start;
+  std::vector<std::uint8_t> seen;  // fillInvalidRegions()'s
+  std::vector<int> region, votes, region_of;
+  std::vector<std::vector<int>> border_labels;
 };
 
 FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
@@ -269,6 +333,7 @@ FacadeLabeler::Options FacadeLabeler::Options::defaults()
   options.gamma_high = 0.05;
   options.max_disparity_quantile = 0.99;
   options.planes_on_building_only = true;
+  options.fill_invalid_regions = true;
   options.refit_iterations = 2;
   options.refit_inlier_px = 0.5;
   options.cycles_before_refit = 1;
@@ -363,8 +428,13 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     active.resize(sites);
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u)
-        active[static_cast<std::size_t>(v) * width + u] = building_mask.at<std::uint8_t>(v, u) != 0 ? 1 : 0;
+        active[static_cast<std::size_t>(v) * width + u] =
+            building_mask.at<std::uint8_t>(v, u) != 0 &&
+                    (!options_.fill_invalid_regions || isValidDisparity(disparity_px.at<float>(v, u)))
+                ? 1
+                : 0;
   }
+  const auto isBackground = [&](int u, int v) { return building_mask.at<std::uint8_t>(v, u) == 0; };
   const auto isActive = [&](int u, int v) {
     return !fixed_background || active[static_cast<std::size_t>(v) * width + u] != 0;
   };
@@ -377,8 +447,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       for (int u = 0; u < width; ++u)
         if (isActive(u, v))
           background_neighbours[static_cast<std::size_t>(v) * width + u] =
-              static_cast<std::uint8_t>((u > 0 && !isActive(u - 1, v)) + (u + 1 < width && !isActive(u + 1, v)) +
-                                        (v > 0 && !isActive(u, v - 1)) + (v + 1 < height && !isActive(u, v + 1)));
+              static_cast<std::uint8_t>((u > 0 && isBackground(u - 1, v)) + (u + 1 < width && isBackground(u + 1, v)) +
+                                        (v > 0 && isBackground(u, v - 1)) + (v + 1 < height && isBackground(u, v + 1)));
   const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
   // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
@@ -470,6 +540,66 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     }
   }
 
+  if (options_.fill_invalid_regions) {
+    // Each region of building pixels without a disparity starts from its border's label, then the high-level
+    // energy is minimised over those regions alone with every other pixel fixed at its label: on them every label
+    // costs the same, so the data cost of a label is γ_h per fixed neighbour that has another one. A label not on
+    // a region's border can only lengthen the borders there, so it is never the better choice: it is priced out by
+    // more than a site's edges can save, which fixes such a site in every expansion of it, so that each expansion
+    // holds only the regions it can change. No label costs: every label left is used on the fixed pixels already.
+    const int labels = static_cast<int>(planes.size()) + 1;
+    fillInvalidRegions(result.labels, building_mask, active, labels, workspace->seen, workspace->region,
+                       workspace->votes, workspace->region_of, workspace->border_labels);
+    std::vector<std::uint8_t>& inside = workspace->seen;  // reused: the regions' pixels
+    std::vector<int>& start_labels = workspace->start;
+    inside.assign(sites, 0);
+    start_labels.assign(sites, -1);
+    bool any = false;
+    const auto* label_at = result.labels.ptr<std::uint16_t>();
+    for (std::size_t s = 0; s < sites; ++s)
+      if (building_mask.ptr<std::uint8_t>()[s] != 0 && active[s] == 0) {
+        inside[s] = 1;
+        start_labels[s] = label_at[s];
+        any = true;
+      }
+    if (any) {
+      GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
+      mrf.setMaxFlow(options_.max_flow);
+      mrf.setActiveMask(inside);
+      mrf.setSmoothness(options_.gamma_high);
+      const double priced_out = 2.0 + 8.0 * options_.gamma_high;  // above any border label's by more than 4γ_h
+      for (int l = 0; l < labels; ++l) {
+        double* costs = mrf.dataCosts(l);
+        for (int v = 0; v < height; ++v)
+          for (int u = 0; u < width; ++u) {
+            const std::size_t s = static_cast<std::size_t>(v) * width + u;
+            if (inside[s] == 0)
+              continue;
+            int other = 0;  // fixed neighbours labelled other than l
+            const auto fixedOther = [&](std::size_t t) { other += inside[t] == 0 && label_at[t] != l ? 1 : 0; };
+            if (u > 0)
+              fixedOther(s - 1);
+            if (u + 1 < width)
+              fixedOther(s + 1);
+            if (v > 0)
+              fixedOther(s - width);
+            if (v + 1 < height)
+              fixedOther(s + width);
+            const auto region = static_cast<std::size_t>(workspace->region_of[s]);
+            const std::vector<int>& border = workspace->border_labels[region];
+            costs[s] =
+                std::binary_search(border.begin(), border.end(), l) ? 1.0 + options_.gamma_high * other : priced_out;
+          }
+      }
+      mrf.setInitialLabels(start_labels);
+      mrf.solve(options_.max_cycles);
+      const std::vector<int>& solved = mrf.labels();
+      auto* out = result.labels.ptr<std::uint16_t>();
+      for (std::size_t s = 0; s < sites; ++s)
+        if (inside[s] != 0)
+          out[s] = static_cast<std::uint16_t>(solved[s]);
+    }
+  }
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u)
       if (const int l = result.labels.at<std::uint16_t>(v, u); l > 0)

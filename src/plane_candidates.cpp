@@ -219,8 +219,8 @@ struct RowPlanes
       const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(&slope_u[j]), u), _mm_loadu_ps(&row_offset[j]));
       const __m128 off_plane = _mm_and_ps(_mm_sub_ps(at, disparity), magnitude);
       const __m128 off_mean = _mm_and_ps(_mm_sub_ps(local, at), magnitude);
-      const int accepted = _mm_movemask_ps(
-          _mm_and_ps(_mm_cmplt_ps(off_plane, limit), _mm_cmplt_ps(off_mean, _mm_loadu_ps(&gate[j]))));
+      const int accepted =
+          _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(off_plane, limit), _mm_cmplt_ps(off_mean, _mm_loadu_ps(&gate[j]))));
       if (accepted != 0)
         return static_cast<int>(j) + __builtin_ctz(static_cast<unsigned>(accepted));
     }
@@ -379,8 +379,8 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
 /// Fills the pixels of each plane in \p support and its local-mean residuals into \p gates when asked.
 std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
                                  const std::vector<double>& gate_px, const std::vector<std::size_t>& order,
-                                 const std::vector<int>& sibling, PassBuffers& buffers, std::vector<pcl::Indices>* support,
-                                 std::vector<GateEstimate>* gates)
+                                 const std::vector<int>& sibling, PassBuffers& buffers,
+                                 std::vector<pcl::Indices>* support, std::vector<GateEstimate>* gates)
 {
   assignOwners(lattice, planes, threshold_px, gate_px, order, sibling, buffers);
   const int width = lattice.disparity.cols;
@@ -742,7 +742,7 @@ public:
         const double mean = std::isfinite(local) ? local : lattice.disparity.ptr<float>()[i];
         const double u = i % lattice.frame_width, v = i / lattice.frame_width;
         (std::abs(mean - first_plane.disparityAt(u, v)) <= std::abs(mean - second_plane.disparityAt(u, v)) ? keep
-                                                                                                          : moved)
+                                                                                                           : moved)
             .push_back(i);
       }
       consensus[k].swap(keep);

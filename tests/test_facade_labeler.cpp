@@ -85,7 +85,7 @@ TEST(FacadeLabeler, RejectsBadProbabilityMaps)
   EXPECT_THROW(labeler.labelBuilding(p), facade::InputError);
 }
 
-/// Two planes meeting at column 40 of an 80×50 frame, with disparity noise.
+/// Two planes meeting at column 50 of an 80×50 frame, with disparity noise.
 struct TwoPlanes
 {
   facade::Plane left{0.02, 0.01, 20.0};
@@ -200,6 +200,53 @@ TEST(FacadeLabeler, BackgroundStaysLabelZeroUnderDefault)
   EXPECT_EQ(cv::countNonZero(result.labels(cv::Rect(10, 10, 15, 20))), 0);
 }
 
+TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelUnderDefault)
+{
+  // Three regions of building pixels without a disparity: a hole inside the left facade (its label, as the MRF
+  // gives it), a band across the border between the facades (cut where they meet), a strip between two trees
+  // (the background's label 0) and a blob cut off from every pixel with a disparity by background (label 0).
+  TwoPlanes scene;
+  cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  scene.disparity(cv::Rect(10, 10, 12, 10)).setTo(nan);  // hole in the left facade
+  scene.disparity(cv::Rect(42, 30, 20, 6)).setTo(nan);   // across u = 50: 8 columns left of it, 12 right
+  building(cv::Rect(20, 35, 6, 15)).setTo(0);            // two trees, and between them
+  building(cv::Rect(28, 35, 6, 15)).setTo(0);
+  scene.disparity(cv::Rect(26, 35, 2, 15)).setTo(nan);  // a strip of the facade they occlude
+  building(cv::Rect(62, 0, 18, 8)).setTo(0);            // background around a blob
+  building(cv::Rect(68, 2, 6, 4)).setTo(255);
+  scene.disparity(cv::Rect(62, 0, 18, 8)).setTo(nan);
+  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  ASSERT_TRUE(options.fill_invalid_regions);
+  const auto filled = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  options.fill_invalid_regions = false;
+  const auto in_mrf = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+
+  const auto label = [&](const cv::Mat& labels, int u, int v) { return labels.at<std::uint16_t>(v, u); };
+  for (int v = 10; v < 20; ++v)
+    for (int u = 10; u < 22; ++u) {
+      EXPECT_EQ(label(filled.labels, u, v), 1) << u << ", " << v;
+      EXPECT_EQ(label(in_mrf.labels, u, v), 1) << u << ", " << v;
+    }
+  // The band: its border is mostly label 2's (2·12 + 6 edges against 2·8 + 6), so it starts as label 2; the MRF
+  // over the regions then cuts it where the facades meet, as the MRF over the whole frame does.
+  // (Columns 49-51 tie: the whole-frame MRF cut the rows at 50 | 51, the regions' MRF at 49 | 50.)
+  for (int v = 30; v < 36; ++v)
+    for (int u = 42; u < 62; ++u) {
+      if (u < 49 || u > 51) {
+        EXPECT_EQ(label(filled.labels, u, v), u < 50 ? 1 : 2) << u << ", " << v;
+        EXPECT_EQ(label(filled.labels, u, v), label(in_mrf.labels, u, v)) << u << ", " << v;
+      }
+    }
+  EXPECT_EQ(cv::countNonZero(filled.labels(cv::Rect(62, 0, 18, 8))), 0);
+  // The strip borders the trees over 30 edges and the facade over 2: label 0, the background's.
+  EXPECT_EQ(cv::countNonZero(filled.labels(cv::Rect(20, 35, 14, 15))), 0);
+  EXPECT_EQ(cv::countNonZero(in_mrf.labels(cv::Rect(20, 35, 14, 15))), 0);
+  // The counts and the energy include the filled pixels.
+  EXPECT_EQ(filled.pixels[0] + filled.pixels[1], cv::countNonZero(filled.labels));
+  EXPECT_NEAR(filled.energy, in_mrf.energy, 2.0 * options.gamma_high);  // a step in the cut, at most
+}
+
 TEST(FacadeLabeler, HighLevelEnergyIsEquation20)
 {
   // 2×2 frame, one plane; D_max = max disparity = 10 under paper.
@@ -266,6 +313,9 @@ TEST(FacadeLabeler, OptionsAreValidated)
   EXPECT_THROW(o.validate(), facade::InputError);
   o = FacadeLabeler::Options();
   o.cycles_before_refit = -1;
+  EXPECT_THROW(o.validate(), facade::InputError);
+  o = FacadeLabeler::Options();
+  o.fill_invalid_regions = true;  // needs the background fixed at label 0
   EXPECT_THROW(o.validate(), facade::InputError);
   EXPECT_NO_THROW(FacadeLabeler::Options::defaults().validate());
 }

@@ -180,8 +180,9 @@ TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
 }
 
 // A near wall on the left, the ground, and on the right the convex corner of a far building: two walls 80° apart,
-// 22 m away, with sky around them (\p corner false: the first far wall alone, across the same pixels). Noise σ = 0.2 px, quantised to 1/16 px. At 2 px of disparity the two far walls
-// stay within the inlier threshold of one plane through both.
+// 22 m away, with sky around them (\p corner false: the first far wall alone, across the same pixels). Noise σ = 0.2
+// px, quantised to 1/16 px. At 2 px of disparity the two far walls stay within the inlier threshold of one plane
+// through both.
 struct CornerScene
 {
   cv::Mat disparity;
@@ -224,8 +225,7 @@ CornerScene makeCorner(unsigned seed, bool corner = true)
 }
 
 /// The `default` candidates of \p scene without and with the split step.
-std::pair<facade::PlaneCandidates, facade::PlaneCandidates> withoutAndWithSplit(const CornerScene& scene,
-                                                                                unsigned seed)
+std::pair<facade::PlaneCandidates, facade::PlaneCandidates> withoutAndWithSplit(const CornerScene& scene, unsigned seed)
 {
   auto options = Extractor::Options::defaults(16.0);
   options.seed = seed;

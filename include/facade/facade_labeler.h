@@ -60,6 +60,14 @@ public:
     /// Background pixels (b_s = 0) take label 0: §4.3's "only building pixels are assigned planes". The paper's
     /// Eq. 20 lets them take a plane for the price exp(E_p) - exp(0).
     bool planes_on_building_only = false;
+    /// Building pixels without a valid disparity are labelled after the high-level MRF instead of inside it:
+    /// every label costs the same on them (Eqs. 19-20's constant), so only the smoothness decides them, and in
+    /// the max-flow of every expansion their regions cost the most (docs/benchmarks.md). Each 4-connected region
+    /// of them starts from the label most frequent across its border, then the same energy is minimised over the
+    /// regions alone, every other pixel fixed at its label and only a region's border labels offered (any other
+    /// can only lengthen its borders). A block of the same minimisation, taken after the rest rather than with it.
+    /// Needs planes_on_building_only. Paper: off.
+    bool fill_invalid_regions = false;
     /// Label, then refit each plane by least squares to its labelled pixels with valid disparity within
     /// refit_inlier_px of it; repeat with the refitted planes, up to this many label-and-refit rounds (fewer once
     /// the planes stop moving). The planes returned are then fitted to the labels returned. 0: one labelling with

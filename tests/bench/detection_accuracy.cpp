@@ -58,7 +58,12 @@ int main(int argc, char** argv)
       variant("default, γ_h = 0.02", [](Options& o) { o.labeler.gamma_high = 0.02; }),
       variant("default, γ_h = 0.2", [](Options& o) { o.labeler.gamma_high = 0.2; }),
       variant("default, D_max = frame maximum", [](Options& o) { o.labeler.max_disparity_quantile = 1.0; }),
-      variant("default, planes on background too", [](Options& o) { o.labeler.planes_on_building_only = false; }),
+      variant("default, planes on background too",
+              [](Options& o) {
+                o.labeler.planes_on_building_only = false;
+                o.labeler.fill_invalid_regions = false;  // needs the background fixed
+              }),
+      variant("default, invalid pixels in the MRF (paper)", [](Options& o) { o.labeler.fill_invalid_regions = false; }),
       variant("default, no refit", [](Options& o) { o.labeler.refit_iterations = 0; }),
       variant("default, one label-and-refit round", [](Options& o) { o.labeler.refit_iterations = 1; }),
       variant("default, converged before the refit", [](Options& o) { o.labeler.cycles_before_refit = 0; }),
