@@ -1,6 +1,7 @@
 #include "facade/facade_labeler.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -220,57 +221,58 @@ private:
   }
 };
 
+/// Calls visit(t) for each 4-neighbour t of pixel s = v·width + u of a width × height frame.
+template <class Visit>
+void forEachNeighbour(int s, int width, int height, Visit&& visit)
+{
+  const int u = s % width, v = s / width;
+  if (u > 0)
+    visit(s - 1);
+  if (u + 1 < width)
+    visit(s + 1);
+  if (v > 0)
+    visit(s - width);
+  if (v + 1 < height)
+    visit(s + width);
+}
+
 /// Gives each 4-connected region of building pixels left out of the MRF (\p active 0) the one label that costs its
 /// border least under the Potts term: the most frequent label across the edges from the region to the pixels the
 /// MRF labelled and to the background (label 0; ties: the lowest label). A region that touches neither keeps 0.
 ///
 /// Also gives, for the MRF over those regions, each pixel's region (\p region_of, -1 outside them) and each region's
-/// border labels (\p border_labels[r], ascending).
+/// border labels (\p border_labels[r], ascending, the label it was given among them).
 void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std::vector<std::uint8_t>& active,
-                        int label_count, std::vector<std::uint8_t>& seen, std::vector<int>& region,
-                        std::vector<int>& votes, std::vector<int>& region_of,
+                        int label_count, std::vector<int>& region, std::vector<int>& votes, std::vector<int>& region_of,
                         std::vector<std::vector<int>>& border_labels)
 {
-  region_of.assign(active.size(), -1);
-  border_labels.clear();
   const int width = labels.cols, height = labels.rows;
   auto* label = labels.ptr<std::uint16_t>();
   const std::uint8_t* building = building_mask.ptr<std::uint8_t>();
-  seen.assign(active.begin(), active.end());
+  const auto inRegions = [&](int t) { return building[t] != 0 && active[static_cast<std::size_t>(t)] == 0; };
+  region_of.assign(active.size(), -1);
+  border_labels.clear();
   votes.assign(static_cast<std::size_t>(label_count), 0);
   for (int first = 0; first < width * height; ++first) {
-    if (seen[static_cast<std::size_t>(first)] != 0 || building[first] == 0)
+    if (!inRegions(first) || region_of[static_cast<std::size_t>(first)] >= 0)
       continue;
     // One region, breadth first, counting the labels across its border.
+    const int r = static_cast<int>(border_labels.size());
     region.assign(1, first);
-    seen[static_cast<std::size_t>(first)] = 1;
-    for (std::size_t head = 0; head < region.size(); ++head) {
-      const int s = region[head];
-      const int u = s % width, v = s / width;
-      const auto visit = [&](int t) {
-        if (active[static_cast<std::size_t>(t)] != 0 || building[t] == 0) {
+    region_of[static_cast<std::size_t>(first)] = r;
+    for (std::size_t head = 0; head < region.size(); ++head)
+      forEachNeighbour(region[head], width, height, [&](int t) {
+        if (!inRegions(t)) {
           ++votes[label[t]];  // a background pixel: label 0
-        } else if (seen[static_cast<std::size_t>(t)] == 0) {
-          seen[static_cast<std::size_t>(t)] = 1;
+        } else if (region_of[static_cast<std::size_t>(t)] < 0) {
+          region_of[static_cast<std::size_t>(t)] = r;
           region.push_back(t);
         }
-      };
-      if (u > 0)
-        visit(s - 1);
-      if (u + 1 < width)
-        visit(s + 1);
-      if (v > 0)
-        visit(s - width);
-      if (v + 1 < height)
-        visit(s + width);
-    }
+      });
     const auto best = std::max_element(votes.begin(), votes.end());  // the first of the largest
     const auto fill = static_cast<std::uint16_t>(*best > 0 ? best - votes.begin() : 0);
-    const int r = static_cast<int>(border_labels.size());
-    for (const int s : region) {
+    for (const int s : region)
       label[s] = fill;
-      region_of[static_cast<std::size_t>(s)] = r;
-    }
     border_labels.emplace_back();
     for (int l = 0; l < label_count; ++l)
       if (votes[static_cast<std::size_t>(l)] > 0 || l == fill)
@@ -311,9 +313,11 @@ struct FacadeLabeler::Workspace
   std::vector<float> valid_disparities;
   std::vector<std::uint8_t> active, background_neighbours;
   std::vector<int> previous, start;
-  std::vector<std::uint8_t> seen;  // fillInvalidRegions()'s
-  std::vector<int> region, votes, region_of;
+  std::vector<int> region, votes, region_of;  // fillInvalidRegions()'s
   std::vector<std::vector<int>> border_labels;
+  std::vector<std::uint8_t> inside;  // the MRF over its regions
+  std::vector<int> region_sites;
+  std::vector<std::array<int, 4>> fixed_neighbours;
 };
 
 FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
@@ -434,7 +438,6 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
                 ? 1
                 : 0;
   }
-  const auto isBackground = [&](int u, int v) { return building_mask.at<std::uint8_t>(v, u) == 0; };
   const auto isActive = [&](int u, int v) {
     return !fixed_background || active[static_cast<std::size_t>(v) * width + u] != 0;
   };
@@ -446,9 +449,9 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     for (int v = 0; v < height; ++v)
       for (int u = 0; u < width; ++u)
         if (isActive(u, v))
-          background_neighbours[static_cast<std::size_t>(v) * width + u] =
-              static_cast<std::uint8_t>((u > 0 && isBackground(u - 1, v)) + (u + 1 < width && isBackground(u + 1, v)) +
-                                        (v > 0 && isBackground(u, v - 1)) + (v + 1 < height && isBackground(u, v + 1)));
+          forEachNeighbour(v * width + u, width, height, [&](int t) {
+            background_neighbours[static_cast<std::size_t>(v) * width + u] += building_mask.ptr<std::uint8_t>()[t] == 0;
+          });
   const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
   // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
@@ -548,21 +551,33 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // more than a site's edges can save, which fixes such a site in every expansion of it, so that each expansion
     // holds only the regions it can change. No label costs: every label left is used on the fixed pixels already.
     const int labels = static_cast<int>(planes.size()) + 1;
-    fillInvalidRegions(result.labels, building_mask, active, labels, workspace->seen, workspace->region,
-                       workspace->votes, workspace->region_of, workspace->border_labels);
-    std::vector<std::uint8_t>& inside = workspace->seen;  // reused: the regions' pixels
-    std::vector<int>& start_labels = workspace->start;
-    inside.assign(sites, 0);
-    start_labels.assign(sites, -1);
-    bool any = false;
-    const auto* label_at = result.labels.ptr<std::uint16_t>();
-    for (std::size_t s = 0; s < sites; ++s)
-      if (building_mask.ptr<std::uint8_t>()[s] != 0 && active[s] == 0) {
+    const std::vector<int>& region_of = workspace->region_of;
+    fillInvalidRegions(result.labels, building_mask, active, labels, workspace->region, workspace->votes,
+                       workspace->region_of, workspace->border_labels);
+    if (!workspace->border_labels.empty()) {
+      auto* label_at = result.labels.ptr<std::uint16_t>();
+      std::vector<std::uint8_t>& inside = workspace->inside;
+      std::vector<int>& start_labels = workspace->start;
+      inside.assign(sites, 0);
+      start_labels.assign(sites, -1);
+      // The regions' pixels, and their fixed neighbours' labels (-1: none there), read once for all labels.
+      std::vector<int>& region_sites = workspace->region_sites;
+      std::vector<std::array<int, 4>>& fixed = workspace->fixed_neighbours;
+      region_sites.clear();
+      fixed.clear();
+      for (std::size_t s = 0; s < sites; ++s) {
+        if (region_of[s] < 0)
+          continue;
         inside[s] = 1;
         start_labels[s] = label_at[s];
-        any = true;
+        region_sites.push_back(static_cast<int>(s));
+        std::array<int, 4>& around = fixed.emplace_back(std::array<int, 4>{-1, -1, -1, -1});
+        int k = 0;
+        forEachNeighbour(static_cast<int>(s), width, height, [&](int t) {
+          if (region_of[static_cast<std::size_t>(t)] < 0)
+            around[static_cast<std::size_t>(k++)] = label_at[t];
+        });
       }
-    if (any) {
       GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
       mrf.setMaxFlow(options_.max_flow);
       mrf.setActiveMask(inside);
@@ -570,34 +585,21 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
       const double priced_out = 2.0 + 8.0 * options_.gamma_high;  // above any border label's by more than 4γ_h
       for (int l = 0; l < labels; ++l) {
         double* costs = mrf.dataCosts(l);
-        for (int v = 0; v < height; ++v)
-          for (int u = 0; u < width; ++u) {
-            const std::size_t s = static_cast<std::size_t>(v) * width + u;
-            if (inside[s] == 0)
-              continue;
-            int other = 0;  // fixed neighbours labelled other than l
-            const auto fixedOther = [&](std::size_t t) { other += inside[t] == 0 && label_at[t] != l ? 1 : 0; };
-            if (u > 0)
-              fixedOther(s - 1);
-            if (u + 1 < width)
-              fixedOther(s + 1);
-            if (v > 0)
-              fixedOther(s - width);
-            if (v + 1 < height)
-              fixedOther(s + width);
-            const auto region = static_cast<std::size_t>(workspace->region_of[s]);
-            const std::vector<int>& border = workspace->border_labels[region];
-            costs[s] =
-                std::binary_search(border.begin(), border.end(), l) ? 1.0 + options_.gamma_high * other : priced_out;
-          }
+        for (std::size_t i = 0; i < region_sites.size(); ++i) {
+          const int s = region_sites[i];
+          const std::vector<int>& border = workspace->border_labels[static_cast<std::size_t>(region_of[s])];
+          const auto other = std::count_if(fixed[i].begin(), fixed[i].end(),  // fixed neighbours labelled other than l
+                                           [l](int f) { return f >= 0 && f != l; });
+          costs[s] = std::binary_search(border.begin(), border.end(), l)
+                         ? 1.0 + options_.gamma_high * static_cast<double>(other)
+                         : priced_out;
+        }
       }
       mrf.setInitialLabels(start_labels);
       mrf.solve(options_.max_cycles);
       const std::vector<int>& solved = mrf.labels();
-      auto* out = result.labels.ptr<std::uint16_t>();
-      for (std::size_t s = 0; s < sites; ++s)
-        if (inside[s] != 0)
-          out[s] = static_cast<std::uint16_t>(solved[s]);
+      for (const int s : region_sites)
+        label_at[s] = static_cast<std::uint16_t>(solved[static_cast<std::size_t>(s)]);
     }
   }
   for (int v = 0; v < height; ++v)
