@@ -4,8 +4,8 @@
 ///
 /// The frame is bench_candidates' (noisy mode, seed 14) with the P(building) of noisyBuildingProbability; the
 /// high-level stage gets the frame's own candidate planes and mid-level mask, computed once outside the timing. The
-/// stages run warm (one labeler for every call, as a robot keeps one) and, with Grid, cold (a new labeler per call).
-/// Results and command lines: docs/benchmarks.md.
+/// stages run warm (one labeler for every call, as a robot keeps one, after one untimed call that sizes its buffers)
+/// and, with Grid, cold (a new labeler per call). Results and command lines: docs/benchmarks.md.
 
 #include <array>
 #include <map>
@@ -75,6 +75,8 @@ void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, f
   const Frame& f = frame(size);
   const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
   facade::BuildingLabels result;
+  if (!cold)
+    result = warm_labeler.labelBuilding(f.probability);  // untimed: the buffers a robot's labeler holds after a frame
   for (auto _ : state) {
     const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
     result = labeler.labelBuilding(f.probability);
@@ -92,6 +94,8 @@ void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, 
   const Frame& f = frame(size);
   const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
   facade::FacadeLabels result;
+  if (!cold)  // untimed, as in bmMidLevel
+    result = warm_labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
   for (auto _ : state) {
     const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
     result = labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
@@ -107,7 +111,8 @@ void bmEndToEnd(benchmark::State& state, std::size_t size, std::string preset)
 {
   const Frame& f = frame(size);
   const facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::preset(preset, kDisparityScale));
-  facade::FacadeSegmentation result;
+  facade::FacadeSegmentation result =
+      segmenter.segment(f.scene.disparity, f.probability, f.scene.calibration);  // untimed
   for (auto _ : state) {
     result = segmenter.segment(f.scene.disparity, f.probability, f.scene.calibration);
     benchmark::DoNotOptimize(result.facades.data);
