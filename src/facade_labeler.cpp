@@ -1,7 +1,6 @@
 #include "facade/facade_labeler.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -236,32 +235,45 @@ void forEachNeighbour(int s, int width, int height, Visit&& visit)
     visit(s + width);
 }
 
-/// Gives each 4-connected region of building pixels left out of the MRF (\p active 0) the one label that costs its
-/// border least under the Potts term: the most frequent label across the edges from the region to the pixels the
-/// MRF labelled and to the background (label 0; ties: the lowest label). A region that touches neither keeps 0.
+/// A 4-connected region of building pixels left out of the joint MRF (no disparity there).
+struct InvalidRegion
+{
+  int u0 = 0, v0 = 0, u1 = 0, v1 = 0;  ///< its bounding box, half-open at u1, v1
+  std::vector<int> border_labels;      ///< the labels across its border, ascending (with the fill label)
+};
+
+/// Gives each region of building pixels left out of the MRF (\p active 0) the one label that costs its border least
+/// under the Potts term: the most frequent label across the edges from the region to the pixels the MRF labelled
+/// and to the background (label 0; ties: the lowest label). A region that touches neither keeps 0.
 ///
-/// Also gives, for the MRF over those regions, each pixel's region (\p region_of, -1 outside them) and each region's
-/// border labels (\p border_labels[r], ascending, the label it was given among them).
+/// Also gives, for the MRF over each region, each pixel's region (\p region_of, -1 outside them) and the regions.
 void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std::vector<std::uint8_t>& active,
                         int label_count, std::vector<int>& region, std::vector<int>& votes, std::vector<int>& region_of,
-                        std::vector<std::vector<int>>& border_labels)
+                        std::vector<InvalidRegion>& regions)
 {
   const int width = labels.cols, height = labels.rows;
   auto* label = labels.ptr<std::uint16_t>();
   const std::uint8_t* building = building_mask.ptr<std::uint8_t>();
   const auto inRegions = [&](int t) { return building[t] != 0 && active[static_cast<std::size_t>(t)] == 0; };
   region_of.assign(active.size(), -1);
-  border_labels.clear();
+  regions.clear();
   votes.assign(static_cast<std::size_t>(label_count), 0);
   for (int first = 0; first < width * height; ++first) {
     if (!inRegions(first) || region_of[static_cast<std::size_t>(first)] >= 0)
       continue;
     // One region, breadth first, counting the labels across its border.
-    const int r = static_cast<int>(border_labels.size());
+    const int r = static_cast<int>(regions.size());
+    InvalidRegion& current = regions.emplace_back();
+    current.u0 = current.u1 = first % width;
+    current.v0 = current.v1 = first / width;
     region.assign(1, first);
     region_of[static_cast<std::size_t>(first)] = r;
-    for (std::size_t head = 0; head < region.size(); ++head)
-      forEachNeighbour(region[head], width, height, [&](int t) {
+    for (std::size_t head = 0; head < region.size(); ++head) {
+      const int s = region[head];
+      current.u0 = std::min(current.u0, s % width);
+      current.u1 = std::max(current.u1, s % width);
+      current.v1 = std::max(current.v1, s / width);  // breadth first from the first in row order: v0 is the least
+      forEachNeighbour(s, width, height, [&](int t) {
         if (!inRegions(t)) {
           ++votes[label[t]];  // a background pixel: label 0
         } else if (region_of[static_cast<std::size_t>(t)] < 0) {
@@ -269,16 +281,67 @@ void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std
           region.push_back(t);
         }
       });
+    }
+    ++current.u1;
+    ++current.v1;
     const auto best = std::max_element(votes.begin(), votes.end());  // the first of the largest
     const auto fill = static_cast<std::uint16_t>(*best > 0 ? best - votes.begin() : 0);
     for (const int s : region)
       label[s] = fill;
-    border_labels.emplace_back();
     for (int l = 0; l < label_count; ++l)
       if (votes[static_cast<std::size_t>(l)] > 0 || l == fill)
-        border_labels.back().push_back(l);
+        current.border_labels.push_back(l);
     std::fill(votes.begin(), votes.end(), 0);
   }
+}
+
+/// Minimises the high-level energy over one region of \p regions with every other pixel fixed at its label in
+/// \p labels, which it updates. On the region every label costs the same (no disparity), so the data cost of a label
+/// there is γ per fixed neighbour with another label. Only the region's border labels are offered: any other can
+/// only lengthen the borders, so it is never the better choice. The MRF is the region's bounding box, with only
+/// its pixels active, so that its buffers and cuts are the region's size, not the frame's.
+void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int index, const InvalidRegion& region,
+                        double gamma, GraphCutMrf::MaxFlow max_flow, int max_cycles, std::optional<GraphCutMrf>& slot,
+                        std::vector<std::uint8_t>& inside, std::vector<int>& start)
+{
+  const int width = labels.cols, height = labels.rows;
+  const int box_width = region.u1 - region.u0, box_height = region.v1 - region.v0;
+  const std::vector<int>& offered = region.border_labels;
+  const int local_labels = static_cast<int>(offered.size());
+  auto* label_at = labels.ptr<std::uint16_t>();
+  GraphCutMrf& mrf = mrfIn(slot, box_width, box_height, local_labels);
+  mrf.setMaxFlow(max_flow);
+  mrf.setSmoothness(gamma);
+  const std::size_t box_sites = static_cast<std::size_t>(box_width) * box_height;
+  inside.assign(box_sites, 0);
+  start.assign(box_sites, -1);
+  std::vector<double*> costs(offered.size());
+  for (int k = 0; k < local_labels; ++k)
+    costs[static_cast<std::size_t>(k)] = mrf.dataCosts(k);
+  for (int v = region.v0; v < region.v1; ++v)
+    for (int u = region.u0; u < region.u1; ++u) {
+      const int s = v * width + u;
+      if (region_of[static_cast<std::size_t>(s)] != index)
+        continue;
+      const std::size_t b = static_cast<std::size_t>(v - region.v0) * box_width + (u - region.u0);
+      inside[b] = 1;
+      start[b] = static_cast<int>(std::lower_bound(offered.begin(), offered.end(), int{label_at[s]}) - offered.begin());
+      forEachNeighbour(s, width, height, [&](int t) {
+        if (region_of[static_cast<std::size_t>(t)] >= 0)
+          return;  // in the region (regions never touch: they are 4-connected components)
+        for (int k = 0; k < local_labels; ++k)
+          if (offered[static_cast<std::size_t>(k)] != label_at[t])
+            costs[static_cast<std::size_t>(k)][b] += gamma;
+      });
+    }
+  mrf.setActiveMask(inside);
+  mrf.setInitialLabels(start);
+  mrf.solve(max_cycles);
+  const std::vector<int>& solved = mrf.labels();
+  for (int v = region.v0; v < region.v1; ++v)
+    for (int u = region.u0; u < region.u1; ++u)
+      if (const std::size_t b = static_cast<std::size_t>(v - region.v0) * box_width + (u - region.u0); inside[b])
+        label_at[v * width + u] = static_cast<std::uint16_t>(offered[static_cast<std::size_t>(solved[b])]);
 }
 
 }  // namespace
@@ -314,10 +377,9 @@ struct FacadeLabeler::Workspace
   std::vector<std::uint8_t> active, background_neighbours;
   std::vector<int> previous, start;
   std::vector<int> region, votes, region_of;  // fillInvalidRegions()'s
-  std::vector<std::vector<int>> border_labels;
-  std::vector<std::uint8_t> inside;  // the MRF over its regions
-  std::vector<int> region_sites;
-  std::vector<std::array<int, 4>> fixed_neighbours;
+  std::vector<InvalidRegion> regions;
+  std::optional<GraphCutMrf> region_mrf;  // labelInvalidRegion()'s
+  std::vector<std::uint8_t> inside;
 };
 
 FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
@@ -545,62 +607,16 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
 
   if (options_.fill_invalid_regions) {
     // Each region of building pixels without a disparity starts from its border's label, then the high-level
-    // energy is minimised over those regions alone with every other pixel fixed at its label: on them every label
-    // costs the same, so the data cost of a label is γ_h per fixed neighbour that has another one. A label not on
-    // a region's border can only lengthen the borders there, so it is never the better choice: it is priced out by
-    // more than a site's edges can save, which fixes such a site in every expansion of it, so that each expansion
-    // holds only the regions it can change. No label costs: every label left is used on the fixed pixels already.
-    const int labels = static_cast<int>(planes.size()) + 1;
-    const std::vector<int>& region_of = workspace->region_of;
-    fillInvalidRegions(result.labels, building_mask, active, labels, workspace->region, workspace->votes,
-                       workspace->region_of, workspace->border_labels);
-    if (!workspace->border_labels.empty()) {
-      auto* label_at = result.labels.ptr<std::uint16_t>();
-      std::vector<std::uint8_t>& inside = workspace->inside;
-      std::vector<int>& start_labels = workspace->start;
-      inside.assign(sites, 0);
-      start_labels.assign(sites, -1);
-      // The regions' pixels, and their fixed neighbours' labels (-1: none there), read once for all labels.
-      std::vector<int>& region_sites = workspace->region_sites;
-      std::vector<std::array<int, 4>>& fixed = workspace->fixed_neighbours;
-      region_sites.clear();
-      fixed.clear();
-      for (std::size_t s = 0; s < sites; ++s) {
-        if (region_of[s] < 0)
-          continue;
-        inside[s] = 1;
-        start_labels[s] = label_at[s];
-        region_sites.push_back(static_cast<int>(s));
-        std::array<int, 4>& around = fixed.emplace_back(std::array<int, 4>{-1, -1, -1, -1});
-        int k = 0;
-        forEachNeighbour(static_cast<int>(s), width, height, [&](int t) {
-          if (region_of[static_cast<std::size_t>(t)] < 0)
-            around[static_cast<std::size_t>(k++)] = label_at[t];
-        });
-      }
-      GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
-      mrf.setMaxFlow(options_.max_flow);
-      mrf.setActiveMask(inside);
-      mrf.setSmoothness(options_.gamma_high);
-      const double priced_out = 2.0 + 8.0 * options_.gamma_high;  // above any border label's by more than 4γ_h
-      for (int l = 0; l < labels; ++l) {
-        double* costs = mrf.dataCosts(l);
-        for (std::size_t i = 0; i < region_sites.size(); ++i) {
-          const int s = region_sites[i];
-          const std::vector<int>& border = workspace->border_labels[static_cast<std::size_t>(region_of[s])];
-          const auto other = std::count_if(fixed[i].begin(), fixed[i].end(),  // fixed neighbours labelled other than l
-                                           [l](int f) { return f >= 0 && f != l; });
-          costs[s] = std::binary_search(border.begin(), border.end(), l)
-                         ? 1.0 + options_.gamma_high * static_cast<double>(other)
-                         : priced_out;
-        }
-      }
-      mrf.setInitialLabels(start_labels);
-      mrf.solve(options_.max_cycles);
-      const std::vector<int>& solved = mrf.labels();
-      for (const int s : region_sites)
-        label_at[s] = static_cast<std::uint16_t>(solved[static_cast<std::size_t>(s)]);
-    }
+    // energy is minimised over each region alone with every other pixel fixed at its label. The regions do not
+    // touch, so their MRFs are independent. A region with one border label keeps it: no labelling costs less. No
+    // label costs: every label left is used on the fixed pixels already.
+    fillInvalidRegions(result.labels, building_mask, active, static_cast<int>(planes.size()) + 1, workspace->region,
+                       workspace->votes, workspace->region_of, workspace->regions);
+    for (std::size_t r = 0; r < workspace->regions.size(); ++r)
+      if (workspace->regions[r].border_labels.size() > 1)
+        labelInvalidRegion(result.labels, workspace->region_of, static_cast<int>(r), workspace->regions[r],
+                           options_.gamma_high, options_.max_flow, options_.max_cycles, workspace->region_mrf,
+                           workspace->inside, workspace->start);
   }
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u)

@@ -247,6 +247,87 @@ TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelUnderDefault)
   EXPECT_NEAR(filled.energy, in_mrf.energy, 2.0 * options.gamma_high);  // a step in the cut, at most
 }
 
+/// γ·[l_s ≠ l_t] over the frame's edges with at least one end in \p region: what the labels of a region without a
+/// disparity cost, every other pixel fixed (every label's data cost is the same there).
+double regionPotts(const cv::Mat& labels, const cv::Rect& region, double gamma)
+{
+  double e = 0.0;
+  const cv::Rect frame(0, 0, labels.cols, labels.rows);
+  for (int v = region.y; v < region.y + region.height; ++v)
+    for (int u = region.x; u < region.x + region.width; ++u)
+      for (const cv::Point t : {cv::Point(u + 1, v), cv::Point(u, v + 1), cv::Point(u - 1, v), cv::Point(u, v - 1)}) {
+        const bool inside_edge = region.contains(t);
+        // An edge inside the region once (from its left or top end), one to a fixed pixel from the region's end.
+        if (frame.contains(t) && (!inside_edge || t.x > u || t.y > v))
+          e += gamma * (labels.at<std::uint16_t>(v, u) != labels.at<std::uint16_t>(t));
+      }
+  return e;
+}
+
+TEST(FacadeLabeler, EachInvalidRegionIsLabelledByItsOwnMrf)
+{
+  // Small regions without a disparity, each alone with every other pixel fixed. Two border labels take one cut,
+  // which must be the optimum over every labelling of the region with any label (3^n, enumerated); three take
+  // alpha-expansion, where no expansion move (2^n per label, enumerated) may lower the cost.
+  struct Case
+  {
+    cv::Rect region, tree;  // tree: background pixels (empty: none)
+    int border_labels;
+  };
+  // The MRF cuts the rows between u = 50 and 51 (the planes meet at u = 50). Each strip across that cut borders
+  // label 1 more than label 2, so it starts as label 1: the cut must then be found by the region's MRF.
+  const std::vector<Case> cases = {
+      {{46, 20, 8, 1}, {}, 2},              // one row across the cut: 7 edges to label 2 against 1 through it
+      {{48, 25, 4, 3}, {}, 2},              // three rows: 5 edges to label 2 against 3
+      {{46, 20, 8, 1}, {44, 15, 5, 5}, 3},  // under a tree's corner: labels 0, 1, 2; label 1 starts, 2 must expand
+      {{0, 0, 3, 3}, {3, 0, 2, 2}, 2},      // in the frame's corner: no cost on the frame's edge
+      {{30, 45, 3, 4}, {27, 44, 3, 6}, 2},  // at the bottom edge beside a tree
+  };
+
+  TwoPlanes scene;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const Case& c : cases) {
+    cv::Mat disparity = scene.disparity.clone();
+    cv::Mat building(disparity.size(), CV_8UC1, cv::Scalar(255));
+    if (!c.tree.empty()) {
+      building(c.tree).setTo(0);
+      disparity(c.tree).setTo(nan);
+    }
+    disparity(c.region).setTo(nan);
+    const FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+    const double gamma = options.gamma_high;
+    const auto result = FacadeLabeler(options).labelFacades(disparity, building, {scene.left, scene.right});
+    const double got = regionPotts(result.labels, c.region, gamma);
+    std::vector<cv::Point> pixels;
+    for (int v = c.region.y; v < c.region.y + c.region.height; ++v)
+      for (int u = c.region.x; u < c.region.x + c.region.width; ++u)
+        pixels.emplace_back(u, v);
+    const int n = static_cast<int>(pixels.size());
+    cv::Mat trial = result.labels.clone();
+    if (c.border_labels == 2) {
+      double best = std::numeric_limits<double>::infinity();
+      int count = 1;
+      for (int i = 0; i < n; ++i)
+        count *= 3;
+      for (int code = 0; code < count; ++code) {
+        for (int i = 0, rest = code; i < n; ++i, rest /= 3)
+          trial.at<std::uint16_t>(pixels[static_cast<std::size_t>(i)]) = static_cast<std::uint16_t>(rest % 3);
+        best = std::min(best, regionPotts(trial, c.region, gamma));
+      }
+      EXPECT_NEAR(got, best, 1e-9) << c.region;
+    } else {
+      for (int alpha = 0; alpha < 3; ++alpha)
+        for (int subset = 1; subset < (1 << n); ++subset) {
+          result.labels.copyTo(trial);
+          for (int i = 0; i < n; ++i)
+            if (subset & (1 << i))
+              trial.at<std::uint16_t>(pixels[static_cast<std::size_t>(i)]) = static_cast<std::uint16_t>(alpha);
+          EXPECT_GE(regionPotts(trial, c.region, gamma), got - 1e-9) << c.region << " alpha " << alpha;
+        }
+    }
+  }
+}
+
 TEST(FacadeLabeler, HighLevelEnergyIsEquation20)
 {
   // 2×2 frame, one plane; D_max = max disparity = 10 under paper.

@@ -63,9 +63,10 @@ public:
     /// Building pixels without a valid disparity are labelled after the high-level MRF instead of inside it:
     /// every label costs the same on them (Eqs. 19-20's constant), so only the smoothness decides them, and in
     /// the max-flow of every expansion their regions cost the most (docs/benchmarks.md). Each 4-connected region
-    /// of them starts from the label most frequent across its border, then the same energy is minimised over the
-    /// regions alone, every other pixel fixed at its label and only a region's border labels offered (any other
-    /// can only lengthen its borders). A block of the same minimisation, taken after the rest rather than with it.
+    /// of them starts from the label most frequent across its border, then the same energy is minimised over each
+    /// region alone (its own MRF: the regions do not touch), every other pixel fixed at its label and only the
+    /// region's border labels offered (any other can only lengthen its borders); two border labels take one exact
+    /// cut. A block of the same minimisation, taken after the rest rather than with it.
     /// Needs planes_on_building_only. Paper: off.
     bool fill_invalid_regions = false;
     /// Label, then refit each plane by least squares to its labelled pixels with valid disparity within
