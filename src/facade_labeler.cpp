@@ -239,7 +239,9 @@ void forEachNeighbour(int s, int width, int height, Visit&& visit)
 struct InvalidRegion
 {
   int u0 = 0, v0 = 0, u1 = 0, v1 = 0;  ///< its bounding box, half-open at u1, v1
-  std::vector<int> border_labels;      ///< the labels across its border, ascending (with the fill label)
+  /// The labels across its border (with the fill label), in the order its MRF expands them: the fill label (where
+  /// the region starts), then by their edges on the border, fewest first (ties: the lower label).
+  std::vector<int> border_labels;
 };
 
 /// Gives each region of building pixels left out of the MRF (\p active 0) the one label that costs its border least
@@ -289,8 +291,12 @@ void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std
     for (const int s : region)
       label[s] = fill;
     for (int l = 0; l < label_count; ++l)
-      if (votes[static_cast<std::size_t>(l)] > 0 || l == fill)
+      if (votes[static_cast<std::size_t>(l)] > 0 && l != fill)
         current.border_labels.push_back(l);
+    std::stable_sort(current.border_labels.begin(), current.border_labels.end(), [&](int a, int b) {
+      return votes[static_cast<std::size_t>(a)] < votes[static_cast<std::size_t>(b)];
+    });
+    current.border_labels.insert(current.border_labels.begin(), fill);
     std::fill(votes.begin(), votes.end(), 0);
   }
 }
@@ -325,7 +331,7 @@ void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int 
         continue;
       const std::size_t b = static_cast<std::size_t>(v - region.v0) * box_width + (u - region.u0);
       inside[b] = 1;
-      start[b] = static_cast<int>(std::lower_bound(offered.begin(), offered.end(), int{label_at[s]}) - offered.begin());
+      start[b] = static_cast<int>(std::find(offered.begin(), offered.end(), int{label_at[s]}) - offered.begin());
       forEachNeighbour(s, width, height, [&](int t) {
         if (region_of[static_cast<std::size_t>(t)] >= 0)
           return;  // in the region (regions never touch: they are 4-connected components)
