@@ -31,6 +31,9 @@ constexpr double kDisparityScale = 16.0;
 
 using facade::bench::kSizes;
 
+/// `default` on the 500x312 frame's candidate planes at every size (Frame::planes).
+const std::string kFixedPlanes = "default-fixed-planes";
+
 /// A frame and everything the MRF stages take as input, per preset.
 struct Frame
 {
@@ -57,6 +60,12 @@ const Frame& frame(std::size_t size_index)
         f->planes[preset].push_back(c.plane);
       f->building[preset] = facade::FacadeLabeler(o.labeler).labelBuilding(f->probability).mask;
     }
+    // The 500x312 frame's default candidates at this size: the same scene, so a plane's slopes per pixel stay and
+    // its disparities scale with the sides (f does). The labels are then the same at every size.
+    const double scale = static_cast<double>(kSizes[size_index].width) / kSizes[0].width;
+    for (const facade::Plane& p : size_index == 0 ? f->planes.at("default") : frame(0).planes.at("default"))
+      f->planes[kFixedPlanes].emplace_back(p.a(), p.b(), p.c() * scale);
+    f->building[kFixedPlanes] = f->building.at("default");
     frames[size_index] = std::move(f);
   }
   return *frames[size_index];
@@ -64,7 +73,8 @@ const Frame& frame(std::size_t size_index)
 
 facade::FacadeLabeler::Options labelerOptions(const std::string& preset, facade::GraphCutMrf::MaxFlow max_flow)
 {
-  auto options = facade::FacadeSegmenter::Options::preset(preset, kDisparityScale).labeler;
+  auto options =
+      facade::FacadeSegmenter::Options::preset(preset == kFixedPlanes ? "default" : preset, kDisparityScale).labeler;
   options.max_flow = max_flow;
   return options;
 }
@@ -148,6 +158,12 @@ void registerAll()
         bmEndToEnd(s, i, preset);
       })->Unit(benchmark::kMillisecond);
     }
+  // The high level's slope in pixels alone: the same planes at every size (the frames' own candidates number 13,
+  // 14 and 16 under default).
+  for (std::size_t i = 0; i < kSizes.size(); ++i)
+    benchmark::RegisterBenchmark(("BM_HighLevelGrid/" + kFixedPlanes + "/" + kSizes[i].name).c_str(),
+                                 [=](benchmark::State& s) { bmHighLevel(s, i, kFixedPlanes, MaxFlow::Grid, false); })
+        ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
