@@ -13,12 +13,14 @@
 #include "facade/plane_fit.h"
 #include "facade/uvd_cloud.h"
 #include "stopwatch.h"
+#include "workspace_lease.h"
 
 namespace facade {
 
 namespace {
 
 using detail::Clock;
+using detail::Lease;
 using detail::msSince;
 
 // E_p of Eq. 19 is capped here before the exponential. Any E_p >= 1 already costs more than label 0 on a building
@@ -37,25 +39,6 @@ GraphCutMrf& mrfIn(std::optional<GraphCutMrf>& slot, int width, int height, int 
     slot.emplace(width, height, labels);
   return *slot;
 }
-
-/// The shared workspace while this call holds it, or one of the call's own when another call holds it.
-template <class Workspace>
-class Lease
-{
-public:
-  explicit Lease(Workspace& shared) : lock_(shared.mutex, std::try_to_lock)
-  {
-    if (!lock_.owns_lock())
-      own_ = std::make_unique<Workspace>();
-    workspace_ = own_ ? own_.get() : &shared;
-  }
-  Workspace* operator->() const { return workspace_; }
-
-private:
-  std::unique_lock<std::mutex> lock_;
-  std::unique_ptr<Workspace> own_;
-  Workspace* workspace_ = nullptr;
-};
 
 /// The quantile q of the valid disparities (q = 1: the maximum); 1 when there are none.
 double disparityQuantile(const cv::Mat& disparity, double q, std::vector<float>& valid)

@@ -71,7 +71,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
   result.mid_energy = building.energy;
 
   auto stage = Clock::now();
-  result.candidates = PlaneCandidateExtractor(options_.candidates).extract(disparity_px, calibration);
+  result.candidates = candidates_.extract(disparity_px, calibration);
   const double candidates_ms = msSince(stage);
   std::vector<Plane> candidate_planes;
   for (const auto& candidate : result.candidates.planes)

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <mutex>
 
 #include <pcl/sample_consensus/ransac.h>
 #include <Eigen/Dense>
@@ -19,12 +21,14 @@
 #include "facade/valid_point_sampler.h"
 #include "facade/window_normal_estimation.h"
 #include "stopwatch.h"
+#include "workspace_lease.h"
 
 namespace facade {
 
 namespace {
 
 using detail::Clock;
+using detail::Lease;
 using detail::msSince;
 
 // The local-mean gate: kGateSigmas robust standard deviations of a candidate's local-mean residuals, never
@@ -119,33 +123,36 @@ struct Lattice
     return static_cast<pcl::index_t>(stride * y) * frame_width + stride * x;
   }
 
-  /// Every stride-th pixel in both directions: the refit passes before the last run on this quarter lattice.
-  Lattice subsampled(int step) const
+  /// Every stride-th pixel in both directions, into \p sub (its memory stays when its shape does): the refit passes
+  /// before the last run on this quarter lattice.
+  void subsample(int step, Lattice& sub) const
   {
-    Lattice sub;
     sub.stride = stride * step;
     sub.frame_width = frame_width;
-    const auto pick = [step](const cv::Mat& full) {
-      cv::Mat out((full.rows + step - 1) / step, (full.cols + step - 1) / step, full.type());
+    const auto pick = [step](const cv::Mat& full, cv::Mat& out) {
+      out.create((full.rows + step - 1) / step, (full.cols + step - 1) / step, full.type());
       for (int y = 0; y < out.rows; ++y)
         for (int x = 0; x < out.cols; ++x)
           out.at<float>(y, x) = full.at<float>(y * step, x * step);
-      return out;
     };
-    sub.disparity = pick(disparity);
-    if (!local_mean.empty())
-      sub.local_mean = pick(local_mean);
-    return sub;
+    pick(disparity, sub.disparity);
+    if (local_mean.empty())
+      sub.local_mean.release();
+    else
+      pick(local_mean, sub.local_mean);
   }
 };
 
-Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, int window_px)
+/// The lattice of \p cloud into \p lattice (its memory stays when the frame's size does).
+void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, int window_px, Lattice& lattice)
 {
-  Lattice lattice;
-  lattice.disparity = disparityFromUvdCloud(cloud, depth_scale);
+  disparityFromUvdCloud(cloud, depth_scale, lattice.disparity);
+  lattice.stride = 1;
   lattice.frame_width = lattice.disparity.cols;
-  if (window_px < 3)
-    return lattice;
+  if (window_px < 3) {
+    lattice.local_mean.release();
+    return;
+  }
   // Running window sums: column sums over the window's rows, updated row by row, then a sliding sum along the row.
   // Doubles, so that adding and removing rows leaves no drift.
   const int rows = lattice.disparity.rows, cols = lattice.disparity.cols, half = window_px / 2;
@@ -161,7 +168,7 @@ Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_sc
   };
   for (int y = 0; y < std::min(half, rows); ++y)
     addRow(y, 1.0);
-  lattice.local_mean = cv::Mat(lattice.disparity.size(), CV_32FC1);
+  lattice.local_mean.create(lattice.disparity.size(), CV_32FC1);
   for (int y = 0; y < rows; ++y) {
     if (y + half < rows)
       addRow(y + half, 1.0);
@@ -179,7 +186,6 @@ Lattice makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_sc
       mean[x] = count >= min_count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
     }
   }
-  return lattice;
 }
 
 /// The per-pixel arrays of one support pass, kept between passes: allocating them afresh costs page faults that
@@ -503,15 +509,6 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::preset(const 
   throw InputError("unknown preset '" + name + "' (expected paper or default)");
 }
 
-PlaneCandidates PlaneCandidateExtractor::extract(const cv::Mat& disparity_px,
-                                                 const std::optional<StereoCalibration>& calibration) const
-{
-  options_.validate();
-  const auto cloud =
-      std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(uvdCloudFromDisparity(disparity_px, options_.depth_scale));
-  return extract(cloud, calibration);
-}
-
 namespace {
 
 using Options = PlaneCandidateExtractor::Options;
@@ -634,7 +631,11 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
 class Refitter
 {
 public:
-  Refitter(const Options& options) : options_(options), threshold_(options.thresholdPx()) {}
+  /// \p buffers: the per-pixel arrays of the passes, kept by the caller from one frame to the next.
+  Refitter(const Options& options, PassBuffers& buffers)
+      : options_(options), threshold_(options.thresholdPx()), buffers_(buffers)
+  {
+  }
 
   /// The refit passes on \p coarse for every plane (none without options.refit).
   void refit(const Lattice& coarse, std::vector<Plane>& planes)
@@ -918,15 +919,16 @@ private:
     return twoPlaneStatistic(both, a, b);
   }
 
-  PassBuffers buffers_;
+  PassBuffers& buffers_;
   std::vector<GateEstimate> gates_;
   std::vector<PlaneFit> last_fits_;  ///< the last refit pass's fits, for mergeCoplanar()
 };
 
-/// Valid points of \p lattice (as frame lattice indices) that no candidate supports.
-pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl::Indices>& support)
+/// Valid points of \p lattice (as frame lattice indices) that no candidate supports; \p taken is scratch.
+pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl::Indices>& support,
+                                  std::vector<char>& taken)
 {
-  std::vector<char> taken(
+  taken.assign(
       static_cast<std::size_t>(lattice.frame_width) * static_cast<std::size_t>(lattice.disparity.rows * lattice.stride),
       0);
   for (const auto& pixels : support)
@@ -944,8 +946,45 @@ pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl:
 
 }  // namespace
 
+/// What extract() keeps from one call to the next: its full-frame buffers. Allocated afresh for every frame they
+/// cost more in page faults than the stage's work (docs/benchmarks.md).
+struct PlaneCandidateExtractor::Workspace
+{
+  std::mutex mutex;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  ///< extract(disparity)'s (u, v, -D) cloud
+  Lattice lattice, coarse;
+  PassBuffers buffers;
+  std::vector<char> taken;  ///< unsupportedPixels()'s
+};
+
+PlaneCandidateExtractor::PlaneCandidateExtractor() : PlaneCandidateExtractor(Options()) {}
+
+PlaneCandidateExtractor::PlaneCandidateExtractor(const Options& options)
+    : options_(options), workspace_(std::make_shared<Workspace>())
+{
+}
+
+PlaneCandidates PlaneCandidateExtractor::extract(const cv::Mat& disparity_px,
+                                                 const std::optional<StereoCalibration>& calibration) const
+{
+  options_.validate();
+  const Lease<Workspace> workspace(*workspace_);
+  if (!workspace->cloud)
+    workspace->cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  uvdCloudFromDisparity(disparity_px, options_.depth_scale, *workspace->cloud);
+  return extract(workspace->cloud, calibration, *workspace);
+}
+
 PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
                                                  const std::optional<StereoCalibration>& calibration) const
+{
+  const Lease<Workspace> workspace(*workspace_);
+  return extract(uvd_cloud, calibration, *workspace);
+}
+
+PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
+                                                 const std::optional<StereoCalibration>& calibration,
+                                                 Workspace& workspace) const
 {
   options_.validate();
   if (calibration)
@@ -958,13 +997,15 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   result.frame_size = cv::Size(static_cast<int>(uvd_cloud->width), static_cast<int>(uvd_cloud->height));
 
   auto start = Clock::now();
-  const Lattice lattice = makeLattice(*uvd_cloud, options_.depth_scale, options_.refit ? options_.smoothing_px : 0);
-  const Lattice coarse = lattice.subsampled(kCoarseStride);
+  makeLattice(*uvd_cloud, options_.depth_scale, options_.refit ? options_.smoothing_px : 0, workspace.lattice);
+  workspace.lattice.subsample(kCoarseStride, workspace.coarse);
+  const Lattice& lattice = workspace.lattice;
+  const Lattice& coarse = workspace.coarse;
   result.refit_ms += msSince(start);
 
   std::vector<Plane> planes;
   std::vector<pcl::Indices> consensus, support;
-  Refitter refitter(options_);
+  Refitter refitter(options_, workspace.buffers);
   pcl::IndicesPtr pixels;  // null: every pixel
   for (int round = 0; round < options_.rounds; ++round) {
     // Later rounds look again at what no candidate explains: a facade whose samples RANSAC had merged with clutter
@@ -972,7 +1013,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     // The coarse lattice is enough to find them; it holds a quarter of the pixels, hence the factor.
     if (round > 0) {
       refitter.support(coarse, planes, support);
-      pixels = unsupportedPixels(coarse, support);
+      pixels = unsupportedPixels(coarse, support, workspace.taken);
       if (pixels->size() * kCoarseStride * kCoarseStride < options_.min_unsupported_px)
         break;
     }

@@ -35,10 +35,18 @@ pcl::PointCloud<pcl::PointXYZ> organisedLike(const cv::Mat& map)
 
 pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale)
 {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  uvdCloudFromDisparity(disparity_px, depth_scale, cloud);
+  return cloud;
+}
+
+void uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale, pcl::PointCloud<pcl::PointXYZ>& cloud)
+{
   requireDisparityMap(disparity_px, "uvdCloudFromDisparity");
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     throw InputError("uvdCloudFromDisparity: depth_scale must be finite and > 0");
-  pcl::PointCloud<pcl::PointXYZ> cloud = organisedLike(disparity_px);
+  cloud.resize(static_cast<pcl::uindex_t>(disparity_px.cols), static_cast<pcl::uindex_t>(disparity_px.rows));
+  cloud.is_dense = false;
   const float scale = static_cast<float>(depth_scale);
   for (int v = 0; v < disparity_px.rows; ++v) {
     const float* row = disparity_px.ptr<float>(v);
@@ -50,22 +58,27 @@ pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px
         p = pcl::PointXYZ(kNaN, kNaN, kNaN);
     }
   }
-  return cloud;
 }
 
 cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale)
 {
+  cv::Mat disparity;
+  disparityFromUvdCloud(cloud, depth_scale, disparity);
+  return disparity;
+}
+
+void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, cv::Mat& disparity)
+{
   requireOrganised(cloud, "disparityFromUvdCloud");
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     throw InputError("disparityFromUvdCloud: depth_scale must be finite and > 0");
-  cv::Mat disparity(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_32FC1);
+  disparity.create(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_32FC1);
   for (int v = 0; v < disparity.rows; ++v)
     for (int u = 0; u < disparity.cols; ++u) {
       const float z = cloud.at(u, v).z;
       const float d = std::isfinite(z) ? static_cast<float>(-z / depth_scale) : kNaN;
       disparity.at<float>(v, u) = isValidDisparity(d) ? d : kNaN;
     }
-  return disparity;
 }
 
 pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity_px,

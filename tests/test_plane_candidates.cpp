@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <random>
 #include <utility>
 
@@ -295,6 +296,33 @@ TEST(PlaneCandidateExtractor, SameSeedSameCandidates)
     EXPECT_EQ(a.planes[i].plane.coefficients(), b.planes[i].plane.coefficients());
   options.seed = 99;
   EXPECT_NE(Extractor(options).extract(scene.disparity).samples, a.samples);
+}
+
+TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
+{
+  // An extractor keeps its full-frame buffers between calls: frames of two sizes in turn, from a disparity map or
+  // a cloud, must come out as they do from a new extractor, and so must a copy's (it shares the buffers).
+  const HandScene scene = makeScene(4);
+  const cv::Mat small = scene.disparity(cv::Rect(100, 50, 300, 250)).clone();
+  const auto options = Extractor::Options::defaults(16.0);
+  const Extractor reused(options);
+  const Extractor copy = reused;
+  const auto same = [](const facade::PlaneCandidates& got, const facade::PlaneCandidates& expected) {
+    ASSERT_EQ(got.planes.size(), expected.planes.size());
+    for (std::size_t i = 0; i < got.planes.size(); ++i) {
+      EXPECT_EQ(got.planes[i].plane.coefficients(), expected.planes[i].plane.coefficients());
+      EXPECT_EQ(got.planes[i].support.indices, expected.planes[i].support.indices);
+    }
+    EXPECT_EQ(got.samples, expected.samples);
+  };
+  for (int round = 0; round < 2; ++round)
+    for (const cv::Mat& disparity : {scene.disparity, small}) {
+      const auto expected = Extractor(options).extract(disparity, kCalib);
+      same((round == 0 ? reused : copy).extract(disparity, kCalib), expected);
+      const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
+          facade::uvdCloudFromDisparity(disparity, options.depth_scale));
+      same(reused.extract(cloud, kCalib), expected);
+    }
 }
 
 TEST(PlaneCandidateExtractor, PaperPresetKeepsTheRansacModel)

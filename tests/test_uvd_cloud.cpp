@@ -56,6 +56,43 @@ TEST(UvdCloud, RoundTripWithDepthScale)
   }
 }
 
+TEST(UvdCloud, FillingAnExistingCloudOrMapKeepsItsMemory)
+{
+  // The overloads that fill an existing cloud or map give what the returning ones give, whatever the target held
+  // before, and keep its memory when the frame's size is the same (a frame loop's case).
+  const cv::Mat d = rampDisparity();
+  pcl::PointCloud<pcl::PointXYZ> cloud(9, 7);  // another size first
+  cloud.is_dense = true;
+  facade::uvdCloudFromDisparity(d, 2.0, cloud);
+  const auto expected = facade::uvdCloudFromDisparity(d, 2.0);
+  ASSERT_EQ(cloud.width, expected.width);
+  ASSERT_EQ(cloud.height, expected.height);
+  EXPECT_FALSE(cloud.is_dense);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_EQ(std::isnan(cloud[i].z), std::isnan(expected[i].z)) << i;
+    if (!std::isnan(expected[i].z)) {
+      EXPECT_EQ(cloud[i].getVector3fMap(), expected[i].getVector3fMap()) << i;
+    }
+  }
+  const pcl::PointXYZ* points = cloud.data();
+  facade::uvdCloudFromDisparity(d, 2.0, cloud);
+  EXPECT_EQ(cloud.data(), points);
+
+  cv::Mat map(2, 3, CV_8UC1, cv::Scalar(7));  // another size and type first
+  facade::disparityFromUvdCloud(cloud, 2.0, map);
+  const cv::Mat back = facade::disparityFromUvdCloud(cloud, 2.0);
+  ASSERT_EQ(map.type(), CV_32FC1);
+  ASSERT_EQ(map.size(), back.size());
+  for (int v = 0; v < map.rows; ++v)
+    for (int u = 0; u < map.cols; ++u) {
+      const float a = map.at<float>(v, u), b = back.at<float>(v, u);
+      EXPECT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << u << ", " << v;
+    }
+  const uchar* data = map.data;
+  facade::disparityFromUvdCloud(cloud, 2.0, map);
+  EXPECT_EQ(map.data, data);
+}
+
 TEST(UvdCloud, MetricBackProjectionAndInverse)
 {
   // A wall at Z = 8 m gives D = fB/8 everywhere; back-projection must put every point at Z = 8 on the rays.

@@ -79,13 +79,17 @@ public:
   };
 
   FacadeSegmenter() = default;
-  explicit FacadeSegmenter(const Options& options) : options_(options), labeler_(options.labeler) {}
+  explicit FacadeSegmenter(const Options& options)
+      : options_(options), candidates_(options.candidates), labeler_(options.labeler)
+  {
+  }
 
   const Options& options() const { return options_; }
-  /// \brief New options; the buffers earlier frames left (FacadeLabeler's) stay.
+  /// \brief New options; the buffers earlier frames left (the extractor's and the labeler's) stay.
   void setOptions(const Options& options)
   {
     options_ = options;
+    candidates_.setOptions(options.candidates);
     labeler_.setOptions(options.labeler);
   }
 
@@ -102,7 +106,9 @@ public:
 
 private:
   Options options_;
-  FacadeLabeler labeler_;  // one for every frame: it keeps the MRFs' buffers from one frame to the next
+  // One of each for every frame: they keep their full-frame buffers from one frame to the next.
+  PlaneCandidateExtractor candidates_;
+  FacadeLabeler labeler_;
 };
 
 }  // namespace facade

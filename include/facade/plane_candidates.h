@@ -3,6 +3,7 @@
 /// \brief Candidate facade planes by iterated RANSAC on sampled points with local PCA normals (§4.2).
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -116,8 +117,11 @@ public:
     static Options preset(const std::string& name, double disparity_scale);
   };
 
-  PlaneCandidateExtractor() = default;
-  explicit PlaneCandidateExtractor(const Options& options) : options_(options) {}
+  /// Copies share one workspace: the full-frame buffers extract() keeps from one call to the next, so that a
+  /// frame loop does not allocate (and fault in) them for every frame. Concurrent calls are safe: a call that finds
+  /// the workspace in use works in buffers of its own.
+  PlaneCandidateExtractor();
+  explicit PlaneCandidateExtractor(const Options& options);
 
   const Options& options() const { return options_; }
   void setOptions(const Options& options) { options_ = options; }
@@ -132,7 +136,12 @@ public:
                           const std::optional<StereoCalibration>& calibration = std::nullopt) const;
 
 private:
+  struct Workspace;
+  PlaneCandidates extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
+                          const std::optional<StereoCalibration>& calibration, Workspace& workspace) const;
+
   Options options_;
+  std::shared_ptr<Workspace> workspace_;
 };
 
 /// \brief The support of every candidate as a CV_16UC1 label map of frame_size: k = candidate id k, 0 = none.

@@ -22,10 +22,14 @@ inline bool isValidDisparity(float disparity_px)
 /// point (u, v) = (u, v, -depth_scale·D), NaN where invalid, is_dense = false.
 /// Throws facade::InputError for an empty or non-CV_32FC1 map or depth_scale <= 0.
 pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale = 1.0);
+/// \brief The same into \p cloud, which keeps its memory when it already holds W·H points (a frame loop's).
+void uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale, pcl::PointCloud<pcl::PointXYZ>& cloud);
 
 /// \brief Inverse of uvdCloudFromDisparity: D = -z / depth_scale at (u, v); NaN where the point is not finite.
 /// Throws facade::InputError for an unorganised cloud.
 cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale = 1.0);
+/// \brief The same into \p disparity_px (cv::Mat::create: its memory stays when it is already H×W CV_32FC1).
+void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, cv::Mat& disparity_px);
 
 /// \brief Back-projects disparity to an organised metric cloud in the left camera frame (x right, y down,
 /// z forward, metres): Z = fB/D, X = (u - cx) Z / f, Y = (v - cy) Z / f; NaN where invalid.
