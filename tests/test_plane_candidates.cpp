@@ -4,6 +4,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <thread>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -322,6 +323,32 @@ TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
       const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
           facade::uvdCloudFromDisparity(disparity, options.depth_scale));
       same(reused.extract(cloud, kCalib), expected);
+    }
+}
+
+TEST(PlaneCandidateExtractor, ConcurrentCallsOnOneExtractorAgree)
+{
+  // Calls that find the shared workspace in use take buffers of their own: two threads on one extractor, on
+  // frames of two sizes, give what a new extractor gives.
+  const HandScene scene = makeScene(5);
+  const cv::Mat small = scene.disparity(cv::Rect(50, 20, 400, 280)).clone();
+  const auto options = Extractor::Options::defaults(16.0);
+  const Extractor shared(options);
+  const auto expected_full = Extractor(options).extract(scene.disparity);
+  const auto expected_small = Extractor(options).extract(small);
+  std::vector<facade::PlaneCandidates> full(3), part(3);
+  std::thread other([&] {
+    for (auto& r : part)
+      r = shared.extract(small);
+  });
+  for (auto& r : full)
+    r = shared.extract(scene.disparity);
+  other.join();
+  for (const auto& [got, expected] : {std::pair{&full, &expected_full}, {&part, &expected_small}})
+    for (const auto& r : *got) {
+      ASSERT_EQ(r.planes.size(), expected->planes.size());
+      for (std::size_t i = 0; i < r.planes.size(); ++i)
+        EXPECT_EQ(r.planes[i].support.indices, expected->planes[i].support.indices);
     }
 }
 
