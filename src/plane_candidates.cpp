@@ -44,7 +44,7 @@ constexpr double kMergeF = 10.0;
 constexpr int kMinSharedEdges = 5;
 // A candidate is split in two when the F statistic of fitting its support with two planes instead of one exceeds
 // kSplitF (one facade measures below 10, two far facades sharing a candidate 60-1400), each part holding at least
-// kMinSplitShare of the candidate's pixels and kMinSplitPoints coarse lattice points (and min_support_px).
+// kMinSplitShare of the candidate's pixels and kMinSplitPoints coarse lattice points (and min_support_share).
 constexpr double kSplitF = 50.0;
 constexpr double kMinSplitShare = 0.1;
 constexpr std::size_t kMinSplitPoints = 30;
@@ -465,6 +465,20 @@ void PlaneCandidateExtractor::Options::validate() const
     fail("max_planes must be >= 1");
   if (refit_iterations < 1)
     fail("refit_iterations must be >= 1");
+  if (!(min_unsupported_share >= 0.0 && min_unsupported_share <= 1.0))
+    fail("min_unsupported_share must be in [0, 1]");
+  if (!(min_support_share >= 0.0 && min_support_share <= 1.0))
+    fail("min_support_share must be in [0, 1]");
+}
+
+std::size_t PlaneCandidateExtractor::Options::minSupportPx(std::size_t frame_pixels) const
+{
+  return static_cast<std::size_t>(std::llround(min_support_share * static_cast<double>(frame_pixels)));
+}
+
+std::size_t PlaneCandidateExtractor::Options::minUnsupportedPx(std::size_t frame_pixels) const
+{
+  return static_cast<std::size_t>(std::llround(min_unsupported_share * static_cast<double>(frame_pixels)));
 }
 
 PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::paper(double disparity_scale)
@@ -494,8 +508,8 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
   options.max_planes = 20;
   options.refit = true;
   options.rounds = 2;
-  options.split = true;          // far facades at similar disparity share one candidate otherwise
-  options.min_support_px = 300;  // 0.2 % of a 500×312 frame
+  options.split = true;  // far facades at similar disparity share one candidate otherwise
+  options.min_support_share = 300.0 / (500.0 * 312.0);  // 0.19 %: 300 px at 500×312
   return options;
 }
 
@@ -675,8 +689,8 @@ public:
       if (buffers_.owner[i] >= 0)
         members[static_cast<std::size_t>(buffers_.owner[i])].push_back(static_cast<int>(i));
     const auto disparity = [&](int i) { return static_cast<double>(coarse.disparity.ptr<float>()[i]); };
-    const std::size_t min_part =
-        std::max<std::size_t>(options_.min_support_px / (coarse.stride * coarse.stride), kMinSplitPoints);
+    const std::size_t min_part = std::max<std::size_t>(
+        options_.minSupportPx(lattice.disparity.total()) / (coarse.stride * coarse.stride), kMinSplitPoints);
     std::vector<std::size_t> split_from;
     std::vector<double> split_gate;
     for (std::size_t k = 0; k < n && static_cast<int>(planes.size()) < options_.max_planes; ++k) {
@@ -1014,7 +1028,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     if (round > 0) {
       refitter.support(coarse, planes, support);
       pixels = unsupportedPixels(coarse, support, workspace.taken);
-      if (pixels->size() * kCoarseStride * kCoarseStride < options_.min_unsupported_px)
+      if (pixels->size() * kCoarseStride * kCoarseStride < options_.minUnsupportedPx(uvd_cloud->size()))
         break;
     }
     const int room = options_.max_planes - static_cast<int>(planes.size());
@@ -1053,7 +1067,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
 
   for (std::size_t k = 0; k < planes.size(); ++k) {
     // A candidate that explains almost nothing once the others have their pixels is noise, not a facade.
-    if (support[k].size() < options_.min_support_px)
+    if (support[k].size() < options_.minSupportPx(uvd_cloud->size()))
       continue;
     PlaneCandidate candidate;
     candidate.id = static_cast<int>(result.planes.size()) + 1;

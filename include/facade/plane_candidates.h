@@ -100,11 +100,18 @@ public:
     int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
     bool split = false;    ///< with refit and smoothing: split a candidate whose support is two planes (F-test)
     int rounds = 1;        ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
-    std::size_t min_unsupported_px = 2000;  ///< a later round needs at least this many unsupported valid pixels
-    std::size_t min_support_px = 0;         ///< candidates with less final support are dropped (ids stay 1..n)
+    /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
+    double min_unsupported_share = 2000.0 / (500.0 * 312.0);
+    /// Candidates whose final support holds less than this share of the frame's pixels are dropped (ids stay 1..n).
+    /// Shares rather than pixel counts, so that a frame of another resolution keeps the same candidates.
+    double min_support_share = 0.0;
     unsigned seed = 1;
 
     double thresholdPx() const { return threshold_sigmas * sigma_px; }
+    /// \brief min_support_share of a frame of \p frame_pixels, in pixels (rounded).
+    std::size_t minSupportPx(std::size_t frame_pixels) const;
+    /// \brief min_unsupported_share of a frame of \p frame_pixels, in pixels (rounded).
+    std::size_t minUnsupportedPx(std::size_t frame_pixels) const;
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;
 

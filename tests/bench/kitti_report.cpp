@@ -98,8 +98,9 @@ int run(int argc, char** argv)
                "(seed "
             << options.seed << ", " << options.sample_count << " samples per round, " << options.rounds
             << " round(s), depth_scale " << options.depth_scale << ", inlier threshold "
-            << fixed(options.thresholdPx(), 2) << " px, max_planes " << options.max_planes << ", min_support_px "
-            << options.min_support_px << "). Calibration f = " << kKittiCalibration.focal_px
+            << fixed(options.thresholdPx(), 2) << " px, max_planes " << options.max_planes << ", min_support_share "
+            << fixed(100.0 * options.min_support_share, 3)
+            << " % of the frame). Calibration f = " << kKittiCalibration.focal_px
             << " px, B = " << kKittiCalibration.baseline_m << " m, cx = " << kKittiCalibration.cx_px
             << ", cy = " << kKittiCalibration.cy_px << ".\n";
 
