@@ -158,8 +158,8 @@ void registerAll()
         bmEndToEnd(s, i, preset);
       })->Unit(benchmark::kMillisecond);
     }
-  // The high level's slope in pixels alone: the same planes at every size (the frames' own candidates number 13,
-  // 14 and 16 under default).
+  // The high level's slope in pixels alone: the same planes at every size. (The frames' own candidates are as
+  // many at every size since the minimum support is a share of the frame; these rows are the control.)
   for (std::size_t i = 0; i < kSizes.size(); ++i)
     benchmark::RegisterBenchmark(("BM_HighLevelGrid/" + kFixedPlanes + "/" + kSizes[i].name).c_str(),
                                  [=](benchmark::State& s) { bmHighLevel(s, i, kFixedPlanes, MaxFlow::Grid, false); })
