@@ -992,15 +992,16 @@ PlaneCandidates PlaneCandidateExtractor::extract(const cv::Mat& disparity_px,
 PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
                                                  const std::optional<StereoCalibration>& calibration) const
 {
+  options_.validate();
   const Lease<Workspace> workspace(*workspace_);
   return extract(uvd_cloud, calibration, *workspace);
 }
 
+/// Both public overloads, on options they have validated.
 PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
                                                  const std::optional<StereoCalibration>& calibration,
                                                  Workspace& workspace) const
 {
-  options_.validate();
   if (calibration)
     calibration->validate();
   if (!uvd_cloud || uvd_cloud->empty() || !uvd_cloud->isOrganized())

@@ -427,6 +427,47 @@ TEST(PlaneCandidateExtractor, BadInputThrows)
   options = Extractor::Options::defaults(16.0);
   options.window_px = 4;
   EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+  for (const double share : {-0.01, 1.5}) {
+    options = Extractor::Options::defaults(16.0);
+    options.min_support_share = share;
+    EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+    options = Extractor::Options::defaults(16.0);
+    options.min_unsupported_share = share;
+    EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+  }
+}
+
+TEST(PlaneCandidateExtractor, MinimumSupportIsAShareOfTheFrame)
+{
+  // default: 300 px at 500×312, and as many times more as a frame has more pixels.
+  const auto defaults = Extractor::Options::defaults(16.0);
+  EXPECT_EQ(defaults.minSupportPx(500 * 312), 300u);
+  EXPECT_EQ(defaults.minSupportPx(1000 * 624), 1200u);
+  EXPECT_EQ(defaults.minUnsupportedPx(500 * 312), 2000u);
+  EXPECT_EQ(defaults.minUnsupportedPx(1000 * 624), 8000u);
+  // A share just above the smallest candidate's support drops that candidate and keeps the others as they were
+  // (the drop comes after every refit pass).
+  const HandScene scene = makeScene(6);
+  auto options = defaults;
+  options.min_support_share = 0.0;
+  const auto all = Extractor(options).extract(scene.disparity);
+  ASSERT_GE(all.planes.size(), 2u);
+  const auto smallest = std::min_element(all.planes.begin(), all.planes.end(), [](const auto& a, const auto& b) {
+    return a.support.indices.size() < b.support.indices.size();
+  });
+  options.min_support_share =
+      (static_cast<double>(smallest->support.indices.size()) + 0.9) / static_cast<double>(scene.disparity.total());
+  const auto fewer = Extractor(options).extract(scene.disparity);
+  ASSERT_EQ(fewer.planes.size(), all.planes.size() - 1);
+  std::size_t j = 0;
+  for (auto i = all.planes.begin(); i != all.planes.end(); ++i) {
+    if (i == smallest)
+      continue;
+    EXPECT_EQ(fewer.planes[j].plane.coefficients(), i->plane.coefficients());
+    EXPECT_EQ(fewer.planes[j].support.indices, i->support.indices);
+    EXPECT_EQ(fewer.planes[j].id, static_cast<int>(j) + 1);
+    ++j;
+  }
 }
 
 }  // namespace
