@@ -28,7 +28,7 @@ target_compile_options(kitti_report PRIVATE ${FACADE_WARNINGS})
 set_target_properties(kitti_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
 # Accuracy and experiment tools behind docs/plane_candidates.md, docs/normal_weight.md and docs/facade_labeling.md.
-foreach(tool candidates_accuracy normal_weight_sweep detection_accuracy)
+foreach(tool candidates_accuracy normal_weight_sweep detection_accuracy far_facades)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE facade)
   target_compile_options(${tool} PRIVATE ${FACADE_WARNINGS})
@@ -37,6 +37,7 @@ endforeach()
 target_sources(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/corner_sweep.cpp)
 target_include_directories(normal_weight_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(candidates_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(far_facades PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(detection_accuracy PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(kitti_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
