@@ -2,6 +2,7 @@
 // `default` preset. Seeds 101-130 were not used to choose the preset (it was tuned on seeds 1-30).
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -59,9 +60,36 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
   ASSERT_GE(outcome.near, 30);
   // Every near facade (46/46 on these seeds, docs/plane_candidates.md).
   EXPECT_EQ(outcome.near_within_2deg, outcome.near);
-  // Every far facade (3/3 on these seeds). On the larger held-out set 301-400 it is 10/16: far facades remain the
-  // open problem of this stage (docs/plane_candidates.md).
+  // Every far facade (3/3 on these seeds). On the 100-scene sets 301-400 and 131-230 it is 11/16 and 16/20: far
+  // facades remain the open problem of this stage (docs/plane_candidates.md; build/bench/far_facades lists them).
   EXPECT_EQ(outcome.far_within_3sigma, outcome.far);
+}
+
+// Seed 312 (of the larger held-out set 301-400) has a facade at 25.8 m whose candidate was 3.5σ off its exact plane
+// while it kept the full threshold as its gate: a merge with a candidate of a few dozen pixels had given the union
+// the small one's gate, and the next pass let other candidates, by priority, take in-band pixels of the facade.
+// The union now keeps the gate of its larger part (measured: 2.2σ, a support of 5997 px against 5109).
+TEST(GoldPlanes, AMergeKeepsTheGateOfItsLargerPart)
+{
+  facade::SyntheticSceneGenerator::Options scene_options;
+  scene_options.seed = 312;
+  const auto scene = facade::SyntheticSceneGenerator(scene_options).generate();
+  auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
+  options.seed = 312;
+  const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+  ASSERT_GE(scene.facades.size(), 2u);
+  const auto& truth = scene.facades[1];
+  ASSERT_GT(truth.distance_m, 25.0);
+  const facade::PlaneCandidate* owner = facade::test::owningCandidate(found, scene, truth);
+  ASSERT_NE(owner, nullptr);
+  std::size_t on_facade = 0;
+  for (const auto i : owner->support.indices)
+    on_facade += scene.facade_ids.ptr<std::uint16_t>()[i] == truth.id ? 1 : 0;
+  const double sigmas = facade::test::sigmasFromTruth(owner, truth);
+  std::printf("facade %d (%.1f m): owner %d, %zu px of it in the support, %.2f σ\n", truth.id, truth.distance_m,
+              owner->id, on_facade, sigmas);
+  EXPECT_LE(sigmas, 3.0);
+  EXPECT_GT(on_facade, 5500u);
 }
 
 }  // namespace
