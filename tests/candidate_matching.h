@@ -12,6 +12,23 @@
 
 namespace facade::test {
 
+/// The noisy-mode synthetic scene of \p seed (500×312, the generator's defaults).
+inline SyntheticScene noisyScene(unsigned seed)
+{
+  SyntheticSceneGenerator::Options options;
+  options.seed = seed;
+  return SyntheticSceneGenerator(options).generate();
+}
+
+/// The `default` preset's candidates of \p scene, with \p seed as the extractor's seed (as every accuracy tool runs
+/// them: each scene with its own seed).
+inline PlaneCandidates defaultCandidates(const SyntheticScene& scene, unsigned seed)
+{
+  auto options = PlaneCandidateExtractor::Options::defaults(16.0);
+  options.seed = seed;
+  return PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+}
+
 /// Pixels of \p truth that have a valid disparity: what a disparity-only method can see of it (a facade behind
 /// the matcher's left band, or occluded, can cover the image and still have none).
 inline int observedPixels(const SyntheticScene& scene, const SyntheticFacade& truth)
@@ -19,7 +36,8 @@ inline int observedPixels(const SyntheticScene& scene, const SyntheticFacade& tr
   int observed = 0;
   for (int v = 0; v < scene.disparity.rows; ++v)
     for (int u = 0; u < scene.disparity.cols; ++u)
-      observed += scene.facade_ids.at<std::uint16_t>(v, u) == truth.id && std::isfinite(scene.disparity.at<float>(v, u));
+      observed +=
+          scene.facade_ids.at<std::uint16_t>(v, u) == truth.id && std::isfinite(scene.disparity.at<float>(v, u));
   return observed;
 }
 

@@ -25,12 +25,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
 {
   Outcome outcome;
   for (unsigned seed = kFirstSeed; seed < kFirstSeed + kScenes; ++seed) {
-    facade::SyntheticSceneGenerator::Options scene_options;
-    scene_options.seed = seed;
-    const auto scene = facade::SyntheticSceneGenerator(scene_options).generate();
-    auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
-    options.seed = seed;
-    const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    const auto scene = facade::test::noisyScene(seed);
+    const auto found = facade::test::defaultCandidates(scene, seed);
     const double frame = static_cast<double>(scene.disparity.total());
     for (const auto& truth : scene.facades) {
       // Coverage counts the facade's pixels with a valid disparity: a facade the stereo camera does not see (seed 125
@@ -71,12 +67,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
 // The union now keeps the gate of its larger part (measured: 2.2σ, a support of 5997 px against 5109).
 TEST(GoldPlanes, AMergeKeepsTheGateOfItsLargerPart)
 {
-  facade::SyntheticSceneGenerator::Options scene_options;
-  scene_options.seed = 312;
-  const auto scene = facade::SyntheticSceneGenerator(scene_options).generate();
-  auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
-  options.seed = 312;
-  const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+  const auto scene = facade::test::noisyScene(312);
+  const auto found = facade::test::defaultCandidates(scene, 312);
   ASSERT_GE(scene.facades.size(), 2u);
   const auto& truth = scene.facades[1];
   ASSERT_GT(truth.distance_m, 25.0);

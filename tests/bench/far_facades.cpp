@@ -57,12 +57,8 @@ int main(int argc, char** argv)
       "| seed | facade | distance m | observed px | owner | σ | angle ° | owner's support by surface | "
       "in band: owner / other / none | clean σ | oracle σ |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (unsigned seed = first; seed < first + static_cast<unsigned>(scenes); ++seed) {
-    facade::SyntheticSceneGenerator::Options scene_options;
-    scene_options.seed = seed;
-    const auto scene = facade::SyntheticSceneGenerator(scene_options).generate();
-    auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
-    options.seed = seed;
-    const auto found = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    const auto scene = facade::test::noisyScene(seed);
+    const auto found = facade::test::defaultCandidates(scene, seed);
     const double band = found.threshold_px;
     const int width = scene.disparity.cols;
     const float* disparity = scene.disparity.ptr<float>();
