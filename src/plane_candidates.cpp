@@ -823,14 +823,15 @@ public:
         }
       if (best_a == n)
         break;
-      fits[best_a].merge(fits[best_b]);
-      fits[best_a].solve(planes[best_a]);
       // The union's gate is that of the part with more pixels, whose local-mean spread it mostly is. The wider of
       // the two is, when a large candidate absorbs one of a few dozen pixels, that small one's: the full threshold,
       // as a candidate whose gate no pass has estimated yet has. The next pass then lets the large candidate take,
       // by priority, pixels that other surfaces explain (synthetic seed 312: the support of a facade at 25.8 m,
       // 5109 px and 3.5σ off its exact plane with the wider gate, is 5997 px and 2.2σ off with this rule).
-      gate_[best_a] = 2 * fits[best_b].count() > fits[best_a].count() ? gate_[best_b] : gate_[best_a];
+      if (fits[best_b].count() > fits[best_a].count())
+        gate_[best_a] = gate_[best_b];
+      fits[best_a].merge(fits[best_b]);
+      fits[best_a].solve(planes[best_a]);
       alive[best_b] = false;
       for (std::size_t c = 0; c < n; ++c) {
         // best_b's boundaries become best_a's.
