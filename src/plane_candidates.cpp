@@ -48,6 +48,11 @@ constexpr int kMinSharedEdges = 5;
 constexpr double kSplitF = 50.0;
 constexpr double kMinSplitShare = 0.1;
 constexpr std::size_t kMinSplitPoints = 30;
+// The final fit of a candidate leaves out its crossing strips (Refitter::fitOutsideStrips), unless a strip holds at
+// least kCoincidentShare of its support (two candidates along one surface, not crossing) or what is left is less than
+// kMinFitShare of it.
+constexpr double kCoincidentShare = 0.5;
+constexpr double kMinFitShare = 0.25;
 // Refit passes but the last run on every kCoarseStride-th pixel in each direction: the planes converge just as well
 // on a quarter of the pixels; the final support and covariance use them all.
 constexpr int kCoarseStride = 2;
@@ -895,6 +900,136 @@ public:
     }
   }
 
+  /// \p full, the fits of the last support() call on \p lattice, each without the pixels of its crossing strips:
+  /// where another candidate's plane comes within gate_j + min(gate_j, gate_k) of its own. There, which of the two
+  /// takes a pixel depends on the pixel's own noise: its local mean lies within a gate of either plane. The first in
+  /// priority takes those nearer it, so what each keeps of the strip is a sample selected by its noise, which tilts
+  /// its plane: far facades' slope along the rows was off by 1.6-2.2 times its stated σ at the median, near ones' d²
+  /// had a tail twice χ²'s (docs/plane_candidates.md). The strips are drawn by the two planes alone, whatever the
+  /// pixels, so what is left is a sample its noise did not choose. The min keeps a candidate of wide spread
+  /// (clutter, or one no pass has gated) from cutting more than twice the candidate's own gate. A strip holding
+  /// kCoincidentShare of the support or more is no crossing but two candidates along one surface, where priority
+  /// decides: it stays. A fit that would keep less than kMinFitShare of its support stays whole. Only with
+  /// local-mean gates (the refit); the supports themselves are unchanged.
+  /// The pixels left out of each fit (frame lattice indices, sorted) go to \p left_out.
+  std::vector<PlaneFit> fitOutsideStrips(const Lattice& lattice, const std::vector<Plane>& planes,
+                                         std::vector<PlaneFit> full, std::vector<pcl::Indices>& left_out) const
+  {
+    left_out.assign(planes.size(), pcl::Indices());
+    const std::size_t n = planes.size();
+    const auto rows = static_cast<std::size_t>(lattice.disparity.rows);
+    if (!options_.refit || lattice.local_mean.empty() || n < 2 || gate_.size() != n || full.size() != n ||
+        buffers_.row_begin.size() != rows + 1)
+      return full;
+    const double stride = lattice.stride;
+    const int cols = lattice.disparity.cols;
+    // The strips of each row with a run of j, once: for each k whose plane comes within the strip's width of j's
+    // in row y, the lattice points [lo, hi) where it does, at strips[strip_begin[y·n + j] .. strip_end[y·n + j]).
+    struct Strip
+    {
+      std::size_t other;
+      int lo, hi;
+    };
+    // Per pair, the difference of the two planes along a row, 1 / its slope (0: parallel along rows) and the width.
+    struct Pair
+    {
+      double b, c, inverse_slope, width;
+    };
+    std::vector<Pair> pairs(n * n);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t k = 0; k < n; ++k) {
+        const double slope = (planes[j].a() - planes[k].a()) * stride;
+        const double width = gate_[j] + std::min(gate_[j], gate_[k]);
+        pairs[j * n + k] = {(planes[j].b() - planes[k].b()) * stride, planes[j].c() - planes[k].c(),
+                            std::abs(slope) * cols > 1e-9 * width ? 1.0 / slope : 0.0, width};
+      }
+    std::vector<Strip> strips;
+    std::vector<std::size_t> strip_begin(rows * n, 0), strip_end(rows * n, 0);
+    std::vector<char> found(rows * n, 0);
+    const auto findStrips = [&](std::size_t y, std::size_t j) {
+      if (found[y * n + j])
+        return;
+      found[y * n + j] = 1;
+      strip_begin[y * n + j] = strips.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        const Pair& pair = pairs[j * n + k];
+        if (k == j)
+          continue;
+        const double offset = pair.b * static_cast<double>(y) + pair.c;
+        if (pair.inverse_slope == 0.0) {  // parallel along the row: all of it or nothing
+          if (std::abs(offset) < pair.width)
+            strips.push_back({k, 0, cols});
+          continue;
+        }
+        double from = (-pair.width - offset) * pair.inverse_slope, to = (pair.width - offset) * pair.inverse_slope;
+        if (from > to)
+          std::swap(from, to);
+        if (to <= 0.0 || from >= cols - 1)  // the strip from < x < to holds no lattice point of the row
+          continue;
+        const int lo = from < 0.0 ? 0 : static_cast<int>(from) + 1;
+        const int whole = static_cast<int>(std::min(to, static_cast<double>(cols)));
+        const int hi = whole < to ? whole + 1 : whole;
+        if (lo < hi)
+          strips.push_back({k, lo, std::min(hi, cols)});
+      }
+      strip_end[y * n + j] = strips.size();
+    };
+    const auto& runs = buffers_.runs;
+    // Pixels of j's support in its strip with k, and in all.
+    std::vector<std::size_t> in_strip(n * n, 0), owned(n, 0);
+    for (std::size_t y = 0; y < rows; ++y)
+      for (std::size_t r = buffers_.row_begin[y]; r < buffers_.row_begin[y + 1]; ++r) {
+        if (runs[r].owner < 0)
+          continue;
+        const auto j = static_cast<std::size_t>(runs[r].owner);
+        owned[j] += static_cast<std::size_t>(runs[r].x1 - runs[r].x0);
+        findStrips(y, j);
+        for (std::size_t s = strip_begin[y * n + j]; s < strip_end[y * n + j]; ++s)
+          in_strip[j * n + strips[s].other] += static_cast<std::size_t>(
+              std::max(0, std::min(strips[s].hi, runs[r].x1) - std::max(strips[s].lo, runs[r].x0)));
+      }
+    const auto crossing = [&](std::size_t j, std::size_t k) {
+      return static_cast<double>(in_strip[j * n + k]) < kCoincidentShare * static_cast<double>(owned[j]);
+    };
+    // Each run less its strips, as the runs between them.
+    std::vector<PlaneFit> fits(n);
+    std::vector<pcl::Indices> cut_out(n);
+    std::vector<std::pair<int, int>> cuts;
+    for (std::size_t y = 0; y < rows; ++y) {
+      const float* d = lattice.disparity.ptr<float>(static_cast<int>(y));
+      const double v = stride * static_cast<double>(y);
+      for (std::size_t r = buffers_.row_begin[y]; r < buffers_.row_begin[y + 1]; ++r) {
+        const auto& run = runs[r];
+        if (run.owner < 0)
+          continue;
+        const auto j = static_cast<std::size_t>(run.owner);
+        cuts.clear();
+        for (std::size_t s = strip_begin[y * n + j]; s < strip_end[y * n + j]; ++s)
+          if (crossing(j, strips[s].other) && strips[s].lo < run.x1 && strips[s].hi > run.x0)
+            cuts.emplace_back(std::max(strips[s].lo, run.x0), std::min(strips[s].hi, run.x1));
+        std::sort(cuts.begin(), cuts.end());
+        const pcl::index_t frame_row =
+            static_cast<pcl::index_t>(lattice.stride * static_cast<int>(y)) * lattice.frame_width;
+        int x = run.x0;
+        for (const auto& [lo, hi] : cuts) {
+          if (lo > x)
+            fits[j].addRun(x, lo, stride, v, d + x);
+          for (int c = std::max(x, lo); c < hi; ++c)
+            cut_out[j].push_back(frame_row + lattice.stride * c);
+          x = std::max(x, hi);
+        }
+        if (x < run.x1)
+          fits[j].addRun(x, run.x1, stride, v, d + x);
+      }
+    }
+    for (std::size_t j = 0; j < n; ++j)
+      if (static_cast<double>(fits[j].count()) >= kMinFitShare * static_cast<double>(full[j].count())) {
+        full[j] = std::move(fits[j]);
+        left_out[j] = std::move(cut_out[j]);
+      }
+    return full;
+  }
+
   /// Support (frame lattice indices) and least-squares fits of every plane on \p lattice.
   std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
                                 std::vector<pcl::Indices>& support)
@@ -1067,7 +1202,10 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   // one plane once the passes have shed them: those merge back.
   if (split && refitter.mergeCoplanar(coarse, planes, consensus))
     refitter.passes(coarse, planes);
-  const std::vector<PlaneFit> fits = refitter.support(lattice, planes, support);
+  // Each candidate's final fit leaves out the strips where it and another candidate shared pixels by their noise.
+  std::vector<pcl::Indices> left_out;
+  const std::vector<PlaneFit> fits =
+      refitter.fitOutsideStrips(lattice, planes, refitter.support(lattice, planes, support), left_out);
   result.refit_ms += msSince(start);
   std::sort(result.samples.begin(), result.samples.end());
   result.samples.erase(std::unique(result.samples.begin(), result.samples.end()), result.samples.end());
@@ -1081,6 +1219,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     candidate.plane = planes[k];
     candidate.sample_inliers.indices = std::move(consensus[k]);
     candidate.support.indices = std::move(support[k]);
+    candidate.fit_left_out.indices = std::move(left_out[k]);
     // With the refit, the plane is the least-squares fit of its full-resolution support, the fit the covariance
     // describes (the passes before ran on the coarse lattice, a quarter of the pixels: keeping their plane beside
     // this covariance would understate its spread fourfold). Under `paper` the plane stays RANSAC's; the

@@ -18,7 +18,7 @@ constexpr double kMinCoverage = 0.02;
 
 struct Outcome
 {
-  int near = 0, near_within_2deg = 0, far = 0, far_within_3sigma = 0;
+  int near = 0, near_within_2deg = 0, near_within_3sigma = 0, far = 0, far_within_3sigma = 0;
 };
 
 TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
@@ -37,6 +37,8 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
       if (truth.distance_m <= kNearM) {
         ++outcome.near;
         outcome.near_within_2deg += best_angle < 2.0 ? 1 : 0;
+        const facade::PlaneCandidate* owner = facade::test::owningCandidate(found, scene, truth);
+        outcome.near_within_3sigma += facade::test::sigmasFromTruth(owner, truth) <= 3.0 ? 1 : 0;
         if (best_angle >= 2.0)
           std::printf("seed %u facade %d (%.1f m, %d px): best candidate %.2f° off\n", seed, truth.id, truth.distance_m,
                       truth.pixels, best_angle);
@@ -51,12 +53,16 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
                   truth.distance_m, truth.pixels, owner ? owner->id : 0, sigmas, best_angle);
     }
   }
-  std::printf("near facades within 2°: %d/%d; far facades within 3σ: %d/%d\n", outcome.near_within_2deg, outcome.near,
+  std::printf("near facades within 2°: %d/%d, within 3σ: %d/%d; far facades within 3σ: %d/%d\n",
+              outcome.near_within_2deg, outcome.near, outcome.near_within_3sigma, outcome.near,
               outcome.far_within_3sigma, outcome.far);
   ASSERT_GE(outcome.near, 30);
   // Every near facade (46/46 on these seeds, docs/plane_candidates.md).
   EXPECT_EQ(outcome.near_within_2deg, outcome.near);
-  // Every far facade (3/3 on these seeds). On the 100-scene sets 301-400 and 131-230 it is 11/16 and 16/20: far
+  // The covariance describes the spread: with unbiased planes about 97 % of facades are within 3σ (χ² with 3
+  // degrees of freedom below 9). Measured 44/46 here (42/46 before the final fit left out the crossing strips).
+  EXPECT_GE(outcome.near_within_3sigma, outcome.near - 3);
+  // Every far facade (3/3 on these seeds). On the 100-scene sets 301-400 and 131-230 it is 12/16 and 18/20: far
   // facades remain the open problem of this stage (docs/plane_candidates.md; build/bench/far_facades lists them).
   EXPECT_EQ(outcome.far_within_3sigma, outcome.far);
 }
@@ -82,6 +88,29 @@ TEST(GoldPlanes, AMergeKeepsTheGateOfItsLargerPart)
               owner->id, on_facade, sigmas);
   EXPECT_LE(sigmas, 3.0);
   EXPECT_GT(on_facade, 5500u);
+}
+
+// Where another candidate's plane comes close to a facade's, which of the two takes a pixel depends on the pixel's
+// noise, so what the facade keeps of that strip tilts its fit; the final fit leaves such strips out. Seed 134
+// (131-230) has a facade at 20.0 m whose neighbour's candidate, first in priority, took a line of pixels where the
+// two planes cross (4.6σ off its exact plane before, 0.4σ after); seed 167 one at 26.1 m (3.3σ before, 0.6σ after).
+TEST(GoldPlanes, TheFinalFitLeavesOutCrossingStrips)
+{
+  for (const auto& [seed, id] : {std::pair{134u, 3}, std::pair{167u, 2}}) {
+    const auto scene = facade::test::noisyScene(seed);
+    const auto found = facade::test::defaultCandidates(scene, seed);
+    const facade::SyntheticFacade* truth = nullptr;
+    for (const auto& f : scene.facades)
+      truth = f.id == id ? &f : truth;
+    ASSERT_NE(truth, nullptr);
+    ASSERT_GT(truth->distance_m, 15.0);
+    const facade::PlaneCandidate* owner = facade::test::owningCandidate(found, scene, *truth);
+    ASSERT_NE(owner, nullptr);
+    const double sigmas = facade::test::sigmasFromTruth(owner, *truth);
+    std::printf("seed %u facade %d (%.1f m): owner %d, %zu px of support, %.2f σ\n", seed, id, truth->distance_m,
+                owner->id, owner->support.indices.size(), sigmas);
+    EXPECT_LE(sigmas, 2.0) << "seed " << seed;
+  }
 }
 
 }  // namespace

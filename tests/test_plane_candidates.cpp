@@ -95,11 +95,15 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
     EXPECT_GT(c.metric->distance_m, 0.0);
     EXPECT_TRUE(c.covariance.allFinite());
     EXPECT_GT(c.covariance.determinant(), 0.0);
-    // With the refit the plane is the least-squares fit of the support, the fit its covariance describes (times the
-    // factor for a support chosen by the threshold, plane_fit.h).
+    // With the refit the plane is the least-squares fit of the support less the pixels of its crossing strips, the
+    // fit its covariance describes (times the factor for a support chosen by the threshold, plane_fit.h).
+    EXPECT_TRUE(std::is_sorted(c.fit_left_out.indices.begin(), c.fit_left_out.indices.end()));
+    EXPECT_TRUE(std::includes(c.support.indices.begin(), c.support.indices.end(), c.fit_left_out.indices.begin(),
+                              c.fit_left_out.indices.end()));
     facade::PlaneFit support_fit;
     for (const auto i : c.support.indices)
-      support_fit.add(i % 500, i / 500, scene.disparity.at<float>(i / 500, i % 500));
+      if (!std::binary_search(c.fit_left_out.indices.begin(), c.fit_left_out.indices.end(), i))
+        support_fit.add(i % 500, i / 500, scene.disparity.at<float>(i / 500, i % 500));
     facade::Plane refitted;
     Eigen::Matrix3d covariance;
     double rms_px = 0.0;
@@ -244,13 +248,13 @@ TEST(PlaneCandidateExtractor, SplitSeparatesTwoFarWallsSharingACandidate)
   for (unsigned seed = 1; seed <= kSeeds; ++seed) {
     const CornerScene scene = makeCorner(seed);
     const auto [without, with] = withoutAndWithSplit(scene, seed);
-    // Measured: without the split one candidate about 30° off both walls holds them; with it each wall has its own
-    // candidate, 0.2-3.7° off, and the near wall keeps its plane.
+    // Measured: without the split one candidate 13-50° off both walls holds them (about 30° on four seeds of five);
+    // with it each wall has its own candidate, 0.5-2.5° off, and the near wall keeps its plane.
     std::printf("seed %u: best angles left / right %.2f° / %.2f° without the split, %.2f° / %.2f° with it\n", seed,
                 bestAngleDeg(without, scene.left), bestAngleDeg(without, scene.right), bestAngleDeg(with, scene.left),
                 bestAngleDeg(with, scene.right));
-    EXPECT_GT(bestAngleDeg(without, scene.left), 20.0);
-    EXPECT_GT(bestAngleDeg(without, scene.right), 20.0);
+    EXPECT_GT(bestAngleDeg(without, scene.left), 10.0);
+    EXPECT_GT(bestAngleDeg(without, scene.right), 10.0);
     EXPECT_LT(bestAngleDeg(with, scene.left), 5.0);
     EXPECT_LT(bestAngleDeg(with, scene.right), 5.0);
     EXPECT_LT(bestAngleDeg(with, scene.near_wall), 1.0);

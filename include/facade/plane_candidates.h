@@ -23,16 +23,20 @@ namespace facade {
 /// \brief One candidate plane, in every form of DESIGN.md.
 struct PlaneCandidate
 {
-  int id = 0;                           ///< 1..n in extraction order (RANSAC's best supported first)
-  Plane plane;                          ///< D = a'u + b'v + c' (pixels)
-  Eigen::Vector3d normal_uvd;           ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
-  std::optional<MetricPlane> metric;    ///< n·X = d in the left camera frame, when calibrated
-  Eigen::Matrix3d covariance;           ///< covariance of (a', b', c') from the least-squares fit on `support`
-  double residual_rms_px = 0.0;         ///< RMS residual of that fit over `support` (NaN: fewer than 4 pixels)
+  int id = 0;                         ///< 1..n in extraction order (RANSAC's best supported first)
+  Plane plane;                        ///< D = a'u + b'v + c' (pixels)
+  Eigen::Vector3d normal_uvd;         ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
+  std::optional<MetricPlane> metric;  ///< n·X = d in the left camera frame, when calibrated
+  /// Covariance of (a', b', c') from the least-squares fit on `support` less `fit_left_out`
+  Eigen::Matrix3d covariance;
+  double residual_rms_px = 0.0;         ///< RMS residual of that fit (NaN: fewer than 4 pixels)
   pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
   pcl::PointIndices sample_inliers;     ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
   pcl::PointIndices support;            ///< lattice pixels the plane explains (see PlaneCandidateExtractor),
                                         ///< disjoint between candidates, sorted
+  /// Pixels of `support` in its crossing strips, left out of the fit (see PlaneCandidateExtractor), sorted; empty
+  /// under `paper`
+  pcl::PointIndices fit_left_out;
 };
 
 /// \brief Why the extraction loop ended.
@@ -70,8 +74,11 @@ struct PlaneCandidates
 /// largest region. Later `rounds` sample again among the pixels no candidate supports. With `split`, a candidate
 /// whose support two planes explain far better than one (two far facades at similar disparity) becomes two; then
 /// candidates that one plane explains as well as two are merged. The final plane of each candidate is the
-/// least-squares fit of its full-resolution support, the fit its covariance describes. Without `refit` the plane is
-/// RANSAC's minimal-sample model. docs/plane_candidates.md gives the reasons and the measurements.
+/// least-squares fit of its full-resolution support, the fit its covariance describes, less the strips where another
+/// candidate's plane comes within gate + min(gate, other gate) of its own: there the pixels' noise decides which of
+/// the two takes them, and what one keeps would tilt its fit (unless such a strip holds half its support: two
+/// candidates along one surface). Without `refit` the plane is RANSAC's minimal-sample model.
+/// docs/plane_candidates.md gives the reasons and the measurements.
 ///
 /// \code
 /// facade::PlaneCandidateExtractor extractor(facade::PlaneCandidateExtractor::Options::defaults(16.0));
