@@ -975,21 +975,20 @@ public:
       strip_end[y * n + j] = strips.size();
     };
     const auto& runs = buffers_.runs;
-    // Pixels of j's support in its strip with k, and in all.
-    std::vector<std::size_t> in_strip(n * n, 0), owned(n, 0);
+    // Pixels of j's support in its strip with k (full[j] holds all of j's support).
+    std::vector<std::size_t> in_strip(n * n, 0);
     for (std::size_t y = 0; y < rows; ++y)
       for (std::size_t r = buffers_.row_begin[y]; r < buffers_.row_begin[y + 1]; ++r) {
         if (runs[r].owner < 0)
           continue;
         const auto j = static_cast<std::size_t>(runs[r].owner);
-        owned[j] += static_cast<std::size_t>(runs[r].x1 - runs[r].x0);
         findStrips(y, j);
         for (std::size_t s = strip_begin[y * n + j]; s < strip_end[y * n + j]; ++s)
           in_strip[j * n + strips[s].other] += static_cast<std::size_t>(
               std::max(0, std::min(strips[s].hi, runs[r].x1) - std::max(strips[s].lo, runs[r].x0)));
       }
     const auto crossing = [&](std::size_t j, std::size_t k) {
-      return static_cast<double>(in_strip[j * n + k]) < kCoincidentShare * static_cast<double>(owned[j]);
+      return static_cast<double>(in_strip[j * n + k]) < kCoincidentShare * static_cast<double>(full[j].count());
     };
     // Each run less its strips, as the runs between them.
     std::vector<PlaneFit> fits(n);
