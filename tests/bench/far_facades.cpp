@@ -68,15 +68,14 @@ int main(int argc, char** argv)
       for (const auto i : found.planes[k].support.indices)
         holder[static_cast<std::size_t>(i)] = static_cast<int>(k);
     for (const auto& truth : scene.facades) {
-      if (truth.distance_m <= 15.0 ||
-          facade::test::observedPixels(scene, truth) < 0.02 * static_cast<double>(scene.disparity.total()))
+      const int observed = facade::test::observedPixels(scene, truth);
+      if (truth.distance_m <= 15.0 || observed < 0.02 * static_cast<double>(scene.disparity.total()))
         continue;
       ++far;
       const facade::PlaneCandidate* owner = facade::test::owningCandidate(found, scene, truth);
       const double sigma = facade::test::sigmasFromTruth(owner, truth);
       within += sigma <= 3.0;
-      std::printf("| %u | %d | %.1f | %d | ", seed, truth.id, truth.distance_m,
-                  facade::test::observedPixels(scene, truth));
+      std::printf("| %u | %d | %.1f | %d | ", seed, truth.id, truth.distance_m, observed);
       if (!owner) {
         std::printf("none | inf | | | | | |\n");
         continue;
