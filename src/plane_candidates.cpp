@@ -209,41 +209,55 @@ struct PassBuffers
   std::vector<int> region_size;        ///< pixels of each root run's region
 };
 
-/// The planes of one row of assignOwners(), in priority order, padded to a multiple of kLanes with planes that accept
-/// nothing (gate -1), so that firstAccepting() tests kLanes of them at once.
+/// The planes of one row of assignOwners(), in priority order: a pixel joins the first plane within \p threshold of
+/// its disparity \p d at column \p fx whose gate holds its local mean \p mean, exactly the scalar test
+/// |a'u + (b'v + c') - d| < threshold and |mean - plane| < gate in single precision.
 struct RowPlanes
 {
-  static constexpr std::size_t kLanes = 4;
   std::vector<float> slope_u, row_offset, gate;
 
-  /// The first plane (in priority order) within \p threshold of disparity \p d at column \p fx whose gate holds the
-  /// local mean \p mean, or -1. Exactly the scalar test |a'u + (b'v + c') - d| < threshold and |mean - plane| < gate,
-  /// four planes per instruction where SSE2 is there.
+  /// The first accepting plane of one pixel, or -1.
   int firstAccepting(float fx, float d, float mean, float threshold) const
   {
-    const std::size_t padded = gate.size();
-#if defined(__SSE2__)
-    const __m128 u = _mm_set1_ps(fx), disparity = _mm_set1_ps(d), local = _mm_set1_ps(mean);
-    const __m128 limit = _mm_set1_ps(threshold);
-    const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
-    for (std::size_t j = 0; j < padded; j += kLanes) {
-      const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_loadu_ps(&slope_u[j]), u), _mm_loadu_ps(&row_offset[j]));
-      const __m128 off_plane = _mm_and_ps(_mm_sub_ps(at, disparity), magnitude);
-      const __m128 off_mean = _mm_and_ps(_mm_sub_ps(local, at), magnitude);
-      const int accepted =
-          _mm_movemask_ps(_mm_and_ps(_mm_cmplt_ps(off_plane, limit), _mm_cmplt_ps(off_mean, _mm_loadu_ps(&gate[j]))));
-      if (accepted != 0)
-        return static_cast<int>(j) + __builtin_ctz(static_cast<unsigned>(accepted));
-    }
-#else
-    for (std::size_t j = 0; j < padded; ++j) {
+    for (std::size_t j = 0; j < gate.size(); ++j) {
       const float at = slope_u[j] * fx + row_offset[j];
       if (std::abs(at - d) < threshold && std::abs(mean - at) < gate[j])
         return static_cast<int>(j);
     }
-#endif
     return -1;
   }
+
+#if defined(__SSE2__)
+  /// The same for the four pixels from column \p x0: the first accepting plane of each into \p first (-1: none)
+  /// and its local-mean residual into \p residual. The planes are tried in priority order for the four at once,
+  /// until each pixel has one or is invalid: neighbouring pixels mostly go to the same plane, so this tests about
+  /// as many planes as one pixel would and stops where the last of the four is taken. The same single-precision
+  /// operations as firstAccepting(), so the same result.
+  void firstAccepting4(int x0, const float* d, const float* mean, float threshold, int* first, float* residual) const
+  {
+    const __m128 disparity = _mm_loadu_ps(d), local = _mm_loadu_ps(mean);
+    const __m128 u = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(x0), _mm_set_epi32(3, 2, 1, 0)));
+    const __m128 limit = _mm_set1_ps(threshold);
+    const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+    // An invalid pixel (NaN) never passes the comparisons; counting it as resolved only ends the loop sooner.
+    __m128 resolved = _mm_or_ps(_mm_cmpunord_ps(disparity, disparity), _mm_cmpunord_ps(local, local));
+    __m128i taker = _mm_set1_epi32(-1);
+    __m128 taken_residual = _mm_setzero_ps();
+    for (std::size_t j = 0; j < gate.size() && _mm_movemask_ps(resolved) != 0xF; ++j) {
+      const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(slope_u[j]), u), _mm_set1_ps(row_offset[j]));
+      const __m128 off_mean = _mm_sub_ps(local, at);
+      const __m128 accepted =
+          _mm_andnot_ps(resolved, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(_mm_sub_ps(at, disparity), magnitude), limit),
+                                             _mm_cmplt_ps(_mm_and_ps(off_mean, magnitude), _mm_set1_ps(gate[j]))));
+      const __m128i mask = _mm_castps_si128(accepted);
+      taker = _mm_or_si128(_mm_andnot_si128(mask, taker), _mm_and_si128(mask, _mm_set1_epi32(static_cast<int>(j))));
+      taken_residual = _mm_or_ps(_mm_andnot_ps(accepted, taken_residual), _mm_and_ps(accepted, off_mean));
+      resolved = _mm_or_ps(resolved, accepted);
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(first), taker);
+    _mm_storeu_ps(residual, taken_residual);
+  }
+#endif
 };
 
 /// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
@@ -263,11 +277,10 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   buffers.residual.assign(lattice.disparity.total(), 0.0f);
   // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
   const std::size_t n = order.size();
-  const std::size_t padded = (n + RowPlanes::kLanes - 1) / RowPlanes::kLanes * RowPlanes::kLanes;
   RowPlanes row_planes;
-  row_planes.slope_u.assign(padded, 0.0f);
-  row_planes.row_offset.assign(padded, 0.0f);
-  row_planes.gate.assign(padded, -1.0f);
+  row_planes.slope_u.assign(n, 0.0f);
+  row_planes.row_offset.assign(n, 0.0f);
+  row_planes.gate.assign(n, -1.0f);
   std::vector<float> slope_v(n), offset(n);
   std::vector<int> position(planes.size(), -1), sibling_at(n, -1);  // order positions
   for (std::size_t j = 0; j < n; ++j)
@@ -286,33 +299,52 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   const auto& slope_u = row_planes.slope_u;
   const auto& row_offset = row_planes.row_offset;
   const auto& gate = row_planes.gate;
+  // The owner of pixel x, given the first plane \p j that accepts it (-1: none) and its local-mean residual.
+  int* owner_row = nullptr;
+  float* residual_row = nullptr;
+  const float* row = nullptr;
+  const float* mean_row = nullptr;
+  const auto take = [&](int x, int j, float taken_residual) {
+    if (j < 0)
+      return;
+    int taker = j;
+    if (const int other = sibling_at[j]; other >= 0) {
+      const auto fx = static_cast<float>(x);
+      const float at_other = slope_u[other] * fx + row_offset[other];
+      const float other_residual = mean_row[x] - at_other;
+      if (std::abs(at_other - row[x]) < threshold && std::abs(other_residual) < gate[other] &&
+          std::abs(other_residual) < std::abs(taken_residual))
+        taker = other, taken_residual = other_residual;
+    }
+    owner_row[x] = static_cast<int>(order[static_cast<std::size_t>(taker)]);
+    residual_row[x] = gated ? taken_residual : 0.0f;
+  };
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     for (std::size_t j = 0; j < n; ++j)
       row_planes.row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
-    const float* row = lattice.disparity.ptr<float>(y);
-    const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
-    int* owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
-    float* residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
-    for (int x = 0; x < width; ++x) {
+    row = lattice.disparity.ptr<float>(y);
+    mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
+    owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
+    residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
+    int x = 0;
+#if defined(__SSE2__)
+    alignas(16) int first[4];
+    alignas(16) float residual[4];
+    for (; x + 4 <= width; x += 4) {
+      row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, residual);
+      for (int i = 0; i < 4; ++i)
+        take(x + i, first[i], residual[i]);
+    }
+#endif
+    for (; x < width; ++x) {
       const float d = row[x];
       const float mean = mean_row[x];
       if (!std::isfinite(d) || !std::isfinite(mean))
         continue;
       const auto fx = static_cast<float>(x);
       const int j = row_planes.firstAccepting(fx, d, mean, threshold);
-      if (j < 0)
-        continue;
-      int taker = j;
-      float taken_residual = mean - (slope_u[j] * fx + row_offset[j]);
-      if (const int other = sibling_at[j]; other >= 0) {
-        const float at_other = slope_u[other] * fx + row_offset[other];
-        const float other_residual = mean - at_other;
-        if (std::abs(at_other - d) < threshold && std::abs(other_residual) < gate[other] &&
-            std::abs(other_residual) < std::abs(taken_residual))
-          taker = other, taken_residual = other_residual;
-      }
-      owner_row[x] = static_cast<int>(order[static_cast<std::size_t>(taker)]);
-      residual_row[x] = gated ? taken_residual : 0.0f;
+      if (j >= 0)
+        take(x, j, mean - (slope_u[j] * fx + row_offset[j]));
     }
   }
 }
