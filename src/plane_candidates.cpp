@@ -165,7 +165,20 @@ void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale
   std::vector<double> column_sum(cols, 0.0), column_count(cols, 0.0);
   const auto addRow = [&](int y, double sign) {
     const float* d = lattice.disparity.ptr<float>(y);
-    for (int x = 0; x < cols; ++x)
+    int x = 0;
+#if defined(__SSE2__)
+    // Two columns at a time; an invalid pixel adds +0.0, which leaves the sums as they were (they are never -0.0).
+    const __m128d signs = _mm_set1_pd(sign), largest = _mm_set1_pd(std::numeric_limits<float>::max());
+    const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    for (; x + 2 <= cols; x += 2) {
+      const __m128d two = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(d + x))));
+      const __m128d finite = _mm_cmple_pd(_mm_and_pd(two, magnitude), largest);
+      _mm_storeu_pd(&column_sum[x],
+                    _mm_add_pd(_mm_loadu_pd(&column_sum[x]), _mm_and_pd(finite, _mm_mul_pd(signs, two))));
+      _mm_storeu_pd(&column_count[x], _mm_add_pd(_mm_loadu_pd(&column_count[x]), _mm_and_pd(finite, signs)));
+    }
+#endif
+    for (; x < cols; ++x)
       if (std::isfinite(d[x])) {
         column_sum[x] += sign * d[x];
         column_count[x] += sign;
@@ -183,13 +196,22 @@ void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale
     double sum = 0.0, count = 0.0;
     for (int x = 0; x < std::min(half, cols); ++x)
       sum += column_sum[x], count += column_count[x];
-    for (int x = 0; x < cols; ++x) {
-      if (x + half < cols)
+    // The window slides along the row: in at x + half, out at x - half - 1, in that order, as far as they exist.
+    const auto slide = [&](int x, bool in, bool out) {
+      if (in)
         sum += column_sum[x + half], count += column_count[x + half];
-      if (x - half - 1 >= 0)
+      if (out)
         sum -= column_sum[x - half - 1], count -= column_count[x - half - 1];
       mean[x] = count >= min_count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
-    }
+    };
+    const int enter_end = cols - half, leave_begin = std::min(half + 1, cols);
+    int x = 0;
+    for (; x < std::min(leave_begin, enter_end); ++x)
+      slide(x, true, false);
+    for (; x < enter_end; ++x)
+      slide(x, true, true);
+    for (; x < cols; ++x)
+      slide(x, x + half < cols, x - half - 1 >= 0);
   }
 }
 
@@ -349,6 +371,26 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   }
 }
 
+/// The end of the run of equal owners that starts at \p x0 in \p row (of \p width): four at a time where SSE2 is
+/// there, as runs are tens to hundreds of pixels long.
+int runEnd(const int* row, int x0, int width)
+{
+  const int k = row[x0];
+  int x = x0 + 1;
+#if defined(__SSE2__)
+  const __m128i key = _mm_set1_epi32(k);
+  for (; x + 4 <= width; x += 4) {
+    const __m128i four = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+    const int equal = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(four, key)));
+    if (equal != 0xF)
+      return x + __builtin_ctz(static_cast<unsigned>(~equal & 0xF));
+  }
+#endif
+  while (x < width && row[x] == k)
+    ++x;
+  return x;
+}
+
 /// Keeps, for each candidate, the 4-connected regions of its pixels that hold at least kMinRegionShare of its
 /// largest region. A facade is one surface, cut at most into a few large pieces by what stands in front of it;
 /// clutter that happens to cross the extended plane elsewhere in the image (a tree crown beside the building)
@@ -377,8 +419,7 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
     for (int x = 0; x < width;) {
       const int k = row[x];
       const int x0 = x;
-      while (x < width && row[x] == k)
-        ++x;
+      x = runEnd(row, x, width);
       if (k >= 0) {
         runs.push_back({x0, x, k});
         parent.push_back(static_cast<int>(parent.size()));

@@ -73,12 +73,15 @@ void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double d
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     throw InputError("disparityFromUvdCloud: depth_scale must be finite and > 0");
   disparity.create(static_cast<int>(cloud.height), static_cast<int>(cloud.width), CV_32FC1);
-  for (int v = 0; v < disparity.rows; ++v)
+  // A NaN or infinite z gives a NaN or infinite d, which isValidDisparity() refuses: no test of z needed.
+  for (int v = 0; v < disparity.rows; ++v) {
+    const pcl::PointXYZ* points = &cloud.at(0, v);
+    float* row = disparity.ptr<float>(v);
     for (int u = 0; u < disparity.cols; ++u) {
-      const float z = cloud.at(u, v).z;
-      const float d = std::isfinite(z) ? static_cast<float>(-z / depth_scale) : kNaN;
-      disparity.at<float>(v, u) = isValidDisparity(d) ? d : kNaN;
+      const auto d = static_cast<float>(-points[u].z / depth_scale);
+      row[u] = isValidDisparity(d) ? d : kNaN;
     }
+  }
 }
 
 pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity_px,

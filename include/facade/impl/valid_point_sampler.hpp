@@ -16,11 +16,15 @@ void ValidPointSampler<PointT>::applyFilter(pcl::Indices& indices)
   indices.clear();
   this->removed_indices_->clear();
 
-  pcl::Indices finite;
-  finite.reserve(this->indices_->size());
-  for (const auto index : *this->indices_)
-    if (pcl::isFinite((*this->input_)[index]))
-      finite.push_back(index);
+  // Compacted without a branch per point: every index is written, and the count moves on past the finite ones
+  // (valid and invalid pixels interleave in a disparity map, so the branch would mispredict).
+  pcl::Indices finite(this->indices_->size());
+  std::size_t count = 0;
+  for (const auto index : *this->indices_) {
+    finite[count] = index;
+    count += static_cast<std::size_t>(pcl::isFinite((*this->input_)[index]));
+  }
+  finite.resize(count);
 
   // Partial Fisher-Yates: the first `pick` entries become a uniform sample without replacement.
   const std::size_t pick = std::min(sample_, finite.size());
