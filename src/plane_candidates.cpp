@@ -310,6 +310,10 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   for (std::size_t j = 0; j < n; ++j)
     if (sibling[order[j]] >= 0)
       sibling_at[j] = position[static_cast<std::size_t>(sibling[order[j]])];
+  const bool any_sibling = std::any_of(sibling_at.begin(), sibling_at.end(), [](int j) { return j >= 0; });
+  std::vector<int> owner_at(n + 1, -1);  // the candidate at order position j is owner_at[j + 1]; -1 at 0
+  for (std::size_t j = 0; j < n; ++j)
+    owner_at[j + 1] = static_cast<int>(order[j]);
   for (std::size_t j = 0; j < n; ++j) {
     const Plane& plane = planes[order[j]];
     row_planes.slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
@@ -352,10 +356,19 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
 #if defined(__SSE2__)
     alignas(16) int first[4];
     alignas(16) float residual[4];
-    for (; x + 4 <= width; x += 4) {
-      row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, residual);
-      for (int i = 0; i < 4; ++i)
-        take(x + i, first[i], residual[i]);
+    if (any_sibling) {
+      for (; x + 4 <= width; x += 4) {
+        row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, residual);
+        for (int i = 0; i < 4; ++i)
+          take(x + i, first[i], residual[i]);
+      }
+    } else {
+      // No split halves: the first accepting plane is the owner, and a pixel no plane takes has residual 0.
+      for (; x + 4 <= width; x += 4) {
+        row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, gated ? residual_row + x : residual);
+        for (int i = 0; i < 4; ++i)
+          owner_row[x + i] = owner_at[static_cast<std::size_t>(first[i] + 1)];
+      }
     }
 #endif
     for (; x < width; ++x) {
