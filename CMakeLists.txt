@@ -51,6 +51,7 @@ add_library(facade
   src/window_normal_estimation.cpp
   src/sac_model_normal_weighted_plane.cpp
   src/plane_candidates.cpp
+  src/cpu_dispatch.cpp
   src/aggregation.cpp
   src/bma_features.cpp
   src/bma_classifier.cpp

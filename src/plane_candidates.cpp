@@ -13,7 +13,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
+#include "cpu_dispatch.h"
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
 #include "facade/sac_model_normal_weighted_plane.h"
@@ -248,39 +252,82 @@ struct RowPlanes
     }
     return -1;
   }
+};
 
+// The first accepting plane of every pixel of a row, for groups of 4 (SSE2) or 8 (AVX2) columns at once: from
+// column x0 while a whole group fits in width, the plane's order position (-1: none) into first[x] and its local-mean
+// residual (0 where none) into residual[x]; returns the first column not done. The planes are tried in priority
+// order for the whole group, until each pixel has one or is invalid: neighbouring pixels mostly go to the same
+// plane, so this tests about as many planes as one pixel would. The same single-precision operations as
+// RowPlanes::firstAccepting(), lane by lane (no FMA), so the same result.
 #if defined(__SSE2__)
-  /// The same for the four pixels from column \p x0: the first accepting plane of each into \p first (-1: none)
-  /// and its local-mean residual into \p residual. The planes are tried in priority order for the four at once,
-  /// until each pixel has one or is invalid: neighbouring pixels mostly go to the same plane, so this tests about
-  /// as many planes as one pixel would and stops where the last of the four is taken. The same single-precision
-  /// operations as firstAccepting(), so the same result.
-  void firstAccepting4(int x0, const float* d, const float* mean, float threshold, int* first, float* residual) const
-  {
-    const __m128 disparity = _mm_loadu_ps(d), local = _mm_loadu_ps(mean);
-    const __m128 u = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(x0), _mm_set_epi32(3, 2, 1, 0)));
-    const __m128 limit = _mm_set1_ps(threshold);
-    const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+int firstAcceptingSse2(const RowPlanes& planes, int x0, int width, const float* d, const float* mean, float threshold,
+                       int* first, float* residual)
+{
+  const __m128 limit = _mm_set1_ps(threshold);
+  const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const std::size_t n = planes.gate.size();
+  int x = x0;
+  for (; x + 4 <= width; x += 4) {
+    const __m128 disparity = _mm_loadu_ps(d + x), local = _mm_loadu_ps(mean + x);
+    const __m128 u = _mm_cvtepi32_ps(_mm_add_epi32(_mm_set1_epi32(x), _mm_set_epi32(3, 2, 1, 0)));
     // An invalid pixel (NaN) never passes the comparisons; counting it as resolved only ends the loop sooner.
     __m128 resolved = _mm_or_ps(_mm_cmpunord_ps(disparity, disparity), _mm_cmpunord_ps(local, local));
     __m128i taker = _mm_set1_epi32(-1);
     __m128 taken_residual = _mm_setzero_ps();
-    for (std::size_t j = 0; j < gate.size() && _mm_movemask_ps(resolved) != 0xF; ++j) {
-      const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(slope_u[j]), u), _mm_set1_ps(row_offset[j]));
+    for (std::size_t j = 0; j < n && _mm_movemask_ps(resolved) != 0xF; ++j) {
+      const __m128 at = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(planes.slope_u[j]), u), _mm_set1_ps(planes.row_offset[j]));
       const __m128 off_mean = _mm_sub_ps(local, at);
-      const __m128 accepted =
-          _mm_andnot_ps(resolved, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(_mm_sub_ps(at, disparity), magnitude), limit),
-                                             _mm_cmplt_ps(_mm_and_ps(off_mean, magnitude), _mm_set1_ps(gate[j]))));
+      const __m128 accepted = _mm_andnot_ps(
+          resolved, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(_mm_sub_ps(at, disparity), magnitude), limit),
+                               _mm_cmplt_ps(_mm_and_ps(off_mean, magnitude), _mm_set1_ps(planes.gate[j]))));
       const __m128i mask = _mm_castps_si128(accepted);
       taker = _mm_or_si128(_mm_andnot_si128(mask, taker), _mm_and_si128(mask, _mm_set1_epi32(static_cast<int>(j))));
       taken_residual = _mm_or_ps(_mm_andnot_ps(accepted, taken_residual), _mm_and_ps(accepted, off_mean));
       resolved = _mm_or_ps(resolved, accepted);
     }
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(first), taker);
-    _mm_storeu_ps(residual, taken_residual);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(first + x), taker);
+    _mm_storeu_ps(residual + x, taken_residual);
   }
+  return x;
+}
 #endif
-};
+
+#if FACADE_HAVE_AVX2_KERNELS
+FACADE_TARGET_AVX2 int firstAcceptingAvx2(const RowPlanes& planes, int x0, int width, const float* d, const float* mean,
+                                          float threshold, int* first, float* residual)
+{
+  const __m256 limit = _mm256_set1_ps(threshold);
+  const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const std::size_t n = planes.gate.size();
+  int x = x0;
+  for (; x + 8 <= width; x += 8) {
+    const __m256 disparity = _mm256_loadu_ps(d + x), local = _mm256_loadu_ps(mean + x);
+    const __m256 u =
+        _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(x), _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0)));
+    __m256 resolved =
+        _mm256_or_ps(_mm256_cmp_ps(disparity, disparity, _CMP_UNORD_Q), _mm256_cmp_ps(local, local, _CMP_UNORD_Q));
+    __m256 taker = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    __m256 taken_residual = _mm256_setzero_ps();
+    for (std::size_t j = 0; j < n && _mm256_movemask_ps(resolved) != 0xFF; ++j) {
+      const __m256 at =
+          _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(planes.slope_u[j]), u), _mm256_set1_ps(planes.row_offset[j]));
+      const __m256 off_mean = _mm256_sub_ps(local, at);
+      const __m256 within_threshold =
+          _mm256_cmp_ps(_mm256_and_ps(_mm256_sub_ps(at, disparity), magnitude), limit, _CMP_LT_OQ);
+      const __m256 within_gate =
+          _mm256_cmp_ps(_mm256_and_ps(off_mean, magnitude), _mm256_set1_ps(planes.gate[j]), _CMP_LT_OQ);
+      const __m256 accepted = _mm256_andnot_ps(resolved, _mm256_and_ps(within_threshold, within_gate));
+      taker = _mm256_blendv_ps(taker, _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(j))), accepted);
+      taken_residual = _mm256_blendv_ps(taken_residual, off_mean, accepted);
+      resolved = _mm256_or_ps(resolved, accepted);
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(first + x), _mm256_castps_si256(taker));
+    _mm256_storeu_ps(residual + x, taken_residual);
+  }
+  return x;
+}
+#endif
 
 /// A valid pixel joins the first candidate in \p order whose raw disparity residual is below \p threshold_px and
 /// whose local-mean residual is below that candidate's \p gate_px (when the lattice has local means). A pixel goes
@@ -345,6 +392,10 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
     owner_row[x] = static_cast<int>(order[static_cast<std::size_t>(taker)]);
     residual_row[x] = gated ? taken_residual : 0.0f;
   };
+  // One row's first accepting plane (order position) and local-mean residual, from the vectorised kernels.
+  std::vector<int> first(static_cast<std::size_t>(width), -1);
+  std::vector<float> residual(static_cast<std::size_t>(width), 0.0f);
+  const bool avx2 = detail::avx2Enabled();
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     for (std::size_t j = 0; j < n; ++j)
       row_planes.row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
@@ -353,24 +404,24 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
     owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
     residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
     int x = 0;
+    // Groups of 8 columns with AVX2, then of 4 with SSE2, then one at a time.
+#if FACADE_HAVE_AVX2_KERNELS
+    if (avx2)
+      x = firstAcceptingAvx2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
+#endif
 #if defined(__SSE2__)
-    alignas(16) int first[4];
-    alignas(16) float residual[4];
+    x = firstAcceptingSse2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
+#endif
     if (any_sibling) {
-      for (; x + 4 <= width; x += 4) {
-        row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, residual);
-        for (int i = 0; i < 4; ++i)
-          take(x + i, first[i], residual[i]);
-      }
+      for (int i = 0; i < x; ++i)
+        take(i, first[static_cast<std::size_t>(i)], residual[static_cast<std::size_t>(i)]);
     } else {
       // No split halves: the first accepting plane is the owner, and a pixel no plane takes has residual 0.
-      for (; x + 4 <= width; x += 4) {
-        row_planes.firstAccepting4(x, row + x, mean_row + x, threshold, first, gated ? residual_row + x : residual);
-        for (int i = 0; i < 4; ++i)
-          owner_row[x + i] = owner_at[static_cast<std::size_t>(first[i] + 1)];
-      }
+      for (int i = 0; i < x; ++i)
+        owner_row[i] = owner_at[static_cast<std::size_t>(first[static_cast<std::size_t>(i)] + 1)];
+      if (gated)
+        std::copy(residual.begin(), residual.begin() + x, residual_row);
     }
-#endif
     for (; x < width; ++x) {
       const float d = row[x];
       const float mean = mean_row[x];

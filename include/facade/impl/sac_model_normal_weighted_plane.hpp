@@ -14,7 +14,14 @@ namespace facade {
 
 namespace detail {
 constexpr float kMinDisparityNormal = 1e-6f;  // |n_d| below this: plane through the optical centre
-}
+
+/// RANSAC's inner loop on prepared arrays of \p n points: how many have
+/// E = (1 + weight·(1 - min(|plane normal · n_local|, 1))) · |a·x + b·y + c·z + offset| · px_per_unit below
+/// \p cutoff. Compiled in libfacade (for SSE2, and for AVX2 where the CPU has it: the same count).
+std::size_t countWeightedWithin(const float* x, const float* y, const float* z, const float* nx, const float* ny,
+                                const float* nz, std::size_t n, float a, float b, float c, float offset,
+                                float px_per_unit, float weight, float cutoff);
+}  // namespace detail
 
 template <typename PointT, typename PointNT>
 SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::SampleConsensusModelNormalWeightedPlane(
@@ -165,25 +172,11 @@ std::size_t SampleConsensusModelNormalWeightedPlane<PointT, PointNT>::countWithi
   const Scoring s = scoring(model_coefficients);
   const auto cutoff = static_cast<float>(threshold);
   if (flat_.indices == this->indices_ && flat_.cloud == this->input_ && flat_.normals == this->normals_) {
-    // The prepared arrays: no gathers and no branches, so the compiler scores four points per instruction (with
-    // -fno-trapping-math, see CMakeLists.txt).
-    const float a = s.normal.x(), b = s.normal.y(), c = s.normal.z();
-    const float* x = flat_.x.data();
-    const float* y = flat_.y.data();
-    const float* z = flat_.z.data();
-    const float* nx = flat_.nx.data();
-    const float* ny = flat_.ny.data();
-    const float* nz = flat_.nz.data();
-    const std::size_t n = flat_.x.size();
-    const float offset = s.offset, px_per_unit = s.px_per_unit, weight = s.weight;
-    unsigned within = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const float residual_px = std::abs(a * x[k] + b * y[k] + c * z[k] + offset) * px_per_unit;
-      const float agreement = std::min(std::abs(a * nx[k] + b * ny[k] + c * nz[k]), 1.0f);
-      const float e = (1.0f + weight * (1.0f - agreement)) * residual_px;
-      within += static_cast<unsigned>(e < cutoff);
-    }
-    return within;
+    // The prepared arrays: no gathers and no branches, so the compiler scores four (SSE2) or eight (AVX2) points
+    // per instruction.
+    return detail::countWeightedWithin(flat_.x.data(), flat_.y.data(), flat_.z.data(), flat_.nx.data(), flat_.ny.data(),
+                                       flat_.nz.data(), flat_.x.size(), s.normal.x(), s.normal.y(), s.normal.z(),
+                                       s.offset, s.px_per_unit, s.weight, cutoff);
   }
   const auto& points = *this->input_;
   const auto& normals = *this->normals_;
