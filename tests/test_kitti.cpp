@@ -232,7 +232,7 @@ TEST(Kitti, CandidatesAreFiniteDisjointAndMetric)
     ASSERT_NO_THROW(loadFrame(dir, name));  // SGBM and the extractor accept a real frame
     const Frame& frame = loadFrame(dir, name);
     const PlaneCandidates& found = frame.found;
-    ASSERT_GE(found.planes.size(), 2u);  // 19 / 20 / 20 (max_planes 20)
+    ASSERT_GE(found.planes.size(), 2u);  // 17 / 20 / 18 (max_planes 20)
     EXPECT_EQ(found.frame_size, kKittiSize);
     std::size_t support_total = 0;
     for (std::size_t k = 0; k < found.planes.size(); ++k) {
@@ -270,7 +270,7 @@ TEST(Kitti, RoadCandidatesAreTheGroundPlane)
         }
     const auto dominant = std::max_element(in_strip.begin(), in_strip.end()) - in_strip.begin();
     EXPECT_GT(in_strip[dominant], kRoadStrip.area() / 10);                    // 48 / 38 / 20 % of the strip
-    EXPECT_LT(quantile(gtResiduals(frame, planes[dominant]).all, 0.5), 1.0);  // 0.29 / 0.39 / 0.57 px
+    EXPECT_LT(quantile(gtResiduals(frame, planes[dominant]).all, 0.5), 1.0);  // 0.29 / 0.40 / 0.53 px
     // Whatever takes a good share of the road is the road: level, one camera height below, near the LiDAR.
     // (The road is usually split between 2-3 such near-identical candidates: docs/kitti.md.)
     for (std::size_t k = 0; k < planes.size(); ++k) {
@@ -278,10 +278,10 @@ TEST(Kitti, RoadCandidatesAreTheGroundPlane)
         continue;
       const PlaneCandidate& c = planes[k];
       SCOPED_TRACE("candidate " + std::to_string(c.id));
-      EXPECT_GT(elevationDeg(c.metric->normal), 85.0);           // 87.5-89.5°
+      EXPECT_GT(elevationDeg(c.metric->normal), 85.0);           // 87.4-89.6°
       EXPECT_GT(c.metric->normal.y(), 0.0);                      // below the camera (y points down)
-      EXPECT_NEAR(c.metric->distance_m, kCameraHeightM, 0.25);   // 1.53-1.65 m
-      EXPECT_LT(quantile(gtResiduals(frame, c).all, 0.5), 1.5);  // worst 0.57 px
+      EXPECT_NEAR(c.metric->distance_m, kCameraHeightM, 0.25);   // 1.54-1.65 m
+      EXPECT_LT(quantile(gtResiduals(frame, c).all, 0.5), 1.5);  // worst 0.53 px
     }
   }
 }
@@ -308,7 +308,7 @@ TEST(Kitti, CandidatesFitTheGroundTruth)
     for (const auto& c : frame.found.planes) {
       SCOPED_TRACE("candidate " + std::to_string(c.id));
       GtResiduals r = gtResiduals(frame, c);
-      // No phantom plane: every candidate the LiDAR sees well lies near it (worst 0.97 / 0.89 / 0.88 px).
+      // No phantom plane: every candidate the LiDAR sees well lies near it (worst 1.40 / 0.87 / 0.96 px).
       if (r.all.size() >= 200) {
         EXPECT_LT(quantile(r.all, 0.5), 2.5);
       }
@@ -322,7 +322,7 @@ TEST(Kitti, CandidatesFitTheGroundTruth)
       continue;
     ASSERT_GE(facade_r.building.size(), expected.min_building_gt);  // 911 / – / 2948 GT pixels
     const double plane_median = quantile(facade_r.building, 0.5);
-    EXPECT_LT(plane_median, 1.5);  // 0.40 / – / 0.68 px
+    EXPECT_LT(plane_median, 1.5);  // 0.37 / – / 0.65 px
     // The plane is as good as the stereo it was fitted to: SGBM's own error on the same pixels is 0.47 / – / 0.57 px.
     std::vector<double> sgbm_errors;
     for (const auto i : facade->support.indices) {
@@ -332,7 +332,7 @@ TEST(Kitti, CandidatesFitTheGroundTruth)
         sgbm_errors.push_back(std::abs(frame.sgbm_px.at<float>(v, u) - g));
     }
     EXPECT_LT(plane_median, quantile(sgbm_errors, 0.5) + 0.5);
-    EXPECT_LT(elevationDeg(facade->metric->normal), 15.0);  // 3.3 / – / 2.8°
+    EXPECT_LT(elevationDeg(facade->metric->normal), 15.0);  // 2.9 / – / 2.6°
     EXPECT_GT(static_cast<double>(facade_r.support_on_building) / facade->support.indices.size(),
               0.5);  // 90 / – / 100 % of its support on the building mask
   }
