@@ -372,39 +372,19 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   const auto& slope_u = row_planes.slope_u;
   const auto& row_offset = row_planes.row_offset;
   const auto& gate = row_planes.gate;
-  // The owner of pixel x, given the first plane \p j that accepts it (-1: none) and its local-mean residual.
-  int* owner_row = nullptr;
-  float* residual_row = nullptr;
-  const float* row = nullptr;
-  const float* mean_row = nullptr;
-  const auto take = [&](int x, int j, float taken_residual) {
-    if (j < 0)
-      return;
-    int taker = j;
-    if (const int other = sibling_at[j]; other >= 0) {
-      const auto fx = static_cast<float>(x);
-      const float at_other = slope_u[other] * fx + row_offset[other];
-      const float other_residual = mean_row[x] - at_other;
-      if (std::abs(at_other - row[x]) < threshold && std::abs(other_residual) < gate[other] &&
-          std::abs(other_residual) < std::abs(taken_residual))
-        taker = other, taken_residual = other_residual;
-    }
-    owner_row[x] = static_cast<int>(order[static_cast<std::size_t>(taker)]);
-    residual_row[x] = gated ? taken_residual : 0.0f;
-  };
-  // One row's first accepting plane (order position) and local-mean residual, from the vectorised kernels.
+  // One row's first accepting plane (order position, -1: none) and its local-mean residual (0 where none).
   std::vector<int> first(static_cast<std::size_t>(width), -1);
   std::vector<float> residual(static_cast<std::size_t>(width), 0.0f);
   const bool avx2 = detail::avx2Enabled();
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     for (std::size_t j = 0; j < n; ++j)
       row_planes.row_offset[j] = slope_v[j] * static_cast<float>(y) + offset[j];
-    row = lattice.disparity.ptr<float>(y);
-    mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
-    owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
-    residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
-    int x = 0;
+    const float* row = lattice.disparity.ptr<float>(y);
+    const float* mean_row = gated ? lattice.local_mean.ptr<float>(y) : row;
+    int* owner_row = buffers.owner.data() + static_cast<std::size_t>(y) * width;
+    float* residual_row = buffers.residual.data() + static_cast<std::size_t>(y) * width;
     // Groups of 8 columns with AVX2, then of 4 with SSE2, then one at a time.
+    int x = 0;
 #if FACADE_HAVE_AVX2_KERNELS
     if (avx2)
       x = firstAcceptingAvx2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
@@ -412,25 +392,37 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
 #if defined(__SSE2__)
     x = firstAcceptingSse2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
 #endif
-    if (any_sibling) {
-      for (int i = 0; i < x; ++i)
-        take(i, first[static_cast<std::size_t>(i)], residual[static_cast<std::size_t>(i)]);
-    } else {
-      // No split halves: the first accepting plane is the owner, and a pixel no plane takes has residual 0.
-      for (int i = 0; i < x; ++i)
+    for (; x < width; ++x) {
+      const auto fx = static_cast<float>(x);
+      const int j = std::isfinite(row[x]) && std::isfinite(mean_row[x])
+                        ? row_planes.firstAccepting(fx, row[x], mean_row[x], threshold)
+                        : -1;
+      first[static_cast<std::size_t>(x)] = j;
+      residual[static_cast<std::size_t>(x)] = j < 0 ? 0.0f : mean_row[x] - (slope_u[j] * fx + row_offset[j]);
+    }
+    if (!any_sibling) {
+      for (int i = 0; i < width; ++i)
         owner_row[i] = owner_at[static_cast<std::size_t>(first[static_cast<std::size_t>(i)] + 1)];
       if (gated)
-        std::copy(residual.begin(), residual.begin() + x, residual_row);
+        std::copy(residual.begin(), residual.end(), residual_row);
+      continue;
     }
-    for (; x < width; ++x) {
-      const float d = row[x];
-      const float mean = mean_row[x];
-      if (!std::isfinite(d) || !std::isfinite(mean))
+    // Split halves: a pixel both accept goes to the one whose plane is nearer its local mean.
+    for (int i = 0; i < width; ++i) {
+      int taker = first[static_cast<std::size_t>(i)];
+      if (taker < 0)
         continue;
-      const auto fx = static_cast<float>(x);
-      const int j = row_planes.firstAccepting(fx, d, mean, threshold);
-      if (j >= 0)
-        take(x, j, mean - (slope_u[j] * fx + row_offset[j]));
+      float taken_residual = residual[static_cast<std::size_t>(i)];
+      if (const int other = sibling_at[static_cast<std::size_t>(taker)]; other >= 0) {
+        const auto fx = static_cast<float>(i);
+        const float at_other = slope_u[other] * fx + row_offset[other];
+        const float other_residual = mean_row[i] - at_other;
+        if (std::abs(at_other - row[i]) < threshold && std::abs(other_residual) < gate[other] &&
+            std::abs(other_residual) < std::abs(taken_residual))
+          taker = other, taken_residual = other_residual;
+      }
+      owner_row[i] = owner_at[static_cast<std::size_t>(taker + 1)];
+      residual_row[i] = gated ? taken_residual : 0.0f;
     }
   }
 }
