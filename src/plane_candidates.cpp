@@ -70,19 +70,18 @@ class GateEstimate
 {
 public:
   explicit GateEstimate(double threshold_px)
-      : threshold_(threshold_px), range_(threshold_px / (kGateSigmas * kMadToSigma)), bins_(kBins, 0)
+      : threshold_(threshold_px), range_(threshold_px / (kGateSigmas * kMadToSigma)), bins_(kBins + 1, 0)
   {
   }
 
   void add(const float* residuals, int count)
   {
+    // Residuals beyond the range all go to the last bin, which gate() never needs to read into: half of them lie
+    // below the median. Without a branch, as the bin varies from pixel to pixel.
     const double per_bin = kBins / range_;
     for (int i = 0; i < count; ++i) {
       const double bin = std::abs(residuals[i]) * per_bin;
-      if (bin < kBins)
-        ++bins_[static_cast<std::size_t>(bin)];
-      else
-        ++above_;
+      ++bins_[bin < kBins ? static_cast<std::size_t>(bin) : kBins];
     }
     total_ += static_cast<std::size_t>(count);
   }
@@ -94,7 +93,7 @@ public:
     // The median is the value with half the residuals below it.
     const double half = 0.5 * static_cast<double>(total_);
     double below = 0.0;
-    for (std::size_t b = 0; b < bins_.size(); ++b) {
+    for (std::size_t b = 0; b < kBins; ++b) {
       const double in_bin = static_cast<double>(bins_[b]);
       if (below + in_bin >= half) {
         const double median = (static_cast<double>(b) + (half - below) / in_bin) * range_ / kBins;
@@ -109,8 +108,8 @@ private:
   static constexpr double kMadToSigma = 1.4826;
   static constexpr std::size_t kBins = 1024;
   double threshold_, range_;
-  std::vector<std::uint32_t> bins_;
-  std::size_t above_ = 0, total_ = 0;
+  std::vector<std::uint32_t> bins_;  ///< kBins bins over [0, range_), then one for the rest
+  std::size_t total_ = 0;
 };
 
 /// The lattice as the refit sees it: disparity in pixels (NaN invalid) and its local mean over a square window of
@@ -124,14 +123,6 @@ struct Lattice
   int stride = 1;       ///< lattice point (x, y) is pixel (stride·x, stride·y)
   int frame_width = 0;  ///< W of the frame, for lattice indices v·W + u
 
-  /// The frame's lattice index of lattice point \p i.
-  pcl::index_t frameIndex(std::size_t i) const
-  {
-    const auto x = static_cast<int>(i % static_cast<std::size_t>(disparity.cols));
-    const auto y = static_cast<int>(i / static_cast<std::size_t>(disparity.cols));
-    return static_cast<pcl::index_t>(stride * y) * frame_width + stride * x;
-  }
-
   /// Every stride-th pixel in both directions, into \p sub (its memory stays when its shape does): the refit passes
   /// before the last run on this quarter lattice.
   void subsample(int step, Lattice& sub) const
@@ -140,9 +131,12 @@ struct Lattice
     sub.frame_width = frame_width;
     const auto pick = [step](const cv::Mat& full, cv::Mat& out) {
       out.create((full.rows + step - 1) / step, (full.cols + step - 1) / step, full.type());
-      for (int y = 0; y < out.rows; ++y)
+      for (int y = 0; y < out.rows; ++y) {
+        const float* from = full.ptr<float>(y * step);
+        float* to = out.ptr<float>(y);
         for (int x = 0; x < out.cols; ++x)
-          out.at<float>(y, x) = full.at<float>(y * step, x * step);
+          to[x] = from[x * step];
+      }
     };
     pick(disparity, sub.disparity);
     if (local_mean.empty())
@@ -342,8 +336,9 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
 {
   const bool gated = !lattice.local_mean.empty();
   const int width = lattice.disparity.cols;
-  buffers.owner.assign(lattice.disparity.total(), -1);
-  buffers.residual.assign(lattice.disparity.total(), 0.0f);
+  // Every element of both is written below.
+  buffers.owner.resize(lattice.disparity.total());
+  buffers.residual.resize(lattice.disparity.total());
   // The planes in priority order, as flat float arrays: the inner loop runs for every valid pixel.
   const std::size_t n = order.size();
   RowPlanes row_planes;
@@ -351,12 +346,13 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   row_planes.row_offset.assign(n, 0.0f);
   row_planes.gate.assign(n, -1.0f);
   std::vector<float> slope_v(n), offset(n);
-  std::vector<int> position(planes.size(), -1), sibling_at(n, -1);  // order positions
+  // The order position of the other half of the plane at position j is sibling_at[j + 1] (-1: none, and at 0).
+  std::vector<int> position(planes.size(), -1), sibling_at(n + 1, -1);
   for (std::size_t j = 0; j < n; ++j)
     position[order[j]] = static_cast<int>(j);
   for (std::size_t j = 0; j < n; ++j)
     if (sibling[order[j]] >= 0)
-      sibling_at[j] = position[static_cast<std::size_t>(sibling[order[j]])];
+      sibling_at[j + 1] = position[static_cast<std::size_t>(sibling[order[j]])];
   const bool any_sibling = std::any_of(sibling_at.begin(), sibling_at.end(), [](int j) { return j >= 0; });
   std::vector<int> owner_at(n + 1, -1);  // the candidate at order position j is owner_at[j + 1]; -1 at 0
   for (std::size_t j = 0; j < n; ++j)
@@ -400,30 +396,28 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
       first[static_cast<std::size_t>(x)] = j;
       residual[static_cast<std::size_t>(x)] = j < 0 ? 0.0f : mean_row[x] - (slope_u[j] * fx + row_offset[j]);
     }
-    if (!any_sibling) {
-      for (int i = 0; i < width; ++i)
-        owner_row[i] = owner_at[static_cast<std::size_t>(first[static_cast<std::size_t>(i)] + 1)];
-      if (gated)
-        std::copy(residual.begin(), residual.end(), residual_row);
-      continue;
-    }
     // Split halves: a pixel both accept goes to the one whose plane is nearer its local mean.
-    for (int i = 0; i < width; ++i) {
-      int taker = first[static_cast<std::size_t>(i)];
-      if (taker < 0)
-        continue;
-      float taken_residual = residual[static_cast<std::size_t>(i)];
-      if (const int other = sibling_at[static_cast<std::size_t>(taker)]; other >= 0) {
+    if (any_sibling)
+      for (int i = 0; i < width; ++i) {
+        const int taker = first[static_cast<std::size_t>(i)];
+        const int other = sibling_at[static_cast<std::size_t>(taker + 1)];
+        if (other < 0)
+          continue;
         const auto fx = static_cast<float>(i);
         const float at_other = slope_u[other] * fx + row_offset[other];
         const float other_residual = mean_row[i] - at_other;
         if (std::abs(at_other - row[i]) < threshold && std::abs(other_residual) < gate[other] &&
-            std::abs(other_residual) < std::abs(taken_residual))
-          taker = other, taken_residual = other_residual;
+            std::abs(other_residual) < std::abs(residual[static_cast<std::size_t>(i)])) {
+          first[static_cast<std::size_t>(i)] = other;
+          residual[static_cast<std::size_t>(i)] = other_residual;
+        }
       }
-      owner_row[i] = owner_at[static_cast<std::size_t>(taker + 1)];
-      residual_row[i] = gated ? taken_residual : 0.0f;
-    }
+    for (int i = 0; i < width; ++i)
+      owner_row[i] = owner_at[static_cast<std::size_t>(first[static_cast<std::size_t>(i)] + 1)];
+    if (gated)
+      std::copy(residual.begin(), residual.end(), residual_row);
+    else
+      std::fill(residual_row, residual_row + width, 0.0f);
   }
 }
 
@@ -543,9 +537,13 @@ std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane
       if (run.owner < 0)
         continue;
       fits[run.owner].addRun(run.x0, run.x1, stride, stride * y, d + run.x0);
-      if (support)
+      if (support) {
+        pcl::Indices& pixels = (*support)[run.owner];
+        const std::size_t at = pixels.size();
+        pixels.resize(at + static_cast<std::size_t>(run.x1 - run.x0));
         for (int x = run.x0; x < run.x1; ++x)
-          (*support)[run.owner].push_back(frame_row + lattice.stride * x);
+          pixels[at + static_cast<std::size_t>(x - run.x0)] = frame_row + lattice.stride * x;
+      }
       if (gates)
         (*gates)[run.owner].add(residual + run.x0, run.x1 - run.x0);
     }
@@ -779,9 +777,14 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
 class Refitter
 {
 public:
-  /// \p buffers: the per-pixel arrays of the passes, kept by the caller from one frame to the next.
-  Refitter(const Options& options, PassBuffers& buffers)
-      : options_(options), threshold_(options.thresholdPx()), buffers_(buffers)
+  /// \p coarse_buffers, \p full_buffers: the per-pixel arrays of the passes on the coarse and the full lattice,
+  /// kept by the caller from one frame to the next (one set for both would be resized, and so filled, twice a
+  /// frame).
+  Refitter(const Options& options, PassBuffers& coarse_buffers, PassBuffers& full_buffers)
+      : options_(options),
+        threshold_(options.thresholdPx()),
+        coarse_buffers_(coarse_buffers),
+        full_buffers_(full_buffers)
   {
   }
 
@@ -812,16 +815,16 @@ public:
   bool splitCompound(const Lattice& coarse, std::vector<Plane>& planes, std::vector<pcl::Indices>& consensus,
                      const Lattice& lattice)
   {
-    if (!options_.refit || !options_.split || coarse.local_mean.empty() || last_fits_.size() != planes.size() ||
-        buffers_.owner.size() != coarse.disparity.total())
+    if (!options_.refit || !options_.split || coarse.local_mean.empty() || !afterPass(coarse, planes))
       return false;
+    PassBuffers& buffers = buffersFor(coarse);
     const std::size_t n = planes.size();
     const int width = coarse.disparity.cols, height = coarse.disparity.rows;
     const double stride = coarse.stride;
     std::vector<std::vector<int>> members(n);
-    for (std::size_t i = 0; i < buffers_.owner.size(); ++i)
-      if (buffers_.owner[i] >= 0)
-        members[static_cast<std::size_t>(buffers_.owner[i])].push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < buffers.owner.size(); ++i)
+      if (buffers.owner[i] >= 0)
+        members[static_cast<std::size_t>(buffers.owner[i])].push_back(static_cast<int>(i));
     const auto disparity = [&](int i) { return static_cast<double>(coarse.disparity.ptr<float>()[i]); };
     const std::size_t min_part = std::max<std::size_t>(
         options_.minSupportPx(lattice.disparity.total()) / (coarse.stride * coarse.stride), kMinSplitPoints);
@@ -877,7 +880,7 @@ public:
       const int second_index = static_cast<int>(planes.size());
       for (const int i : pixels)
         if (static_cast<std::size_t>(cut_columns ? i % width : i / width) > cut)
-          buffers_.owner[static_cast<std::size_t>(i)] = second_index;
+          buffers.owner[static_cast<std::size_t>(i)] = second_index;
       planes[k] = first_plane;
       planes.push_back(second_plane);
       last_fits_[k] = first;
@@ -922,12 +925,12 @@ public:
   bool mergeCoplanar(const Lattice& coarse, std::vector<Plane>& planes, std::vector<pcl::Indices>& consensus)
   {
     // Only after refit() on this lattice, and with something to merge.
-    if (planes.size() < 2 || last_fits_.size() != planes.size() || buffers_.owner.size() != coarse.disparity.total())
+    if (planes.size() < 2 || !afterPass(coarse, planes))
       return false;
     // Shared lattice edges between the supports of each pair of candidates.
     const std::size_t n = planes.size();
     std::vector<int> shared(n * n, 0);
-    const std::vector<int>& owner = buffers_.owner;
+    const std::vector<int>& owner = buffersFor(coarse).owner;
     const int width = coarse.disparity.cols, height = coarse.disparity.rows;
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) {
@@ -1012,7 +1015,8 @@ public:
   {
     const int count = options_.refit ? options_.refit_iterations : 0;
     for (int pass = 0; pass < count; ++pass) {
-      last_fits_ = fitSupport(coarse, planes, threshold_, gate_, order_, sibling_, buffers_, nullptr, &gates_);
+      last_fits_ =
+          fitSupport(coarse, planes, threshold_, gate_, order_, sibling_, buffersFor(coarse), nullptr, &gates_);
       const auto& fits = last_fits_;
       for (std::size_t k = 0; k < planes.size(); ++k) {
         Plane refitted;
@@ -1044,11 +1048,12 @@ public:
   std::vector<PlaneFit> fitOutsideStrips(const Lattice& lattice, const std::vector<Plane>& planes,
                                          std::vector<PlaneFit> full, std::vector<pcl::Indices>& left_out) const
   {
+    const PassBuffers& buffers = buffersFor(lattice);
     left_out.assign(planes.size(), pcl::Indices());
     const std::size_t n = planes.size();
     const auto rows = static_cast<std::size_t>(lattice.disparity.rows);
     if (!options_.refit || lattice.local_mean.empty() || n < 2 || gate_.size() != n || full.size() != n ||
-        buffers_.row_begin.size() != rows + 1)
+        buffers.row_begin.size() != rows + 1)
       return full;
     const double stride = lattice.stride;
     const int cols = lattice.disparity.cols;
@@ -1103,11 +1108,11 @@ public:
       }
       strip_end[y * n + j] = strips.size();
     };
-    const auto& runs = buffers_.runs;
+    const auto& runs = buffers.runs;
     // Pixels of j's support in its strip with k (full[j] holds all of j's support).
     std::vector<std::size_t> in_strip(n * n, 0);
     for (std::size_t y = 0; y < rows; ++y)
-      for (std::size_t r = buffers_.row_begin[y]; r < buffers_.row_begin[y + 1]; ++r) {
+      for (std::size_t r = buffers.row_begin[y]; r < buffers.row_begin[y + 1]; ++r) {
         if (runs[r].owner < 0)
           continue;
         const auto j = static_cast<std::size_t>(runs[r].owner);
@@ -1126,7 +1131,7 @@ public:
     for (std::size_t y = 0; y < rows; ++y) {
       const float* d = lattice.disparity.ptr<float>(static_cast<int>(y));
       const double v = stride * static_cast<double>(y);
-      for (std::size_t r = buffers_.row_begin[y]; r < buffers_.row_begin[y + 1]; ++r) {
+      for (std::size_t r = buffers.row_begin[y]; r < buffers.row_begin[y + 1]; ++r) {
         const auto& run = runs[r];
         if (run.owner < 0)
           continue;
@@ -1162,7 +1167,7 @@ public:
   std::vector<PlaneFit> support(const Lattice& lattice, const std::vector<Plane>& planes,
                                 std::vector<pcl::Indices>& support)
   {
-    return fitSupport(lattice, planes, threshold_, gate_, order_, sibling_, buffers_, &support, nullptr);
+    return fitSupport(lattice, planes, threshold_, gate_, order_, sibling_, buffersFor(lattice), &support, nullptr);
   }
 
 private:
@@ -1202,7 +1207,22 @@ private:
     return twoPlaneStatistic(both, a, b);
   }
 
-  PassBuffers& buffers_;
+  PassBuffers& coarse_buffers_;
+  PassBuffers& full_buffers_;
+
+  /// Whether a pass of this frame on \p coarse left its fits of \p planes and its owners in the buffers
+  /// (the buffers outlive the frame; last_fits_ does not).
+  bool afterPass(const Lattice& coarse, const std::vector<Plane>& planes) const
+  {
+    return !last_fits_.empty() && last_fits_.size() == planes.size() &&
+           buffersFor(coarse).owner.size() == coarse.disparity.total();
+  }
+
+  /// The buffers of the passes on \p lattice.
+  PassBuffers& buffersFor(const Lattice& lattice) const
+  {
+    return lattice.stride == 1 ? full_buffers_ : coarse_buffers_;
+  }
   std::vector<GateEstimate> gates_;
   std::vector<PlaneFit> last_fits_;  ///< the last refit pass's fits, for mergeCoplanar()
 };
@@ -1218,11 +1238,14 @@ pcl::IndicesPtr unsupportedPixels(const Lattice& lattice, const std::vector<pcl:
     for (const auto i : pixels)
       taken[i] = 1;
   auto free = std::make_shared<pcl::Indices>();
-  const float* d = lattice.disparity.ptr<float>();
-  for (std::size_t i = 0; i < lattice.disparity.total(); ++i) {
-    const pcl::index_t frame_index = lattice.frameIndex(i);
-    if (!taken[frame_index] && std::isfinite(d[i]))
-      free->push_back(frame_index);
+  for (int y = 0; y < lattice.disparity.rows; ++y) {
+    const float* d = lattice.disparity.ptr<float>(y);
+    const pcl::index_t frame_row = static_cast<pcl::index_t>(lattice.stride * y) * lattice.frame_width;
+    for (int x = 0; x < lattice.disparity.cols; ++x) {
+      const pcl::index_t frame_index = frame_row + lattice.stride * x;
+      if (!taken[static_cast<std::size_t>(frame_index)] && std::isfinite(d[x]))
+        free->push_back(frame_index);
+    }
   }
   return free;
 }
@@ -1236,7 +1259,7 @@ struct PlaneCandidateExtractor::Workspace
   std::mutex mutex;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  ///< extract(disparity)'s (u, v, -D) cloud
   Lattice lattice, coarse;
-  PassBuffers buffers;
+  PassBuffers coarse_buffers, full_buffers;
   std::vector<char> taken;  ///< unsupportedPixels()'s
 };
 
@@ -1289,7 +1312,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
 
   std::vector<Plane> planes;
   std::vector<pcl::Indices> consensus, support;
-  Refitter refitter(options_, workspace.buffers);
+  Refitter refitter(options_, workspace.coarse_buffers, workspace.full_buffers);
   pcl::IndicesPtr pixels;  // null: every pixel
   for (int round = 0; round < options_.rounds; ++round) {
     // Later rounds look again at what no candidate explains: a facade whose samples RANSAC had merged with clutter
@@ -1303,7 +1326,10 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     }
     const int room = options_.max_planes - static_cast<int>(planes.size());
     RansacRound found = ransacRound(uvd_cloud, pixels, options_, options_.seed + static_cast<unsigned>(round), room);
+    // Each round's samples come sorted (ValidPointSampler), so the union stays sorted by merging.
+    const auto merged = static_cast<std::ptrdiff_t>(result.samples.size());
     result.samples.insert(result.samples.end(), found.samples.begin(), found.samples.end());
+    std::inplace_merge(result.samples.begin(), result.samples.begin() + merged, result.samples.end());
     result.usable_samples += found.usable;
     result.clustered_samples += found.clustered;
     result.stop = found.stop;
@@ -1335,7 +1361,6 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   const std::vector<PlaneFit> fits =
       refitter.fitOutsideStrips(lattice, planes, refitter.support(lattice, planes, support), left_out);
   result.refit_ms += msSince(start);
-  std::sort(result.samples.begin(), result.samples.end());
   result.samples.erase(std::unique(result.samples.begin(), result.samples.end()), result.samples.end());
 
   for (std::size_t k = 0; k < planes.size(); ++k) {

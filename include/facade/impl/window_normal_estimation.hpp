@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <pcl/common/point_tests.h>
 #include <Eigen/Eigenvalues>
@@ -48,6 +49,8 @@ void WindowNormalEstimation<PointInT, PointOutT>::computeFeature(PointCloudOut& 
   const int half = window_px_ / 2;
   output.is_dense = true;
 
+  // The window's finite points, gathered once for both passes.
+  std::vector<Eigen::Vector3d> window(static_cast<std::size_t>(window_px_) * static_cast<std::size_t>(window_px_));
   for (std::size_t i = 0; i < this->indices_->size(); ++i) {
     const int index = (*this->indices_)[i];
     const int u0 = index % width;
@@ -58,27 +61,31 @@ void WindowNormalEstimation<PointInT, PointOutT>::computeFeature(PointCloudOut& 
     // slopes accurate next to pixel coordinates in the hundreds.
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int count = 0;
-    for (int v = std::max(0, v0 - half); v <= std::min(height - 1, v0 + half); ++v)
-      for (int u = std::max(0, u0 - half); u <= std::min(width - 1, u0 + half); ++u) {
-        const PointInT& p = cloud(u, v);
+    const int u_begin = std::max(0, u0 - half), u_end = std::min(width - 1, u0 + half);
+    for (int v = std::max(0, v0 - half); v <= std::min(height - 1, v0 + half); ++v) {
+      const PointInT* row = &cloud(0, v);
+      for (int u = u_begin; u <= u_end; ++u) {
+        const PointInT& p = row[u];
         if (!pcl::isFinite(p))
           continue;
-        sum += p.getVector3fMap().template cast<double>();
-        ++count;
+        const Eigen::Vector3d point = p.getVector3fMap().template cast<double>();
+        sum += point;
+        window[static_cast<std::size_t>(count++)] = point;
       }
+    }
 
     bool valid = count >= min_neighbours_;
     if (valid) {
       const Eigen::Vector3d centroid = sum / count;
-      Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-      for (int v = std::max(0, v0 - half); v <= std::min(height - 1, v0 + half); ++v)
-        for (int u = std::max(0, u0 - half); u <= std::min(width - 1, u0 + half); ++u) {
-          const PointInT& p = cloud(u, v);
-          if (!pcl::isFinite(p))
-            continue;
-          const Eigen::Vector3d d = p.getVector3fMap().template cast<double>() - centroid;
-          scatter.noalias() += d * d.transpose();
-        }
+      // The upper triangle, then mirrored: the scatter is symmetric.
+      double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
+      for (int k = 0; k < count; ++k) {
+        const Eigen::Vector3d d = window[static_cast<std::size_t>(k)] - centroid;
+        xx += d.x() * d.x(), xy += d.x() * d.y(), xz += d.x() * d.z();
+        yy += d.y() * d.y(), yz += d.y() * d.z(), zz += d.z() * d.z();
+      }
+      Eigen::Matrix3d scatter;
+      scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
       scatter /= count;
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
       solver.computeDirect(scatter);  // closed form for 3×3: several times faster than the iterative solver
