@@ -69,9 +69,15 @@ constexpr int kCoarseStride = 2;
 class GateEstimate
 {
 public:
-  explicit GateEstimate(double threshold_px)
-      : threshold_(threshold_px), range_(threshold_px / (kGateSigmas * kMadToSigma)), bins_(kBins + 1, 0)
+  explicit GateEstimate(double threshold_px) : bins_(kBins + 1, 0) { reset(threshold_px); }
+
+  /// Empty, for \p threshold_px, keeping its memory.
+  void reset(double threshold_px)
   {
+    threshold_ = threshold_px;
+    range_ = threshold_px / (kGateSigmas * kMadToSigma);
+    std::fill(bins_.begin(), bins_.end(), 0);
+    total_ = 0;
   }
 
   void add(const float* residuals, int count)
@@ -235,6 +241,7 @@ struct PassBuffers
 struct RowPlanes
 {
   std::vector<float> slope_u, row_offset, gate;
+  std::vector<int> candidate;  ///< the candidate each plane is
 
   /// The first accepting plane of one pixel, or -1.
   int firstAccepting(float fx, float d, float mean, float threshold) const
@@ -249,14 +256,14 @@ struct RowPlanes
 };
 
 // The first accepting plane of every pixel of a row, for groups of 4 (SSE2) or 8 (AVX2) columns at once: from
-// column x0 while a whole group fits in width, the plane's order position (-1: none) into first[x] and its local-mean
+// column x0 while a whole group fits in width, the plane's candidate (-1: none) into owner[x] and its local-mean
 // residual (0 where none) into residual[x]; returns the first column not done. The planes are tried in priority
 // order for the whole group, until each pixel has one or is invalid: neighbouring pixels mostly go to the same
 // plane, so this tests about as many planes as one pixel would. The same single-precision operations as
 // RowPlanes::firstAccepting(), lane by lane (no FMA), so the same result.
 #if defined(__SSE2__)
 int firstAcceptingSse2(const RowPlanes& planes, int x0, int width, const float* d, const float* mean, float threshold,
-                       int* first, float* residual)
+                       int* owner, float* residual)
 {
   const __m128 limit = _mm_set1_ps(threshold);
   const __m128 magnitude = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
@@ -276,11 +283,11 @@ int firstAcceptingSse2(const RowPlanes& planes, int x0, int width, const float* 
           resolved, _mm_and_ps(_mm_cmplt_ps(_mm_and_ps(_mm_sub_ps(at, disparity), magnitude), limit),
                                _mm_cmplt_ps(_mm_and_ps(off_mean, magnitude), _mm_set1_ps(planes.gate[j]))));
       const __m128i mask = _mm_castps_si128(accepted);
-      taker = _mm_or_si128(_mm_andnot_si128(mask, taker), _mm_and_si128(mask, _mm_set1_epi32(static_cast<int>(j))));
+      taker = _mm_or_si128(_mm_andnot_si128(mask, taker), _mm_and_si128(mask, _mm_set1_epi32(planes.candidate[j])));
       taken_residual = _mm_or_ps(_mm_andnot_ps(accepted, taken_residual), _mm_and_ps(accepted, off_mean));
       resolved = _mm_or_ps(resolved, accepted);
     }
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(first + x), taker);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(owner + x), taker);
     _mm_storeu_ps(residual + x, taken_residual);
   }
   return x;
@@ -289,7 +296,7 @@ int firstAcceptingSse2(const RowPlanes& planes, int x0, int width, const float* 
 
 #if FACADE_HAVE_AVX2_KERNELS
 FACADE_TARGET_AVX2 int firstAcceptingAvx2(const RowPlanes& planes, int x0, int width, const float* d, const float* mean,
-                                          float threshold, int* first, float* residual)
+                                          float threshold, int* owner, float* residual)
 {
   const __m256 limit = _mm256_set1_ps(threshold);
   const __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
@@ -312,11 +319,11 @@ FACADE_TARGET_AVX2 int firstAcceptingAvx2(const RowPlanes& planes, int x0, int w
       const __m256 within_gate =
           _mm256_cmp_ps(_mm256_and_ps(off_mean, magnitude), _mm256_set1_ps(planes.gate[j]), _CMP_LT_OQ);
       const __m256 accepted = _mm256_andnot_ps(resolved, _mm256_and_ps(within_threshold, within_gate));
-      taker = _mm256_blendv_ps(taker, _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(j))), accepted);
+      taker = _mm256_blendv_ps(taker, _mm256_castsi256_ps(_mm256_set1_epi32(planes.candidate[j])), accepted);
       taken_residual = _mm256_blendv_ps(taken_residual, off_mean, accepted);
       resolved = _mm256_or_ps(resolved, accepted);
     }
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(first + x), _mm256_castps_si256(taker));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(owner + x), _mm256_castps_si256(taker));
     _mm256_storeu_ps(residual + x, taken_residual);
   }
   return x;
@@ -345,18 +352,16 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   row_planes.slope_u.assign(n, 0.0f);
   row_planes.row_offset.assign(n, 0.0f);
   row_planes.gate.assign(n, -1.0f);
+  row_planes.candidate.assign(order.begin(), order.end());
   std::vector<float> slope_v(n), offset(n);
-  // The order position of the other half of the plane at position j is sibling_at[j + 1] (-1: none, and at 0).
-  std::vector<int> position(planes.size(), -1), sibling_at(n + 1, -1);
+  // The order position of the other half of candidate k is sibling_at[k + 1] (-1: none, and at 0, for no owner).
+  std::vector<int> position(planes.size(), -1), sibling_at(planes.size() + 1, -1);
   for (std::size_t j = 0; j < n; ++j)
     position[order[j]] = static_cast<int>(j);
-  for (std::size_t j = 0; j < n; ++j)
-    if (sibling[order[j]] >= 0)
-      sibling_at[j + 1] = position[static_cast<std::size_t>(sibling[order[j]])];
+  for (std::size_t k = 0; k < planes.size(); ++k)
+    if (sibling[k] >= 0)
+      sibling_at[k + 1] = position[static_cast<std::size_t>(sibling[k])];
   const bool any_sibling = std::any_of(sibling_at.begin(), sibling_at.end(), [](int j) { return j >= 0; });
-  std::vector<int> owner_at(n + 1, -1);  // the candidate at order position j is owner_at[j + 1]; -1 at 0
-  for (std::size_t j = 0; j < n; ++j)
-    owner_at[j + 1] = static_cast<int>(order[j]);
   for (std::size_t j = 0; j < n; ++j) {
     const Plane& plane = planes[order[j]];
     row_planes.slope_u[j] = static_cast<float>(plane.a() * lattice.stride);
@@ -368,9 +373,6 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   const auto& slope_u = row_planes.slope_u;
   const auto& row_offset = row_planes.row_offset;
   const auto& gate = row_planes.gate;
-  // One row's first accepting plane (order position, -1: none) and its local-mean residual (0 where none).
-  std::vector<int> first(static_cast<std::size_t>(width), -1);
-  std::vector<float> residual(static_cast<std::size_t>(width), 0.0f);
   const bool avx2 = detail::avx2Enabled();
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     for (std::size_t j = 0; j < n; ++j)
@@ -383,40 +385,35 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
     int x = 0;
 #if FACADE_HAVE_AVX2_KERNELS
     if (avx2)
-      x = firstAcceptingAvx2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
+      x = firstAcceptingAvx2(row_planes, x, width, row, mean_row, threshold, owner_row, residual_row);
 #endif
 #if defined(__SSE2__)
-    x = firstAcceptingSse2(row_planes, x, width, row, mean_row, threshold, first.data(), residual.data());
+    x = firstAcceptingSse2(row_planes, x, width, row, mean_row, threshold, owner_row, residual_row);
 #endif
     for (; x < width; ++x) {
       const auto fx = static_cast<float>(x);
       const int j = std::isfinite(row[x]) && std::isfinite(mean_row[x])
                         ? row_planes.firstAccepting(fx, row[x], mean_row[x], threshold)
                         : -1;
-      first[static_cast<std::size_t>(x)] = j;
-      residual[static_cast<std::size_t>(x)] = j < 0 ? 0.0f : mean_row[x] - (slope_u[j] * fx + row_offset[j]);
+      owner_row[x] = j < 0 ? -1 : row_planes.candidate[static_cast<std::size_t>(j)];
+      residual_row[x] = j < 0 ? 0.0f : mean_row[x] - (slope_u[j] * fx + row_offset[j]);
     }
     // Split halves: a pixel both accept goes to the one whose plane is nearer its local mean.
     if (any_sibling)
       for (int i = 0; i < width; ++i) {
-        const int taker = first[static_cast<std::size_t>(i)];
-        const int other = sibling_at[static_cast<std::size_t>(taker + 1)];
+        const int other = sibling_at[static_cast<std::size_t>(owner_row[i] + 1)];
         if (other < 0)
           continue;
         const auto fx = static_cast<float>(i);
         const float at_other = slope_u[other] * fx + row_offset[other];
         const float other_residual = mean_row[i] - at_other;
         if (std::abs(at_other - row[i]) < threshold && std::abs(other_residual) < gate[other] &&
-            std::abs(other_residual) < std::abs(residual[static_cast<std::size_t>(i)])) {
-          first[static_cast<std::size_t>(i)] = other;
-          residual[static_cast<std::size_t>(i)] = other_residual;
+            std::abs(other_residual) < std::abs(residual_row[i])) {
+          owner_row[i] = row_planes.candidate[static_cast<std::size_t>(other)];
+          residual_row[i] = other_residual;
         }
       }
-    for (int i = 0; i < width; ++i)
-      owner_row[i] = owner_at[static_cast<std::size_t>(first[static_cast<std::size_t>(i)] + 1)];
-    if (gated)
-      std::copy(residual.begin(), residual.end(), residual_row);
-    else
+    if (!gated)
       std::fill(residual_row, residual_row + width, 0.0f);
   }
 }
@@ -495,14 +492,17 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
   row_begin.push_back(runs.size());
   auto& region_size = buffers.region_size;
   region_size.assign(runs.size(), 0);
-  for (std::size_t r = 0; r < runs.size(); ++r)
-    region_size[find(static_cast<int>(r))] += runs[r].x1 - runs[r].x0;
+  // Each run's parent becomes its root: a root run comes before the other runs of its region.
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    parent[r] = parent[static_cast<std::size_t>(parent[r])];
+    region_size[static_cast<std::size_t>(parent[r])] += runs[r].x1 - runs[r].x0;
+  }
   std::vector<int> largest(plane_count, 0);
   for (std::size_t r = 0; r < runs.size(); ++r)
     largest[runs[r].owner] = std::max(largest[runs[r].owner], region_size[r]);
   for (std::size_t y = 0; y + 1 < row_begin.size(); ++y)
     for (std::size_t r = row_begin[y]; r < row_begin[y + 1]; ++r)
-      if (region_size[find(static_cast<int>(r))] < kMinRegionShare * largest[runs[r].owner]) {
+      if (region_size[static_cast<std::size_t>(parent[r])] < kMinRegionShare * largest[runs[r].owner]) {
         std::fill(owner.begin() + static_cast<std::ptrdiff_t>(y * w + runs[r].x0),
                   owner.begin() + static_cast<std::ptrdiff_t>(y * w + runs[r].x1), -1);
         runs[r].owner = -1;
@@ -525,8 +525,11 @@ std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane
     for (auto& pixels : *support)
       pixels.clear();
   }
-  if (gates)
-    gates->assign(planes.size(), GateEstimate(threshold_px));
+  if (gates) {
+    gates->resize(planes.size(), GateEstimate(threshold_px));
+    for (auto& gate : *gates)
+      gate.reset(threshold_px);
+  }
   const auto stride = static_cast<double>(lattice.stride);
   for (int y = 0; y < lattice.disparity.rows; ++y) {
     const float* d = lattice.disparity.ptr<float>(y);
