@@ -166,7 +166,7 @@ void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale
   // Doubles, so that adding and removing rows leaves no drift.
   const int rows = lattice.disparity.rows, cols = lattice.disparity.cols, half = window_px / 2;
   const double min_count = 0.5 * window_px * window_px;
-  std::vector<double> column_sum(cols, 0.0), column_count(cols, 0.0);
+  std::vector<double> column_sum(cols, 0.0), column_count(cols, 0.0), window_sum(cols), window_count(cols);
   const auto addRow = [&](int y, double sign) {
     const float* d = lattice.disparity.ptr<float>(y);
     int x = 0;
@@ -206,7 +206,7 @@ void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale
         sum += column_sum[x + half], count += column_count[x + half];
       if (out)
         sum -= column_sum[x - half - 1], count -= column_count[x - half - 1];
-      mean[x] = count >= min_count ? static_cast<float>(sum / count) : std::numeric_limits<float>::quiet_NaN();
+      window_sum[x] = sum, window_count[x] = count;
     };
     const int enter_end = cols - half, leave_begin = std::min(half + 1, cols);
     int x = 0;
@@ -216,6 +216,22 @@ void makeLattice(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale
       slide(x, true, true);
     for (; x < cols; ++x)
       slide(x, x + half < cols, x - half - 1 >= 0);
+    // The means, where enough of the window is valid; the divisions two at a time where SSE2 is there (they are
+    // most of the time this takes, and no sum waits for them).
+    x = 0;
+#if defined(__SSE2__)
+    const __m128d enough = _mm_set1_pd(min_count), nan = _mm_set1_pd(std::numeric_limits<double>::quiet_NaN());
+    for (; x + 2 <= cols; x += 2) {
+      const __m128d counts = _mm_loadu_pd(&window_count[x]);
+      const __m128d quotient = _mm_div_pd(_mm_loadu_pd(&window_sum[x]), counts);
+      const __m128d valid = _mm_cmpge_pd(counts, enough);
+      const __m128 two = _mm_cvtpd_ps(_mm_or_pd(_mm_and_pd(valid, quotient), _mm_andnot_pd(valid, nan)));
+      _mm_storel_pi(reinterpret_cast<__m64*>(mean + x), two);
+    }
+#endif
+    for (; x < cols; ++x)
+      mean[x] = window_count[x] >= min_count ? static_cast<float>(window_sum[x] / window_count[x])
+                                             : std::numeric_limits<float>::quiet_NaN();
   }
 }
 
@@ -418,24 +434,35 @@ void assignOwners(const Lattice& lattice, const std::vector<Plane>& planes, doub
   }
 }
 
-/// The end of the run of equal owners that starts at \p x0 in \p row (of \p width): four at a time where SSE2 is
-/// there, as runs are tens to hundreds of pixels long.
-int runEnd(const int* row, int x0, int width)
+/// Calls \p run(x0, x1, k) for each run [x0, x1) of equal owners k of \p row (of \p width), left to right. The
+/// columns where the owner changes are found four at a time where SSE2 is there, as a bit mask per 64 columns, and
+/// the runs read off it: a row holds a few long runs of facade and many short ones of clutter, and ending a scan
+/// run by run mispredicts once per run.
+template <typename Run>
+void forEachRun(const int* row, int width, Run run)
 {
-  const int k = row[x0];
-  int x = x0 + 1;
+  int start = 0;
+  for (int base = 0; base < width; base += 64) {
+    const int end = std::min(base + 64, width);
+    std::uint64_t change = 0;  // bit i: the owner of column base + i differs from its left neighbour's
+    int x = std::max(base, 1);
 #if defined(__SSE2__)
-  const __m128i key = _mm_set1_epi32(k);
-  for (; x + 4 <= width; x += 4) {
-    const __m128i four = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
-    const int equal = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(four, key)));
-    if (equal != 0xF)
-      return x + __builtin_ctz(static_cast<unsigned>(~equal & 0xF));
-  }
+    for (; x + 4 <= end; x += 4) {
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+      const __m128i left = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x - 1));
+      const auto equal = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(here, left))));
+      change |= static_cast<std::uint64_t>(~equal & 0xFu) << (x - base);
+    }
 #endif
-  while (x < width && row[x] == k)
-    ++x;
-  return x;
+    for (; x < end; ++x)
+      change |= static_cast<std::uint64_t>(row[x] != row[x - 1]) << (x - base);
+    for (; change != 0; change &= change - 1) {
+      const int boundary = base + __builtin_ctzll(change);
+      run(start, boundary, row[start]);
+      start = boundary;
+    }
+  }
+  run(start, width, row[start]);
 }
 
 /// Keeps, for each candidate, the 4-connected regions of its pixels that hold at least kMinRegionShare of its
@@ -462,16 +489,12 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
   const std::size_t rows = owner.size() / w;
   for (std::size_t y = 0; y < rows; ++y) {
     row_begin.push_back(runs.size());
-    const int* row = owner.data() + y * w;
-    for (int x = 0; x < width;) {
-      const int k = row[x];
-      const int x0 = x;
-      x = runEnd(row, x, width);
+    forEachRun(owner.data() + y * w, width, [&](int x0, int x1, int k) {
       if (k >= 0) {
-        runs.push_back({x0, x, k});
+        runs.push_back({x0, x1, k});
         parent.push_back(static_cast<int>(parent.size()));
       }
-    }
+    });
     if (y == 0)
       continue;
     // Runs of the row above that overlap in x and have the same owner are one region (4-connectivity).
