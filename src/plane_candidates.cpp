@@ -1104,6 +1104,7 @@ public:
                             std::abs(slope) * cols > 1e-9 * width ? 1.0 / slope : 0.0, width};
       }
     std::vector<Strip> strips;
+    strips.reserve(rows * n);  // a few strips per row and candidate at most, in practice
     std::vector<std::size_t> strip_begin(rows * n, 0), strip_end(rows * n, 0);
     std::vector<char> found(rows * n, 0);
     const auto findStrips = [&](std::size_t y, std::size_t j) {
@@ -1147,9 +1148,11 @@ public:
           in_strip[j * n + strips[s].other] += static_cast<std::size_t>(
               std::max(0, std::min(strips[s].hi, runs[r].x1) - std::max(strips[s].lo, runs[r].x0)));
       }
-    const auto crossing = [&](std::size_t j, std::size_t k) {
-      return static_cast<double>(in_strip[j * n + k]) < kCoincidentShare * static_cast<double>(full[j].count());
-    };
+    std::vector<char> crossing(n * n);
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t k = 0; k < n; ++k)
+        crossing[j * n + k] =
+            static_cast<double>(in_strip[j * n + k]) < kCoincidentShare * static_cast<double>(full[j].count());
     // Each run less its strips, as the runs between them.
     std::vector<PlaneFit> fits(n);
     std::vector<pcl::Indices> cut_out(n);
@@ -1164,7 +1167,7 @@ public:
         const auto j = static_cast<std::size_t>(run.owner);
         cuts.clear();
         for (std::size_t s = strip_begin[y * n + j]; s < strip_end[y * n + j]; ++s)
-          if (crossing(j, strips[s].other) && strips[s].lo < run.x1 && strips[s].hi > run.x0)
+          if (crossing[j * n + strips[s].other] && strips[s].lo < run.x1 && strips[s].hi > run.x0)
             cuts.emplace_back(std::max(strips[s].lo, run.x0), std::min(strips[s].hi, run.x1));
         std::sort(cuts.begin(), cuts.end());
         const pcl::index_t frame_row =
@@ -1173,8 +1176,14 @@ public:
         for (const auto& [lo, hi] : cuts) {
           if (lo > x)
             fits[j].addRun(x, lo, stride, v, d + x);
-          for (int c = std::max(x, lo); c < hi; ++c)
-            cut_out[j].push_back(frame_row + lattice.stride * c);
+          const int from = std::max(x, lo);
+          if (from < hi) {
+            pcl::Indices& out = cut_out[j];
+            const std::size_t at = out.size();
+            out.resize(at + static_cast<std::size_t>(hi - from));
+            for (int c = from; c < hi; ++c)
+              out[at + static_cast<std::size_t>(c - from)] = frame_row + lattice.stride * c;
+          }
           x = std::max(x, hi);
         }
         if (x < run.x1)
