@@ -958,17 +958,35 @@ public:
     std::vector<int> shared(n * n, 0);
     const std::vector<int>& owner = buffersFor(coarse).owner;
     const int width = coarse.disparity.cols, height = coarse.disparity.rows;
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x) {
-        const int a = owner[static_cast<std::size_t>(y) * width + x];
-        if (a < 0)
+    const auto edge = [&](int a, int b) {
+      if (a >= 0 && b >= 0 && b != a)
+        ++shared[static_cast<std::size_t>(std::min(a, b)) * n + std::max(a, b)];
+    };
+    for (int y = 0; y < height; ++y) {
+      const int* row = owner.data() + static_cast<std::size_t>(y) * width;
+      const int* next = y + 1 < height ? row + width : nullptr;
+      int x = 0;
+#if defined(__SSE2__)
+      // Four pixels at a time, skipped when each has the owner of its right and lower neighbours (a support's
+      // inside, or pixels of no candidate): only boundaries count.
+      for (; next && x + 5 <= width; x += 4) {
+        const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+        const __m128i same =
+            _mm_and_si128(_mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x + 1))),
+                          _mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(next + x))));
+        if (_mm_movemask_ps(_mm_castsi128_ps(same)) == 0xF)
           continue;
-        const int right = x + 1 < width ? owner[static_cast<std::size_t>(y) * width + x + 1] : -1;
-        const int below = y + 1 < height ? owner[static_cast<std::size_t>(y + 1) * width + x] : -1;
-        for (const int b : {right, below})
-          if (b >= 0 && b != a)
-            ++shared[static_cast<std::size_t>(std::min(a, b)) * n + std::max(a, b)];
+        for (int i = x; i < x + 4; ++i)
+          edge(row[i], row[i + 1]), edge(row[i], next[i]);
       }
+#endif
+      for (; x < width; ++x) {
+        if (x + 1 < width)
+          edge(row[x], row[x + 1]);
+        if (next)
+          edge(row[x], next[x]);
+      }
+    }
     std::vector<PlaneFit> fits = last_fits_;
     std::vector<bool> alive(n, true);
     sibling_.resize(n, -1);

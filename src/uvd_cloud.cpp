@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "facade/errors.h"
 
@@ -77,7 +80,21 @@ void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double d
   for (int v = 0; v < disparity.rows; ++v) {
     const pcl::PointXYZ* points = &cloud.at(0, v);
     float* row = disparity.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
+    int u = 0;
+#if defined(__SSE2__)
+    // Two pixels at a time: the same double division and rounding to float, and isValidDisparity() as
+    // 0 < d <= FLT_MAX (false for NaN and both infinities).
+    const __m128d scale = _mm_set1_pd(depth_scale);
+    const __m128 zero = _mm_setzero_ps(), largest = _mm_set1_ps(std::numeric_limits<float>::max());
+    const __m128 invalid = _mm_set1_ps(kNaN);
+    for (; u + 2 <= disparity.cols; u += 2) {
+      const __m128d minus_z = _mm_set_pd(-points[u + 1].z, -points[u].z);
+      const __m128 d = _mm_cvtpd_ps(_mm_div_pd(minus_z, scale));
+      const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(d, zero), _mm_cmple_ps(d, largest));
+      _mm_storel_pi(reinterpret_cast<__m64*>(row + u), _mm_or_ps(_mm_and_ps(valid, d), _mm_andnot_ps(valid, invalid)));
+    }
+#endif
+    for (; u < disparity.cols; ++u) {
       const auto d = static_cast<float>(-points[u].z / depth_scale);
       row[u] = isValidDisparity(d) ? d : kNaN;
     }
