@@ -306,9 +306,11 @@ TEST(PlaneCandidateExtractor, SameSeedSameCandidates)
 TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
 {
   // An extractor keeps its full-frame buffers between calls: frames of two sizes in turn, from a disparity map or
-  // a cloud, must come out as they do from a new extractor, and so must a copy's (it shares the buffers).
+  // a cloud, must come out as they do from a new extractor, and so must a copy's (it shares the buffers). A frame
+  // with no valid pixel among them finds the buffers of the frame before, of its own size, and must not use them.
   const HandScene scene = makeScene(4);
   const cv::Mat small = scene.disparity(cv::Rect(100, 50, 300, 250)).clone();
+  const cv::Mat invalid(scene.disparity.size(), CV_32FC1, cv::Scalar(kNaN));
   const auto options = Extractor::Options::defaults(16.0);
   const Extractor reused(options);
   const Extractor copy = reused;
@@ -321,7 +323,7 @@ TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
     EXPECT_EQ(got.samples, expected.samples);
   };
   for (int round = 0; round < 2; ++round)
-    for (const cv::Mat& disparity : {scene.disparity, small}) {
+    for (const cv::Mat& disparity : {scene.disparity, invalid, small}) {
       const auto expected = Extractor(options).extract(disparity, kCalib);
       same((round == 0 ? reused : copy).extract(disparity, kCalib), expected);
       const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(

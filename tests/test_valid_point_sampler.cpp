@@ -129,4 +129,37 @@ TEST(ValidPointSampler, RespectsInputIndices)
   EXPECT_LT(out.back(), 120);
 }
 
+TEST(ValidPointSampler, EveryIndexGivenSamplesAsNoIndices)
+{
+  // Without setIndices() the points are walked directly; with every index given, through the list: the same
+  // finite points in the same order, so the same sample for a seed.
+  const auto cloud = holeyCloud();
+  auto every = std::make_shared<pcl::Indices>(cloud->size());
+  for (std::size_t i = 0; i < every->size(); ++i)
+    (*every)[i] = static_cast<pcl::index_t>(i);
+  for (const unsigned seed : {1u, 5u, 11u}) {
+    facade::ValidPointSampler<pcl::PointXYZ> sampler;
+    sampler.setInputCloud(cloud);
+    sampler.setIndices(every);
+    sampler.setSample(150);
+    sampler.setSeed(seed);
+    pcl::Indices out;
+    sampler.filter(out);
+    EXPECT_EQ(out, sample(cloud, 150, seed)) << seed;
+  }
+}
+
+TEST(ValidPointSampler, APointWithAnyNonFiniteCoordinateIsNotPicked)
+{
+  auto cloud = std::make_shared<Cloud>(6, 1);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  (*cloud)[0] = pcl::PointXYZ(nan, 0.0f, -1.0f);
+  (*cloud)[1] = pcl::PointXYZ(1.0f, inf, -1.0f);
+  (*cloud)[2] = pcl::PointXYZ(2.0f, 0.0f, -inf);
+  (*cloud)[3] = pcl::PointXYZ(3.0f, 0.0f, -1.0f);
+  (*cloud)[4] = pcl::PointXYZ(4.0f, 0.0f, nan);
+  (*cloud)[5] = pcl::PointXYZ(5.0f, 0.0f, -2.0f);
+  EXPECT_EQ(sample(cloud, 10, 1), (pcl::Indices{3, 5}));
+}
+
 }  // namespace
