@@ -7,14 +7,6 @@
 
 namespace facade {
 
-void PlaneFit::add(double u, double v, double d)
-{
-  ++n_;
-  su_ += u, sv_ += v, sd_ += d;
-  suu_ += u * u, suv_ += u * v, svv_ += v * v;
-  sud_ += u * d, svd_ += v * d, sdd_ += d * d;
-}
-
 void PlaneFit::addRun(int x0, int x1, double step, double v, const float* d)
 {
   double sum_d = 0.0, sum_xd = 0.0, sum_dd = 0.0;

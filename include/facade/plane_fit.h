@@ -22,7 +22,13 @@ namespace facade {
 class PlaneFit
 {
 public:
-  void add(double u, double v, double d);
+  void add(double u, double v, double d)
+  {
+    ++n_;
+    su_ += u, sv_ += v, sd_ += d;
+    suu_ += u * u, suv_ += u * v, svv_ += v * v;
+    sud_ += u * d, svd_ += v * d, sdd_ += d * d;
+  }
   /// \brief The pixels u = step·x, x in [x0, x1), of row v, with disparities d[0 .. x1 - x0). The sums over u
   /// follow in closed form; only those with d run over the pixels.
   void addRun(int x0, int x1, double step, double v, const float* d);
