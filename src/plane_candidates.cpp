@@ -85,14 +85,31 @@ public:
     // Residuals beyond the range all go to the last bin, which gate() never needs to read into: half of them lie
     // below the median. Without a branch, as the bin varies from pixel to pixel.
     const double per_bin = kBins / range_;
-    for (int i = 0; i < count; ++i) {
+    int i = 0;
+#if defined(__SSE2__)
+    // The bins of two residuals at a time, with the same double arithmetic; min() sends those beyond the range
+    // (and a NaN, which never occurs here) to the last bin as the scalar test does.
+    const __m128d scale = _mm_set1_pd(per_bin), last = _mm_set1_pd(static_cast<double>(kBins));
+    const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+    for (; i + 2 <= count; i += 2) {
+      const __m128d two =
+          _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(residuals + i))));
+      const __m128i bin = _mm_cvttpd_epi32(_mm_min_pd(_mm_mul_pd(_mm_and_pd(two, magnitude), scale), last));
+      ++bins_[static_cast<std::size_t>(_mm_cvtsi128_si32(bin))];
+      ++bins_[static_cast<std::size_t>(_mm_cvtsi128_si32(_mm_shuffle_epi32(bin, 1)))];
+    }
+#endif
+    for (; i < count; ++i) {
       const double bin = std::abs(residuals[i]) * per_bin;
       ++bins_[bin < kBins ? static_cast<std::size_t>(bin) : kBins];
     }
     total_ += static_cast<std::size_t>(count);
   }
 
-  bool empty() const { return total_ == 0; }
+  bool empty() const
+  {
+    return total_ == 0;
+  }
 
   double gate() const
   {
@@ -567,8 +584,10 @@ std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane
         pcl::Indices& pixels = (*support)[run.owner];
         const std::size_t at = pixels.size();
         pixels.resize(at + static_cast<std::size_t>(run.x1 - run.x0));
-        for (int x = run.x0; x < run.x1; ++x)
-          pixels[at + static_cast<std::size_t>(x - run.x0)] = frame_row + lattice.stride * x;
+        pcl::index_t* out = pixels.data() + at;
+        for (pcl::index_t i = frame_row + lattice.stride * run.x0, end = frame_row + lattice.stride * run.x1; i < end;
+             i += lattice.stride)
+          *out++ = i;
       }
       if (gates)
         (*gates)[run.owner].add(residual + run.x0, run.x1 - run.x0);

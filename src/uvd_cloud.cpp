@@ -87,8 +87,11 @@ void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double d
     const __m128d scale = _mm_set1_pd(depth_scale);
     const __m128 zero = _mm_setzero_ps(), largest = _mm_set1_ps(std::numeric_limits<float>::max());
     const __m128 invalid = _mm_set1_ps(kNaN);
+    const __m128d negate = _mm_set1_pd(-0.0);
     for (; u + 2 <= disparity.cols; u += 2) {
-      const __m128d minus_z = _mm_set_pd(-points[u + 1].z, -points[u].z);
+      // The two points' z (each point is x, y, z and a padding float), then to double and negated.
+      const __m128 first = _mm_loadu_ps(&points[u].x), second = _mm_loadu_ps(&points[u + 1].x);
+      const __m128d minus_z = _mm_xor_pd(_mm_cvtps_pd(_mm_unpackhi_ps(first, second)), negate);
       const __m128 d = _mm_cvtpd_ps(_mm_div_pd(minus_z, scale));
       const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(d, zero), _mm_cmple_ps(d, largest));
       _mm_storel_pi(reinterpret_cast<__m64*>(row + u), _mm_or_ps(_mm_and_ps(valid, d), _mm_andnot_ps(valid, invalid)));
