@@ -549,6 +549,19 @@ void keepMainRegions(PassBuffers& buffers, int width, std::size_t plane_count)
       }
 }
 
+/// Appends to \p out the frame lattice indices of the points [x0, x1) of a lattice row that starts at frame index
+/// \p frame_row, \p stride pixels apart.
+void appendRun(pcl::Indices& out, pcl::index_t frame_row, int stride, int x0, int x1)
+{
+  if (x1 <= x0)
+    return;
+  const std::size_t at = out.size();
+  out.resize(at + static_cast<std::size_t>(x1 - x0));
+  pcl::index_t* next = out.data() + at;
+  for (pcl::index_t i = frame_row + stride * x0, end = frame_row + stride * x1; i < end; i += stride)
+    *next++ = i;
+}
+
 /// One pass over the lattice: owners, main regions, then a least-squares fit of the raw disparities per plane.
 /// Fills the pixels of each plane in \p support and its local-mean residuals into \p gates when asked.
 std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane>& planes, double threshold_px,
@@ -580,15 +593,8 @@ std::vector<PlaneFit> fitSupport(const Lattice& lattice, const std::vector<Plane
       if (run.owner < 0)
         continue;
       fits[run.owner].addRun(run.x0, run.x1, stride, stride * y, d + run.x0);
-      if (support) {
-        pcl::Indices& pixels = (*support)[run.owner];
-        const std::size_t at = pixels.size();
-        pixels.resize(at + static_cast<std::size_t>(run.x1 - run.x0));
-        pcl::index_t* out = pixels.data() + at;
-        for (pcl::index_t i = frame_row + lattice.stride * run.x0, end = frame_row + lattice.stride * run.x1; i < end;
-             i += lattice.stride)
-          *out++ = i;
-      }
+      if (support)
+        appendRun((*support)[run.owner], frame_row, lattice.stride, run.x0, run.x1);
       if (gates)
         (*gates)[run.owner].add(residual + run.x0, run.x1 - run.x0);
     }
@@ -1213,14 +1219,7 @@ public:
         for (const auto& [lo, hi] : cuts) {
           if (lo > x)
             fits[j].addRun(x, lo, stride, v, d + x);
-          const int from = std::max(x, lo);
-          if (from < hi) {
-            pcl::Indices& out = cut_out[j];
-            const std::size_t at = out.size();
-            out.resize(at + static_cast<std::size_t>(hi - from));
-            for (int c = from; c < hi; ++c)
-              out[at + static_cast<std::size_t>(c - from)] = frame_row + lattice.stride * c;
-          }
+          appendRun(cut_out[j], frame_row, lattice.stride, std::max(x, lo), hi);
           x = std::max(x, hi);
         }
         if (x < run.x1)
@@ -1279,9 +1278,6 @@ private:
     return twoPlaneStatistic(both, a, b);
   }
 
-  PassBuffers& coarse_buffers_;
-  PassBuffers& full_buffers_;
-
   /// Whether a pass of this frame on \p coarse left its fits of \p planes and its owners in the buffers
   /// (the buffers outlive the frame; last_fits_ does not).
   bool afterPass(const Lattice& coarse, const std::vector<Plane>& planes) const
@@ -1295,6 +1291,9 @@ private:
   {
     return lattice.stride == 1 ? full_buffers_ : coarse_buffers_;
   }
+
+  PassBuffers& coarse_buffers_;
+  PassBuffers& full_buffers_;
   std::vector<GateEstimate> gates_;
   std::vector<PlaneFit> last_fits_;  ///< the last refit pass's fits, for mergeCoplanar()
 };
