@@ -872,53 +872,78 @@ public:
     const std::size_t n = planes.size();
     const int width = coarse.disparity.cols, height = coarse.disparity.rows;
     const double stride = coarse.stride;
-    std::vector<std::vector<int>> members(n);
-    for (std::size_t i = 0; i < buffers.owner.size(); ++i)
-      if (buffers.owner[i] >= 0)
-        members[static_cast<std::size_t>(buffers.owner[i])].push_back(static_cast<int>(i));
-    const auto disparity = [&](int i) { return static_cast<double>(coarse.disparity.ptr<float>()[i]); };
     const std::size_t min_part = std::max<std::size_t>(
         options_.minSupportPx(lattice.disparity.total()) / (coarse.stride * coarse.stride), kMinSplitPoints);
+    // The candidates large enough for two parts, each with a slot of column and row fits. The last pass's runs
+    // are the candidates' pixels (last_fits_ counts them).
+    const auto minPartSize = [&](std::size_t k) {
+      return std::max(min_part, static_cast<std::size_t>(kMinSplitShare * last_fits_[k].count()));
+    };
+    std::vector<int> slot(n, -1);
+    int slots = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (last_fits_[k].count() >= 2 * minPartSize(k))
+        slot[k] = slots++;
+    if (slots == 0)
+      return false;
+    // The fits of each candidate's pixels in each lattice column and row; a cut between two columns (rows) splits
+    // them into the fits of the prefix and the suffix. Rows add run by run, columns a few sums per pixel.
+    std::vector<PlaneFit::ColumnSums> column_sums(static_cast<std::size_t>(slots) * width);
+    std::vector<PlaneFit> row_fits(static_cast<std::size_t>(slots) * height);
+    for (int y = 0; y < height; ++y) {
+      const float* d = coarse.disparity.ptr<float>(y);
+      const double v = stride * y;
+      for (std::size_t r = buffers.row_begin[y]; r < buffers.row_begin[y + 1]; ++r) {
+        const auto& run = buffers.runs[r];
+        if (run.owner < 0 || slot[run.owner] < 0)
+          continue;
+        const auto s = static_cast<std::size_t>(slot[run.owner]);
+        row_fits[s * height + y].addRun(run.x0, run.x1, stride, v, d + run.x0);
+        PlaneFit::ColumnSums* columns = column_sums.data() + s * width;
+        for (int x = run.x0; x < run.x1; ++x)
+          columns[x].add(v, d[x]);
+      }
+    }
+    std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), suffix;
     std::vector<std::size_t> split_from;
     std::vector<double> split_gate;
     for (std::size_t k = 0; k < n && static_cast<int>(planes.size()) < options_.max_planes; ++k) {
-      const std::vector<int>& pixels = members[k];
-      const std::size_t min_size = std::max(min_part, static_cast<std::size_t>(kMinSplitShare * pixels.size()));
-      if (pixels.size() < 2 * min_size)
+      if (slot[k] < 0)
         continue;
+      const std::size_t min_size = minPartSize(k);
       Plane whole;
       Eigen::Matrix3d covariance;
       double rms = 0.0;
       if (!last_fits_[k].solve(whole, covariance, rms))
         continue;
-      // The fits of the candidate's pixels in each lattice column and row; a cut between two columns (rows) splits
-      // them into the fits of the prefix and the suffix.
-      std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), rows(static_cast<std::size_t>(height));
-      for (const int i : pixels) {
-        const int x = i % width, y = i / width;
-        columns[static_cast<std::size_t>(x)].add(stride * x, stride * y, disparity(i));
-        rows[static_cast<std::size_t>(y)].add(stride * x, stride * y, disparity(i));
+      const auto s = static_cast<std::size_t>(slot[k]);
+      for (int x = 0; x < width; ++x) {
+        columns[x] = PlaneFit();
+        columns[x].addColumn(stride * x, column_sums[s * width + x]);
       }
+      const PlaneFit* rows = row_fits.data() + s * height;
       // The best cut leaves the least residual sum of squares in its two parts (the largest F).
       double best_rss = std::numeric_limits<double>::infinity();
       PlaneFit first, second;
       bool cut_columns = true;
-      std::size_t cut = 0;  // the first part is lines [0, cut]
-      for (const auto* lines : {&columns, &rows}) {
-        std::vector<PlaneFit> suffix(lines->size() + 1);
-        for (std::size_t c = lines->size(); c-- > 0;) {
+      int cut = 0;  // the first part is lines [0, cut]
+      for (const bool by_columns : {true, false}) {
+        const PlaneFit* lines = by_columns ? columns.data() : rows;
+        const int count = by_columns ? width : height;
+        suffix.assign(static_cast<std::size_t>(count) + 1, PlaneFit());
+        for (int c = count; c-- > 0;) {
           suffix[c] = suffix[c + 1];
-          suffix[c].merge((*lines)[c]);
+          suffix[c].merge(lines[c]);
         }
         PlaneFit prefix;
-        for (std::size_t c = 0; c + 1 < lines->size(); ++c) {
-          prefix.merge((*lines)[c]);
-          if ((*lines)[c].count() == 0 || prefix.count() < min_size || suffix[c + 1].count() < min_size)
+        for (int c = 0; c + 1 < count; ++c) {
+          prefix.merge(lines[c]);
+          if (lines[c].count() == 0 || prefix.count() < min_size || suffix[c + 1].count() < min_size)
             continue;
-          const double parts = residualSumOfSquares(prefix) + residualSumOfSquares(suffix[c + 1]);
+          const double parts = prefix.residualSumOfSquares() + suffix[c + 1].residualSumOfSquares();
           if (parts < best_rss) {
             best_rss = parts, first = prefix, second = suffix[c + 1];
-            cut_columns = lines == &columns, cut = c;
+            cut_columns = by_columns, cut = c;
           }
         }
       }
@@ -929,9 +954,16 @@ public:
         continue;
       // The second part's pixels change owner, so that the merge sees the split candidates as they are.
       const int second_index = static_cast<int>(planes.size());
-      for (const int i : pixels)
-        if (static_cast<std::size_t>(cut_columns ? i % width : i / width) > cut)
-          buffers.owner[static_cast<std::size_t>(i)] = second_index;
+      for (int y = cut_columns ? 0 : cut + 1; y < height; ++y)
+        for (std::size_t r = buffers.row_begin[y]; r < buffers.row_begin[y + 1]; ++r) {
+          const auto& run = buffers.runs[r];
+          if (run.owner != static_cast<int>(k))
+            continue;
+          const int x0 = cut_columns ? std::max(run.x0, cut + 1) : run.x0;
+          if (x0 < run.x1)
+            std::fill_n(buffers.owner.begin() + static_cast<std::ptrdiff_t>(y) * width + x0, run.x1 - x0,
+                        second_index);
+        }
       planes[k] = first_plane;
       planes.push_back(second_plane);
       last_fits_[k] = first;
@@ -1249,21 +1281,12 @@ private:
   std::vector<int> sibling_;  ///< the other half of each split candidate, -1: none
 
   /// The residual sum of squares of \p fit's least-squares plane; +inf when its pixels do not determine a plane.
-  static double residualSumOfSquares(const PlaneFit& fit)
-  {
-    Plane plane;
-    Eigen::Matrix3d covariance;
-    double rms = 0.0;
-    return fit.solve(plane, covariance, rms) ? rms * rms * static_cast<double>(fit.count())
-                                             : std::numeric_limits<double>::infinity();
-  }
-
   /// The F statistic of fitting \p whole's pixels, the union of \p first's and \p second's, with two planes
   /// instead of one: (ΔRSS / 3) / (RSS / (n - 6)). NaN when either part or the whole cannot be fitted.
   static double twoPlaneStatistic(const PlaneFit& whole, const PlaneFit& first, const PlaneFit& second)
   {
-    const double rss_together = residualSumOfSquares(whole);
-    const double rss_apart = residualSumOfSquares(first) + residualSumOfSquares(second);
+    const double rss_together = whole.residualSumOfSquares();
+    const double rss_apart = first.residualSumOfSquares() + second.residualSumOfSquares();
     const double dof = static_cast<double>(whole.count()) - 6.0;
     if (!std::isfinite(rss_together) || !std::isfinite(rss_apart) || dof <= 0.0 || rss_apart <= 0.0)
       return std::numeric_limits<double>::quiet_NaN();

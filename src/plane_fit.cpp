@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -34,7 +35,16 @@ void PlaneFit::merge(const PlaneFit& other)
   sud_ += other.sud_, svd_ += other.svd_, sdd_ += other.sdd_;
 }
 
-bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
+void PlaneFit::addColumn(double u, const ColumnSums& column)
+{
+  const double n = static_cast<double>(column.n);
+  n_ += column.n;
+  su_ += u * n, sv_ += column.sv, sd_ += column.sd;
+  suu_ += u * u * n, suv_ += u * column.sv, svv_ += column.svv;
+  sud_ += u * column.sd, svd_ += column.svd, sdd_ += column.sdd;
+}
+
+bool PlaneFit::solveCentred(Eigen::Vector2d& ab, Eigen::Matrix2d& inverse, Eigen::Vector3d& mean, double& rss) const
 {
   if (n_ < 4)
     return false;
@@ -47,11 +57,25 @@ bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) 
   const double det = m.determinant();
   if (!(det > 1e-9 * std::max(1.0, m.trace() * m.trace())))
     return false;
-  const Eigen::Matrix2d m_inv = m.inverse();
-  const Eigen::Vector2d ab = m_inv * rhs;
-  const double c = md - ab[0] * mu - ab[1] * mv;
+  inverse = m.inverse();
+  ab = inverse * rhs;
+  mean = Eigen::Vector3d(mu, mv, md);
+  rss = std::max(0.0, (sdd_ - n * md * md) - ab.dot(rhs));
+  return true;
+}
+
+bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const
+{
+  Eigen::Vector2d ab;
+  Eigen::Matrix2d m_inv;
+  Eigen::Vector3d mean;
+  double rss = 0.0;
+  if (!solveCentred(ab, m_inv, mean, rss))
+    return false;
+  const double n = static_cast<double>(n_);
+  const double mu = mean[0], mv = mean[1];
+  const double c = mean[2] - ab[0] * mu - ab[1] * mv;
   plane = Plane(ab[0], ab[1], c);
-  const double rss = std::max(0.0, (sdd_ - n * md * md) - ab.dot(rhs));
   rms_px = std::sqrt(rss / n);
   const double sigma2 = rss / std::max(1.0, n - 3.0);
   // Cov(a, b) = σ² M⁻¹, Var(mean D) = σ²/n, and c' = D̄ - a'ū - b'v̄.
@@ -63,6 +87,15 @@ bool PlaneFit::solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) 
   jacobian(2, 1) = -mv;
   covariance = jacobian * centred * jacobian.transpose();
   return true;
+}
+
+double PlaneFit::residualSumOfSquares() const
+{
+  Eigen::Vector2d ab;
+  Eigen::Matrix2d inverse;
+  Eigen::Vector3d mean;
+  double rss = 0.0;
+  return solveCentred(ab, inverse, mean, rss) ? rss : std::numeric_limits<double>::infinity();
 }
 
 namespace {

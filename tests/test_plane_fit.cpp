@@ -63,6 +63,50 @@ TEST(PlaneFit, RunsEqualPixelByPixel)
   expectSameFit(by_pixel, by_run);
 }
 
+TEST(PlaneFit, ColumnsEqualPixelByPixel)
+{
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  const facade::Plane truth(0.015, -0.02, 30.0);
+  facade::PlaneFit by_pixel, by_column;
+  for (int u = 10; u < 70; u += 2) {
+    facade::PlaneFit::ColumnSums column;
+    for (int v = u % 9; v < 50 + u % 4; v += 2) {
+      const double d = truth.disparityAt(u, v) + noise(rng);
+      by_pixel.add(u, v, d);
+      column.add(v, d);
+    }
+    by_column.addColumn(u, column);
+  }
+  by_column.addColumn(100, facade::PlaneFit::ColumnSums());  // an empty column adds nothing
+  expectSameFit(by_pixel, by_column);
+}
+
+TEST(PlaneFit, ResidualSumOfSquaresIsTheFitsResiduals)
+{
+  std::mt19937 rng(6);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  const facade::Plane truth(-0.01, 0.03, 8.0);
+  facade::PlaneFit fit;
+  std::vector<double> u, v, d;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 30; ++x) {
+      u.push_back(300 + x), v.push_back(200 + y), d.push_back(truth.disparityAt(u.back(), v.back()) + noise(rng));
+      fit.add(u.back(), v.back(), d.back());
+    }
+  facade::Plane plane;
+  ASSERT_TRUE(fit.solve(plane));
+  double rss = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    rss += (d[i] - plane.disparityAt(u[i], v[i])) * (d[i] - plane.disparityAt(u[i], v[i]));
+  EXPECT_NEAR(fit.residualSumOfSquares(), rss, 1e-9 * rss);
+  EXPECT_NEAR(rss / static_cast<double>(d.size()), 0.04, 0.01);
+  facade::PlaneFit line;  // undetermined: no residual to speak of
+  for (int x = 0; x < 10; ++x)
+    line.add(x, 3, 1.0);
+  EXPECT_EQ(line.residualSumOfSquares(), std::numeric_limits<double>::infinity());
+}
+
 TEST(PlaneFit, CovarianceMatchesTheScatterOfRepeatedFits)
 {
   // The reported standard deviation of c' agrees with the spread of c' over independent noisy fits.

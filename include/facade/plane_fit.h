@@ -22,6 +22,20 @@ namespace facade {
 class PlaneFit
 {
 public:
+  /// \brief The sums over the pixels of one image column that a fit needs: their count, Σv, Σv², ΣD, ΣvD and ΣD².
+  /// Column by column, a fit of many pixels costs a few additions per pixel (addColumn()).
+  struct ColumnSums
+  {
+    std::size_t n = 0;
+    double sv = 0, svv = 0, sd = 0, svd = 0, sdd = 0;
+    void add(double v, double d)
+    {
+      ++n;
+      sv += v, svv += v * v;
+      sd += d, svd += v * d, sdd += d * d;
+    }
+  };
+
   void add(double u, double v, double d)
   {
     ++n_;
@@ -33,6 +47,8 @@ public:
   /// follow in closed form; only those with d run over the pixels.
   void addRun(int x0, int x1, double step, double v, const float* d);
 
+  /// \brief The pixels of column u whose sums are \p column; the sums over u follow from them.
+  void addColumn(double u, const ColumnSums& column);
   std::size_t count() const { return n_; }
   /// \brief Adds \p other's pixels: the fit of the union of both sets.
   void merge(const PlaneFit& other);
@@ -43,8 +59,14 @@ public:
   bool solve(Plane& plane, Eigen::Matrix3d& covariance, double& rms_px) const;
   /// \brief The plane alone.
   bool solve(Plane& plane) const;
+  /// \brief The residual sum of squares of the least-squares plane, in pixels²; infinity when solve() would fail.
+  /// Cheaper than solve(), for tests that compare fits.
+  double residualSumOfSquares() const;
 
 private:
+  /// The centred normal equations' solution: (a', b'), the inverse normal matrix, the means and the RSS.
+  bool solveCentred(Eigen::Vector2d& ab, Eigen::Matrix2d& inverse, Eigen::Vector3d& mean, double& rss) const;
+
   std::size_t n_ = 0;
   double su_ = 0, sv_ = 0, sd_ = 0, suu_ = 0, suv_ = 0, svv_ = 0, sud_ = 0, svd_ = 0, sdd_ = 0;
 };
