@@ -961,8 +961,7 @@ public:
             continue;
           const int x0 = cut_columns ? std::max(run.x0, cut + 1) : run.x0;
           if (x0 < run.x1)
-            std::fill_n(buffers.owner.begin() + static_cast<std::ptrdiff_t>(y) * width + x0, run.x1 - x0,
-                        second_index);
+            std::fill_n(buffers.owner.begin() + static_cast<std::ptrdiff_t>(y) * width + x0, run.x1 - x0, second_index);
         }
       planes[k] = first_plane;
       planes.push_back(second_plane);
@@ -1450,6 +1449,13 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   // one plane once the passes have shed them: those merge back.
   if (split && refitter.mergeCoplanar(coarse, planes, consensus))
     refitter.passes(coarse, planes);
+  // With resplit, a candidate that grew over two facades during those passes (a facade and the far one beside it,
+  // joined at their corner) is split once more, its halves settled by passes and merged back where they are one.
+  if (options_.resplit && refitter.splitCompound(coarse, planes, consensus, lattice)) {
+    refitter.passes(coarse, planes);
+    if (refitter.mergeCoplanar(coarse, planes, consensus))
+      refitter.passes(coarse, planes);
+  }
   // Each candidate's final fit leaves out the strips where it and another candidate shared pixels by their noise.
   std::vector<pcl::Indices> left_out;
   const std::vector<PlaneFit> fits =

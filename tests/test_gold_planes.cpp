@@ -113,4 +113,40 @@ TEST(GoldPlanes, TheFinalFitLeavesOutCrossingStrips)
   }
 }
 
+// A candidate can grow over a facade and the one beside it, joined at their corner, in the passes after the split
+// step; resplit tests every candidate once more. Seed 738 (fresh, 701-800): one candidate holds facade 1 at 12.5 m
+// and facade 2 at 24.9 m, its best column cut F = 614 at the end, and facade 1's best candidate is 13° off; seed
+// 582 (501-600): facade 3 at 28.5 m shares a candidate with facade 4 and is 69σ off its exact plane.
+TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
+{
+  for (const auto& [seed, id] : {std::pair{738u, 1}, std::pair{582u, 3}}) {
+    const auto scene = facade::test::noisyScene(seed);
+    const facade::SyntheticFacade* truth = nullptr;
+    for (const auto& f : scene.facades)
+      truth = f.id == id ? &f : truth;
+    ASSERT_NE(truth, nullptr);
+    auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
+    options.seed = seed;
+    const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    options.resplit = true;
+    const auto with = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    const double sigmas_without =
+        facade::test::sigmasFromTruth(facade::test::owningCandidate(without, scene, *truth), *truth);
+    const double sigmas_with =
+        facade::test::sigmasFromTruth(facade::test::owningCandidate(with, scene, *truth), *truth);
+    const double angle_without = facade::test::bestAngleDeg(without, *truth),
+                 angle_with = facade::test::bestAngleDeg(with, *truth);
+    std::printf(
+        "seed %u facade %d (%.1f m): %zu candidates, %.2f° and %.2f σ without resplit; %zu, %.2f° and %.2f σ with it\n",
+        seed, id, truth->distance_m, without.planes.size(), angle_without, sigmas_without, with.planes.size(),
+        angle_with, sigmas_with);
+    EXPECT_GT(angle_without, 5.0) << "seed " << seed;
+    EXPECT_GT(sigmas_without, 10.0) << "seed " << seed;
+    if (truth->distance_m <= 15.0)
+      EXPECT_LT(angle_with, 2.0) << "seed " << seed;
+    else
+      EXPECT_LE(sigmas_with, 3.0) << "seed " << seed;
+  }
+}
+
 }  // namespace
