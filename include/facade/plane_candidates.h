@@ -109,8 +109,9 @@ public:
     bool split = false;    ///< with refit and smoothing: split a candidate whose support is two planes (F-test)
     /// With split: once the passes after the split and the merges are done, test every candidate for two planes
     /// again, then settle the halves with refit_iterations passes and merge back halves that are one plane. A
-    /// candidate can grow over two facades in those passes; this catches it, for about a quarter more time
-    /// (docs/plane_candidates.md). Off in both presets.
+    /// candidate can grow over two facades in those passes; this catches it, for 24 % more instructions on the
+    /// benchmark frame and 4-25 % more time per frame on the synthetic sets (docs/plane_candidates.md). Off in
+    /// both presets.
     bool resplit = false;
     int rounds = 1;  ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
     /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
