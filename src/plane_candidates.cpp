@@ -1279,7 +1279,6 @@ private:
   std::vector<std::size_t> order_;
   std::vector<int> sibling_;  ///< the other half of each split candidate, -1: none
 
-  /// The residual sum of squares of \p fit's least-squares plane; +inf when its pixels do not determine a plane.
   /// The F statistic of fitting \p whole's pixels, the union of \p first's and \p second's, with two planes
   /// instead of one: (ΔRSS / 3) / (RSS / (n - 6)). NaN when either part or the whole cannot be fitted.
   static double twoPlaneStatistic(const PlaneFit& whole, const PlaneFit& first, const PlaneFit& second)

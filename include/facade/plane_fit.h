@@ -60,7 +60,7 @@ public:
   /// \brief The plane alone.
   bool solve(Plane& plane) const;
   /// \brief The residual sum of squares of the least-squares plane, in pixels²; infinity when solve() would fail.
-  /// Cheaper than solve(), for tests that compare fits.
+  /// Cheaper than solve(), for F tests that compare fits.
   double residualSumOfSquares() const;
 
 private:
