@@ -652,6 +652,8 @@ void PlaneCandidateExtractor::Options::validate() const
     fail("min_unsupported_share must be in [0, 1]");
   if (!(min_support_share >= 0.0 && min_support_share <= 1.0))
     fail("min_support_share must be in [0, 1]");
+  if (!(resplit_max_tilt_deg >= 0.0 && resplit_max_tilt_deg <= 90.0))
+    fail("resplit_max_tilt_deg must be in [0, 90]");
 }
 
 std::size_t PlaneCandidateExtractor::Options::minSupportPx(std::size_t frame_pixels) const
@@ -691,7 +693,8 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
   options.max_planes = 20;
   options.refit = true;
   options.rounds = 2;
-  options.split = true;  // far facades at similar disparity share one candidate otherwise
+  options.split = true;    // far facades at similar disparity share one candidate otherwise
+  options.resplit = true;  // and a candidate can grow over two facades after the split step
   options.min_support_share = 300.0 / (500.0 * 312.0);  // 0.19 %: 300 px at 500×312
   return options;
 }
@@ -819,6 +822,17 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   return round;
 }
 
+/// |n_y| of the unit metric normal of \p plane in \p calibration: the sine of its tilt from vertical. The metric
+/// normal is along (f a', f b', c' + a' cx + b' cy) (Plane::metric), so the baseline does not enter. 1 (not
+/// vertical) for the plane at infinity.
+double metricVerticalComponent(const Plane& plane, const StereoCalibration& calibration)
+{
+  const Eigen::Vector3d w(calibration.focal_px * plane.a(), calibration.focal_px * plane.b(),
+                          plane.c() + plane.a() * calibration.cx_px + plane.b() * calibration.cy_px);
+  const double norm = w.norm();
+  return norm > 0.0 && std::isfinite(norm) ? std::abs(w.y()) / norm : 1.0;
+}
+
 /// The refit of §4 "Refit" in docs/plane_candidates.md, with its state across rounds: each candidate's local-mean
 /// gate and the priority order, which the final support pass uses. Each pass fits every candidate to the pixels it
 /// explains. The gate starts at the inlier threshold and then follows the candidate's own robust scale
@@ -862,9 +876,11 @@ public:
   /// and the second part becomes a new candidate. The two halves are siblings from then on: they share pixels by
   /// the nearer local mean (assignOwners). Consensus samples go to the nearer plane. The
   /// next passes() go on from the current gates, the split planes first with the noise of their local means as gate.
-  /// Returns whether any split.
+  /// Returns whether any split. With \p vertical_in, only the candidates whose metric plane in that calibration is
+  /// within options.resplit_max_tilt_deg of vertical are tested (the second test: facades and a plane through two
+  /// of them are vertical, the ground and most clutter candidates are not).
   bool splitCompound(const Lattice& coarse, std::vector<Plane>& planes, std::vector<pcl::Indices>& consensus,
-                     const Lattice& lattice)
+                     const Lattice& lattice, const std::optional<StereoCalibration>& vertical_in = std::nullopt)
   {
     if (!options_.refit || !options_.split || coarse.local_mean.empty() || !afterPass(coarse, planes))
       return false;
@@ -881,8 +897,10 @@ public:
     };
     std::vector<int> slot(n, -1);
     int slots = 0;
+    const double max_vertical = std::sin(options_.resplit_max_tilt_deg * M_PI / 180.0);
     for (std::size_t k = 0; k < n; ++k)
-      if (last_fits_[k].count() >= 2 * minPartSize(k))
+      if (last_fits_[k].count() >= 2 * minPartSize(k) &&
+          (!vertical_in || metricVerticalComponent(planes[k], *vertical_in) <= max_vertical))
         slot[k] = slots++;
     if (slots == 0)
       return false;
@@ -1450,7 +1468,10 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     refitter.passes(coarse, planes);
   // With resplit, a candidate that grew over two facades during those passes (a facade and the far one beside it,
   // joined at their corner) is split once more, its halves settled by passes and merged back where they are one.
-  if (options_.resplit && refitter.splitCompound(coarse, planes, consensus, lattice)) {
+  // Without a calibration every candidate is tested: verticality needs the camera's intrinsics.
+  const bool gated = calibration && options_.resplit_max_tilt_deg < 90.0;
+  if (options_.resplit &&
+      refitter.splitCompound(coarse, planes, consensus, lattice, gated ? calibration : std::nullopt)) {
     refitter.passes(coarse, planes);
     if (refitter.mergeCoplanar(coarse, planes, consensus))
       refitter.passes(coarse, planes);

@@ -114,9 +114,10 @@ TEST(GoldPlanes, TheFinalFitLeavesOutCrossingStrips)
 }
 
 // A candidate can grow over a facade and the one beside it, joined at their corner, in the passes after the split
-// step; resplit tests every candidate once more. Seed 738 (fresh, 701-800): one candidate holds facade 1 at 12.5 m
-// and facade 2 at 24.9 m, its best column cut F = 614 at the end, and facade 1's best candidate is 13° off; seed
-// 582 (501-600): facade 3 at 28.5 m shares a candidate with facade 4 and is 69σ off its exact plane.
+// step; resplit (in `default`) tests every near-vertical candidate once more. Seed 738 (fresh, 701-800): without it
+// one candidate holds facade 1 at 12.5 m and facade 2 at 24.9 m, its best column cut F = 614 at the end, its plane
+// 5.8° from vertical, and facade 1's best candidate is 13° off; seed 582 (501-600): facade 3 at 28.5 m shares a
+// candidate with facade 4 and is 69σ off its exact plane.
 TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
 {
   for (const auto& [seed, id] : {std::pair{738u, 1}, std::pair{582u, 3}}) {
@@ -127,9 +128,10 @@ TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
     ASSERT_NE(truth, nullptr);
     auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
     options.seed = seed;
-    const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
-    options.resplit = true;
+    ASSERT_TRUE(options.resplit);
     const auto with = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+    options.resplit = false;
+    const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
     const double sigmas_without =
         facade::test::sigmasFromTruth(facade::test::owningCandidate(without, scene, *truth), *truth);
     const double sigmas_with =
@@ -147,6 +149,39 @@ TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
     else
       EXPECT_LE(sigmas_with, 3.0) << "seed " << seed;
   }
+}
+
+bool samePlanes(const facade::PlaneCandidates& a, const facade::PlaneCandidates& b)
+{
+  if (a.planes.size() != b.planes.size())
+    return false;
+  for (std::size_t k = 0; k < a.planes.size(); ++k)
+    if (a.planes[k].plane.coefficients() != b.planes[k].plane.coefficients() ||
+        a.planes[k].support.indices != b.planes[k].support.indices)
+      return false;
+  return true;
+}
+
+// The second test is for near-vertical candidates only. On the benchmark frame (seed 14, extractor seed 1) a
+// tilted candidate with F = 59.5 at its best cut, 30° from vertical, would be split, at 24 % more instructions:
+// `default` leaves it alone and gives the candidates it gives without resplit. Without a calibration, which
+// verticality needs, every candidate is tested.
+TEST(GoldPlanes, TheResplitLeavesTiltedCandidatesAlone)
+{
+  const auto scene = facade::test::noisyScene(14);
+  auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
+  const auto gated = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+  const auto uncalibrated = facade::PlaneCandidateExtractor(options).extract(scene.disparity);
+  options.resplit = false;
+  const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+  options.resplit = true;
+  options.resplit_max_tilt_deg = 90.0;
+  const auto every = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
+  std::printf("seed 14: %zu candidates without resplit, %zu with it, %zu testing every candidate, %zu uncalibrated\n",
+              without.planes.size(), gated.planes.size(), every.planes.size(), uncalibrated.planes.size());
+  EXPECT_TRUE(samePlanes(gated, without));
+  EXPECT_FALSE(samePlanes(every, without));
+  EXPECT_TRUE(samePlanes(uncalibrated, every));
 }
 
 }  // namespace

@@ -441,6 +441,11 @@ TEST(PlaneCandidateExtractor, BadInputThrows)
     options.min_unsupported_share = share;
     EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
   }
+  for (const double tilt : {-1.0, 91.0, std::nan("")}) {
+    options = Extractor::Options::defaults(16.0);
+    options.resplit_max_tilt_deg = tilt;
+    EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
+  }
 }
 
 TEST(PlaneCandidateExtractor, MinimumSupportIsAShareOfTheFrame)

@@ -73,8 +73,8 @@ struct PlaneCandidates
 /// priority (extraction order, then tightest gate first), in the 4-connected regions holding at least half its
 /// largest region. Later `rounds` sample again among the pixels no candidate supports. With `split`, a candidate
 /// whose support two planes explain far better than one (two far facades at similar disparity) becomes two; then
-/// candidates that one plane explains as well as two are merged (`resplit` tests once more after the passes that
-/// follow). The final plane of each candidate is the
+/// candidates that one plane explains as well as two are merged (`resplit` tests the near-vertical candidates once
+/// more after the passes that follow). The final plane of each candidate is the
 /// least-squares fit of its full-resolution support, the fit its covariance describes, less the strips where another
 /// candidate's plane comes within gate + min(gate, other gate) of its own: there the pixels' noise decides which of
 /// the two takes them, and what one keeps would tilt its fit (unless such a strip holds half its support: two
@@ -107,12 +107,18 @@ public:
     int refit_iterations = 3;
     int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
     bool split = false;    ///< with refit and smoothing: split a candidate whose support is two planes (F-test)
-    /// With split: once the passes after the split and the merges are done, test every candidate for two planes
+    /// With split: once the passes after the split and the merges are done, test the candidates for two planes
     /// again, then settle the halves with refit_iterations passes and merge back halves that are one plane. A
-    /// candidate can grow over two facades in those passes; this catches it, for 24 % more instructions on the
-    /// benchmark frame and 4-25 % more time per frame on the synthetic sets (docs/plane_candidates.md). Off in
-    /// both presets.
+    /// candidate can grow over two facades in those passes; this catches it (docs/plane_candidates.md). On in
+    /// `default`.
     bool resplit = false;
+    /// With resplit and a calibration, only candidates whose metric plane is within this angle of vertical in the
+    /// camera frame (a level camera, as on the paper's robot) are tested again: facades are vertical, and so is a
+    /// plane through two of them, while the ground and the tilted
+    /// clutter candidates that a second test would split for nothing (at 24 % more instructions on the benchmark
+    /// frame) are not. 90 tests every candidate, as does a call without a calibration: the disparity plane alone
+    /// does not say how a plane stands in the world.
+    double resplit_max_tilt_deg = 15.0;
     int rounds = 1;  ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
     /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
     double min_unsupported_share = 2000.0 / (500.0 * 312.0);

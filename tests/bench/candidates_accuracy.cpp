@@ -52,7 +52,8 @@ int main(int argc, char** argv)
       variant("default, no local-mean gate", [](Options& o) { o.smoothing_px = 0; }),
       variant("default, one round", [](Options& o) { o.rounds = 1; }),
       variant("default, no split", [](Options& o) { o.split = false; }),
-      variant("default, resplit", [](Options& o) { o.resplit = true; }),
+      variant("default, no resplit", [](Options& o) { o.resplit = false; }),
+      variant("default, resplit of every candidate", [](Options& o) { o.resplit_max_tilt_deg = 90.0; }),
       variant("default, no refit", [](Options& o) { o.refit = false; }),
   };
   std::vector<facade::SyntheticScene> cache;
