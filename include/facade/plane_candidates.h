@@ -114,10 +114,9 @@ public:
     bool resplit = false;
     /// With resplit and a calibration, only candidates whose metric plane is within this angle of vertical in the
     /// camera frame (a level camera, as on the paper's robot) are tested again: facades are vertical, and so is a
-    /// plane through two of them, while the ground and the tilted
-    /// clutter candidates that a second test would split for nothing (at 24 % more instructions on the benchmark
-    /// frame) are not. 90 tests every candidate, as does a call without a calibration: the disparity plane alone
-    /// does not say how a plane stands in the world.
+    /// plane through two of them, while the ground and the tilted clutter candidates that a second test would split
+    /// for nothing (at 24 % more instructions on the benchmark frame) are not. 90 tests every candidate, as does a
+    /// call without a calibration: the disparity plane alone does not say how a plane stands in the world.
     double resplit_max_tilt_deg = 15.0;
     int rounds = 1;  ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
     /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
