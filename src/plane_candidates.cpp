@@ -822,17 +822,6 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   return round;
 }
 
-/// |n_y| of the unit metric normal of \p plane in \p calibration: the sine of its tilt from vertical. The metric
-/// normal is along (f a', f b', c' + a' cx + b' cy) (Plane::metric), so the baseline does not enter. 1 (not
-/// vertical) for the plane at infinity.
-double metricVerticalComponent(const Plane& plane, const StereoCalibration& calibration)
-{
-  const Eigen::Vector3d w(calibration.focal_px * plane.a(), calibration.focal_px * plane.b(),
-                          plane.c() + plane.a() * calibration.cx_px + plane.b() * calibration.cy_px);
-  const double norm = w.norm();
-  return norm > 0.0 && std::isfinite(norm) ? std::abs(w.y()) / norm : 1.0;
-}
-
 /// The refit of §4 "Refit" in docs/plane_candidates.md, with its state across rounds: each candidate's local-mean
 /// gate and the priority order, which the final support pass uses. Each pass fits every candidate to the pixels it
 /// explains. The gate starts at the inlier threshold and then follows the candidate's own robust scale
@@ -897,10 +886,11 @@ public:
     };
     std::vector<int> slot(n, -1);
     int slots = 0;
+    // |n_y| of the unit metric normal is the sine of the plane's tilt from vertical.
     const double max_vertical = std::sin(options_.resplit_max_tilt_deg * M_PI / 180.0);
     for (std::size_t k = 0; k < n; ++k)
       if (last_fits_[k].count() >= 2 * minPartSize(k) &&
-          (!vertical_in || metricVerticalComponent(planes[k], *vertical_in) <= max_vertical))
+          (!vertical_in || std::abs(planes[k].metric(*vertical_in).normal.y()) <= max_vertical))
         slot[k] = slots++;
     if (slots == 0)
       return false;
