@@ -128,7 +128,9 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   const cv::Mat right = readGrayImage(right_path);
   requireSize(right, left.size(), right_path, "left image " + left_path);
   const auto start = std::chrono::steady_clock::now();
-  cv::Mat disparity = StereoMatcher().compute(left, right);
+  const auto camera = calibration(vm);
+  const StereoMatcher matcher(camera ? StereoMatcher::Options::forCalibration(*camera) : StereoMatcher::Options());
+  cv::Mat disparity = matcher.compute(left, right);
   if (timing)
     timing->emplace_back("stereo", msSince(start));
   return disparity;

@@ -157,7 +157,9 @@ DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
   } else {
     const cv::Mat right = readGrayImage(files.right);
     requireSize(right, frame.image.size(), files.right, against);
-    frame.disparity_px = StereoMatcher().compute(color ? readGrayImage(files.image) : frame.image, right);
+    const StereoMatcher matcher(calibration ? StereoMatcher::Options::forCalibration(*calibration)
+                                            : StereoMatcher::Options());
+    frame.disparity_px = matcher.compute(color ? readGrayImage(files.image) : frame.image, right);
   }
   if (!files.building.empty()) {
     frame.building = readMask(files.building);

@@ -1414,7 +1414,7 @@ bool visibleInRight(const View& left, const View& right, const FrameGeometry& fr
 }
 
 /// StereoMatcher's default num_disparities for the width (width / 8 rounded up to 16, at least 64): the columns a
-/// matcher leaves without a match.
+/// matcher leaves without a match when it does not match its left band (StereoMatcher::Options::plainSgbm).
 int defaultBorderPx(int width)
 {
   constexpr int kMinNumDisparities = 64;
@@ -1552,7 +1552,8 @@ SyntheticScene SyntheticSceneGenerator::generate() const
   out.ground = Plane::fromMetric({Vec3::UnitY(), opt.camera_height_m}, frame.calibration);
 
   if (opt.mode == Mode::Sgbm) {
-    out.disparity = StereoMatcher().compute(out.left, out.right);
+    // StereoSGBM as it ran when these scenes were made (no band matching, no texture gate): a fixed reference.
+    out.disparity = StereoMatcher(StereoMatcher::Options::plainSgbm()).compute(out.left, out.right);
   } else {
     Random disparity_noise(opt.seed, kDisparityNoiseStream);
     out.disparity = simulateCamera(left, right, frame, opt, disparity_noise);

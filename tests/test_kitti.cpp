@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -66,7 +67,7 @@ const Frame& loadFrame(const std::filesystem::path& dir, const std::string& name
     frame->right = readGrayImage(base + "_right_gray.png");
     frame->gt_px = readDisparity(base + "_disp_gt_u16.png", kGtEncoding);
     frame->building = readMask(base + "_building_mask.png");
-    frame->sgbm_px = StereoMatcher().compute(frame->left, frame->right);
+    frame->sgbm_px = StereoMatcher(StereoMatcher::Options::forCalibration(kKittiCalibration)).compute(frame->left, frame->right);
     frame->found = PlaneCandidateExtractor(PlaneCandidateExtractor::Options::defaults(16.0))
                        .extract(frame->sgbm_px, kKittiCalibration);
     slot = std::move(frame);
@@ -110,11 +111,11 @@ TEST(Kitti, SgbmDisparityAgreesWithGroundTruth)
     ASSERT_EQ(frame.gt_px.size(), kKittiSize);
     const DisparityError e = disparityError(frame.sgbm_px, frame.gt_px);
     EXPECT_GT(e.gt_pixels, 50000);  // 88975 / 107175 / 100480
-    EXPECT_GT(e.coverage(), 0.65);  // 0.849 / 0.819 / 0.757
-    EXPECT_LT(e.median_px, 1.0);    // 0.46 / 0.51 / 0.73 px
-    EXPECT_LT(e.p90_px, 3.0);       // 1.45 / 1.34 / 2.26 px
-    EXPECT_LT(e.bad_share, 0.12);   // 0.049 / 0.019 / 0.064
-    EXPECT_GT(e.density, 0.60);     // 0.694 / 0.738 / 0.719
+    EXPECT_GT(e.coverage(), 0.70);  // 0.909 / 0.932 / 0.813
+    EXPECT_LT(e.median_px, 1.0);    // 0.49 / 0.57 / 0.77 px
+    EXPECT_LT(e.p90_px, 3.0);       // 1.65 / 1.56 / 2.35 px
+    EXPECT_LT(e.bad_share, 0.12);   // 0.051 / 0.029 / 0.067
+    EXPECT_GT(e.density, 0.65);     // 0.767 / 0.820 / 0.798
   }
 }
 
@@ -134,6 +135,38 @@ TEST(Kitti, DisparityBoundsRejectADegradedMatcher)
   const DisparityError e = disparityError(StereoMatcher(degraded).compute(frame.left, frame.right), frame.gt_px);
   EXPECT_GT(e.median_px, 1.0);
   EXPECT_GT(e.bad_share, 0.12);
+}
+
+// The left band SGBM does not search (144 columns at KITTI's f·B / 3 m) is matched where the match lies inside the
+// right image, about as well as the right border (both edges of KITTI's frames read ~1.4 px less than the LiDAR;
+// the middle 0.5 px); and the saturated sky, which SGBM fills from the tree tops and roofs, is dropped.
+TEST(Kitti, StreetStereoMatchesTheLeftBandAndDropsTheSky)
+{
+  FACADE_REQUIRE_SHARED_DATA("kitti2015", dir);
+  long long sky = 0, sky_valid = 0, plain_sky_valid = 0;
+  for (const char* name : kFrames) {
+    SCOPED_TRACE(name);
+    const Frame& frame = loadFrame(dir, name);
+    cv::Mat band_gt = frame.gt_px.clone();
+    band_gt.colRange(160, band_gt.cols).setTo(std::numeric_limits<float>::quiet_NaN());
+    const DisparityError band = disparityError(frame.sgbm_px, band_gt);
+    EXPECT_GT(band.gt_pixels, 5000);   // 7255 / 13060 / 7457
+    EXPECT_GT(band.coverage(), 0.70);  // 0.915 / 0.912 / 0.785 (none without band matching)
+    EXPECT_LT(band.median_px, 2.0);    // 1.21 / 1.26 / 1.33 px
+    const cv::Mat classes = readLabelMap((dir / name).string() + "_semantic_approx.png");
+    const cv::Mat plain =
+        StereoMatcher(StereoMatcher::Options::plainSgbm()).compute(frame.left, frame.right);
+    for (int v = 0; v < classes.rows; ++v)
+      for (int u = 0; u < classes.cols; ++u)
+        if (classes.at<std::uint16_t>(v, u) == 23) {  // Cityscapes sky
+          ++sky;
+          sky_valid += std::isfinite(frame.sgbm_px.at<float>(v, u));
+          plain_sky_valid += std::isfinite(plain.at<float>(v, u));
+        }
+  }
+  // Valid on the sky: 9.6 / 13.0 / 44.7 % against 42.8 / 54.6 / 49.9 % for SGBM alone.
+  ASSERT_GT(sky, 20000);
+  EXPECT_LT(sky_valid, 0.6 * plain_sky_valid);
 }
 
 TEST(Kitti, LiftedCloudIsOrganisedWithNanHoles)
@@ -160,8 +193,8 @@ TEST(Kitti, LiftedCloudIsOrganisedWithNanHoles)
         }
       }
     EXPECT_EQ(mismatches, 0);
-    // SGBM leaves 26-31 % of a KITTI frame without disparity, 160 unmatched columns on the left included.
-    EXPECT_GT(holes, kKittiSize.area() / 5);
+    // The matcher leaves 18-24 % of a KITTI frame without disparity (the left band matched, the sky dropped).
+    EXPECT_GT(holes, kKittiSize.area() / 10);
     EXPECT_LT(holes, kKittiSize.area() / 2);
     EXPECT_EQ(holes, kKittiSize.area() - countValidDisparities(frame.sgbm_px));
   }
