@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -114,6 +115,16 @@ Dataset Dataset::load(const std::string& folder)
     c.validate(path + ": field 'calibration'");
     dataset.calibration = c;
   }
+  if (const auto only = root.find("appearance_only"); only != root.end()) {
+    if (!only->is_boolean())
+      throw InputError(path + ": field 'appearance_only' must be true or false");
+    dataset.appearance_only = only->get<bool>();
+  }
+  if (const auto scale = root.find("truth_disparity_scale"); scale != root.end()) {
+    if (!scale->is_number() || !(scale->get<double>() > 0.0))
+      throw InputError(path + ": field 'truth_disparity_scale' must be a positive number");
+    dataset.truth_encoding.disparity_scale = scale->get<double>();
+  }
   const Json& frames = field(root, "frames", &Json::is_array, "an array of names", path);
   if (frames.empty())
     throw InputError(path + ": field 'frames' is empty");
@@ -133,9 +144,14 @@ Dataset Dataset::load(const std::string& folder)
     files.building = existing(file("_building.png"));
     files.facades = existing(file("_facades.png"));
     files.truth = existing(file("_truth.json"));
+    files.classes = existing(file("_classes.png"));
+    files.disparity_truth = existing(file("_disparity_truth.png"));
     if (files.image.empty())
       throw InputError(file("_image.png") + ": missing (frame '" + files.name + "' of " + path + ")");
-    if (files.disparity.empty() && files.right.empty())
+    if (dataset.appearance_only) {
+      files.disparity.clear();
+      files.right.clear();
+    } else if (files.disparity.empty() && files.right.empty())
       throw InputError(file("_disparity.png") + ": missing, and no " + files.name + "_right.png to compute it from");
     dataset.frames.push_back(std::move(files));
   }
@@ -151,7 +167,9 @@ DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
   frame.name = files.name;
   frame.image = color ? readColorImage(files.image) : readGrayImage(files.image);
   const std::string against = "image " + files.image;
-  if (!files.disparity.empty()) {
+  if (appearance_only) {
+    frame.disparity_px = cv::Mat(frame.image.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  } else if (!files.disparity.empty()) {
     frame.disparity_px = readDisparity(files.disparity, encoding);
     requireSize(frame.disparity_px, frame.image.size(), files.disparity, against);
   } else {
@@ -168,6 +186,14 @@ DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
   if (!files.facades.empty()) {
     frame.facades = readLabelMap(files.facades);
     requireSize(frame.facades, frame.image.size(), files.facades, against);
+  }
+  if (!files.classes.empty()) {
+    frame.classes = readClassMap(files.classes);
+    requireSize(frame.classes, frame.image.size(), files.classes, against);
+  }
+  if (!files.disparity_truth.empty()) {
+    frame.disparity_truth_px = readDisparity(files.disparity_truth, truth_encoding);
+    requireSize(frame.disparity_truth_px, frame.image.size(), files.disparity_truth, against);
   }
   if (!files.truth.empty()) {
     frame.exact_planes = readTruthPlanes(files.truth);
@@ -194,7 +220,8 @@ void Dataset::requireBuildingLabels() const
 }
 
 void writeDatasetJson(const std::string& folder, const DisparityEncoding& encoding,
-                      const std::optional<StereoCalibration>& calibration, const std::vector<std::string>& frames)
+                      const std::optional<StereoCalibration>& calibration, const std::vector<std::string>& frames,
+                      bool appearance_only, std::optional<double> truth_disparity_scale)
 {
   nlohmann::ordered_json root{{"format", kDatasetFormat},
                               {"disparity_scale", encoding.disparity_scale},
@@ -206,6 +233,10 @@ void writeDatasetJson(const std::string& folder, const DisparityEncoding& encodi
                            {"B", calibration->baseline_m},
                            {"cx", calibration->cx_px},
                            {"cy", calibration->cy_px}};
+  if (appearance_only)
+    root["appearance_only"] = true;
+  if (truth_disparity_scale)
+    root["truth_disparity_scale"] = *truth_disparity_scale;
   writeTextFile((fs::path(folder) / "dataset.json").string(), root.dump(2) + "\n");
 }
 
@@ -215,47 +246,100 @@ StereoCalibration kittiCalibration()
 }
 
 std::vector<std::string> convertKitti(const std::string& kitti_folder, const std::string& out_folder,
-                                      const StereoCalibration& calibration)
+                                      const KittiConversion& conversion)
 {
-  calibration.validate("convertKitti: calibration");
+  conversion.calibration.validate("convertKitti: calibration");
   if (!fs::is_directory(kitti_folder))
     throw IoError(kitti_folder + ": not a folder");
-  const std::string suffix = "_left_gray.png";
-  std::vector<std::string> names;
+  const auto endsWith = [](const std::string& text, const std::string& suffix) {
+    return text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  std::set<std::string> found;
   for (const fs::directory_entry& entry : fs::directory_iterator(kitti_folder)) {
     const std::string file = entry.path().filename().string();
-    if (file.size() > suffix.size() && file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0)
-      names.push_back(file.substr(0, file.size() - suffix.size()));
+    for (const std::string suffix : {"_left_rgb.png", "_left_gray.png"})
+      if (endsWith(file, suffix))
+        found.insert(file.substr(0, file.size() - suffix.size()));
+  }
+  if (found.empty())
+    throw InputError(kitti_folder + ": no KITTI frames (NAME_left_rgb.png or NAME_left_gray.png)");
+  for (const std::vector<std::string>* list : {&conversion.only, &conversion.exclude})
+    for (const std::string& name : *list)
+      if (!found.count(name))
+        throw InputError(kitti_folder + ": no frame '" + name + "' (named in the frames to " +
+                         (list == &conversion.only ? "take" : "leave out") + ")");
+  std::vector<std::string> names;
+  for (const std::string& name : found) {
+    const auto listed = [&](const std::vector<std::string>& list) {
+      return std::find(list.begin(), list.end(), name) != list.end();
+    };
+    if ((conversion.only.empty() || listed(conversion.only)) && !listed(conversion.exclude))
+      names.push_back(name);
   }
   if (names.empty())
-    throw InputError(kitti_folder + ": no KITTI frames (NAME" + suffix + ")");
-  std::sort(names.begin(), names.end());
+    throw InputError(kitti_folder + ": every frame is left out");
+
+  // Every frame's files found and checked before anything is written.
+  struct Source
+  {
+    std::string name, image, right, mask, classes, truth;
+  };
+  std::vector<Source> sources;
+  const auto present = [](const std::string& file) { return fs::is_regular_file(file) ? file : std::string(); };
+  for (const std::string& name : names) {
+    const std::string in = (fs::path(kitti_folder) / name).string();
+    Source source{name, present(in + "_left_rgb.png"), "", in + "_building_mask.png",
+                  present(in + "_semantic_approx.png"), present(in + "_disp_gt_u16.png")};
+    if (source.image.empty())
+      source.image = in + "_left_gray.png";
+    const bool colour = endsWith(source.image, "_left_rgb.png");
+    source.right = present(in + (colour ? "_right_rgb.png" : "_right_gray.png"));
+    if (source.right.empty() && colour)
+      source.right = present(in + "_right_gray.png");
+    if (!fs::is_regular_file(source.mask))
+      throw InputError(source.mask + ": missing (frame " + name + ")");
+    sources.push_back(source);
+  }
+  const bool appearance_only = std::all_of(sources.begin(), sources.end(), [](const Source& s) { return s.right.empty(); });
+  for (const Source& source : sources)
+    if (!appearance_only && source.right.empty())
+      throw InputError((fs::path(kitti_folder) / source.name).string() +
+                       "_right_rgb.png / _right_gray.png: missing, while other frames have their right image (a "
+                       "folder is either stereo frames or images only)");
   std::error_code ec;
   fs::create_directories(out_folder, ec);
   if (ec)
     throw IoError(out_folder + ": cannot create the folder: " + ec.message());
-  // Every frame complete before anything is written.
-  for (const std::string& name : names)
-    for (const char* needed : {"_right_gray.png", "_building_mask.png"}) {
-      const std::string file = (fs::path(kitti_folder) / name).string() + needed;
-      if (!fs::is_regular_file(file))
-        throw InputError(file + ": missing (frame " + name + ")");
+  const bool any_truth = std::any_of(sources.begin(), sources.end(), [](const Source& s) { return !s.truth.empty(); });
+  for (const Source& source : sources) {
+    const std::string out = (fs::path(out_folder) / source.name).string();
+    const cv::Mat image = readColorImage(source.image);
+    const std::string against = "left image " + source.image;
+    const bool colour = endsWith(source.image, "_left_rgb.png");
+    writePng(out + "_image.png", colour ? image : readGrayImage(source.image));
+    if (!source.right.empty()) {
+      const cv::Mat right = colour && endsWith(source.right, "_rgb.png") ? readColorImage(source.right)
+                                                                         : readGrayImage(source.right);
+      requireSize(right, image.size(), source.right, against);
+      writePng(out + "_right.png", right);
     }
-  const DisparityEncoding encoding{16.0, 0};
-  for (const std::string& name : names) {
-    const std::string in = (fs::path(kitti_folder) / name).string();
-    const std::string out = (fs::path(out_folder) / name).string();
-    const cv::Mat left = readGrayImage(in + suffix);
-    const cv::Mat right = readGrayImage(in + "_right_gray.png");
-    requireSize(right, left.size(), in + "_right_gray.png", "left image " + in + suffix);
-    const cv::Mat building = readMask(in + "_building_mask.png");
-    requireSize(building, left.size(), in + "_building_mask.png", "left image " + in + suffix);
-    writePng(out + "_image.png", left);
-    writePng(out + "_right.png", right);
-    writeDisparity(out + "_disparity.png", StereoMatcher().compute(left, right), encoding);
+    const cv::Mat building = readMask(source.mask);
+    requireSize(building, image.size(), source.mask, against);
     writePng(out + "_building.png", building);
+    if (!source.classes.empty()) {
+      const cv::Mat classes = readClassMap(source.classes);
+      requireSize(classes, image.size(), source.classes, against);
+      writePng(out + "_classes.png", classes);
+    }
+    if (!source.truth.empty()) {
+      const DisparityEncoding kitti_truth{256.0, 0};
+      const cv::Mat truth = readDisparity(source.truth, kitti_truth);
+      requireSize(truth, image.size(), source.truth, against);
+      writeDisparity(out + "_disparity_truth.png", truth, kitti_truth);
+    }
   }
-  writeDatasetJson(out_folder, encoding, calibration, names);
+  writeDatasetJson(out_folder, DisparityEncoding{16.0, 0}, conversion.calibration, names, appearance_only,
+                   any_truth ? std::optional<double>(256.0) : std::nullopt);
   return names;
 }
 

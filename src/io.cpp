@@ -137,6 +137,7 @@ const ImageKind kGrayKind{"image", true, true, "an 8- or 16-bit image with 1, 3 
 const ImageKind kDisparityKind{"disparity map", false, true, "a 1-channel 8- or 16-bit map"};
 const ImageKind kLabelKind{"label map", false, true, "a 1-channel 8- or 16-bit map of facade ids"};
 const ImageKind kMaskKind{"mask", false, false, "a 1-channel 8-bit mask (non-zero = set)"};
+const ImageKind kClassKind{"class map", false, false, "a 1-channel 8-bit map of class ids"};
 const ImageKind kProbabilityKind{"probability map", false, true, "a 1-channel 8- or 16-bit map"};
 
 cv::Mat readImage(const std::string& path, const ImageKind& kind)
@@ -462,6 +463,11 @@ cv::Mat readMask(const std::string& path)
 {
   const cv::Mat mask = readImage(path, kMaskKind);
   return mask != 0;
+}
+
+cv::Mat readClassMap(const std::string& path)
+{
+  return readImage(path, kClassKind);
 }
 
 cv::Mat readProbabilityMap(const std::string& path)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -145,6 +146,59 @@ TEST(Dataset, KittiFramesConvertToADatasetFolder)
   EXPECT_FALSE(fs::exists(fs::path(out.file("set2")) / "dataset.json"));
   const test::TempDir empty;
   EXPECT_THROW(convertKitti(empty.path().string(), out.file("set3")), InputError);
+}
+
+TEST(Dataset, KittiColourFramesKeepTheirClassesAndLidarDisparity)
+{
+  const test::TempDir kitti, out;
+  cv::Mat left(60, 96, CV_8UC3), classes(60, 96, CV_8UC1, cv::Scalar(21)), lidar(60, 96, CV_32FC1, cv::Scalar(0));
+  cv::randu(left, 0, 255);
+  classes.rowRange(0, 20).setTo(11);
+  lidar(cv::Rect(10, 30, 20, 5)).setTo(12.25f);
+  lidar.setTo(std::numeric_limits<float>::quiet_NaN(), lidar == 0);
+  for (const char* name : {"a", "b", "c"}) {
+    writePng(kitti.file(std::string(name) + "_left_rgb.png"), left);
+    writePng(kitti.file(std::string(name) + "_right_rgb.png"), left);
+    writePng(kitti.file(std::string(name) + "_building_mask.png"), classes == 11);
+    writePng(kitti.file(std::string(name) + "_semantic_approx.png"), classes);
+    writeDisparity(kitti.file(std::string(name) + "_disp_gt_u16.png"), lidar, {256.0, 0});
+  }
+  KittiConversion conversion;
+  conversion.exclude = {"b"};
+  EXPECT_EQ(convertKitti(kitti.path().string(), out.file("set"), conversion), (std::vector<std::string>{"a", "c"}));
+  const Dataset d = Dataset::load(out.file("set"));
+  EXPECT_FALSE(d.appearance_only);
+  EXPECT_EQ(d.truth_encoding.disparity_scale, 256.0);
+  const DatasetFrame f = d.readFrame(0, /*color=*/true);
+  EXPECT_EQ(cv::norm(f.image, left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(f.classes != classes), 0);
+  EXPECT_FLOAT_EQ(f.disparity_truth_px.at<float>(32, 15), 12.25f);
+  EXPECT_TRUE(std::isnan(f.disparity_truth_px.at<float>(0, 0)));
+  EXPECT_EQ(f.disparity_px.size(), left.size());  // computed from the pair
+
+  conversion = {};
+  conversion.only = {"b"};
+  EXPECT_EQ(convertKitti(kitti.path().string(), out.file("only"), conversion), (std::vector<std::string>{"b"}));
+  conversion.only = {"missing"};
+  EXPECT_THROW(convertKitti(kitti.path().string(), out.file("bad"), conversion), InputError);
+
+  // Without right images the folder becomes an appearance-only dataset: no disparity at all.
+  for (const char* name : {"a", "b", "c"})
+    fs::remove(kitti.file(std::string(name) + "_right_rgb.png"));
+  convertKitti(kitti.path().string(), out.file("images"));
+  const Dataset images = Dataset::load(out.file("images"));
+  EXPECT_TRUE(images.appearance_only);
+  const DatasetFrame g = images.readFrame(1);
+  EXPECT_EQ(g.image.type(), CV_8UC1);
+  EXPECT_EQ(cv::countNonZero(g.disparity_px == g.disparity_px), 0);  // all NaN
+  // Some frames with a right image and some without: refused, naming the frame.
+  writePng(kitti.file("a_right_rgb.png"), left);
+  try {
+    convertKitti(kitti.path().string(), out.file("mixed"));
+    ADD_FAILURE() << "a folder of stereo and image-only frames was converted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("b_right_rgb.png"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -384,16 +384,20 @@ TEST(Kitti, ConvertedToADatasetFolderTheFramesLoadBack)
   EXPECT_EQ(dataset.calibration->baseline_m, kKittiCalibration.baseline_m);
   dataset.requireBuildingLabels();
   for (std::size_t i = 0; i < 3; ++i) {
-    const DatasetFrame frame = dataset.readFrame(i);
+    const DatasetFrame frame = dataset.readFrame(i, /*color=*/true);
+    const std::string base = (dir / kFrames[i]).string();
     EXPECT_EQ(frame.image.size(), kKittiSize);
+    EXPECT_EQ(frame.image.type(), CV_8UC3);  // the colour image, as the camera gives it
+    EXPECT_EQ(cv::norm(frame.image, readColorImage(base + "_left_rgb.png"), cv::NORM_INF), 0.0);
     EXPECT_TRUE(frame.facades.empty());  // KITTI has no facade ids
-    const cv::Mat mask = readMask((dir / (std::string(kFrames[i]) + "_building_mask.png")).string());
-    EXPECT_EQ(cv::countNonZero(frame.building != mask), 0);
-    // The disparity is the matcher's, written at 1/16 px.
-    const cv::Mat left = readGrayImage((dir / (std::string(kFrames[i]) + "_left_gray.png")).string());
-    const cv::Mat right = readGrayImage((dir / (std::string(kFrames[i]) + "_right_gray.png")).string());
-    const cv::Mat sgbm = StereoMatcher().compute(left, right);
-    EXPECT_EQ(cv::countNonZero((frame.disparity_px == frame.disparity_px) != (sgbm == sgbm)), 0);
+    EXPECT_EQ(cv::countNonZero(frame.building != readMask(base + "_building_mask.png")), 0);
+    EXPECT_EQ(cv::countNonZero(frame.classes != readClassMap(base + "_semantic_approx.png")), 0);
+    const cv::Mat gt = readDisparity(base + "_disp_gt_u16.png", kGtEncoding);
+    EXPECT_EQ(cv::countNonZero((frame.disparity_truth_px == gt) != (gt == gt)), 0);  // equal where valid, NaN alike
+    // The disparity is the street matcher's on the colour pair, computed when the frame is read.
+    const cv::Mat sgbm = StereoMatcher(StereoMatcher::Options::forCalibration(kKittiCalibration))
+                             .compute(readColorImage(base + "_left_rgb.png"), readColorImage(base + "_right_rgb.png"));
+    EXPECT_EQ(cv::countNonZero((frame.disparity_px == sgbm) != (sgbm == sgbm)), 0);
   }
 }
 

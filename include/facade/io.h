@@ -52,6 +52,9 @@ cv::Mat readLabelMap(const std::string& path);
 /// \brief Reads a 1-channel 8-bit mask as CV_8UC1 with values 0 / 255 (any non-zero value becomes 255).
 cv::Mat readMask(const std::string& path);
 
+/// \brief Reads a 1-channel 8-bit class map (e.g. Cityscapes label ids) as CV_8UC1, values unchanged.
+cv::Mat readClassMap(const std::string& path);
+
 /// \brief Reads a probability map: 8-bit p = v/255 or 16-bit p = v/65535, 1 channel; returns CV_32F in [0, 1].
 cv::Mat readProbabilityMap(const std::string& path);
 
