@@ -25,7 +25,8 @@ constexpr const char* kUsage =
     "facade_eval: evaluates the whole chain on a dataset folder as the paper's §5 does: the BMA+D classifier by\n"
     "k-fold cross-validation (trained inside each fold) or a given model, FacadeSegmenter under each preset, and\n"
     "PCL's plane segmentations on the same frames; writes report.md, metrics.json, frames.csv and PNG plots.\n"
-    "usage: facade_eval --dataset DIR --out DIR [--folds K | --model M] [--presets paper,default] [--no-baselines]\n"
+    "usage: facade_eval --dataset DIR --out DIR [--folds K [--extra-training DIR]... | --model M]\n"
+    "                   [--presets paper,default] [--no-baselines]\n"
     "                   [--min-coverage C] [--seed N] [--jobs N] [--no-plots] [training flags of facade_train]";
 
 std::string duration(double seconds)
@@ -111,6 +112,8 @@ int run(int argc, char** argv)
       ("out", po::value<std::string>()->required(), "report folder to write (replaced if it holds a report)")     //
       ("folds", po::value<int>()->default_value(defaults.folds), "k of k-fold cross-validation")                  //
       ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
+      ("extra-training", po::value<std::vector<std::string>>()->composing(),
+       "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
       ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")   //
       ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")               //
       ("min-coverage",
@@ -135,6 +138,8 @@ int run(int argc, char** argv)
   eval.seed = vm["seed"].as<unsigned>();
   eval.jobs = vm["jobs"].as<int>();
   eval.training = facade::app::trainingOptions(vm);
+  if (vm.count("extra-training"))
+    eval.extra_training = vm["extra-training"].as<std::vector<std::string>>();
   try {
     eval.validate();
   } catch (const facade::InputError& e) {
@@ -142,6 +147,8 @@ int run(int argc, char** argv)
   }
   if (vm.count("model") && !vm["folds"].defaulted())
     throw facade::app::UsageError("--folds and --model exclude each other");
+  if (vm.count("model") && vm.count("extra-training"))
+    throw facade::app::UsageError("--extra-training trains the folds' classifiers; --model uses a trained one");
 
   const std::string out = vm["out"].as<std::string>();
   const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());

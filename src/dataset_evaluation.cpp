@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <mutex>
 #include <thread>
 
@@ -128,12 +129,16 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier& classifier
   Clock::time_point start = Clock::now();
   const cv::Mat probability = classifier.predict(frame.image, frame.disparity_px);
   score.classify_ms = msSince(start);
+  const cv::Mat called = probability >= options.probability_threshold;
   if (!frame.building.empty()) {
-    const cv::Mat called = probability >= options.probability_threshold;
     score.classifier.emplace();
     score.classifier->add(called, frame.building);
     score.roc.emplace();
     score.roc->add(probability, frame.building);
+  }
+  if (!frame.classes.empty()) {
+    score.classifier_classes.emplace();
+    score.classifier_classes->add(frame.classes, called, cv::Mat());
   }
   FrameTruth truth;
   if (!frame.facades.empty()) {
@@ -157,6 +162,14 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier& classifier
     for (const SegmentedFacade& f : result.planes)
       planes.push_back(f.plane);
     scorePlanes(result.facades, planes, truth, calibration, options.facade, method);
+    if (!frame.classes.empty()) {
+      method.classes.emplace();
+      method.classes->add(frame.classes, result.building, result.facades);
+    }
+    if (!frame.disparity_truth_px.empty() && !frame.building.empty()) {
+      method.truth_disparity.emplace();
+      method.truth_disparity->add(frame.disparity_truth_px, frame.building, result.facades, planes);
+    }
     score.methods.push_back(std::move(method));
   }
   for (const PclPlaneBaseline& baseline : workers.baselines) {
@@ -234,12 +247,15 @@ DatasetEvaluation run(const Dataset& dataset, const std::vector<DatasetFrame>& f
   for (const FrameScore& f : evaluation.frames) {
     accumulate(evaluation.classifier, f.classifier);
     accumulate(evaluation.roc, f.roc);
+    accumulate(evaluation.classifier_classes, f.classifier_classes);
     labelled += f.classifier.has_value();
     for (std::size_t m = 0; m < f.methods.size(); ++m) {
       MethodTotals& t = evaluation.totals[m];
       accumulate(t.mask, f.methods[m].mask);
       accumulate(t.fitted, f.methods[m].fitted);
       accumulate(t.exact, f.methods[m].exact);
+      accumulate(t.classes, f.methods[m].classes);
+      accumulate(t.truth_disparity, f.methods[m].truth_disparity);
       t.planes += f.methods[m].planes;
       t.time_ms += f.methods[m].time_ms;
     }
@@ -314,8 +330,19 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
     throw InputError(dataset.folder + ": " + std::to_string(n) + " frames cannot make " +
                      std::to_string(options.folds) + " folds (each fold needs a frame to test on)");
   dataset.requireBuildingLabels();
+  std::vector<Dataset> extra;
+  for (const std::string& folder : options.extra_training) {
+    extra.push_back(Dataset::load(folder));
+    extra.back().requireBuildingLabels();
+  }
   ProgressSink sink(progress);
-  const std::vector<DatasetFrame> frames = readAll(dataset, options.training.features.color, options.jobs, sink);
+  const bool color = options.training.features.color;
+  const std::vector<DatasetFrame> frames = readAll(dataset, color, options.jobs, sink);
+  std::vector<DatasetFrame> extra_frames;
+  for (const Dataset& d : extra) {
+    std::vector<DatasetFrame> read = readAll(d, color, options.jobs, sink);
+    std::move(read.begin(), read.end(), std::back_inserter(extra_frames));
+  }
 
   std::vector<int> fold_of(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -330,6 +357,8 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
     for (std::size_t i = 0; i < n; ++i)
       if (fold_of[i] != fold)
         training.push_back({frames[i].image, frames[i].disparity_px, frames[i].building, frames[i].name});
+    for (const DatasetFrame& f : extra_frames)
+      training.push_back({f.image, f.disparity_px, f.building, f.name});
     try {
       classifiers[fold] = BmaClassifier::train(training, options.training, &evaluation.training[fold]);
     } catch (const InputError& e) {

@@ -171,6 +171,17 @@ double FacadeEvaluation::detectionRate() const
   return ratio(static_cast<double>(detected), static_cast<double>(facades.size()));
 }
 
+double FacadeEvaluation::segmentsPerDetectedFacade() const
+{
+  double detected = 0.0, segments = 0.0;
+  for (const FacadeComparison& f : facades)
+    if (f.detected) {
+      detected += 1.0;
+      segments += f.segments;
+    }
+  return ratio(segments, detected);
+}
+
 FacadeEvaluation::Table4Row FacadeEvaluation::table4(bool best, bool uvd) const
 {
   Table4Row row;
@@ -348,6 +359,143 @@ std::map<int, Plane> fitTruthPlanes(const cv::Mat& disparity_px, const cv::Mat& 
     planes[id] = fit.solve(refined) ? refined : best;
   }
   return planes;
+}
+
+std::string cityscapesName(int id)
+{
+  // Cityscapes' label ids (cityscapesScripts, labels.py).
+  static const char* const kNames[] = {"unlabeled",  "ego vehicle", "rectification border", "out of roi", "static",
+                                       "dynamic",    "ground",      "road",                 "sidewalk",   "parking",
+                                       "rail track", "building",    "wall",                 "fence",      "guard rail",
+                                       "bridge",     "tunnel",      "pole",                 "polegroup",  "traffic light",
+                                       "traffic sign", "vegetation", "terrain",             "sky",        "person",
+                                       "rider",      "car",         "truck",                "bus",        "caravan",
+                                       "trailer",    "train",       "motorcycle",           "bicycle"};
+  constexpr int kCount = static_cast<int>(sizeof(kNames) / sizeof(kNames[0]));
+  return id >= 0 && id < kCount ? kNames[id] : "class " + std::to_string(id);
+}
+
+const std::vector<ClassGroup>& streetClutterGroups()
+{
+  static const std::vector<ClassGroup> groups{{"sky", {23}},
+                                              {"vegetation", {21}},
+                                              {"vehicle", {26, 27, 28, 29, 30, 31, 32, 33}},
+                                              {"pole / sign", {17, 18, 19, 20}}};
+  return groups;
+}
+
+void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades)
+{
+  if (classes.empty() || classes.type() != CV_8UC1)
+    throw InputError("ClassBreakdown: the class map must be a non-empty CV_8UC1 map");
+  if (!building.empty() && (building.type() != CV_8UC1 || building.size() != classes.size()))
+    throw InputError("ClassBreakdown: the building mask must be CV_8UC1 of the class map's size");
+  if (!facades.empty() && (facades.type() != CV_16UC1 || facades.size() != classes.size()))
+    throw InputError("ClassBreakdown: the facade labels must be CV_16UC1 of the class map's size");
+  for (int v = 0; v < classes.rows; ++v) {
+    const std::uint8_t* c = classes.ptr<std::uint8_t>(v);
+    const std::uint8_t* b = building.empty() ? nullptr : building.ptr<std::uint8_t>(v);
+    const std::uint16_t* f = facades.empty() ? nullptr : facades.ptr<std::uint16_t>(v);
+    for (int u = 0; u < classes.cols; ++u) {
+      ++pixels[c[u]];
+      called_building[c[u]] += b && b[u] != 0;
+      facade_labelled[c[u]] += f && f[u] != 0;
+    }
+  }
+}
+
+ClassBreakdown& ClassBreakdown::operator+=(const ClassBreakdown& other)
+{
+  for (std::size_t k = 0; k < pixels.size(); ++k) {
+    pixels[k] += other.pixels[k];
+    called_building[k] += other.called_building[k];
+    facade_labelled[k] += other.facade_labelled[k];
+  }
+  return *this;
+}
+
+namespace {
+
+long long sumOf(const std::array<long long, 256>& counts, const std::vector<int>& ids)
+{
+  long long sum = 0;
+  for (const int id : ids)
+    if (id >= 0 && id < 256)
+      sum += counts[static_cast<std::size_t>(id)];
+  return sum;
+}
+
+}  // namespace
+
+long long ClassBreakdown::pixelsOf(const std::vector<int>& ids) const
+{
+  return sumOf(pixels, ids);
+}
+long long ClassBreakdown::calledBuildingOf(const std::vector<int>& ids) const
+{
+  return sumOf(called_building, ids);
+}
+long long ClassBreakdown::facadeLabelledOf(const std::vector<int>& ids) const
+{
+  return sumOf(facade_labelled, ids);
+}
+
+void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels,
+                                  const std::vector<Plane>& planes)
+{
+  if (truth_px.empty() || truth_px.type() != CV_32FC1)
+    throw InputError("TruthDisparityResiduals: the truth disparity must be a non-empty CV_32FC1 map");
+  if (region.type() != CV_8UC1 || region.size() != truth_px.size() || labels.type() != CV_16UC1 ||
+      labels.size() != truth_px.size())
+    throw InputError("TruthDisparityResiduals: the region (CV_8UC1) and the labels (CV_16UC1) must have the truth "
+                     "disparity's size");
+  for (int v = 0; v < truth_px.rows; ++v) {
+    const float* truth = truth_px.ptr<float>(v);
+    const std::uint8_t* in_region = region.ptr<std::uint8_t>(v);
+    const std::uint16_t* label = labels.ptr<std::uint16_t>(v);
+    for (int u = 0; u < truth_px.cols; ++u) {
+      if (!in_region[u] || !std::isfinite(truth[u]))
+        continue;
+      ++pixels;
+      if (label[u] == 0)
+        continue;
+      if (label[u] > planes.size())
+        throw InputError("TruthDisparityResiduals: label " + std::to_string(label[u]) + " has no plane (" +
+                         std::to_string(planes.size()) + " given)");
+      ++labelled;
+      const double residual = std::abs(planes[label[u] - 1].disparityAt(u, v) - truth[u]);
+      const auto bin = std::isfinite(residual) ? std::min<double>(kBins - 1, std::floor(residual / kBinPx)) : kBins - 1;
+      ++histogram[static_cast<std::size_t>(bin)];
+    }
+  }
+}
+
+TruthDisparityResiduals& TruthDisparityResiduals::operator+=(const TruthDisparityResiduals& other)
+{
+  pixels += other.pixels;
+  labelled += other.labelled;
+  for (std::size_t b = 0; b < histogram.size(); ++b)
+    histogram[b] += other.histogram[b];
+  return *this;
+}
+
+double TruthDisparityResiduals::labelledShare() const
+{
+  return ratio(static_cast<double>(labelled), static_cast<double>(pixels));
+}
+
+double TruthDisparityResiduals::quantilePx(double q) const
+{
+  if (labelled == 0)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double wanted = std::clamp(q, 0.0, 1.0) * static_cast<double>(labelled);
+  long long seen = 0;
+  for (std::size_t b = 0; b < histogram.size(); ++b) {
+    seen += histogram[b];
+    if (static_cast<double>(seen) >= wanted && seen > 0)
+      return (static_cast<double>(b) + 1.0) * kBinPx;
+  }
+  return kBins * kBinPx;
 }
 
 }  // namespace facade

@@ -328,6 +328,149 @@ bool writePlotFiles(const DatasetEvaluation& e, const fs::path& dir)
 
 }  // namespace
 
+/// The ids of every street clutter group together.
+std::vector<int> clutterIds()
+{
+  std::vector<int> ids;
+  for (const ClassGroup& g : streetClutterGroups())
+    ids.insert(ids.end(), g.ids.begin(), g.ids.end());
+  return ids;
+}
+
+bool anyRealFrameScores(const DatasetEvaluation& e)
+{
+  return std::any_of(e.totals.begin(), e.totals.end(), [](const MethodTotals& t) {
+    return t.classes.has_value() || t.truth_disparity.has_value();
+  });
+}
+
+std::string shareOf(long long part, long long whole)
+{
+  return whole > 0 ? percent(static_cast<double>(part) / static_cast<double>(whole)) : "–";
+}
+
+/// The mean of the frames' mask F of method \p m (NaN without any).
+double meanMaskF(const DatasetEvaluation& e, std::size_t m)
+{
+  double sum = 0.0;
+  int frames = 0;
+  for (const FrameScore& f : e.frames)
+    if (m < f.methods.size() && f.methods[m].mask && std::isfinite(f.methods[m].mask->fScore())) {
+      sum += f.methods[m].mask->fScore();
+      ++frames;
+    }
+  return frames > 0 ? sum / frames : std::nan("");
+}
+
+/// The real-frame measures: per frame, per class and per clutter group, and the planes against the truth disparity.
+void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
+{
+  const std::vector<int> clutter = clutterIds();
+  md << "## Real frames: building mask, facade labels per class, planes against the truth disparity\n\n"
+        "Per frame and method: the mid-level mask's building F, the facade labels in the frame, and on the true "
+        "building pixels that have a truth disparity (NAME_disparity_truth.png, e.g. LiDAR) the share given a facade "
+        "label and |plane − truth| of the label's plane there (median, 90th percentile). *Clutter labelled*: the "
+        "share of the sky, vegetation, vehicle and pole / sign pixels (NAME_classes.png) given a facade label.\n\n"
+        "| frame | method | classifier F | mask F | facade labels | building px with truth | labelled | median px | "
+        "p90 px | clutter labelled |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const FrameScore& f : e.frames)
+    for (std::size_t m = 0; m < f.methods.size() && m < e.methods.size(); ++m) {
+      const MethodFrameScore& s = f.methods[m];
+      if (!s.mask && !s.classes)
+        continue;
+      md << "| " << f.name << " | " << e.methods[m] << " | "
+         << (f.classifier ? fixed(f.classifier->fScore(), 3) : "–") << " | "
+         << (s.mask ? fixed(s.mask->fScore(), 3) : "–") << " | " << s.planes << " | ";
+      if (s.truth_disparity)
+        md << s.truth_disparity->pixels << " | " << percent(s.truth_disparity->labelledShare()) << " % | "
+           << fixed(s.truth_disparity->quantilePx(0.5), 2) << " | " << fixed(s.truth_disparity->quantilePx(0.9), 2)
+           << " | ";
+      else
+        md << "– | – | – | – | ";
+      md << (s.classes ? shareOf(s.classes->facadeLabelledOf(clutter), s.classes->pixelsOf(clutter)) + " %" : "–")
+         << " |\n";
+    }
+  md << "\nOver the frames (pixels pooled; *mean F* is the mean of the frames' mask F):\n\n"
+        "| method | mean F | pooled F | facade labels per frame | building px with truth: labelled | median px | "
+        "p90 px |";
+  for (const ClassGroup& g : streetClutterGroups())
+    md << " " << g.name << " labelled |";
+  md << " all clutter labelled |\n|---|---:|---:|---:|---:|---:|---:|";
+  for (std::size_t g = 0; g <= streetClutterGroups().size(); ++g)
+    md << "---:|";
+  md << "\n";
+  for (std::size_t m = 0; m < e.methods.size(); ++m) {
+    const MethodTotals& t = e.totals[m];
+    if (!t.classes && !t.mask)
+      continue;
+    md << "| " << e.methods[m] << " | " << fixed(meanMaskF(e, m), 3) << " | "
+       << (t.mask ? fixed(t.mask->fScore(), 3) : "–") << " | "
+       << fixed(static_cast<double>(t.planes) / static_cast<double>(e.frames.size()), 1) << " | ";
+    if (t.truth_disparity)
+      md << percent(t.truth_disparity->labelledShare()) << " % | " << fixed(t.truth_disparity->quantilePx(0.5), 2)
+         << " | " << fixed(t.truth_disparity->quantilePx(0.9), 2) << " |";
+    else
+      md << "– | – | – |";
+    for (const ClassGroup& g : streetClutterGroups())
+      md << " " << (t.classes ? shareOf(t.classes->facadeLabelledOf(g.ids), t.classes->pixelsOf(g.ids)) + " %" : "–")
+         << " |";
+    md << " " << (t.classes ? shareOf(t.classes->facadeLabelledOf(clutter), t.classes->pixelsOf(clutter)) + " %" : "–")
+       << " |\n";
+  }
+  md << "\nPer class, pooled over the frames: % of the class's pixels the classifier calls building (P ≥ "
+     << fixed(e.options.probability_threshold, 2)
+     << "), and for each method % in its building mask and % given a facade label.\n\n"
+        "| class | id | pixels | classifier: building |";
+  for (const std::string& method : e.methods)
+    md << " " << method << ": mask | " << method << ": facade label |";
+  md << "\n|---|---:|---:|---:|";
+  for (std::size_t m = 0; m < e.methods.size(); ++m)
+    md << "---:|---:|";
+  md << "\n";
+  const ClassBreakdown* reference = e.classifier_classes ? &*e.classifier_classes : nullptr;
+  for (const MethodTotals& t : e.totals)
+    if (!reference && t.classes)
+      reference = &*t.classes;
+  for (int id = 0; reference && id < 256; ++id) {
+    const long long n = reference->pixels[static_cast<std::size_t>(id)];
+    if (n == 0)
+      continue;
+    md << "| " << cityscapesName(id) << " | " << id << " | " << n << " | "
+       << (e.classifier_classes ? shareOf(e.classifier_classes->called_building[id], n) : "–") << " |";
+    for (const MethodTotals& t : e.totals)
+      md << " " << (t.classes ? shareOf(t.classes->called_building[id], n) : "–") << " | "
+         << (t.classes ? shareOf(t.classes->facade_labelled[id], n) : "–") << " |";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+Json classesJson(const std::optional<ClassBreakdown>& c)
+{
+  if (!c)
+    return nullptr;
+  Json rows = Json::array();
+  for (int id = 0; id < 256; ++id)
+    if (c->pixels[static_cast<std::size_t>(id)] > 0)
+      rows.push_back(Json{{"id", id},
+                          {"name", cityscapesName(id)},
+                          {"pixels", c->pixels[id]},
+                          {"called_building", c->called_building[id]},
+                          {"facade_labelled", c->facade_labelled[id]}});
+  return rows;
+}
+
+Json truthDisparityJson(const std::optional<TruthDisparityResiduals>& r)
+{
+  if (!r)
+    return nullptr;
+  return Json{{"pixels", r->pixels},
+              {"labelled", r->labelled},
+              {"labelled_share", number(r->labelledShare())},
+              {"median_px", number(r->quantilePx(0.5))},
+              {"p90_px", number(r->quantilePx(0.9))}};
+}
+
 std::string reportMarkdown(const DatasetEvaluation& e)
 {
   std::ostringstream md;
@@ -414,6 +557,9 @@ std::string reportMarkdown(const DatasetEvaluation& e)
     md << "## Facades\n\nNot scored: no frame has facade ids (NAME_facades.png).\n\n";
   }
 
+  if (anyRealFrameScores(e) || e.classifier_classes)
+    realFrameSection(md, e);
+
   if (!e.training.empty()) {
     md << "## Training per fold\n\n| fold | frames | samples, image + disparity | samples, image only | features s | "
           "training s |\n|---:|---:|---:|---:|---:|---:|\n";
@@ -448,6 +594,9 @@ std::string metricsJson(const DatasetEvaluation& e)
     methods[e.methods[m]] = Json{{"mask", confusionJson(t.mask)},
                                  {"fitted", facadesJson(t.fitted)},
                                  {"exact", facadesJson(t.exact)},
+                                 {"classes", classesJson(t.classes)},
+                                 {"truth_disparity", truthDisparityJson(t.truth_disparity)},
+                                 {"mean_mask_f", number(meanMaskF(e, m))},
                                  {"planes_per_frame", t.planes / frames},
                                  {"ms_per_frame", t.time_ms / frames}};
   }
@@ -473,6 +622,8 @@ std::string metricsJson(const DatasetEvaluation& e)
             {"probability_threshold", o.probability_threshold},
             {"classifier", confusionJson(e.classifier)},
             {"auc", e.roc ? number(e.roc->auc()) : Json(nullptr)},
+            {"classifier_classes", classesJson(e.classifier_classes)},
+            {"extra_training", o.extra_training},
             {"results", methods},
             {"training", training},
             {"notes", e.notes},
@@ -485,7 +636,9 @@ std::string framesCsv(const DatasetEvaluation& e)
 {
   std::ostringstream csv;
   csv << "frame,fold,classify_ms,classifier_f,auc,method,mask_f,mask_accuracy,planes,facades,detected,"
-         "angle_fitted_deg,angle_fitted_uvd_deg,angle_exact_deg,angle_exact_uvd_deg,time_ms\n";
+         "angle_fitted_deg,angle_fitted_uvd_deg,angle_exact_deg,angle_exact_uvd_deg,time_ms,segments_per_facade,"
+         "truth_labelled_share,truth_median_px,truth_p90_px,clutter_labelled_share\n";
+  const std::vector<int> clutter = clutterIds();
   const auto value = [](double v, int decimals) { return std::isfinite(v) ? fixed(v, decimals) : std::string(); };
   for (const FrameScore& f : e.frames)
     for (std::size_t m = 0; m < f.methods.size(); ++m) {
@@ -500,7 +653,17 @@ std::string framesCsv(const DatasetEvaluation& e)
           << "," << (s.fitted ? value(s.fitted->meanAngleDeg(), 2) : "") << ","
           << (s.fitted ? value(s.fitted->meanAngleDeg(true), 2) : "") << ","
           << (s.exact ? value(s.exact->meanAngleDeg(), 2) : "") << ","
-          << (s.exact ? value(s.exact->meanAngleDeg(true), 2) : "") << "," << fixed(s.time_ms, 1) << "\n";
+          << (s.exact ? value(s.exact->meanAngleDeg(true), 2) : "") << "," << fixed(s.time_ms, 1) << ","
+          << (scored ? value(scored->segmentsPerDetectedFacade(), 3) : "") << ","
+          << (s.truth_disparity ? value(s.truth_disparity->labelledShare(), 4) : "") << ","
+          << (s.truth_disparity ? value(s.truth_disparity->quantilePx(0.5), 2) : "") << ","
+          << (s.truth_disparity ? value(s.truth_disparity->quantilePx(0.9), 2) : "") << ","
+          << (s.classes && s.classes->pixelsOf(clutter) > 0
+                  ? value(static_cast<double>(s.classes->facadeLabelledOf(clutter)) /
+                              static_cast<double>(s.classes->pixelsOf(clutter)),
+                          4)
+                  : "")
+          << "\n";
     }
   return csv.str();
 }

@@ -32,8 +32,11 @@ std::string slurp(const fs::path& path)
 }
 
 /// A dataset folder of \p count synthetic frames (seeds 201...), written with the library's writers, as
-/// facade_synth lays it out; without \p labels no NAME_building.png, without \p calibrated a null calibration.
-void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true, bool calibrated = true)
+/// facade_synth lays it out; without \p labels no NAME_building.png, without \p calibrated a null calibration; with
+/// \p real_frame_files also the files of a real frame: NAME_classes.png (building 11, clutter 21, the rest 7 or 23)
+/// and NAME_disparity_truth.png (the exact disparity).
+void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true, bool calibrated = true,
+                           bool real_frame_files = false)
 {
   fs::create_directories(folder);
   std::vector<std::string> names;
@@ -52,6 +55,14 @@ void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true
     if (labels)
       writePng(prefix + "_building.png", s.building);
     writePng(prefix + "_facades.png", s.facade_ids);
+    if (real_frame_files) {
+      cv::Mat classes(s.building.size(), CV_8UC1, cv::Scalar(7));
+      classes.setTo(23, ~(s.disparity_exact == s.disparity_exact));  // NaN exact disparity: sky
+      classes.setTo(21, s.clutter);
+      classes.setTo(11, s.building);
+      writePng(prefix + "_classes.png", classes);
+      writeDisparity(prefix + "_disparity_truth.png", s.disparity_exact, {256.0, 0});
+    }
     nlohmann::json facades = nlohmann::json::array();
     for (const SyntheticFacade& f : s.facades) {
       const Eigen::Vector3d& c = f.disparity_plane.coefficients();
@@ -61,7 +72,8 @@ void writeSyntheticDataset(const fs::path& folder, int count, bool labels = true
     names.push_back(name);
   }
   writeDatasetJson(folder.string(), DisparityEncoding{},
-                   calibrated ? std::optional<StereoCalibration>(calibration) : std::nullopt, names);
+                   calibrated ? std::optional<StereoCalibration>(calibration) : std::nullopt, names, false,
+                   real_frame_files ? std::optional<double>(256.0) : std::nullopt);
 }
 
 DatasetEvaluationOptions smallOptions()
@@ -261,6 +273,50 @@ TEST(DatasetEvaluation, AGivenModelScoresUnlabelledUncalibratedFramesInUvdWithou
   EXPECT_NE(md.find("Not scored: no frame has building labels"), std::string::npos);
   // Cross-validation needs the labels.
   EXPECT_THROW(crossValidate(Dataset::load(dir.file("test")), o), InputError);
+}
+
+TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
+{
+  const test::TempDir dir;
+  writeSyntheticDataset(dir.path() / "set", 4, true, true, /*real_frame_files=*/true);
+  // An image-only set that every fold also trains on: its frames have no disparity.
+  writeSyntheticDataset(dir.path() / "images", 2);
+  writeTextFile(dir.file("images/dataset.json"), R"({"format": "facade-dataset/1", "disparity_scale": 16,
+    "invalid_value": 0, "calibration": null, "appearance_only": true, "frames": ["f0", "f1"]})");
+  DatasetEvaluationOptions o = smallOptions();
+  o.presets = {"default"};
+  o.baselines = false;
+  o.extra_training = {dir.file("images")};
+  const DatasetEvaluation e = crossValidate(Dataset::load(dir.file("set")), o);
+  ASSERT_EQ(e.training.size(), 2u);
+  EXPECT_EQ(e.training[0].frames, 2 + 2);  // the other fold's two frames and the two images
+  ASSERT_TRUE(e.classifier_classes.has_value());
+  const MethodTotals& t = e.totals[0];
+  ASSERT_TRUE(t.classes.has_value());
+  ASSERT_TRUE(t.truth_disparity.has_value());
+  EXPECT_EQ(t.classes->pixelsOf({7, 11, 21, 23}), 4LL * kWidth * kHeight);
+  // Facade labels land mostly on the building class; the truth is the exact disparity, so the labelled building
+  // pixels sit on their planes.
+  EXPECT_GT(t.classes->facade_labelled[11], 0.5 * t.classes->pixels[11]);
+  EXPECT_LT(t.classes->facadeLabelledOf({7, 21}), 0.1 * t.classes->pixelsOf({7, 21}));
+  EXPECT_GT(t.truth_disparity->labelledShare(), 0.5);
+  EXPECT_LT(t.truth_disparity->quantilePx(0.5), 0.5);
+  EXPECT_EQ(t.truth_disparity->pixels, [&] {
+    long long n = 0;
+    for (const FrameScore& f : e.frames)
+      n += f.methods[0].truth_disparity->pixels;
+    return n;
+  }());
+  writeEvaluationReport(e, dir.file("report"), {});
+  const std::string md = slurp(dir.path() / "report" / "report.md");
+  EXPECT_NE(md.find("## Real frames"), std::string::npos);
+  EXPECT_NE(md.find("| sky | 23 |"), std::string::npos);
+  const auto metrics = nlohmann::json::parse(slurp(dir.path() / "report" / "metrics.json"));
+  EXPECT_TRUE(metrics["results"]["default"]["truth_disparity"].is_object());
+  EXPECT_EQ(metrics["extra_training"].size(), 1u);
+  // An extra training set that is not a dataset: named.
+  o.extra_training = {dir.file("none")};
+  EXPECT_THROW(crossValidate(Dataset::load(dir.file("set")), o), IoError);
 }
 
 TEST(DatasetEvaluation, RefusesMoreFoldsThanFramesAndBadOptions)

@@ -229,5 +229,81 @@ TEST(Evaluation, RejectsMismatchedInput)
   EXPECT_THROW(fitTruthPlanes(cv::Mat(4, 4, CV_8UC1), ids), InputError);
 }
 
+TEST(Evaluation, ClassBreakdownCountsEachClassCalledBuildingAndLabelled)
+{
+  // Rows 0-1 sky (23), rows 2-3 building (11); columns 0-2 called building, columns 0-1 given a facade label.
+  cv::Mat classes(4, 5, CV_8UC1, cv::Scalar(23));
+  classes.rowRange(2, 4).setTo(11);
+  cv::Mat building(4, 5, CV_8UC1, cv::Scalar(0));
+  building.colRange(0, 3).setTo(255);
+  cv::Mat facades(4, 5, CV_16UC1, cv::Scalar(0));
+  facades.colRange(0, 2).setTo(3);
+  ClassBreakdown b;
+  b.add(classes, building, facades);
+  EXPECT_EQ(b.pixels[23], 10);
+  EXPECT_EQ(b.called_building[23], 6);
+  EXPECT_EQ(b.facade_labelled[23], 4);
+  EXPECT_EQ(b.pixels[11], 10);
+  EXPECT_EQ(b.facade_labelled[11], 4);
+  ClassBreakdown c;
+  c.add(classes, cv::Mat(), cv::Mat());  // counts only
+  b += c;
+  EXPECT_EQ(b.pixelsOf({11, 23}), 40);
+  EXPECT_EQ(b.calledBuildingOf({11, 23}), 12);
+  EXPECT_EQ(b.facadeLabelledOf({23}), 4);
+  EXPECT_EQ(cityscapesName(11), "building");
+  EXPECT_EQ(cityscapesName(23), "sky");
+  EXPECT_EQ(cityscapesName(33), "bicycle");
+  EXPECT_EQ(cityscapesName(40), "class 40");
+  ASSERT_EQ(streetClutterGroups().size(), 4u);
+  EXPECT_EQ(streetClutterGroups()[0].ids, std::vector<int>{23});
+  EXPECT_THROW(b.add(cv::Mat(4, 5, CV_16UC1), building, facades), InputError);
+  EXPECT_THROW(b.add(classes, cv::Mat(4, 6, CV_8UC1), facades), InputError);
+  EXPECT_THROW(b.add(classes, building, cv::Mat(4, 5, CV_8UC1)), InputError);
+}
+
+TEST(Evaluation, TruthDisparityResidualsOnTheRegionOnly)
+{
+  // A truth plane D = 10 + 0.1u; label 1 is exact, label 2 is 2 px off; truth on columns 0-7 only.
+  cv::Mat truth(2, 10, CV_32FC1);
+  for (int v = 0; v < 2; ++v)
+    for (int u = 0; u < 10; ++u)
+      truth.at<float>(v, u) = u < 8 ? static_cast<float>(10.0 + 0.1 * u) : std::numeric_limits<float>::quiet_NaN();
+  cv::Mat region(2, 10, CV_8UC1, cv::Scalar(255));
+  region.at<std::uint8_t>(0, 0) = 0;  // not building: not scored
+  cv::Mat labels(2, 10, CV_16UC1, cv::Scalar(0));
+  labels.row(0).colRange(0, 4).setTo(1);
+  labels.row(1).colRange(0, 2).setTo(2);
+  const std::vector<Plane> planes{Plane(0.1, 0.0, 10.0), Plane(0.1, 0.0, 12.0)};
+  TruthDisparityResiduals r;
+  r.add(truth, region, labels, planes);
+  EXPECT_EQ(r.pixels, 15);   // 16 truth pixels, one outside the region
+  EXPECT_EQ(r.labelled, 5);  // (0, 1-3) with label 1, (1, 0-1) with label 2
+  EXPECT_NEAR(r.labelledShare(), 5.0 / 15.0, 1e-12);
+  EXPECT_NEAR(r.quantilePx(0.5), 0.01, 1e-9);  // 3 of 5 exact: the median is in the first bin
+  EXPECT_NEAR(r.quantilePx(0.9), 2.01, 0.011);
+  TruthDisparityResiduals twice = r;
+  twice += r;
+  EXPECT_EQ(twice.labelled, 10);
+  EXPECT_NEAR(twice.quantilePx(0.9), r.quantilePx(0.9), 1e-12);
+  EXPECT_TRUE(std::isnan(TruthDisparityResiduals().quantilePx(0.5)));
+  EXPECT_THROW(r.add(truth, region, labels, {planes[0]}), InputError);  // label 2 without a plane
+  EXPECT_THROW(r.add(truth, cv::Mat(2, 9, CV_8UC1), labels, planes), InputError);
+}
+
+TEST(Evaluation, SegmentsPerDetectedFacade)
+{
+  // Facade 1 (left half) carries labels 1 and 2; facade 2 (right half) label 3 alone.
+  cv::Mat ids(10, 20, CV_16UC1, cv::Scalar(1));
+  ids.colRange(10, 20).setTo(2);
+  cv::Mat labels(10, 20, CV_16UC1, cv::Scalar(1));
+  labels.colRange(5, 10).setTo(2);
+  labels.colRange(10, 20).setTo(3);
+  const Plane plane(0.0, 0.0, 10.0);
+  const FacadeEvaluation e = evaluateFacades(labels, {plane, plane, plane}, ids, {{1, plane}, {2, plane}});
+  EXPECT_DOUBLE_EQ(e.segmentsPerDetectedFacade(), 1.5);
+  EXPECT_TRUE(std::isnan(FacadeEvaluation().segmentsPerDetectedFacade()));
+}
+
 }  // namespace
 }  // namespace facade

@@ -27,6 +27,9 @@ struct DatasetEvaluationOptions
   FacadeEvaluationOptions facade = withDepthScale(100.0);
   double truth_inlier_px = 0.5;        ///< fitTruthPlanes' RANSAC threshold (§5.3's fitted truth planes)
   double probability_threshold = 0.5;  ///< P(building) >= this is the classifier's building call (Tables 1 and 3)
+  /// Dataset folders whose frames every fold's classifier trains on besides the other folds' frames (real images
+  /// without disparity, synthetic scenes): they are never tested on.
+  std::vector<std::string> extra_training;
   unsigned seed = 1;                   ///< the presets' candidate sampling and the truth-plane RANSAC
   int jobs = 1;                        ///< folds trained and frames evaluated at once
 
@@ -49,6 +52,10 @@ struct MethodFrameScore
   std::optional<FacadeEvaluation> exact;   ///< against the exact planes (frames with NAME_truth.json)
   int planes = 0;                          ///< planes in the frame's label map
   double time_ms = 0.0;                    ///< segmentation (after classification) or the baseline, per frame
+  /// Per class of NAME_classes.png: the mid-level mask's building calls and the facade labels (presets only)
+  std::optional<ClassBreakdown> classes;
+  /// The facade planes against NAME_disparity_truth.png on the true building pixels
+  std::optional<TruthDisparityResiduals> truth_disparity;
 };
 
 /// \brief Everything measured on one frame.
@@ -58,6 +65,7 @@ struct FrameScore
   int fold = -1;                              ///< the fold it was tested in; -1 with a given model
   std::optional<ConfusionMatrix> classifier;  ///< P >= probability_threshold against the labels
   std::optional<RocCurve> roc;                ///< P against the labels
+  std::optional<ClassBreakdown> classifier_classes;  ///< P >= probability_threshold per class of NAME_classes.png
   double classify_ms = 0.0;
   std::vector<MethodFrameScore> methods;  ///< in DatasetEvaluation::methods' order
 };
@@ -67,6 +75,8 @@ struct MethodTotals
 {
   std::optional<ConfusionMatrix> mask;
   std::optional<FacadeEvaluation> fitted, exact;
+  std::optional<ClassBreakdown> classes;
+  std::optional<TruthDisparityResiduals> truth_disparity;
   long long planes = 0;
   double time_ms = 0.0;
 };
@@ -83,6 +93,7 @@ struct DatasetEvaluation
   std::vector<FrameScore> frames;    ///< in the dataset's order
   std::optional<ConfusionMatrix> classifier;
   std::optional<RocCurve> roc;
+  std::optional<ClassBreakdown> classifier_classes;
   std::vector<MethodTotals> totals;        ///< per method
   std::vector<BmaTrainingStats> training;  ///< per fold
   double wall_ms = 0.0;
@@ -96,8 +107,9 @@ struct DatasetEvaluation
 using EvaluationProgress = std::function<void(const std::string& stage, int done, int total)>;
 
 /// \brief k-fold cross-validation: frame i of n is tested in fold ⌊i·k/n⌋ by a classifier trained on the other
-/// folds' frames, then segmented and scored. Throws facade::InputError when the dataset has fewer frames than
-/// folds, or a frame lacks its building labels (training needs them), naming the folder or file.
+/// folds' frames and every frame of options.extra_training, then segmented and scored. Throws facade::InputError
+/// when the dataset has fewer frames than folds, or a frame lacks its building labels (training needs them),
+/// naming the folder or file.
 DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationOptions& options,
                                 const EvaluationProgress& progress = {});
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -120,6 +121,10 @@ struct FacadeEvaluation
   double meanAngleDeg(bool uvd = false) const;
   /// \brief Detected facades / facades.
   double detectionRate() const;
+  /// \brief The mean number of segments (labels holding >= min_segment_share of a facade) over the detected
+  /// facades: 1 when every facade is one label (§5.4's first failure mode is a facade split into many). NaN without
+  /// a detected facade.
+  double segmentsPerDetectedFacade() const;
   /// \brief Table 4 for the largest or the best segment: the mean angle weighted by the chosen segment's pixels,
   /// and the mean share of the facade it covers (in %), over the facades that have a segment. Angles metric when
   /// calibrated, unless \p uvd; the best segment is the one of smallest metric angle either way.
@@ -144,6 +149,62 @@ FacadeEvaluation evaluateFacades(const cv::Mat& labels, const std::vector<Plane>
                                  const std::map<int, Plane>& truth_planes,
                                  const std::optional<StereoCalibration>& calibration = std::nullopt,
                                  const FacadeEvaluationOptions& options = {});
+
+/// \brief The name of a Cityscapes label id (the ids of NAME_classes.png: 7 "road", 11 "building", 23 "sky", ...);
+/// "class N" for an id Cityscapes does not define.
+std::string cityscapesName(int id);
+
+/// \brief A set of Cityscapes classes scored together.
+struct ClassGroup
+{
+  std::string name;
+  std::vector<int> ids;
+};
+
+/// \brief The clutter a facade label must not reach on a street: sky {23}, vegetation {21}, vehicle {26-33: car,
+/// truck, bus, caravan, trailer, train, motorcycle, bicycle}, pole / sign {17-20: pole, pole group, traffic light,
+/// traffic sign}.
+const std::vector<ClassGroup>& streetClutterGroups();
+
+/// \brief Per class of a class map (ids 0-255): its pixels, those a mask calls building, those with a facade label.
+struct ClassBreakdown
+{
+  std::array<long long, 256> pixels{};
+  std::array<long long, 256> called_building{};
+  std::array<long long, 256> facade_labelled{};
+
+  /// \brief Adds a frame: \p classes CV_8UC1; \p building CV_8UC1 (non-zero = building) or empty; \p facades
+  /// CV_16UC1 (non-zero = a facade label) or empty. facade::InputError on a type or size mismatch.
+  void add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades);
+  ClassBreakdown& operator+=(const ClassBreakdown& other);
+
+  /// \brief Sums over the ids of a group.
+  long long pixelsOf(const std::vector<int>& ids) const;
+  long long calledBuildingOf(const std::vector<int>& ids) const;
+  long long facadeLabelledOf(const std::vector<int>& ids) const;
+};
+
+/// \brief How well the planes of a frame's facade labels fit a ground-truth disparity (KITTI's LiDAR) on the pixels
+/// of a region (the true building pixels): how many of them are labelled, and |plane(u, v) - truth| on those.
+struct TruthDisparityResiduals
+{
+  static constexpr double kBinPx = 0.01;  ///< histogram resolution
+  static constexpr int kBins = 5000;      ///< up to 50 px; larger residuals fall in the last bin
+  long long pixels = 0;                   ///< region pixels with a truth disparity
+  long long labelled = 0;                 ///< of them, those with a facade label
+  std::vector<long long> histogram = std::vector<long long>(kBins, 0);
+
+  /// \brief Adds a frame: \p truth_px CV_32FC1 (NaN = no truth), \p region CV_8UC1 (non-zero = scored),
+  /// \p labels CV_16UC1 (0 none, k = planes[k - 1]). facade::InputError on a type or size mismatch or a label
+  /// without a plane.
+  void add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels, const std::vector<Plane>& planes);
+  TruthDisparityResiduals& operator+=(const TruthDisparityResiduals& other);
+
+  double labelledShare() const;  ///< labelled / pixels; NaN without pixels
+  /// \brief The q-quantile of the residuals of the labelled pixels (to the bin's upper edge, 0.01 px); NaN without
+  /// labelled pixels.
+  double quantilePx(double q) const;
+};
 
 /// \brief §5.3's ground-truth planes: for each truth facade, a plane fitted by RANSAC to its pixels with valid
 /// disparity (threshold \p inlier_px of disparity, then least squares on the inliers). Facades with fewer than 3
