@@ -46,6 +46,7 @@ add_library(facade
   src/plane_fit.cpp
   src/io.cpp
   src/stereo.cpp
+  src/stereo_rectification.cpp
   src/uvd_cloud.cpp
   src/valid_point_sampler.cpp
   src/window_normal_estimation.cpp

@@ -1,7 +1,9 @@
-// Calibration files (KITTI calib_cam_to_cam.txt, OpenCV FileStorage YAML / XML): exact values, every key variant,
-// and each error naming the file.
+// Calibration files (KITTI calib_cam_to_cam.txt, OpenCV FileStorage YAML / XML) and the rectification of an
+// unrectified pair: exact values, every key variant, a synthetic rig rectified end to end, and each error naming the
+// file.
 
 #include "facade/calibration.h"
+#include "facade/stereo_rectification.h"
 
 #include <cmath>
 #include <fstream>
@@ -427,6 +429,153 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheProblem)
   const StereoRig read = readCalibrationFile(writeStorage(dir, "good.yml", rig, kShort, Contents{}));
   expectError([&] { read.needsRectification({320, 240}, "the image x.png"); },
               {dir.file("good.yml") + ": image size 640x480 but the image x.png is 320x240"});
+}
+
+// ---- rectification ----
+
+// A 16-bit image black but for a Gaussian blob (σ 1.5 px) at each of `points`.
+cv::Mat renderBlobs(const cv::Size& size, const std::vector<cv::Point2d>& points)
+{
+  cv::Mat image(size, CV_16UC1, cv::Scalar(0));
+  constexpr double kSigmaPx = 1.5;
+  constexpr int kRadiusPx = 6;
+  for (const cv::Point2d& p : points)
+    for (int v = static_cast<int>(p.y) - kRadiusPx; v <= static_cast<int>(p.y) + kRadiusPx; ++v)
+      for (int u = static_cast<int>(p.x) - kRadiusPx; u <= static_cast<int>(p.x) + kRadiusPx; ++u) {
+        if (u < 0 || v < 0 || u >= size.width || v >= size.height)
+          continue;
+        const double r2 = (u - p.x) * (u - p.x) + (v - p.y) * (v - p.y);
+        image.at<uint16_t>(v, u) += static_cast<uint16_t>(std::lround(60000.0 * std::exp(-r2 / (2 * kSigmaPx * kSigmaPx))));
+      }
+  return image;
+}
+
+// Intensity-weighted centroid of the 13x13 window around `guess`.
+cv::Point2d centroid(const cv::Mat& image, const cv::Point2d& guess)
+{
+  double sum = 0.0, su = 0.0, sv = 0.0;
+  for (int v = static_cast<int>(std::lround(guess.y)) - 6; v <= static_cast<int>(std::lround(guess.y)) + 6; ++v)
+    for (int u = static_cast<int>(std::lround(guess.x)) - 6; u <= static_cast<int>(std::lround(guess.x)) + 6; ++u) {
+      const double w = image.at<uint16_t>(v, u);
+      sum += w;
+      su += w * u;
+      sv += w * v;
+    }
+  return {su / sum, sv / sum};
+}
+
+// Points seen by both cameras of `rig`, rendered into its raw images, rectified with the calibration read back from
+// `rig_file`: each must land on one row of both rectified images, at the disparity f·B/Z of its depth, and
+// back-project to where it is.
+void expectRectifiedCorrespondences(const Rig& rig, const StereoRig& read)
+{
+  ASSERT_TRUE(read.unrectified.has_value());
+  // A 3x3 grid of viewing directions per depth, each depth's grid shifted so that no two blobs overlap.
+  std::vector<cv::Point3d> points;
+  const double depths_m[] = {2.5, 6.0, 15.0};
+  for (int k = 0; k < 3; ++k)
+    for (double x : {-0.35, 0.0, 0.3})
+      for (double y : {-0.25, 0.0, 0.25}) {
+        const double z = depths_m[k];
+        points.emplace_back((x + 0.07 * k) * z, (y + 0.05 * k) * z, z);
+      }
+  std::vector<cv::Point2d> left_px, right_px;
+  cv::projectPoints(points, cv::Vec3d(), cv::Vec3d(), rig.k1, rig.d1, left_px);
+  cv::projectPoints(points, rig.rvec, rig.t, rig.k2, rig.d2, right_px);
+  const StereoRectifier rectifier(read);
+  EXPECT_EQ(rectifier.inputSize(), rig.size);
+  const StereoPair rectified = rectifier.rectify(renderBlobs(rig.size, left_px), renderBlobs(rig.size, right_px));
+  ASSERT_EQ(rectified.left.size(), rectifier.rectifiedSize());
+  ASSERT_EQ(rectified.right.type(), CV_16UC1);
+
+  const StereoCalibration& c = read.calibration;
+  const cv::Matx33d r1 = read.unrectified->left.rectifying_rotation;
+  for (size_t i = 0; i < points.size(); ++i) {
+    SCOPED_TRACE("point " + std::to_string(i));
+    const cv::Vec3d x = r1 * cv::Vec3d(points[i].x, points[i].y, points[i].z);  // in the rectified left frame
+    const double expected_disparity = c.focalBaseline() / x[2];
+    const cv::Point2d expected_left(c.focal_px * x[0] / x[2] + c.cx_px, c.focal_px * x[1] / x[2] + c.cy_px);
+    const cv::Point2d l = centroid(rectified.left, expected_left);
+    const cv::Point2d r = centroid(rectified.right, expected_left - cv::Point2d(expected_disparity, 0));
+    EXPECT_NEAR(l.x, expected_left.x, 0.1);
+    EXPECT_NEAR(l.y, expected_left.y, 0.1);
+    EXPECT_NEAR(r.y, l.y, 0.1) << "not on one row";
+    const double disparity = l.x - r.x;
+    EXPECT_NEAR(disparity, expected_disparity, 0.1);
+    // Back-projected with the calibration read from the file, in the camera-1 frame: the point itself.
+    const double z = c.focalBaseline() / disparity;
+    const cv::Vec3d back = r1.t() * cv::Vec3d((l.x - c.cx_px) * z / c.focal_px, (l.y - c.cy_px) * z / c.focal_px, z);
+    EXPECT_LT(cv::norm(back - cv::Vec3d(points[i].x, points[i].y, points[i].z)), 0.01 * points[i].z);
+  }
+}
+
+TEST(StereoRectifier, RawYamlRigGivesRowAlignedPointsAtTheirDisparity)
+{
+  const TempDir dir;
+  const Rig rig;
+  expectRectifiedCorrespondences(rig, readCalibrationFile(writeStorage(dir, "raw.yml", rig, kShort, Contents{})));
+  Contents full;
+  full.rectification = full.projections = true;
+  expectRectifiedCorrespondences(rig, readCalibrationFile(writeStorage(dir, "full.xml", rig, kLongName, full)));
+}
+
+TEST(StereoRectifier, KittiRawCamerasGiveRowAlignedPoints)
+{
+  // The same rig as KITTI would write it: camera 2 = camera 1 of OpenCV, P_rect_02 without translation.
+  const TempDir dir;
+  const Rig rig;
+  const Rectification r = stereoRectify(rig);
+  const auto line = [](const std::string& key, const cv::Mat& m) {
+    std::string text = key + ":";
+    char number[32];
+    for (auto it = m.begin<double>(); it != m.end<double>(); ++it) {
+      std::snprintf(number, sizeof number, " %.12e", *it);
+      text += number;
+    }
+    return text + "\n";
+  };
+  const cv::Mat size = (cv::Mat_<double>(1, 2) << rig.size.width, rig.size.height);
+  const std::string text = "calib_time: 09-Jan-2012 13:57:47\n" + line("S_02", size) + line("K_02", cv::Mat(rig.k1)) +
+                           line("D_02", cv::Mat(rig.d1)) + line("S_rect_02", size) + line("R_rect_02", r.r1) +
+                           line("P_rect_02", r.p1) + line("S_03", size) + line("K_03", cv::Mat(rig.k2)) +
+                           line("D_03", cv::Mat(rig.d2)) + line("S_rect_03", size) + line("R_rect_03", r.r2) +
+                           line("P_rect_03", r.p2);
+  const StereoRig read = readCalibrationFile(writeText(dir, "calib_cam_to_cam.txt", text));
+  expectCalibration(read.calibration, r.p1, r.p2);
+  expectRectifiedCorrespondences(rig, read);
+}
+
+TEST(StereoRectifier, ColourImagesKeepTheirType)
+{
+  const TempDir dir;
+  const Rig rig;
+  const StereoRectifier rectifier(readCalibrationFile(writeStorage(dir, "raw.yml", rig, kShort, Contents{})));
+  const cv::Mat colour(rig.size, CV_8UC3, cv::Scalar(10, 120, 250));
+  const StereoPair pair = rectifier.rectify(colour, colour);
+  EXPECT_EQ(pair.left.type(), CV_8UC3);
+  // Alpha 0: every rectified pixel comes from inside the source image, so nothing is black.
+  EXPECT_EQ(pair.left.at<cv::Vec3b>(240, 320), cv::Vec3b(10, 120, 250));
+  EXPECT_EQ(cv::countNonZero(pair.right.reshape(1) == 0), 0);
+  EXPECT_EQ(rectifier.rectifyLeft(colour).type(), CV_8UC3);
+}
+
+TEST(StereoRectifier, RefusesWhatItCannotRectify)
+{
+  const TempDir dir;
+  const Rig rig;
+  Contents projections_only;
+  projections_only.intrinsics = projections_only.extrinsics = false;
+  projections_only.projections = true;
+  const std::string path = writeStorage(dir, "p.yml", rig, kShort, projections_only);
+  expectError([&] { StereoRectifier(readCalibrationFile(path)); }, {path, "cannot rectify"});
+  const std::string raw_path = writeStorage(dir, "raw.yml", rig, kShort, Contents{});
+  const StereoRectifier rectifier(readCalibrationFile(raw_path));
+  const cv::Mat gray(rig.size, CV_8UC1, cv::Scalar(9));
+  expectError([&] { rectifier.rectify(gray, cv::Mat(240, 320, CV_8UC1)); },
+              {"right image is 320x240", raw_path, "640x480"});
+  expectError([&] { rectifier.rectify(gray, cv::Mat(rig.size, CV_8UC3)); }, {"differ in type"});
+  expectError([&] { rectifier.rectifyLeft(cv::Mat()); }, {"left image is empty"});
+  expectError([&] { rectifier.rectifyLeft(cv::Mat(rig.size, CV_32FC1)); }, {"8- or 16-bit"});
 }
 
 }  // namespace
