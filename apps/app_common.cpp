@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include <pcl/console/print.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
@@ -35,19 +36,136 @@ DisparityEncoding disparityEncoding(const po::variables_map& vm)
 
 void addCalibrationOption(po::options_description& options)
 {
-  options.add_options()("calib", po::value<std::string>(),
-                        "camera calibration f,B,cx,cy (pixels, metres, pixels, pixels): enables metric output");
+  const CalibrationFileOptions defaults;
+  options.add_options()  //
+      ("calib", po::value<std::string>(),
+       "camera calibration: f,B,cx,cy (pixels, metres, pixels, pixels) or a calibration file (KITTI "
+       "calib_cam_to_cam.txt, OpenCV YAML/XML/JSON; see docs/calibration.md): metric planes and clouds; a file can "
+       "also rectify a raw --image/--right pair")  //
+      ("rectify", po::value<std::string>()->default_value("auto"),
+       "with --calib FILE and --right: yes = the pair comes straight from the cameras, rectify it; no = it is "
+       "rectified already; auto = rectify when the file describes the raw cameras and the image is their size")  //
+      ("kitti-left", po::value<int>()->default_value(defaults.kitti_left_camera),
+       "KITTI file: camera of the left image, 2 (colour pair 2-3) or 0 (gray pair 0-1)");
+}
+
+namespace {
+
+// --calib VALUE is a file when it names one or could not be numbers (no comma); "1,2,3,4" is a file only if it exists.
+bool isFileValue(const std::string& value)
+{
+  std::error_code ec;
+  return std::filesystem::exists(value, ec) || value.find(',') == std::string::npos;
+}
+
+bool calibrationFlagGiven(const po::variables_map& vm, const char* flag)
+{
+  return vm.count(flag) && !vm[flag].defaulted();
+}
+
+PairInput pairInput(const po::variables_map& vm)
+{
+  if (!vm.count("rectify"))
+    return PairInput::kAuto;
+  const std::string mode = vm["rectify"].as<std::string>();
+  if (mode == "auto")
+    return PairInput::kAuto;
+  if (mode == "yes")
+    return PairInput::kUnrectified;
+  if (mode == "no")
+    return PairInput::kRectified;
+  throw UsageError("--rectify must be auto, yes or no (got '" + mode + "')");
+}
+
+// "8-bit colour" / "16-bit gray": what a pair's two files must share.
+std::string imageKind(const std::string& path)
+{
+  // Decoded again, unchanged, only once readGrayImage has validated the file (complete, 8/16-bit, 1/3/4 channels).
+  const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  return std::string(image.depth() == CV_16U ? "16-bit " : "8-bit ") + (image.channels() == 1 ? "gray" : "colour");
+}
+
+}  // namespace
+
+std::optional<StereoRig> stereoRig(const po::variables_map& vm)
+{
+  if (!vm.count("calib")) {
+    for (const char* flag : {"rectify", "kitti-left"})
+      if (calibrationFlagGiven(vm, flag))
+        throw UsageError(std::string("--") + flag + " needs --calib FILE");
+    return std::nullopt;
+  }
+  const std::string value = vm["calib"].as<std::string>();
+  pairInput(vm);  // a bad --rectify fails before any file is read
+  if (!isFileValue(value)) {
+    for (const char* flag : {"rectify", "kitti-left"})
+      if (calibrationFlagGiven(vm, flag))
+        throw UsageError(std::string("--") + flag + " needs --calib FILE, not numbers");
+    StereoRig rig;
+    try {
+      rig.calibration = StereoCalibration::parse(value);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--calib: ") + e.what() + " or the path of a calibration file");
+    }
+    rig.source = "--calib " + value;
+    return rig;
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(value, ec))
+    throw IoError(value + ": calibration file not found (--calib takes f,B,cx,cy or the path of a calibration file)");
+  CalibrationFileOptions options;
+  options.kitti_left_camera = vm.count("kitti-left") ? vm["kitti-left"].as<int>() : options.kitti_left_camera;
+  if (options.kitti_left_camera != 0 && options.kitti_left_camera != 2)
+    throw UsageError("--kitti-left must be 2 or 0");
+  return readCalibrationFile(value, options);
 }
 
 std::optional<StereoCalibration> calibration(const po::variables_map& vm)
 {
-  if (!vm.count("calib"))
+  const std::optional<StereoRig> rig = stereoRig(vm);
+  if (!rig)
     return std::nullopt;
-  try {
-    return StereoCalibration::parse(vm["calib"].as<std::string>());
-  } catch (const InputError& e) {
-    throw UsageError(std::string("--calib: ") + e.what());
-  }
+  return rig->calibration;
+}
+
+LoadedPair loadStereoPair(const po::variables_map& vm, std::vector<std::pair<std::string, double>>* timing)
+{
+  const std::string left_path = vm["image"].as<std::string>();
+  const std::string right_path = vm["right"].as<std::string>();
+  LoadedPair pair;
+  pair.left = readGrayImage(left_path);
+  pair.right = readGrayImage(right_path);
+  requireSize(pair.right, pair.left.size(), right_path, "left image " + left_path);
+  const std::string left_kind = imageKind(left_path);
+  const std::string right_kind = imageKind(right_path);
+  if (left_kind != right_kind)
+    throw InputError(right_path + ": " + right_kind + " image but the left image " + left_path + " is " + left_kind +
+                     " (the two images of a pair come from cameras of one kind)");
+  pair.colour = left_kind.find("colour") != std::string::npos;
+  const std::optional<StereoRig> rig = stereoRig(vm);
+  if (!rig || !rig->needsRectification(pair.left.size(), "the image " + left_path, pairInput(vm)))
+    return pair;
+  const auto start = std::chrono::steady_clock::now();
+  pair.rectifier.emplace(*rig);
+  StereoPair rectified = pair.rectifier->rectify(pair.left, pair.right);
+  pair.left = rectified.left;
+  pair.right = rectified.right;
+  if (timing)
+    timing->emplace_back("rectify", msSince(start));
+  return pair;
+}
+
+cv::Mat leftColorImage(const po::variables_map& vm)
+{
+  const std::string path = vm["image"].as<std::string>();
+  cv::Mat colour = readColorImage(path);
+  if (!vm.count("right"))
+    return colour;
+  // The maps are computed again here; only a colour model on a pair that needs rectifying pays for it.
+  const std::optional<StereoRig> rig = stereoRig(vm);
+  if (rig && rig->needsRectification(colour.size(), "the image " + path, pairInput(vm)))
+    colour = StereoRectifier(*rig).rectifyLeft(colour);
+  return colour;
 }
 
 void addTrainingOptions(po::options_description& options)
@@ -111,6 +229,8 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   if (has_disparity) {
     const std::string path = vm["disparity"].as<std::string>();
     cv::Mat disparity = readDisparity(path, encoding);
+    if (const std::optional<StereoRig> rig = stereoRig(vm))
+      rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);
     if (has_image) {
       const std::string image_path = vm["image"].as<std::string>();
       const cv::Mat left = readGrayImage(image_path);
@@ -120,15 +240,11 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
     }
     return disparity;
   }
-  const std::string left_path = vm["image"].as<std::string>();
-  const std::string right_path = vm["right"].as<std::string>();
-  const cv::Mat left = readGrayImage(left_path);
+  const LoadedPair pair = loadStereoPair(vm, timing);
   if (left_image)
-    *left_image = left;
-  const cv::Mat right = readGrayImage(right_path);
-  requireSize(right, left.size(), right_path, "left image " + left_path);
+    *left_image = pair.left;
   const auto start = std::chrono::steady_clock::now();
-  cv::Mat disparity = StereoMatcher().compute(left, right);
+  cv::Mat disparity = StereoMatcher().compute(pair.left, pair.right);
   if (timing)
     timing->emplace_back("stereo", msSince(start));
   return disparity;
@@ -198,7 +314,7 @@ LoadedClassifier loadClassifier(const po::variables_map& vm, const cv::Mat& gray
   LoadedClassifier loaded{BmaClassifier::load(modelPath(vm)), gray};
   timing.emplace_back("load_model", msSince(start));
   if (loaded.classifier.options().features.color)
-    loaded.image = readColorImage(vm["image"].as<std::string>());
+    loaded.image = leftColorImage(vm);
   return loaded;
 }
 

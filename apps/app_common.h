@@ -14,6 +14,7 @@
 #include "facade/calibration.h"
 #include "facade/io.h"
 #include "facade/plane_candidates.h"
+#include "facade/stereo_rectification.h"
 
 namespace facade::app {
 
@@ -36,10 +37,29 @@ struct UsageError : std::runtime_error
 void addDisparityEncodingOptions(boost::program_options::options_description& options);
 DisparityEncoding disparityEncoding(const boost::program_options::variables_map& vm);
 
-/// Adds --calib f,B,cx,cy.
+/// Adds --calib (f,B,cx,cy or a calibration file), --rectify auto|yes|no and --kitti-left 2|0.
 void addCalibrationOption(boost::program_options::options_description& options);
-/// The parsed --calib value, if given; a malformed value is a UsageError naming the flag.
+/// The rig of --calib, if given. The value is a file when it names an existing file or has no comma (a missing file
+/// is then an IoError naming it), else the numbers f,B,cx,cy (a rig with no image size and nothing to rectify);
+/// malformed numbers or flags are a UsageError naming the flag.
+std::optional<StereoRig> stereoRig(const boost::program_options::variables_map& vm);
+/// The rectified calibration of --calib, if given (see stereoRig()).
 std::optional<StereoCalibration> calibration(const boost::program_options::variables_map& vm);
+
+/// The pair of --image and --right as the matcher takes it: 8-bit gray, of one size, rectified when --calib's file
+/// says so (StereoRig::needsRectification with --rectify).
+struct LoadedPair
+{
+  cv::Mat left;
+  cv::Mat right;
+  bool colour = false;                        ///< the files are colour images
+  std::optional<StereoRectifier> rectifier;  ///< set when the pair was rectified
+};
+/// Reads --image and --right; a right image of another size, bit depth or colour kind than the left, or a pair of
+/// another size than --calib's file is for, is an InputError naming the files. The rectification time is appended
+/// to \p timing as "rectify".
+LoadedPair loadStereoPair(const boost::program_options::variables_map& vm,
+                          std::vector<std::pair<std::string, double>>* timing = nullptr);
 
 /// Adds the classifier's training flags, shared by facade_train and facade_eval: --weak-count, --max-depth,
 /// --samples-per-frame, --working-width, --variant, --color (defaults from BmaClassifier::Options).
@@ -53,9 +73,10 @@ BmaClassifier::Options trainingOptions(const boost::program_options::variables_m
 bool parse(int argc, char** argv, const boost::program_options::options_description& options, const std::string& usage,
            boost::program_options::variables_map& vm);
 
-/// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on --image and --right (its time is
-/// appended to \p timing as "stereo"). A --image given with --disparity must match its size. The left image read
-/// on the way goes to \p left_image when asked (empty without --image).
+/// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on the pair of loadStereoPair() (its time
+/// is appended to \p timing as "stereo"). A --image given with --disparity must match its size, and a disparity map
+/// the rectified size of --calib's file; neither is rectified. The left image read on the way (rectified with the
+/// pair) goes to \p left_image when asked (empty without --image).
 cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
 
@@ -74,12 +95,16 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
 std::string modelPath(const boost::program_options::variables_map& vm);
 
 /// The classifier of --model (or the shipped one) and the image it classifies: \p gray, or --image read in colour
-/// when the model has colour features. Its load time is appended to \p timing as "load_model".
+/// (and rectified like the pair, see leftColorImage()) when the model has colour features. Its load time is appended
+/// to \p timing as "load_model".
 struct LoadedClassifier
 {
   BmaClassifier classifier;
   cv::Mat image;
 };
+/// --image in colour (8-bit BGR), rectified when it comes with --right and --calib's file rectifies the pair.
+cv::Mat leftColorImage(const boost::program_options::variables_map& vm);
+
 LoadedClassifier loadClassifier(const boost::program_options::variables_map& vm, const cv::Mat& gray,
                                 std::vector<std::pair<std::string, double>>& timing);
 
