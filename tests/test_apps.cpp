@@ -1,12 +1,16 @@
 // The command-line apps as a user runs them: outputs, exit codes (0 ok, 1 usage, 2 input, 3 processing), one clear
 // error line, and no partial output on failure.
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "facade/io.h"
 #include "test_support.h"
@@ -376,6 +380,216 @@ TEST_F(Apps, StereoAndLiftRoundTrip)
             2)
       << output;
   EXPECT_FALSE(fs::exists(work_.file("flat.png")));
+}
+
+// ---- --calib FILE ----
+
+// The synthetic frame's calibration (kCalib) as an OpenCV YAML file of rectified projections.
+std::string writeRectifiedYaml(const std::string& path, const cv::Size& size = {500, 312})
+{
+  std::ofstream(path) << "%YAML:1.0\n---\n"
+                      << "P1: [412.6, 0, 255.9, 0, 0, 412.6, 155.8, 0, 0, 0, 1, 0]\n"
+                      << "P2: [412.6, 0, 255.9, " << -412.6 * 0.14 << ", 0, 412.6, 155.8, 0, 0, 0, 1, 0]\n"
+                      << "image_size: [" << size.width << ", " << size.height << "]\n";
+  return path;
+}
+
+// A KITTI file for KITTI's 1242x375 rectified frames (raw cameras 1392x512).
+std::string writeKittiFile(const std::string& path)
+{
+  std::ofstream(path) << "calib_time: 09-Jan-2012 13:57:47\n"
+                         "S_02: 1.392000e+03 5.120000e+02\n"
+                         "K_02: 9.597910e+02 0.000000e+00 6.960217e+02 0.000000e+00 9.569251e+02 2.241806e+02 "
+                         "0.000000e+00 0.000000e+00 1.000000e+00\n"
+                         "D_02: -3.691481e-01 1.968681e-01 1.353473e-03 5.677587e-04 -6.770705e-02\n"
+                         "S_rect_02: 1.242000e+03 3.750000e+02\n"
+                         "R_rect_02: 1 0 0 0 1 0 0 0 1\n"
+                         "P_rect_02: 7.215377e+02 0.000000e+00 6.095593e+02 4.485728e+01 0.000000e+00 7.215377e+02 "
+                         "1.728540e+02 2.163791e-01 0.000000e+00 0.000000e+00 1.000000e+00 2.745884e-03\n"
+                         "S_03: 1.392000e+03 5.120000e+02\n"
+                         "K_03: 9.037596e+02 0.000000e+00 6.957519e+02 0.000000e+00 9.019653e+02 2.242509e+02 "
+                         "0.000000e+00 0.000000e+00 1.000000e+00\n"
+                         "D_03: -3.639558e-01 1.788651e-01 6.029694e-04 -3.922424e-04 -5.382460e-02\n"
+                         "S_rect_03: 1.242000e+03 3.750000e+02\n"
+                         "R_rect_03: 1 0 0 0 1 0 0 0 1\n"
+                         "P_rect_03: 7.215377e+02 0.000000e+00 6.095593e+02 -3.395242e+02 0.000000e+00 7.215377e+02 "
+                         "1.728540e+02 2.199936e+00 0.000000e+00 0.000000e+00 1.000000e+00 2.729905e-03\n";
+  return path;
+}
+
+TEST_F(Apps, CalibFileGivesTheCalibrationAndMustFitTheFrame)
+{
+  const std::string calib = writeRectifiedYaml(work_.file("calib.yml"));
+  const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                           frame("probability");
+  std::string output;
+  ASSERT_EQ(detect(base + " --calib " + calib, work_.file("f"), &output), 0) << output;
+  const auto document = facade::readPlanesJson(work_.file("f/planes.json"));
+  ASSERT_TRUE(document.calibration.has_value());
+  EXPECT_EQ(document.calibration->focal_px, 412.6);
+  EXPECT_NEAR(document.calibration->baseline_m, 0.14, 1e-12);
+  EXPECT_EQ(document.calibration->cx_px, 255.9);
+  EXPECT_EQ(document.calibration->cy_px, 155.8);
+  EXPECT_TRUE(fs::exists(work_.path() / "f" / "cloud_metric.pcd"));
+
+  // A file for another image size: refused, naming the file and both sizes.
+  const std::string small = writeRectifiedYaml(work_.file("small.yml"), {320, 200});
+  EXPECT_EQ(detect(base + " --calib " + small, work_.file("s"), &output), 2) << output;
+  EXPECT_NE(output.find("small.yml: rectified image size 320x200 but the disparity map"), std::string::npos) << output;
+  EXPECT_NE(output.find("is 500x312"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "s" / "planes.json"));
+  const std::string kitti = writeKittiFile(work_.file("calib_cam_to_cam.txt"));
+  EXPECT_EQ(planes("--image " + frame("image") + " --right " + frame("right") + " --calib " + kitti, work_.file("k"),
+                   &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("calib_cam_to_cam.txt: image size 1242x375 (rectified) or 1392x512 (unrectified) but the "
+                        "image " + frame("image") + " is 500x312"),
+            std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "k" / "planes.json"));
+
+  // A missing file is an input error naming it; a bad --rectify or --kitti-left a usage error.
+  EXPECT_EQ(detect(base + " --calib " + work_.file("none.yml"), work_.file("o"), &output), 2) << output;
+  EXPECT_NE(output.find("none.yml: calibration file not found"), std::string::npos) << output;
+  EXPECT_EQ(detect(base + " --calib " + calib + " --rectify maybe", work_.file("o"), &output), 1) << output;
+  EXPECT_EQ(detect(base + " --calib " + std::string(kCalib) + " --rectify yes", work_.file("o"), &output), 1);
+  EXPECT_NE(output.find("--rectify needs --calib FILE"), std::string::npos) << output;
+  EXPECT_EQ(detect(base + " --calib " + kitti + " --kitti-left 1", work_.file("o"), &output), 1) << output;
+  EXPECT_NE(output.find("--kitti-left"), std::string::npos) << output;
+
+  // A calibration file whose name reads like numbers is still a file when it exists.
+  fs::create_directories(work_.path() / "cwd");
+  writeRectifiedYaml(work_.file("cwd/1,2,3,4"));
+  ASSERT_EQ(runCommand("cd " + work_.file("cwd") + " && " + appPath("facade_planes") + " --disparity " +
+                           frame("disparity") + " --calib 1,2,3,4 --out " + work_.file("n"),
+                       &output),
+            0)
+      << output;
+  EXPECT_EQ(facade::readPlanesJson(work_.file("n/planes.json")).calibration->focal_px, 412.6);
+}
+
+// The synthetic rectified pair as two distorted, rotated cameras would have taken it, with their calibration file
+// (K1, D1, K2, D2, R1, R2 and P1, P2 = the synthetic frame's rectified cameras).
+struct RawPair
+{
+  std::string left, right, calib;
+};
+
+RawPair writeRawPair(const TempDir& dir, const std::string& left_rectified, const std::string& right_rectified)
+{
+  const cv::Size size(500, 312);
+  const cv::Matx33d k[2] = {{405, 0, 248, 0, 406, 152, 0, 0, 1}, {418, 0, 259, 0, 417, 158, 0, 0, 1}};
+  const cv::Mat d[2] = {(cv::Mat_<double>(1, 5) << -0.08, 0.02, 0.0005, -0.0003, 0),
+                        (cv::Mat_<double>(1, 5) << -0.06, 0.015, -0.0004, 0.0002, 0)};
+  cv::Matx33d r[2];
+  cv::Rodrigues(cv::Vec3d(0.004, -0.008, 0.003), r[0]);
+  cv::Rodrigues(cv::Vec3d(-0.003, 0.006, -0.002), r[1]);
+  const cv::Matx33d rectified_k(412.6, 0, 255.9, 0, 412.6, 155.8, 0, 0, 1);
+  RawPair pair{dir.file("raw_left.png"), dir.file("raw_right.png"), dir.file("raw.yml")};
+  const std::string sources[2] = {left_rectified, right_rectified};
+  const std::string targets[2] = {pair.left, pair.right};
+  for (int i = 0; i < 2; ++i) {
+    // Each raw pixel shows the rectified image where its ray lands: undistort, rotate, project.
+    std::vector<cv::Point2f> raw_px, rectified_px;
+    for (int v = 0; v < size.height; ++v)
+      for (int u = 0; u < size.width; ++u)
+        raw_px.emplace_back(u, v);
+    cv::undistortPoints(raw_px, rectified_px, k[i], d[i], r[i], rectified_k);
+    const cv::Mat map = cv::Mat(rectified_px, true).reshape(2, size.height);
+    cv::Mat raw;
+    cv::remap(cv::imread(sources[i], cv::IMREAD_UNCHANGED), raw, map, cv::noArray(), cv::INTER_LINEAR);
+    cv::imwrite(targets[i], raw);
+  }
+  cv::FileStorage fs(pair.calib, cv::FileStorage::WRITE);
+  cv::Mat p1 = cv::Mat::zeros(3, 4, CV_64F), p2;
+  cv::Mat(rectified_k).copyTo(p1.colRange(0, 3));
+  p2 = p1.clone();
+  p2.at<double>(0, 3) = -412.6 * 0.14;
+  fs << "K1" << cv::Mat(k[0]) << "D1" << d[0] << "K2" << cv::Mat(k[1]) << "D2" << d[1] << "R1" << cv::Mat(r[0])
+     << "R2" << cv::Mat(r[1]) << "P1" << p1 << "P2" << p2 << "image_size" << size;
+  return pair;
+}
+
+TEST_F(Apps, StereoAndDetectRectifyAnUnrectifiedPair)
+{
+  const RawPair raw = writeRawPair(work_, frame("image"), frame("right"));
+  std::string output;
+  ASSERT_EQ(runCommand(appPath("facade_stereo") + " --image " + frame("image") + " --right " + frame("right") +
+                           " --out " + work_.file("rectified.png"),
+                       &output),
+            0)
+      << output;
+  ASSERT_EQ(runCommand(appPath("facade_stereo") + " --image " + raw.left + " --right " + raw.right + " --calib " +
+                           raw.calib + " --out " + work_.file("raw.png") + " --rectified-left " +
+                           work_.file("left.png"),
+                       &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("rectified the pair"), std::string::npos) << output;
+  // The disparity of the raw pair, rectified here, is that of the synthetic rectified pair.
+  const cv::Mat expected = facade::readDisparity(work_.file("rectified.png"));
+  // Median |D - expected| over the pixels valid in both, and their share of the frame.
+  const auto compare = [&](const std::string& path) {
+    const cv::Mat got = facade::readDisparity(path);
+    EXPECT_EQ(got.size(), expected.size());
+    std::vector<float> errors;
+    for (int v = 0; v < got.rows; ++v)
+      for (int u = 0; u < got.cols; ++u)
+        if (std::isfinite(got.at<float>(v, u)) && std::isfinite(expected.at<float>(v, u)))
+          errors.push_back(std::abs(got.at<float>(v, u) - expected.at<float>(v, u)));
+    if (errors.empty())
+      return std::pair<double, double>(INFINITY, 0.0);
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    return std::pair<double, double>(errors[errors.size() / 2], double(errors.size()) / expected.total());
+  };
+  const auto [median_px, share] = compare(work_.file("raw.png"));
+  EXPECT_LT(median_px, 0.25) << "median |disparity difference|";
+  EXPECT_GT(share, 0.5);
+  // Matched as if rectified, the same pair is far off: the rectification is what made it work.
+  ASSERT_EQ(runCommand(appPath("facade_stereo") + " --image " + raw.left + " --right " + raw.right + " --calib " +
+                           raw.calib + " --rectify no --out " + work_.file("unrectified.png"),
+                       &output),
+            0)
+      << output;
+  const auto [unrectified_median_px, unrectified_share] = compare(work_.file("unrectified.png"));
+  EXPECT_GT(unrectified_median_px, 4 * median_px) << "share " << unrectified_share;
+  EXPECT_EQ(facade::readGrayImage(work_.file("left.png")).size(), cv::Size(500, 312));
+
+  // facade_detect rectifies the same way; its overlay is drawn on the rectified left image.
+  ASSERT_EQ(detect("--image " + raw.left + " --right " + raw.right + " --calib " + raw.calib + " --probability " +
+                       frame("probability"),
+                   work_.file("d"), &output),
+            0)
+      << output;
+  EXPECT_NE(slurp(work_.path() / "d" / "timing.json").find("\"rectify\""), std::string::npos);
+  EXPECT_FALSE(facade::readPlanesJson(work_.file("d/planes.json")).planes.empty());
+}
+
+TEST_F(Apps, PairsOfMixedKindsAreRefused)
+{
+  const std::string colour = work_.file("colour_left.png");
+  cv::Mat gray = cv::imread(frame("image"), cv::IMREAD_GRAYSCALE), bgr;
+  cv::cvtColor(gray, bgr, cv::COLOR_GRAY2BGR);
+  cv::imwrite(colour, bgr);
+  std::string output;
+  EXPECT_EQ(runCommand(appPath("facade_stereo") + " --image " + colour + " --right " + frame("right") + " --out " +
+                           work_.file("d.png"),
+                       &output),
+            2)
+      << output;
+  EXPECT_NE(output.find(frame("right") + ": 8-bit gray image but the left image " + colour + " is 8-bit colour"),
+            std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.file("d.png")));
+  const std::string wide = work_.file("wide.png");
+  cv::imwrite(wide, cv::Mat(312, 600, CV_8UC1, cv::Scalar(3)));
+  EXPECT_EQ(runCommand(appPath("facade_stereo") + " --image " + frame("image") + " --right " + wide + " --out " +
+                           work_.file("d.png"),
+                       &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("wide.png: size 600x312"), std::string::npos) << output;
 }
 
 }  // namespace
