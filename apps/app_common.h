@@ -52,7 +52,7 @@ struct LoadedPair
 {
   cv::Mat left;
   cv::Mat right;
-  bool colour = false;                        ///< the files are colour images
+  bool colour = false;                       ///< the files are colour images
   std::optional<StereoRectifier> rectifier;  ///< set when the pair was rectified
 };
 /// Reads --image and --right; a right image of another size, bit depth or colour kind than the left, or a pair of

@@ -16,11 +16,11 @@ int main(int argc, char** argv)
   return facade::app::run("facade_stereo", [&]() -> int {
     const facade::StereoMatcher::Options defaults;
     po::options_description options("Options");
-    options.add_options()                                                                               //
-        ("help", "print this help and exit")                                                            //
-        ("image", po::value<std::string>()->required(), "left image (PNG/PGM, 8/16-bit, gray or colour)")  //
-        ("right", po::value<std::string>()->required(), "right image, same size and kind as --image")       //
-        ("out", po::value<std::string>()->required(), "output disparity map (16-bit PNG)")                 //
+    options.add_options()                                                                                         //
+        ("help", "print this help and exit")                                                                      //
+        ("image", po::value<std::string>()->required(), "left image (PNG/PGM, 8/16-bit, gray or colour)")         //
+        ("right", po::value<std::string>()->required(), "right image, same size and kind as --image")             //
+        ("out", po::value<std::string>()->required(), "output disparity map (16-bit PNG)")                        //
         ("rectified-left", po::value<std::string>(), "also write the left image the disparity belongs to (PNG)")  //
         ("rectified-right", po::value<std::string>(), "also write the matched right image (PNG)")                 //
         ("num-disparities", po::value<int>()->default_value(defaults.num_disparities),
@@ -35,8 +35,9 @@ int main(int argc, char** argv)
                             "Computes the disparity of the left image against the right one (StereoSGBM) and writes\n"
                             "it as raw = round(D * disparity-scale), invalid pixels = --invalid. The pair must be\n"
                             "rectified, or --calib must name a calibration file that rectifies it (KITTI\n"
-                            "calib_cam_to_cam.txt, OpenCV YAML/XML: see docs/calibration.md); the disparity is then\n"
-                            "that of the rectified left image (--rectified-left writes it, in colour for a colour pair).",
+                            "calib_cam_to_cam.txt, OpenCV YAML/XML: see docs/calibration.md); the disparity is\n"
+                            "then that of the rectified left image (--rectified-left writes it, in colour for a\n"
+                            "colour pair).",
                             vm))
       return facade::app::kOk;
     const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);

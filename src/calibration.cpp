@@ -389,8 +389,8 @@ public:
     if (!width && !height)
       return std::nullopt;
     if (!width || !height)
-      throw InputError(path_ + ": " + (width ? "image_width given without image_height" :
-                                               "image_height given without image_width"));
+      throw InputError(path_ + ": " +
+                       (width ? "image_width given without image_height" : "image_height given without image_width"));
     return toSize(scalar(width->second, "image_width"), scalar(height->second, "image_height"), "image size");
   }
 
@@ -531,16 +531,15 @@ StereoRig readOpenCv(const std::string& path, const std::string& text, double re
     }
     cv::Mat r1_out, r2_out, p1_out, p2_out, q_out;
     try {
-      cv::stereoRectify(*k1, left.distortion, *k2, right.distortion, *image_size, *r, t->reshape(1, 3), r1_out,
-                        r2_out, p1_out,
-                        p2_out, q_out, cv::CALIB_ZERO_DISPARITY, rectify_alpha, *image_size);
+      cv::stereoRectify(*k1, left.distortion, *k2, right.distortion, *image_size, *r, t->reshape(1, 3), r1_out, r2_out,
+                        p1_out, p2_out, q_out, cv::CALIB_ZERO_DISPARITY, rectify_alpha, *image_size);
     } catch (const cv::Exception& e) {
       throw InputError(path + ": cv::stereoRectify failed: " + e.err);
     }
     if (!cv::checkRange(p1_out) || !cv::checkRange(p2_out))
       throw InputError(path + ": cv::stereoRectify gave non-finite projections (degenerate R, T?)");
-    rig.calibration = fromProjections(cv::Matx34d(p1_out), cv::Matx34d(p2_out), path, "the computed P1",
-                                      "the computed P2");
+    rig.calibration =
+        fromProjections(cv::Matx34d(p1_out), cv::Matx34d(p2_out), path, "the computed P1", "the computed P2");
     rectified_k = leftBlock(cv::Matx34d(p1_out));
     left.rectifying_rotation = cv::Matx33d(r1_out);
     right.rectifying_rotation = cv::Matx33d(r2_out);

@@ -51,8 +51,8 @@ cv::Mat StereoRectifier::remap(const cv::Mat& image, const cv::Mat& map_xy, cons
   if (image.empty())
     throw InputError(what + " is empty");
   if (image.size() != input_size_)
-    throw InputError(what + " is " + sizeText(image.size()) + " but " + source_ + " is for " +
-                     sizeText(input_size_) + " images");
+    throw InputError(what + " is " + sizeText(image.size()) + " but " + source_ + " is for " + sizeText(input_size_) +
+                     " images");
   const int channels = image.channels();
   if (!(image.depth() == CV_8U || image.depth() == CV_16U) || !(channels == 1 || channels == 3 || channels == 4))
     throw InputError(what + " must be 8- or 16-bit with 1, 3 or 4 channels");
@@ -64,9 +64,8 @@ cv::Mat StereoRectifier::remap(const cv::Mat& image, const cv::Mat& map_xy, cons
 StereoPair StereoRectifier::rectify(const cv::Mat& left, const cv::Mat& right) const
 {
   if (left.type() != right.type() && !left.empty() && !right.empty())
-    throw InputError("StereoRectifier: the left and right images differ in type (" +
-                     std::to_string(left.channels()) + " and " + std::to_string(right.channels()) +
-                     " channels, or bit depth)");
+    throw InputError("StereoRectifier: the left and right images differ in type (" + std::to_string(left.channels()) +
+                     " and " + std::to_string(right.channels()) + " channels, or bit depth)");
   return {rectifyLeft(left), rectifyRight(right)};
 }
 

@@ -420,8 +420,8 @@ std::string writeKittiFile(const std::string& path)
 TEST_F(Apps, CalibFileGivesTheCalibrationAndMustFitTheFrame)
 {
   const std::string calib = writeRectifiedYaml(work_.file("calib.yml"));
-  const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
-                           frame("probability");
+  const std::string base =
+      "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " + frame("probability");
   std::string output;
   ASSERT_EQ(detect(base + " --calib " + calib, work_.file("f"), &output), 0) << output;
   const auto document = facade::readPlanesJson(work_.file("f/planes.json"));
@@ -444,7 +444,8 @@ TEST_F(Apps, CalibFileGivesTheCalibrationAndMustFitTheFrame)
             2)
       << output;
   EXPECT_NE(output.find("calib_cam_to_cam.txt: image size 1242x375 (rectified) or 1392x512 (unrectified) but the "
-                        "image " + frame("image") + " is 500x312"),
+                        "image " +
+                        frame("image") + " is 500x312"),
             std::string::npos)
       << output;
   EXPECT_FALSE(fs::exists(work_.path() / "k" / "planes.json"));
@@ -506,8 +507,8 @@ RawPair writeRawPair(const TempDir& dir, const std::string& left_rectified, cons
   cv::Mat(rectified_k).copyTo(p1.colRange(0, 3));
   p2 = p1.clone();
   p2.at<double>(0, 3) = -412.6 * 0.14;
-  fs << "K1" << cv::Mat(k[0]) << "D1" << d[0] << "K2" << cv::Mat(k[1]) << "D2" << d[1] << "R1" << cv::Mat(r[0])
-     << "R2" << cv::Mat(r[1]) << "P1" << p1 << "P2" << p2 << "image_size" << size;
+  fs << "K1" << cv::Mat(k[0]) << "D1" << d[0] << "K2" << cv::Mat(k[1]) << "D2" << d[1] << "R1" << cv::Mat(r[0]) << "R2"
+     << cv::Mat(r[1]) << "P1" << p1 << "P2" << p2 << "image_size" << size;
   return pair;
 }
 
@@ -520,11 +521,11 @@ TEST_F(Apps, StereoAndDetectRectifyAnUnrectifiedPair)
                        &output),
             0)
       << output;
-  ASSERT_EQ(runCommand(appPath("facade_stereo") + " --image " + raw.left + " --right " + raw.right + " --calib " +
-                           raw.calib + " --out " + work_.file("raw.png") + " --rectified-left " +
-                           work_.file("left.png"),
-                       &output),
-            0)
+  ASSERT_EQ(
+      runCommand(appPath("facade_stereo") + " --image " + raw.left + " --right " + raw.right + " --calib " + raw.calib +
+                     " --out " + work_.file("raw.png") + " --rectified-left " + work_.file("left.png"),
+                 &output),
+      0)
       << output;
   EXPECT_NE(output.find("rectified the pair"), std::string::npos) << output;
   // The disparity of the raw pair, rectified here, is that of the synthetic rectified pair.

@@ -154,14 +154,23 @@ TEST(CalibrationFile, KittiPairIsRectifiedOrNotByItsSize)
   const StereoRig rig = readCalibrationFile(path);
   EXPECT_FALSE(rig.needsRectification({1242, 375}, "the image L.png"));
   EXPECT_TRUE(rig.needsRectification({1392, 512}, "the image L.png"));
-  expectError([&] { rig.needsRectification({500, 312}, "the image L.png"); },
-              {path + ": image size 1242x375 (rectified) or 1392x512 (unrectified) but the image L.png is 500x312"});
+  expectError(
+      [&] {
+        rig.needsRectification({500, 312}, "the image L.png");
+      },
+      {path + ": image size 1242x375 (rectified) or 1392x512 (unrectified) but the image L.png is 500x312"});
   EXPECT_FALSE(rig.needsRectification({1242, 375}, "the image L.png", PairInput::kRectified));
-  expectError([&] { rig.needsRectification({1242, 375}, "the image L.png", PairInput::kUnrectified); },
-              {path + ": image size 1392x512 but the image L.png is 1242x375"});
+  expectError(
+      [&] {
+        rig.needsRectification({1242, 375}, "the image L.png", PairInput::kUnrectified);
+      },
+      {path + ": image size 1392x512 but the image L.png is 1242x375"});
   rig.requireRectifiedSize({1242, 375}, "the disparity map D.png");
-  expectError([&] { rig.requireRectifiedSize({1000, 300}, "the disparity map D.png"); },
-              {path + ": rectified image size 1242x375 but the disparity map D.png is 1000x300"});
+  expectError(
+      [&] {
+        rig.requireRectifiedSize({1000, 300}, "the disparity map D.png");
+      },
+      {path + ": rectified image size 1242x375 but the disparity map D.png is 1000x300"});
   // Without the raw cameras' lines the file still serves rectified frames.
   std::string text = kKittiText;
   for (const char* key : {"K_02", "D_02", "S_02"})
@@ -170,8 +179,11 @@ TEST(CalibrationFile, KittiPairIsRectifiedOrNotByItsSize)
   const StereoRig rectified_only = readCalibrationFile(path);
   EXPECT_FALSE(rectified_only.unrectified.has_value());
   EXPECT_EQ(rectified_only.calibration.focal_px, 721.5377);
-  expectError([&] { rectified_only.needsRectification({1242, 375}, "the image L.png", PairInput::kUnrectified); },
-              {path, "cannot rectify"});
+  expectError(
+      [&] {
+        rectified_only.needsRectification({1242, 375}, "the image L.png", PairInput::kUnrectified);
+      },
+      {path, "cannot rectify"});
 }
 
 TEST(CalibrationFile, KittiErrorsNameTheFileAndTheKey)
@@ -188,8 +200,9 @@ TEST(CalibrationFile, KittiErrorsNameTheFileAndTheKey)
   expectError(read(kittiWith("S_rect_02", "S_rect_02: 1.242000e+03 abc")), {path, "S_rect_02: 'abc' is not a number"});
   expectError(read(kittiWith("S_rect_02", "S_rect_02: 1.242000e+03 nan")), {path, "S_rect_02 has a non-finite value"});
   expectError(read(kittiWith("S_rect_02", "S_rect_02: 0 3.750000e+02")), {path, "S_rect_02 0x375"});
-  expectError(read(kittiWith("P_rect_02", "P_rect_02: -7.215377e+02 0 6.095593e+02 4.485728e+01 0 7.215377e+02 "
-                                          "1.728540e+02 0 0 0 1 0")),
+  expectError(read(kittiWith("P_rect_02",
+                             "P_rect_02: -7.215377e+02 0 6.095593e+02 4.485728e+01 0 7.215377e+02 "
+                             "1.728540e+02 0 0 0 1 0")),
               {path, "P_rect_02 has a focal length <= 0"});
   // Cameras 2 and 3 swapped: the right camera would be on the left.
   const auto line = [](const std::string& key) {
@@ -247,7 +260,7 @@ enum Keys
 struct Contents
 {
   bool intrinsics = true;
-  bool extrinsics = true;  // R, T
+  bool extrinsics = true;      // R, T
   bool rectification = false;  // R1, R2
   bool projections = false;    // P1, P2
   bool q = false;
@@ -293,14 +306,14 @@ void expectCalibration(const StereoCalibration& c, const cv::Mat& p1, const cv::
   EXPECT_NEAR(c.baseline_m, -p2.at<double>(0, 3) / p2.at<double>(0, 0), 1e-12);
 }
 
-TEST(CalibrationFile, OpenCvProjectionsQAndRawRigInYamlAndXml)
+TEST(CalibrationFile, OpenCvProjectionsQAndRawRigInYamlXmlAndJson)
 {
   const TempDir dir;
   const Rig rig;
   const Rectification expected = stereoRectify(rig);
   // The baseline of a rectified rig is the length of T.
   EXPECT_NEAR(-expected.p2.at<double>(0, 3) / expected.p2.at<double>(0, 0), cv::norm(rig.t), 1e-9);
-  for (const char* extension : {".yml", ".xml"}) {
+  for (const char* extension : {".yml", ".xml", ".json"}) {
     for (Keys keys : {kShort, kSample, kLongName}) {
       SCOPED_TRACE(std::string(extension) + " key set " + std::to_string(keys));
       const std::string stem = "k" + std::to_string(keys);
@@ -383,7 +396,8 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheProblem)
   expectError<IoError>([&] { readCalibrationFile(dir.path().string()); }, {dir.path().string(), "not a regular file"});
   for (const char* text : {"", "hello world\n", "1 2 3 4\n"}) {
     const std::string path = writeText(dir, "neither.txt", text);
-    expectError([&] { readCalibrationFile(path); }, {path, "neither a KITTI calib_cam_to_cam.txt", "nor an OpenCV FileStorage file"});
+    expectError([&] { readCalibrationFile(path); },
+                {path, "neither a KITTI calib_cam_to_cam.txt", "nor an OpenCV FileStorage file"});
   }
   const auto yaml = [&](const std::string& body) {
     const std::string path = writeText(dir, "calib.yml", "%YAML:1.0\n---\n" + body);
@@ -427,8 +441,11 @@ TEST(CalibrationFile, ErrorsNameTheFileAndTheProblem)
   expectError([&] { readCalibrationFile(vertical_path); }, {vertical_path, "vertical"});
   // The frame's size must be the calibration's.
   const StereoRig read = readCalibrationFile(writeStorage(dir, "good.yml", rig, kShort, Contents{}));
-  expectError([&] { read.needsRectification({320, 240}, "the image x.png"); },
-              {dir.file("good.yml") + ": image size 640x480 but the image x.png is 320x240"});
+  expectError(
+      [&] {
+        read.needsRectification({320, 240}, "the image x.png");
+      },
+      {dir.file("good.yml") + ": image size 640x480 but the image x.png is 320x240"});
 }
 
 // ---- rectification ----
@@ -445,7 +462,8 @@ cv::Mat renderBlobs(const cv::Size& size, const std::vector<cv::Point2d>& points
         if (u < 0 || v < 0 || u >= size.width || v >= size.height)
           continue;
         const double r2 = (u - p.x) * (u - p.x) + (v - p.y) * (v - p.y);
-        image.at<uint16_t>(v, u) += static_cast<uint16_t>(std::lround(60000.0 * std::exp(-r2 / (2 * kSigmaPx * kSigmaPx))));
+        image.at<uint16_t>(v, u) +=
+            static_cast<uint16_t>(std::lround(60000.0 * std::exp(-r2 / (2 * kSigmaPx * kSigmaPx))));
       }
   return image;
 }
