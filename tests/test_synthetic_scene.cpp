@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <deque>
 #include <functional>
@@ -155,6 +156,25 @@ double windowPlaneResidual(const cv::Mat& d, int u, int v, int r)
   return std::sqrt(sum / ((2 * r + 1) * (2 * r + 1)));
 }
 
+/// FNV-1a 64 of a Mat's pixel bytes, row by row (independent of the row stride).
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t hash = 1469598103934665603ull)
+{
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < bytes; ++i) {
+    hash ^= p[i];
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+std::uint64_t matHash(const cv::Mat& m)
+{
+  std::uint64_t hash = 1469598103934665603ull;
+  for (int v = 0; v < m.rows; ++v)
+    hash = fnv1a(m.ptr(v), m.cols * m.elemSize(), hash);
+  return hash;
+}
+
 }  // namespace
 
 TEST(SyntheticScene, SameSeedGivesBitIdenticalOutput)
@@ -170,6 +190,59 @@ TEST(SyntheticScene, SameSeedGivesBitIdenticalOutput)
     EXPECT_TRUE(identical(a.facade_ids, b.facade_ids));
     EXPECT_TRUE(sameFacades(a.facades, b.facades));
     EXPECT_EQ(a.ground.coefficients(), b.ground.coefficients());
+  }
+}
+
+TEST(SyntheticScene, ClassicScenesAreAFrozenReference)
+{
+  // Hashes of scenes rendered before the street layout, colour and class maps were added (commit eb9f8ec): with
+  // the options that existed then, every seed must keep rendering bit for bit the same, so that the results measured
+  // on these scenes stay comparable. Mode::Sgbm is pinned only through its images (identical to Noisy's, see
+  // SgbmModeMatchesTheRenderedPair): its disparity is StereoMatcher's, which may change on its own.
+  struct Reference
+  {
+    unsigned seed;
+    std::function<void(Generator::Options&)> tweak;
+    std::uint64_t left, right, disparity, disparity_exact, building, facade_ids, planes;
+  };
+  const std::vector<Reference> references = {
+      {1u, {}, 0x9769b5ffa3cfb411ull, 0x4835e7c98d0c7b3bull, 0x937eec1a498cbc8eull, 0x9cd352468f1eb7bfull,
+       0x32bdc07f599b7c02ull, 0xdf711864edd0c95aull, 0x903639e8a67cb0d3ull},
+      {7u, {}, 0xb580403bc2305ff3ull, 0xb04c53490666f011ull, 0x1174aad525093855ull, 0xbe4273126008a74eull,
+       0xcb56997b06eca15bull, 0x1d1cea1a03b85d03ull, 0x73e778e750b6971dull},
+      {23u, {}, 0x3b8118f1b8e541c3ull, 0xcd139d951fa35e62ull, 0x9e2f1dd81abb45d8ull, 0xbf61c0da9929243bull,
+       0x1cd0d4dac0289e23ull, 0xc83f9a7b1643cc1bull, 0x43a75af382bd9174ull},
+      {5u,
+       [](Generator::Options& o) {
+         o.width = 250;
+         o.height = 156;
+       },
+       0x0e63cc6a66220ac8ull, 0xced3e7dfbba343c9ull, 0x17c926d8e88f50d0ull, 0xa3daefde6dbfeb53ull,
+       0x3049ac1c3d442c53ull, 0xc581bdc1577e10d3ull, 0xf2588fcbc6d8ebd3ull},
+      {4u,
+       [](Generator::Options& o) {
+         o.max_clutter = 0;
+         o.dropouts = false;
+         o.min_facades = 2;
+       },
+       0xbcb010618a57b46dull, 0xb7346612c7be0fe5ull, 0x809b5c7c2227241aull, 0xab8cab06a76a2882ull,
+       0xefb7d36d674602fbull, 0x245470a24c83afebull, 0x1d98c155331b956cull},
+  };
+  for (const Reference& r : references) {
+    const SyntheticScene s = generate(r.seed, r.tweak);
+    std::uint64_t planes = 1469598103934665603ull;
+    for (const SyntheticFacade& f : s.facades) {
+      const Eigen::Vector3d k = f.disparity_plane.coefficients();
+      planes = fnv1a(k.data(), sizeof(double) * 3, planes);
+      planes = fnv1a(&f.pixels, sizeof(int), planes);
+    }
+    EXPECT_EQ(matHash(s.left), r.left) << "seed " << r.seed;
+    EXPECT_EQ(matHash(s.right), r.right) << "seed " << r.seed;
+    EXPECT_EQ(matHash(s.disparity), r.disparity) << "seed " << r.seed;
+    EXPECT_EQ(matHash(s.disparity_exact), r.disparity_exact) << "seed " << r.seed;
+    EXPECT_EQ(matHash(s.building), r.building) << "seed " << r.seed;
+    EXPECT_EQ(matHash(s.facade_ids), r.facade_ids) << "seed " << r.seed;
+    EXPECT_EQ(planes, r.planes) << "seed " << r.seed;
   }
 }
 
