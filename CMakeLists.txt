@@ -65,6 +65,7 @@ add_library(facade
   src/facade_labeler.cpp
   src/facade_segmenter.cpp
   src/synthetic_scene.cpp
+  src/synthetic_camera.cpp
 )
 add_library(facade::facade ALIAS facade)
 target_include_directories(facade PUBLIC

@@ -15,17 +15,13 @@
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
+#include "synthetic_common.h"
 
 namespace facade {
 namespace {
 
-using Vec3 = Eigen::Vector3d;
+using namespace synthetic;  // the renderers' shared toolkit (synthetic_common.h)
 using Options = SyntheticSceneGenerator::Options;
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr float kInvalidDisparity = std::numeric_limits<float>::quiet_NaN();
 
 // ---- frame -------------------------------------------------------------------------------------------------------
 constexpr double kReferenceWidthPx = 500.0;  // Options' intrinsics are given for this frame
@@ -98,170 +94,12 @@ constexpr double kMinWetGray = 160.0;  // a wet patch of road mirroring the sky
 constexpr double kMaxWetGray = 205.0;
 constexpr double kImageNoiseGray = 1.5;
 
-// ---- simulated camera --------------------------------------------------------------------------------------------
-constexpr double kOcclusionDepthTolerance = 0.02;  // relative: what the right view may see nearer and still count
+// ---- low-texture patches (the simulated camera drops them) ------------------------------------------------------
 constexpr int kMaxFacadeBlanks = 3;                // low-texture patches per facade (blank wall, window glare)
 constexpr double kGroundBlankProbability = 0.6;
 constexpr double kFacadeGlareProbability = 0.35;  // the other blank patches are plain wall
 constexpr double kGroundGlareProbability = 0.3;
 constexpr double kBlankEdgeWobble = 0.3;
-
-// ---- random numbers (portable: no std distributions, whose output differs between standard libraries) ----------
-class Random
-{
-public:
-  Random(unsigned seed, std::uint32_t stream)
-  {
-    std::seed_seq sequence{static_cast<std::uint32_t>(seed), stream};
-    engine_.seed(sequence);
-  }
-
-  double uniform()
-  {
-    const std::uint64_t high = engine_() >> 5;
-    const std::uint64_t low = engine_() >> 6;
-    return (static_cast<double>(high) * 67108864.0 + static_cast<double>(low)) / 9007199254740992.0;
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  int uniformInt(int lo, int hi) { return std::min(hi, lo + static_cast<int>(uniform() * (hi - lo + 1))); }
-  bool chance(double probability) { return uniform() < probability; }
-  std::uint32_t bits() { return static_cast<std::uint32_t>(engine_()); }
-
-  /// Standard normal by Marsaglia's polar method (no trigonometry: the image noise draws millions).
-  double normal()
-  {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double x, y, r2;
-    do {
-      x = 2.0 * uniform() - 1.0;
-      y = 2.0 * uniform() - 1.0;
-      r2 = x * x + y * y;
-    } while (r2 >= 1.0 || r2 == 0.0);
-    const double scale = std::sqrt(-2.0 * std::log(r2) / r2);
-    spare_ = y * scale;
-    has_spare_ = true;
-    return x * scale;
-  }
-
-private:
-  std::mt19937 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
-// Independent streams, so that e.g. the noise model never changes the layout.
-enum Stream : std::uint32_t
-{
-  kLayoutStream = 1,
-  kLeftImageNoiseStream = 2,
-  kRightImageNoiseStream = 3,
-  kDisparityNoiseStream = 4
-};
-
-// ---- procedural texture ------------------------------------------------------------------------------------------
-std::uint32_t hashCell(std::int64_t x, std::int64_t y, std::int64_t z, std::uint32_t salt)
-{
-  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
-                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
-                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull ^ (static_cast<std::uint64_t>(salt) << 17);
-  h ^= h >> 31;
-  h *= 0xD6E8FEB86659FD93ull;
-  h ^= h >> 32;
-  return static_cast<std::uint32_t>(h);
-}
-
-double cellValue(std::int64_t x, std::int64_t y, std::int64_t z, std::uint32_t salt)
-{
-  return hashCell(x, y, z, salt) * (1.0 / 4294967296.0);
-}
-
-double smooth(double t)
-{
-  return t * t * (3.0 - 2.0 * t);
-}
-
-/// Value noise in [0, 1) with unit wavelength.
-double valueNoise2(double x, double y, std::uint32_t salt)
-{
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  const double tx = smooth(x - fx), ty = smooth(y - fy);
-  const double v00 = cellValue(ix, iy, 0, salt), v10 = cellValue(ix + 1, iy, 0, salt);
-  const double v01 = cellValue(ix, iy + 1, 0, salt), v11 = cellValue(ix + 1, iy + 1, 0, salt);
-  return (v00 + (v10 - v00) * tx) + ((v01 + (v11 - v01) * tx) - (v00 + (v10 - v00) * tx)) * ty;
-}
-
-double valueNoise3(const Vec3& p, std::uint32_t salt)
-{
-  const double fx = std::floor(p.x()), fy = std::floor(p.y()), fz = std::floor(p.z());
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy), iz = static_cast<std::int64_t>(fz);
-  const double tx = smooth(p.x() - fx), ty = smooth(p.y() - fy), tz = smooth(p.z() - fz);
-  double layer[2];
-  for (int k = 0; k < 2; ++k) {
-    const double v00 = cellValue(ix, iy, iz + k, salt), v10 = cellValue(ix + 1, iy, iz + k, salt);
-    const double v01 = cellValue(ix, iy + 1, iz + k, salt), v11 = cellValue(ix + 1, iy + 1, iz + k, salt);
-    const double a = v00 + (v10 - v00) * tx, b = v01 + (v11 - v01) * tx;
-    layer[k] = a + (b - a) * ty;
-  }
-  return layer[0] + (layer[1] - layer[0]) * tz;
-}
-
-/// Weight of a feature of \p wavelength_m seen through a pixel footprint of \p footprint_m: fades out what the pixel
-/// cannot resolve, so distant texture is smooth instead of aliased (and the same in both views).
-double resolvable(double wavelength_m, double footprint_m)
-{
-  return std::clamp((wavelength_m / footprint_m - 1.0) * 0.5, 0.0, 1.0);
-}
-
-/// One octave of zero-mean noise per (wavelength, amplitude) pair, band-limited to the footprint.
-struct Octave
-{
-  double wavelength_m;
-  double amplitude;
-};
-
-template <std::size_t N>
-double fbm2(double x, double y, const Octave (&octaves)[N], double footprint_m, std::uint32_t salt)
-{
-  double sum = 0.0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const double w = resolvable(octaves[i].wavelength_m, footprint_m);
-    if (w > 0.0)
-      sum += w * octaves[i].amplitude *
-             (2.0 * valueNoise2(x / octaves[i].wavelength_m, y / octaves[i].wavelength_m, salt + 101u * i) - 1.0);
-  }
-  return sum;
-}
-
-template <std::size_t N>
-double fbm3(const Vec3& p, const Octave (&octaves)[N], double footprint_m, std::uint32_t salt)
-{
-  double sum = 0.0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const double w = resolvable(octaves[i].wavelength_m, footprint_m);
-    if (w > 0.0)
-      sum += w * octaves[i].amplitude * (2.0 * valueNoise3(p / octaves[i].wavelength_m, salt + 101u * i) - 1.0);
-  }
-  return sum;
-}
-
-/// Fraction of [x - width/2, x + width/2] covered by the pulses [k·period, k·period + duty): the box-filtered pulse
-/// train, exact for any filter width.
-double filteredPulse(double x, double period, double duty, double filter_width)
-{
-  const auto integral = [&](double t) {
-    const double cell = std::floor(t / period);
-    return cell * duty + std::min(t - cell * period, duty);
-  };
-  if (filter_width < 1e-9) {
-    const double r = x - std::floor(x / period) * period;
-    return r < duty ? 1.0 : 0.0;
-  }
-  return (integral(x + 0.5 * filter_width) - integral(x - 0.5 * filter_width)) / filter_width;
-}
 
 /// A patch with no texture (blank wall, glare on glass, a puddle) in some surface's 2-D coordinates, metres.
 struct BlankPatch
@@ -893,13 +731,6 @@ double surfaceGray(const Scene& scene, const Ray& ray, const Hit& hit, double fo
 }
 
 // ---- layout sampling ---------------------------------------------------------------------------------------------
-struct FrameGeometry
-{
-  StereoCalibration calibration;
-  int width;
-  int height;
-};
-
 Vec3 horizontalViewDirection(const FrameGeometry& frame, double u)
 {
   return Vec3((u - frame.calibration.cx_px) / frame.calibration.focal_px, 0.0, 1.0).normalized();
@@ -1350,13 +1181,6 @@ Scene sampleScene(const Options& opt)
 }
 
 // ---- rendering ---------------------------------------------------------------------------------------------------
-struct View
-{
-  std::vector<double> depth;  // Z, +inf for sky
-  std::vector<std::int32_t> surface;
-  std::vector<std::uint8_t> blank;  // on a low-texture patch
-  std::vector<float> gray;          // noise-free intensity
-};
 
 View renderView(const Scene& scene, const FrameGeometry& frame, double camera_x_m)
 {
@@ -1395,64 +1219,6 @@ cv::Mat toImage(const View& view, const FrameGeometry& frame, Random& rng)
   return image;
 }
 
-/// Whether the left pixel's surface point is the nearest surface where it projects in the right view.
-bool visibleInRight(const View& left, const View& right, const FrameGeometry& frame, int u, int v)
-{
-  const auto i = static_cast<std::size_t>(v * frame.width + u);
-  const double depth = left.depth[i];
-  const double u_right = u - frame.calibration.focalBaseline() / depth;
-  const int lo = static_cast<int>(std::floor(u_right));
-  for (int ur = lo; ur <= lo + 1; ++ur) {
-    if (ur < 0 || ur >= frame.width)
-      continue;
-    const auto j = static_cast<std::size_t>(v * frame.width + ur);
-    // Every primitive is convex (up to the leaves' relief), so it cannot hide itself; otherwise compare depths.
-    if (right.surface[j] == left.surface[i] || right.depth[j] >= depth * (1.0 - kOcclusionDepthTolerance))
-      return true;
-  }
-  return false;
-}
-
-/// StereoMatcher's default num_disparities for the width (width / 8 rounded up to 16, at least 64): the columns a
-/// matcher leaves without a match.
-int defaultBorderPx(int width)
-{
-  constexpr int kMinNumDisparities = 64;
-  return std::max(kMinNumDisparities, 16 * ((width + 127) / 128));
-}
-
-double noiseSigmaPx(const Options& opt, double depth_m)
-{
-  const double t = std::clamp((depth_m - opt.min_distance_m) / (opt.max_distance_m - opt.min_distance_m), 0.0, 1.0);
-  return opt.noise_px + (opt.noise_px_far - opt.noise_px) * t;
-}
-
-/// What an onboard stereo camera reports: noise growing with depth, quantisation, and its dropouts.
-cv::Mat simulateCamera(const View& left, const View& right, const FrameGeometry& frame, const Options& opt, Random& rng)
-{
-  const int border = opt.invalid_left_border_px < 0 ? defaultBorderPx(frame.width) : opt.invalid_left_border_px;
-  const double fb = frame.calibration.focalBaseline();
-  cv::Mat disparity(frame.height, frame.width, CV_32FC1);
-  for (int v = 0; v < frame.height; ++v) {
-    auto* row = disparity.ptr<float>(v);
-    for (int u = 0; u < frame.width; ++u) {
-      const auto i = static_cast<std::size_t>(v * frame.width + u);
-      const double depth = left.depth[i];
-      if (!std::isfinite(depth)) {
-        row[u] = kInvalidDisparity;
-        continue;
-      }
-      // Draw for every surface pixel, so dropout settings never shift the noise of the others.
-      double d = fb / depth + noiseSigmaPx(opt, depth) * rng.normal();
-      if (opt.quantisation_px > 0.0)
-        d = std::round(d / opt.quantisation_px) * opt.quantisation_px;
-      const bool dropped = opt.dropouts && (u < border || depth > opt.max_range_m || left.blank[i] ||
-                                            !visibleInRight(left, right, frame, u, v));
-      row[u] = (dropped || d <= 0.0) ? kInvalidDisparity : static_cast<float>(d);
-    }
-  }
-  return disparity;
-}
 
 void validate(const Options& o)
 {
