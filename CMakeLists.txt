@@ -66,6 +66,8 @@ add_library(facade
   src/facade_segmenter.cpp
   src/synthetic_scene.cpp
   src/synthetic_camera.cpp
+  src/synthetic_street_layout.cpp
+  src/synthetic_street_render.cpp
 )
 add_library(facade::facade ALIAS facade)
 target_include_directories(facade PUBLIC

@@ -202,6 +202,10 @@ struct View
 
 // ---- simulated stereo camera (synthetic_camera.cpp) --------------------------------------------------------------
 
+/// The output frame of the options: f and cx scaled by width / reference_width_px, cy by height /
+/// reference_height_px, B as given.
+FrameGeometry outputFrame(const SyntheticSceneGenerator::Options& o);
+
 /// StereoMatcher's default num_disparities for the width (width / 8 rounded up to 16, at least 64): the columns a
 /// matcher leaves without a match.
 int defaultBorderPx(int width);

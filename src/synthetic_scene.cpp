@@ -16,6 +16,7 @@
 #include "facade/errors.h"
 #include "facade/stereo.h"
 #include "synthetic_common.h"
+#include "synthetic_street.h"
 
 namespace facade {
 namespace {
@@ -24,11 +25,10 @@ using namespace synthetic;  // the renderers' shared toolkit (synthetic_common.h
 using Options = SyntheticSceneGenerator::Options;
 
 // ---- frame -------------------------------------------------------------------------------------------------------
-constexpr double kReferenceWidthPx = 500.0;  // Options' intrinsics are given for this frame
-constexpr double kReferenceHeightPx = 312.0;
 constexpr int kMinFramePx = 16;
 constexpr int kMaxFramePx = 16384;
 constexpr int kMaxFacadesLimit = 16;
+constexpr double kMaxCameraTiltDeg = 10.0;  // street camera pitch / roll: beyond this it is no longer "level"
 
 // ---- layout ------------------------------------------------------------------------------------------------------
 constexpr double kMaxSingleYawDeg = 60.0;      // yaw of a lone facade
@@ -1158,8 +1158,8 @@ Scene sampleScene(const Options& opt)
 {
   FrameGeometry reference;
   reference.calibration = {opt.focal_px, opt.baseline_m, opt.cx_px, opt.cy_px};
-  reference.width = static_cast<int>(kReferenceWidthPx);
-  reference.height = static_cast<int>(kReferenceHeightPx);
+  reference.width = static_cast<int>(std::lround(opt.reference_width_px));
+  reference.height = static_cast<int>(std::lround(opt.reference_height_px));
   Random rng(opt.seed, kLayoutStream);
   for (int attempt = 0;; ++attempt) {
     Scene scene;
@@ -1243,24 +1243,79 @@ void validate(const Options& o)
           "quantisation_px, noise_px and noise_px_far must be >= 0");
   require(o.max_range_m > 0.0, "max_range_m must be > 0");
   require(o.invalid_left_border_px >= -1, "invalid_left_border_px must be >= -1");
+  require(o.layout == SyntheticSceneGenerator::Layout::Classic || o.layout == SyntheticSceneGenerator::Layout::Street,
+          "unknown layout");
+  require(std::isfinite(o.reference_width_px) && std::isfinite(o.reference_height_px) &&
+              o.reference_width_px >= kMinFramePx && o.reference_height_px >= kMinFramePx &&
+              o.reference_width_px <= kMaxFramePx && o.reference_height_px <= kMaxFramePx,
+          "reference_width_px and reference_height_px must be in " + std::to_string(kMinFramePx) + ".." +
+              std::to_string(kMaxFramePx) + " px");
+  require(o.sky_disparity_fraction >= 0.0 && o.sky_disparity_fraction <= 1.0,
+          "sky_disparity_fraction must be in [0, 1]");
+  require(o.max_camera_pitch_deg >= 0.0 && o.max_camera_pitch_deg <= kMaxCameraTiltDeg &&
+              o.max_camera_roll_deg >= 0.0 && o.max_camera_roll_deg <= kMaxCameraTiltDeg,
+          "max_camera_pitch_deg and max_camera_roll_deg must be in [0, " + std::to_string(kMaxCameraTiltDeg) + "]");
+  require(o.camera_height_jitter_m >= 0.0 && o.camera_height_jitter_m < 0.5 * o.camera_height_m,
+          "camera_height_jitter_m must be in [0, camera_height_m / 2)");
 }
 
-FrameGeometry outputFrame(const Options& o)
+/// The Cityscapes class of a classic scene's surface: trunks are vegetation, as Cityscapes labels them.
+std::uint8_t cityscapesId(SurfaceKind kind)
 {
-  FrameGeometry frame;
-  const double sx = o.width / kReferenceWidthPx, sy = o.height / kReferenceHeightPx;
-  frame.calibration = {o.focal_px * sx, o.baseline_m, o.cx_px * sx, o.cy_px * sy};
-  frame.width = o.width;
-  frame.height = o.height;
-  return frame;
+  switch (kind) {
+    case SurfaceKind::Sky:
+      return kSky;
+    case SurfaceKind::Ground:
+      return kRoad;
+    case SurfaceKind::Facade:
+      return kBuilding;
+    case SurfaceKind::Leaves:
+    case SurfaceKind::Bark:
+      return kVegetation;
+    case SurfaceKind::Car:
+      return kCar;
+    case SurfaceKind::Person:
+      return kPerson;
+  }
+  return kUnlabelled;
 }
 
 }  // namespace
+
+SyntheticSceneGenerator::Options SyntheticSceneGenerator::Options::street()
+{
+  // KITTI's rectified camera 2 and its rig (README of ../shared/data): f, cx, cy for 1242×375, B ≈ 0.54 m, the
+  // camera 1.65 m above the road.
+  Options o;
+  o.layout = Layout::Street;
+  o.width = 1242;
+  o.height = 375;
+  o.reference_width_px = 1242.0;
+  o.reference_height_px = 375.0;
+  o.focal_px = 721.5377;
+  o.cx_px = 609.5593;
+  o.cy_px = 172.854;
+  o.baseline_m = 0.54;
+  o.camera_height_m = 1.65;
+  o.camera_height_jitter_m = 0.15;
+  o.max_camera_pitch_deg = 1.5;
+  o.max_camera_roll_deg = 1.5;
+  // The noise model's depth range and the camera's useful range for a 0.54 m baseline.
+  o.min_distance_m = 5.0;
+  o.max_distance_m = 60.0;
+  o.noise_px = 0.1;
+  o.noise_px_far = 0.3;
+  o.max_range_m = 80.0;
+  o.sky_disparity_fraction = 0.4;
+  return o;
+}
 
 SyntheticScene SyntheticSceneGenerator::generate() const
 {
   const Options& opt = options_;
   validate(opt);
+  if (opt.layout == Layout::Street)
+    return renderStreetScene(opt);
   const FrameGeometry frame = outputFrame(opt);
   const Scene scene = sampleScene(opt);
   const View left = renderView(scene, frame, 0.0);
@@ -1299,6 +1354,7 @@ SyntheticScene SyntheticSceneGenerator::generate() const
   out.building.create(frame.height, frame.width, CV_8UC1);
   out.facade_ids.create(frame.height, frame.width, CV_16UC1);
   out.clutter.create(frame.height, frame.width, CV_8UC1);
+  out.classes.create(frame.height, frame.width, CV_8UC1);
   const double fb = frame.calibration.focalBaseline();
   for (int v = 0; v < frame.height; ++v)
     for (int u = 0; u < frame.width; ++u) {
@@ -1311,6 +1367,7 @@ SyntheticScene SyntheticSceneGenerator::generate() const
       const bool clutter = kind == SurfaceKind::Leaves || kind == SurfaceKind::Bark || kind == SurfaceKind::Car ||
                            kind == SurfaceKind::Person;
       out.clutter.at<std::uint8_t>(v, u) = clutter ? 255 : 0;
+      out.classes.at<std::uint8_t>(v, u) = cityscapesId(kind);
       const std::uint16_t id = facade ? id_of[static_cast<std::size_t>(s - kFirstFacadeSurface)] : 0;
       out.facade_ids.at<std::uint16_t>(v, u) = id;
       out.building.at<std::uint8_t>(v, u) = id > 0 ? 255 : 0;
@@ -1322,6 +1379,14 @@ SyntheticScene SyntheticSceneGenerator::generate() const
   } else {
     Random disparity_noise(opt.seed, kDisparityNoiseStream);
     out.disparity = simulateCamera(left, right, frame, opt, disparity_noise);
+    if (opt.sky_disparity_fraction > 0.0) {
+      Random sky_noise(opt.seed, kSkyDisparityStream);
+      addSkyDisparity(left, frame, opt, sky_noise, out.disparity);
+    }
+  }
+  if (opt.color) {
+    cv::cvtColor(out.left, out.left_color, cv::COLOR_GRAY2BGR);
+    cv::cvtColor(out.right, out.right_color, cv::COLOR_GRAY2BGR);
   }
   return out;
 }

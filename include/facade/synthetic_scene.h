@@ -24,6 +24,16 @@
 /// quantisation_px; invalid (NaN) on the sky, and with `dropouts` also on the textureless patches, on pixels the right
 /// camera cannot see (occlusion, from its own z-buffer), beyond max_range_m and in the left band of
 /// invalid_left_border_px columns.
+///
+/// Layout::Street (Options::street()) is a second scene model: a camera on a car in a street, KITTI-like (1242×375,
+/// f = 721.5 px, B = 0.54 m, 1.65 m above the road, slight random pitch and roll), rows of buildings along both sides
+/// seen at grazing angles (gaps, set-backs, corners, cross streets, sometimes a building closing the street), some
+/// streets with few or no buildings; street trees with ragged crowns of leaf clumps with holes, hedges, bushes, grass;
+/// parked and driving cars and vans, poles, street lamps, traffic lights and signs, people and cyclists; road with
+/// lane marks and tram tracks, kerbs, paved sidewalks; sun and sky light with cast shadows, a sky with sun glare and
+/// clouds, randomised materials, exposure, vignetting, blur and sensor noise. It renders colour (the gray images are
+/// its cv::cvtColor BGR2GRAY). Its facades are planar rectangles with exact planes like the classic ones; balconies
+/// stand out of some of them and are building in `classes` but not in `building` or `facade_ids`.
 
 #include <cstdint>
 #include <string>
@@ -59,7 +69,13 @@ struct SyntheticScene
   cv::Mat disparity_exact;  ///< CV_32F noise-free disparity fB/Z of the nearest surface, NaN for sky
   cv::Mat building;         ///< CV_8UC1, 255 where a facade is the nearest surface, 0 elsewhere (clutter too)
   cv::Mat facade_ids;       ///< CV_16UC1, 0 = no facade, k = SyntheticFacade::id k
-  cv::Mat clutter;          ///< CV_8UC1, 255 where a tree, car or person is the nearest surface
+  cv::Mat clutter;          ///< CV_8UC1, 255 where a tree, car or person is the nearest surface (for the street
+                            ///< layout: vegetation, vehicles, people, poles and signs)
+  cv::Mat classes;          ///< CV_8UC1 Cityscapes label id of the nearest surface (7 road, 8 sidewalk, 11 building,
+                            ///< 17 pole, 19 traffic light, 20 traffic sign, 21 vegetation, 22 terrain, 23 sky,
+                            ///< 24 person, 25 rider, 26 car, 27 truck / van, 33 bicycle); `building` is a subset of 11
+  cv::Mat left_color;       ///< CV_8UC3 BGR left image when Options::color, else empty; `left` is its BGR2GRAY
+  cv::Mat right_color;      ///< CV_8UC3 BGR right image when Options::color, else empty
   std::vector<SyntheticFacade> facades;  ///< the visible facades, ids 1..size() in order
   Plane ground;                          ///< the ground plane y = camera_height_m in disparity space
 };
@@ -80,11 +96,17 @@ public:
     Sgbm    ///< disparity computed by StereoMatcher (StereoSGBM) from the rendered pair
   };
 
+  enum class Layout
+  {
+    Classic,  ///< the paper-like scenes: 1-4 facades facing the camera, clutter in front (the frozen reference)
+    Street    ///< a street seen from a car, KITTI-like (see the file comment); start from Options::street()
+  };
+
   struct Options
   {
     int width = 500;               ///< 16..16384
     int height = 312;              ///< 16..16384
-    double focal_px = 412.6;       ///< for 500 px width; scaled by width / 500
+    double focal_px = 412.6;       ///< for 500 px width (reference_width_px); scaled by width / 500
     double baseline_m = 0.14;      ///< not scaled
     double cx_px = 255.9;          ///< for 500×312; scaled by width / 500
     double cy_px = 155.8;          ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
@@ -107,6 +129,27 @@ public:
     int invalid_left_border_px = -1;      ///< left band with no match, as a matcher's num_disparities;
                                           ///< -1 = StereoMatcher's default for the width, 0 = none
     unsigned seed = 1;
+
+    // Added with the street layout. Their defaults leave the classic scenes bit for bit as they were.
+    Layout layout = Layout::Classic;
+    double reference_width_px = 500.0;   ///< the frame width focal_px and cx_px are given for (they scale by
+                                         ///< width / reference_width_px)
+    double reference_height_px = 312.0;  ///< the frame height cy_px is given for (scales by height / this)
+    bool color = false;  ///< also fill left_color / right_color (8-bit BGR). Layout::Street renders colour always and
+                         ///< left / right are its BGR2GRAY; the classic layout is gray, and its colour images are
+                         ///< the gray ones in three equal channels
+    double sky_disparity_fraction = 0.0;  ///< Mode::Noisy: about this share of the sky pixels gets a wrong, noisy
+                                          ///< disparity, in blobs, as matchers return on textureless sky (0..1;
+                                          ///< 0 = sky always invalid)
+    double max_camera_pitch_deg = 0.0;    ///< Layout::Street: random pitch within ±this, 0..10
+    double max_camera_roll_deg = 0.0;     ///< Layout::Street: random roll within ±this, 0..10
+    double camera_height_jitter_m = 0.0;  ///< Layout::Street: height uniform in camera_height_m ± this
+
+    /// \brief The street layout with a KITTI-like camera (1242×375, f = 721.5 px, cx = 609.6, cy = 172.9,
+    /// B = 0.54 m, 1.65 ± 0.15 m above the road, pitch and roll within ±1.5°), noise for its range (σ 0.1 px at
+    /// 5 m to 0.3 px at 60 m, invalid beyond 80 m) and wrong disparity on 40 % of the sky in Mode::Noisy. Width,
+    /// height and the rest may be changed after: f and cx scale with width / 1242, cy with height / 375.
+    static Options street();
   };
 
   SyntheticSceneGenerator() = default;
