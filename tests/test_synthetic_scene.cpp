@@ -17,6 +17,7 @@
 
 #include "facade/errors.h"
 #include "facade/plane.h"
+#include "facade/stereo.h"
 
 namespace {
 
@@ -713,4 +714,345 @@ TEST(SyntheticScene, SceneWithoutFacadesIsValid)
   EXPECT_TRUE(s.facades.empty());
   EXPECT_EQ(cv::countNonZero(s.building), 0);
   EXPECT_EQ(cv::countNonZero(s.facade_ids), 0);
+}
+
+// ---- the street layout ----------------------------------------------------------------------------------------------
+
+namespace {
+
+constexpr unsigned kStreetSeeds = 8;  // seeds 1..8 of the street layout at 500×312: the properties every street has
+
+Generator::Options streetOptions(unsigned seed, int width = 500, int height = 312)
+{
+  Generator::Options o = Generator::Options::street();
+  o.seed = seed;
+  o.width = width;
+  o.height = height;
+  o.color = true;
+  return o;
+}
+
+/// Street seeds 1..count at 500×312 with colour, each generated once per test process.
+std::vector<std::reference_wrapper<const SyntheticScene>> streetSurvey(unsigned count)
+{
+  static std::deque<SyntheticScene> scenes;
+  while (scenes.size() < count)
+    scenes.push_back(Generator(streetOptions(static_cast<unsigned>(scenes.size()) + 1)).generate());
+  return {scenes.begin(), scenes.begin() + count};
+}
+
+constexpr std::uint8_t kBuildingClass = 11, kSkyClass = 23, kRoadClass = 7, kVegetationClass = 21;
+
+/// cv::cvtColor(BGR2GRAY) of an 8-bit image, written out (this test links no imgproc): OpenCV 4's fixed-point
+/// Y = 0.299 R + 0.587 G + 0.114 B with 15-bit coefficients 9798, 19235, 3735, rounded.
+cv::Mat bgrToGray(const cv::Mat& bgr)
+{
+  cv::Mat gray(bgr.size(), CV_8UC1);
+  for (int v = 0; v < bgr.rows; ++v)
+    for (int u = 0; u < bgr.cols; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      gray.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>((p[0] * 3735 + p[1] * 19235 + p[2] * 9798 + 16384) >> 15);
+    }
+  return gray;
+}
+
+bool isCityscapesId(std::uint8_t id)
+{
+  for (const int known : {7, 8, 11, 17, 19, 20, 21, 22, 23, 24, 25, 26, 27, 33})
+    if (id == known)
+      return true;
+  return false;
+}
+
+/// Residuals of a 7×7 plane fit at every sampled window whose pixels all satisfy \p inside.
+template <typename Inside>
+std::vector<double> windowResiduals(const SyntheticScene& s, const Inside& inside)
+{
+  constexpr int kRadius = 3;
+  std::vector<double> residuals;
+  for (int v = kRadius; v + kRadius < s.disparity_exact.rows; v += 2)
+    for (int u = kRadius; u + kRadius < s.disparity_exact.cols; u += 2) {
+      bool all = true;
+      for (int dv = -kRadius; dv <= kRadius && all; ++dv)
+        for (int du = -kRadius; du <= kRadius && all; ++du)
+          all = inside(u + du, v + dv) && valid(s.disparity_exact.at<float>(v + dv, u + du));
+      if (all)
+        residuals.push_back(windowPlaneResidual(s.disparity_exact, u, v, kRadius));
+    }
+  return residuals;
+}
+
+double median(std::vector<double> values)
+{
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
+
+TEST(SyntheticStreet, PresetIsAKittiLikeCamera)
+{
+  const SyntheticScene s = Generator(streetOptions(3, 1242, 375)).generate();
+  EXPECT_EQ(s.left.size(), cv::Size(1242, 375));
+  EXPECT_DOUBLE_EQ(s.calibration.focal_px, 721.5377);
+  EXPECT_DOUBLE_EQ(s.calibration.cx_px, 609.5593);
+  EXPECT_DOUBLE_EQ(s.calibration.cy_px, 172.854);
+  EXPECT_DOUBLE_EQ(s.calibration.baseline_m, 0.54);
+  // The camera stands 1.5-1.8 m above the road, level to within the preset's 1.5° of pitch and roll (and 4° of yaw).
+  const facade::MetricPlane ground = s.ground.metric(s.calibration);
+  EXPECT_GE(ground.distance_m, 1.5);
+  EXPECT_LE(ground.distance_m, 1.8);
+  EXPECT_GT(ground.normal.y(), std::cos(2.2 * kPi / 180.0));
+  // The 500×312 variant is the same world through a camera with f and cx scaled by 500/1242, cy by 312/375.
+  const SyntheticScene small = streetSurvey(3)[2];
+  EXPECT_NEAR(small.calibration.focal_px, 721.5377 * 500.0 / 1242.0, 1e-9);
+  EXPECT_NEAR(small.calibration.cy_px, 172.854 * 312.0 / 375.0, 1e-9);
+  EXPECT_LT((small.ground.metric(small.calibration).normal - ground.normal).norm(), 1e-12);
+}
+
+TEST(SyntheticStreet, SameSeedGivesBitIdenticalOutput)
+{
+  const SyntheticScene a = Generator(streetOptions(5)).generate(), b = Generator(streetOptions(5)).generate();
+  EXPECT_TRUE(identical(a.left_color, b.left_color));
+  EXPECT_TRUE(identical(a.right_color, b.right_color));
+  EXPECT_TRUE(identical(a.disparity, b.disparity));
+  EXPECT_TRUE(identical(a.disparity_exact, b.disparity_exact));
+  EXPECT_TRUE(identical(a.classes, b.classes));
+  EXPECT_TRUE(identical(a.facade_ids, b.facade_ids));
+  EXPECT_TRUE(sameFacades(a.facades, b.facades));
+  EXPECT_FALSE(identical(a.left_color, streetSurvey(4)[3].get().left_color));
+}
+
+TEST(SyntheticStreet, GrayIsTheColourImageConvertedToGray)
+{
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds)) {
+    ASSERT_EQ(s.left_color.type(), CV_8UC3);
+    ASSERT_EQ(s.right_color.type(), CV_8UC3);
+    EXPECT_TRUE(identical(bgrToGray(s.left_color), s.left));
+    EXPECT_TRUE(identical(bgrToGray(s.right_color), s.right));
+  }
+  // Colour off: the same gray images, no colour ones.
+  Generator::Options o = streetOptions(1);
+  o.color = false;
+  const SyntheticScene gray_only = Generator(o).generate();
+  EXPECT_TRUE(gray_only.left_color.empty());
+  EXPECT_TRUE(identical(gray_only.left, streetSurvey(1)[0].get().left));
+  // The classic layout is gray: its colour images are three equal channels of it.
+  const SyntheticScene classic = generate(3, [](Generator::Options& c) { c.color = true; });
+  std::vector<cv::Mat> channels;
+  cv::split(classic.left_color, channels);
+  for (const cv::Mat& channel : channels)
+    EXPECT_TRUE(identical(channel, survey(3)[2].get().left));
+}
+
+TEST(SyntheticStreet, ClassMapIsConsistentWithTheTruth)
+{
+  const auto check = [](const SyntheticScene& s) {
+    ASSERT_EQ(s.classes.type(), CV_8UC1);
+    ASSERT_EQ(s.classes.size(), s.left.size());
+    for (int v = 0; v < s.classes.rows; ++v)
+      for (int u = 0; u < s.classes.cols; ++u) {
+        const std::uint8_t c = s.classes.at<std::uint8_t>(v, u);
+        ASSERT_TRUE(isCityscapesId(c)) << int(c) << " at (" << u << ", " << v << ")";
+        if (s.building.at<std::uint8_t>(v, u)) {
+          ASSERT_EQ(c, kBuildingClass) << "at (" << u << ", " << v << ")";
+        }
+        // Sky has no exact disparity, and nothing else lacks one.
+        ASSERT_EQ(c == kSkyClass, std::isnan(s.disparity_exact.at<float>(v, u))) << "at (" << u << ", " << v << ")";
+        if (s.clutter.at<std::uint8_t>(v, u)) {
+          ASSERT_TRUE(c != kBuildingClass && c != kRoadClass && c != kSkyClass) << "at (" << u << ", " << v << ")";
+        }
+      }
+  };
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds))
+    check(s);
+  for (const SyntheticScene& s : survey(kPropertySeeds)) {
+    check(s);
+    // The classic layout: facades are building, clutter vegetation, car or person, the rest road or sky.
+    for (int v = 0; v < s.classes.rows; ++v)
+      for (int u = 0; u < s.classes.cols; ++u) {
+        const std::uint8_t c = s.classes.at<std::uint8_t>(v, u);
+        ASSERT_EQ(c == kBuildingClass, s.building.at<std::uint8_t>(v, u) == 255);
+        ASSERT_EQ(c == 21 || c == 24 || c == 26, s.clutter.at<std::uint8_t>(v, u) == 255);
+      }
+  }
+}
+
+TEST(SyntheticStreet, FacadesArePlanarWithExactPlanesAndCounts)
+{
+  int checked = 0;
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds)) {
+    std::vector<int> counted(s.facades.size() + 1, 0);
+    for (int v = 0; v < s.facade_ids.rows; ++v)
+      for (int u = 0; u < s.facade_ids.cols; ++u) {
+        const std::uint16_t id = s.facade_ids.at<std::uint16_t>(v, u);
+        ASSERT_EQ(s.building.at<std::uint8_t>(v, u) == 255, id > 0);
+        ASSERT_LE(id, s.facades.size());
+        ++counted[id];
+        if (id == 0)
+          continue;
+        ASSERT_NEAR(s.disparity_exact.at<float>(v, u), s.facades[id - 1].disparity_plane.disparityAt(u, v),
+                    kExactTolerancePx)
+            << "facade " << id << " at (" << u << ", " << v << ")";
+        ++checked;
+      }
+    for (std::size_t i = 0; i < s.facades.size(); ++i) {
+      const SyntheticFacade& f = s.facades[i];
+      EXPECT_EQ(f.id, static_cast<int>(i) + 1);
+      EXPECT_EQ(f.pixels, counted[i + 1]);
+      EXPECT_GT(f.distance_m, 0.0);
+      const double yaw = f.yaw_deg * kPi / 180.0, tilt = f.tilt_deg * kPi / 180.0;
+      const Eigen::Vector3d expected(std::sin(yaw) * std::cos(tilt), std::sin(tilt), std::cos(yaw) * std::cos(tilt));
+      EXPECT_LT((f.metric.normal - expected).norm(), 1e-9);
+      EXPECT_LE(std::abs(f.tilt_deg), 2.2) << "walls are vertical; the camera rolls and pitches by at most 1.5°";
+      EXPECT_LT((facade::Plane::fromMetric(f.metric, s.calibration).coefficients() -
+                 f.disparity_plane.coefficients())
+                    .norm(),
+                1e-12);
+    }
+  }
+  EXPECT_GT(checked, 10000);
+}
+
+TEST(SyntheticStreet, RoadIsTheGroundPlane)
+{
+  long road = 0;
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds))
+    for (int v = 0; v < s.classes.rows; ++v)
+      for (int u = 0; u < s.classes.cols; ++u)
+        if (s.classes.at<std::uint8_t>(v, u) == kRoadClass && s.clutter.at<std::uint8_t>(v, u) == 0) {
+          ASSERT_NEAR(s.disparity_exact.at<float>(v, u), s.ground.disparityAt(u, v), 1e-3)
+              << "at (" << u << ", " << v << ")";
+          ++road;
+        }
+  EXPECT_GT(road, 100000);
+}
+
+TEST(SyntheticStreet, MostFacadePixelsAreSeenAtGrazingAngles)
+{
+  // In a street the walls run along the view: their normals are nearly perpendicular to the optical axis. In the
+  // classic scenes every facade faces the camera within 70°.
+  long grazing = 0, facade_pixels = 0;
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds))
+    for (const SyntheticFacade& f : s.facades) {
+      facade_pixels += f.pixels;
+      grazing += std::abs(f.yaw_deg) > 60.0 ? f.pixels : 0;
+    }
+  ASSERT_GT(facade_pixels, 0);
+  EXPECT_GT(grazing, 0.5 * facade_pixels);
+}
+
+TEST(SyntheticStreet, VegetationDisparityIsRaggedAndNotPlanar)
+{
+  // Leaf clumps with holes: a 7×7 plane fit of the exact disparity leaves large residuals on vegetation (median),
+  // where a facade leaves none.
+  std::vector<double> vegetation, facades;
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds)) {
+    const std::vector<double> veg = windowResiduals(
+        s, [&s](int u, int v) { return s.classes.at<std::uint8_t>(v, u) == kVegetationClass; });
+    vegetation.insert(vegetation.end(), veg.begin(), veg.end());
+    for (int v = 3; v + 3 < s.facade_ids.rows; v += 2)
+      for (int u = 3; u + 3 < s.facade_ids.cols; u += 2)
+        if (s.facade_ids.at<std::uint16_t>(v, u) > 0 && sameFacadeAround(s.facade_ids, u, v, 3))
+          facades.push_back(windowPlaneResidual(s.disparity_exact, u, v, 3));
+  }
+  ASSERT_GT(vegetation.size(), 200u);
+  ASSERT_GT(facades.size(), 200u);
+  const double facade_max = *std::max_element(facades.begin(), facades.end());
+  EXPECT_LT(facade_max, 1e-4);
+  EXPECT_GT(median(vegetation), 0.05) << "vegetation disparity should be ragged (px)";
+  EXPECT_GT(median(vegetation), 100.0 * facade_max);
+}
+
+TEST(SyntheticStreet, StreetsHaveTheRealMixOfClasses)
+{
+  // Over the seeds: road, sidewalk, building, vegetation, sky, cars, poles and signs all appear; some streets show
+  // few or no buildings.
+  std::vector<long> count(256, 0);
+  int few_buildings = 0;
+  long total = 0;
+  for (const SyntheticScene& s : streetSurvey(kStreetSeeds)) {
+    for (int v = 0; v < s.classes.rows; ++v)
+      for (int u = 0; u < s.classes.cols; ++u)
+        ++count[s.classes.at<std::uint8_t>(v, u)];
+    total += static_cast<long>(s.classes.total());
+    few_buildings += cv::countNonZero(s.building) < 0.05 * s.building.total() ? 1 : 0;
+  }
+  for (const int id : {7, 8, 11, 17, 20, 21, 23, 26})
+    EXPECT_GT(count[static_cast<std::size_t>(id)], total / 1000) << "class " << id;
+  EXPECT_GT(count[kRoadClass], total / 8);
+  EXPECT_GE(few_buildings, 1);
+}
+
+TEST(SyntheticStreet, NoisySkyGetsWrongDisparityInBlobsWhenAsked)
+{
+  const int border = facade::StereoMatcher::Options().num_disparities > 0
+                         ? facade::StereoMatcher::Options().num_disparities
+                         : 64;  // 500 px: the matcher's default band
+  for (const double fraction : {0.0, 0.4}) {
+    Generator::Options o = streetOptions(2);
+    o.sky_disparity_fraction = fraction;
+    const SyntheticScene s = Generator(o).generate();
+    long sky = 0, with_disparity = 0, blob_neighbours = 0;
+    for (int v = 0; v < s.classes.rows; ++v)
+      for (int u = border; u + 1 < s.classes.cols; ++u) {
+        if (s.classes.at<std::uint8_t>(v, u) != kSkyClass)
+          continue;
+        ++sky;
+        if (!valid(s.disparity.at<float>(v, u)))
+          continue;
+        ++with_disparity;
+        blob_neighbours += valid(s.disparity.at<float>(v, u + 1)) ? 1 : 0;
+      }
+    ASSERT_GT(sky, 1000);
+    if (fraction == 0.0) {
+      EXPECT_EQ(with_disparity, 0);
+    } else {
+      EXPECT_NEAR(with_disparity / static_cast<double>(sky), fraction, 0.05);
+      EXPECT_GT(blob_neighbours, 0.9 * with_disparity) << "wrong sky disparity comes in blobs, not salt and pepper";
+    }
+    // The images and the rest of the disparity do not depend on it.
+    EXPECT_TRUE(identical(s.left, streetSurvey(2)[1].get().left));
+  }
+}
+
+TEST(SyntheticStreet, SgbmModeMatchesTheRenderedPair)
+{
+  // StereoSGBM on the street pair: near the truth on most textured facade pixels, and (as on real streets) it
+  // returns values on much of the textureless sky.
+  Generator::Options o = streetOptions(1);
+  o.mode = Generator::Mode::Sgbm;
+  const SyntheticScene s = Generator(o).generate();
+  const SyntheticScene& noisy = streetSurvey(1)[0];
+  EXPECT_TRUE(identical(s.left, noisy.left));
+  EXPECT_TRUE(identical(s.disparity_exact, noisy.disparity_exact));
+  long road = 0, road_accurate = 0;
+  for (int v = 0; v < s.disparity.rows; ++v)
+    for (int u = kDefaultBorderPx; u < s.disparity.cols; ++u) {
+      const float d = s.disparity.at<float>(v, u);
+      if (s.classes.at<std::uint8_t>(v, u) == kRoadClass && valid(d)) {
+        ++road;
+        road_accurate += std::abs(d - s.disparity_exact.at<float>(v, u)) < 1.0f ? 1 : 0;
+      }
+    }
+  ASSERT_GT(road, 1000);
+  EXPECT_GT(road_accurate, 0.7 * road);
+}
+
+TEST(SyntheticStreet, InvalidNewOptionsThrow)
+{
+  const std::vector<std::function<void(Generator::Options&)>> bad = {
+      [](Generator::Options& o) { o.sky_disparity_fraction = 1.5; },
+      [](Generator::Options& o) { o.sky_disparity_fraction = -0.1; },
+      [](Generator::Options& o) { o.max_camera_pitch_deg = 20.0; },
+      [](Generator::Options& o) { o.max_camera_roll_deg = -1.0; },
+      [](Generator::Options& o) { o.camera_height_jitter_m = 2.0; },
+      [](Generator::Options& o) { o.reference_width_px = 0.0; },
+      [](Generator::Options& o) { o.reference_height_px = std::nan(""); },
+  };
+  for (std::size_t i = 0; i < bad.size(); ++i) {
+    Generator::Options options = Generator::Options::street();
+    bad[i](options);
+    EXPECT_THROW(Generator(options).generate(), facade::InputError) << "case " << i;
+  }
 }
