@@ -44,6 +44,7 @@ add_library(facade
   src/calibration.cpp
   src/plane.cpp
   src/plane_fit.cpp
+  src/ground_plane.cpp
   src/io.cpp
   src/stereo.cpp
   src/stereo_rectification.cpp

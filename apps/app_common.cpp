@@ -180,7 +180,9 @@ void addTrainingOptions(po::options_description& options)
        "features are computed on frames resized to this width (px)")  //
       ("variant", po::value<std::string>()->default_value("bma+d"),
        "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
-      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)");
+      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
+      ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")      //
+      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -191,6 +193,8 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.samples_per_frame = vm["samples-per-frame"].as<int>();
   options.working_width_px = vm["working-width"].as<int>();
   options.features.color = vm.count("color") > 0;
+  options.balance_classes = vm.count("balance-classes") > 0;
+  options.image_model_on_all_pixels = vm.count("image-model-on-all-pixels") > 0;
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());
     options.validate();

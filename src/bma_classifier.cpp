@@ -420,30 +420,51 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     cv::Mat consistent(image.size(), CV_8UC1, cv::Scalar(255));
     if (options.variant != Variant::PointHaar)
       consistent = consistentPixels(prepared.intensityHierarchy(), building, options.label_consistency);
+    cv::Mat intensity_consistent = consistent.clone();
     if (options.variant == Variant::BmaD)
       consistent &= consistentPixels(prepared.disparityHierarchy(), building, options.label_consistency);
     const cv::Mat& valid = prepared.validDisparity();
     for (int m = 0; m < model_count; ++m) {
-      std::vector<int> suitable;
-      const std::uint8_t* c = consistent.ptr<std::uint8_t>();
+      std::vector<int> suitable[2];  // background, building
+      const bool any_disparity = model_count == 2 && options.image_model_on_all_pixels && m == 0;
+      const std::uint8_t* c = (any_disparity ? intensity_consistent : consistent).ptr<std::uint8_t>();
       const std::uint8_t* ok = valid.ptr<std::uint8_t>();
+      const std::uint8_t* label = building.ptr<std::uint8_t>();
       for (int p = 0; p < static_cast<int>(consistent.total()); ++p)
-        if (c[p] && (model_count == 1 || (ok[p] != 0) == (m == 1)))
-          suitable.push_back(p);
-      (m == 1 ? s.suitable_disparity_px : s.suitable_image_px) += static_cast<long long>(suitable.size());
-      // A uniform sample without replacement (partial Fisher-Yates), in pixel order.
-      const std::size_t take = std::min<std::size_t>(suitable.size(), options.samples_per_frame);
-      for (std::size_t i = 0; i < take; ++i)
-        std::swap(suitable[i], suitable[std::uniform_int_distribution<std::size_t>(i, suitable.size() - 1)(rng)]);
-      suitable.resize(take);
-      std::sort(suitable.begin(), suitable.end());
-      if (suitable.empty())
+        if (c[p] && (model_count == 1 || any_disparity || (ok[p] != 0) == (m == 1)))
+          suitable[label[p] ? 1 : 0].push_back(p);
+      (m == 1 ? s.suitable_disparity_px : s.suitable_image_px) +=
+          static_cast<long long>(suitable[0].size() + suitable[1].size());
+      // A uniform sample without replacement (partial Fisher-Yates) of each class, in pixel order.
+      const auto draw = [&](std::vector<int>& from, std::size_t take) {
+        take = std::min(take, from.size());
+        for (std::size_t i = 0; i < take; ++i)
+          std::swap(from[i], from[std::uniform_int_distribution<std::size_t>(i, from.size() - 1)(rng)]);
+        from.resize(take);
+      };
+      const std::size_t wanted = static_cast<std::size_t>(options.samples_per_frame);
+      if (options.balance_classes) {
+        const std::size_t building_take = std::min(suitable[1].size(), std::max(wanted / 2, wanted - suitable[0].size()));
+        draw(suitable[1], building_take);
+        draw(suitable[0], wanted - building_take);
+      } else {
+        std::vector<int> all = suitable[0];
+        all.insert(all.end(), suitable[1].begin(), suitable[1].end());
+        std::sort(all.begin(), all.end());
+        draw(all, wanted);
+        suitable[0] = std::move(all);
+        suitable[1].clear();
+      }
+      std::vector<int> chosen = suitable[0];
+      chosen.insert(chosen.end(), suitable[1].begin(), suitable[1].end());
+      std::sort(chosen.begin(), chosen.end());
+      if (chosen.empty())
         continue;
       cv::Mat values;
-      impl->features.compute(prepared, impl->models[m].columns, suitable, values);
-      cv::Mat labels(static_cast<int>(suitable.size()), 1, CV_32SC1);
-      for (std::size_t i = 0; i < suitable.size(); ++i)
-        labels.at<int>(static_cast<int>(i)) = building.ptr<std::uint8_t>()[suitable[i]] ? 1 : 0;
+      impl->features.compute(prepared, impl->models[m].columns, chosen, values);
+      cv::Mat labels(static_cast<int>(chosen.size()), 1, CV_32SC1);
+      for (std::size_t i = 0; i < chosen.size(); ++i)
+        labels.at<int>(static_cast<int>(i)) = label[chosen[i]] ? 1 : 0;
       samples[m].push_back(values);
       responses[m].push_back(labels);
     }
@@ -548,7 +569,8 @@ void BmaClassifier::save(const std::string& path) const
      << "weak_count" << impl_->options.weak_count << "max_depth" << impl_->options.max_depth << "weight_trim_rate"
      << impl_->options.weight_trim_rate << "samples_per_frame" << impl_->options.samples_per_frame
      << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
-     << "}";
+     << "balance_classes" << static_cast<int>(impl_->options.balance_classes) << "image_model_on_all_pixels"
+     << static_cast<int>(impl_->options.image_model_on_all_pixels) << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
     const Model& model = impl_->models[m];
@@ -597,6 +619,11 @@ BmaClassifier BmaClassifier::load(const std::string& path)
     options.samples_per_frame = readValue<int>(training, "samples_per_frame", path);
     options.label_consistency = readValue<double>(training, "label_consistency", path);
     options.seed = static_cast<unsigned>(readValue<int>(training, "seed", path));
+    // Written since these options exist; a model without them was trained with both off.
+    if (!training["balance_classes"].empty())
+      options.balance_classes = readValue<int>(training, "balance_classes", path) != 0;
+    if (!training["image_model_on_all_pixels"].empty())
+      options.image_model_on_all_pixels = readValue<int>(training, "image_model_on_all_pixels", path) != 0;
     const cv::FileNode variant = required(root, "variant", path);
     try {
       options.variant = variantFromString(variant.isString() ? variant.string() : std::string());

@@ -18,6 +18,7 @@
 
 #include "disparity_error.h"
 #include "facade/dataset.h"
+#include "facade/ground_plane.h"
 #include "facade/io.h"
 #include "facade/plane_candidates.h"
 #include "facade/stereo.h"
@@ -167,6 +168,19 @@ TEST(Kitti, StreetStereoMatchesTheLeftBandAndDropsTheSky)
   // Valid on the sky: 9.6 / 13.0 / 44.7 % against 42.8 / 54.6 / 49.9 % for SGBM alone.
   ASSERT_GT(sky, 20000);
   EXPECT_LT(sky_valid, 0.6 * plain_sky_valid);
+}
+
+TEST(Kitti, GroundPlaneIsTheRoadUnderTheCamera)
+{
+  FACADE_REQUIRE_SHARED_DATA("kitti2015", dir);
+  for (const char* name : kFrames) {
+    SCOPED_TRACE(name);
+    const Frame& frame = loadFrame(dir, name);
+    const GroundPlane ground = GroundPlaneEstimator().estimate(frame.sgbm_px, kKittiCalibration);
+    ASSERT_TRUE(ground.fitted);
+    EXPECT_NEAR(ground.camera_height_m, kCameraHeightM, 0.15);
+    EXPECT_LT(std::acos(std::min(1.0, -ground.up.y())) * 180.0 / M_PI, 4.0);  // KITTI's camera is level
+  }
 }
 
 TEST(Kitti, LiftedCloudIsOrganisedWithNanHoles)

@@ -86,6 +86,14 @@ public:
     /// splitting on 2 features and scoring F 0.12 (docs/bma.md).
     double weight_trim_rate = 0.0;
     int samples_per_frame = 500;  ///< training pixels drawn per frame and per model, uniformly from the suitable
+    /// Draw half of a frame's samples from its building pixels and half from the rest (the larger class fills in
+    /// when one is short): real street frames hold 0-40 % building, and uniform samples would teach the models
+    /// that building is rare.
+    bool balance_classes = false;
+    /// The image-only model trains on the suitable pixels whatever their disparity (§3.4 trains it on the invalid
+    /// ones only): appearance is the same with or without a match, and frames without disparity (labelled images)
+    /// then teach it as much as stereo frames. Its pixels need only be consistent in the intensity hierarchy.
+    bool image_model_on_all_pixels = false;
     /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
     /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
     double label_consistency = 1.0;
