@@ -182,7 +182,8 @@ void addTrainingOptions(po::options_description& options)
        "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
       ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
       ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")      //
-      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity");
+      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")        //
+      ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -195,6 +196,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.features.color = vm.count("color") > 0;
   options.balance_classes = vm.count("balance-classes") > 0;
   options.image_model_on_all_pixels = vm.count("image-model-on-all-pixels") > 0;
+  options.features.geometry = vm.count("geometry") > 0;
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());
     options.validate();

@@ -47,7 +47,7 @@ int run(int argc, char** argv)
   facade::app::makeOutputDir(out);
 
   facade::BmaTimings t;
-  const cv::Mat probability = classifier.predict(image, disparity, &t);
+  const cv::Mat probability = classifier.predict(image, disparity, std::nullopt, &t);
   timing.emplace_back("resize", t.resize_ms);
   timing.emplace_back("coarsening", t.coarsening_ms);
   timing.emplace_back("features", t.features_ms);

@@ -12,6 +12,8 @@
 #include "facade/bma_classifier.h"
 #include "facade/dataset.h"
 #include "facade/errors.h"
+#include "facade/ground_plane.h"
+#include "facade/uvd_cloud.h"
 
 namespace po = boost::program_options;
 
@@ -19,10 +21,11 @@ namespace {
 
 constexpr const char* kUsage =
     "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
-    "on every frame of a dataset folder that has NAME_building.png, and writes both models to one file.\n"
-    "usage: facade_train --dataset DIR --out model.yml [--variant bma+d|bma|point+haar] [--weak-count N]\n"
-    "                    [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N] [--color]\n"
-    "                    [--threads N]";
+    "on every frame of one or more dataset folders (each frame needs NAME_building.png), and writes both models\n"
+    "to one file.\n"
+    "usage: facade_train --dataset DIR [--dataset DIR]... --out model.yml [--variant bma+d|bma|point+haar]\n"
+    "                    [--weak-count N] [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N]\n"
+    "                    [--color] [--geometry] [--balance-classes] [--image-model-on-all-pixels] [--threads N]";
 
 /// "features 12/40, 31 s left" on one self-overwriting line of stderr.
 class ProgressLine
@@ -51,7 +54,8 @@ int run(int argc, char** argv)
   po::options_description options("options");
   options.add_options()                                                                      //
       ("help,h", "print this help")                                                          //
-      ("dataset", po::value<std::string>()->required(), "dataset folder (docs/dataset.md)")  //
+      ("dataset", po::value<std::vector<std::string>>()->required()->composing(),
+       "dataset folder (docs/dataset.md); repeatable: the model trains on every frame of each")  //
       ("out", po::value<std::string>()->required(), "model file to write (YAML)")            //
       ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")   //
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
@@ -65,13 +69,23 @@ int run(int argc, char** argv)
   if (vm["threads"].as<int>() > 0)
     cv::setNumThreads(vm["threads"].as<int>());
 
-  const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());
-  dataset.requireBuildingLabels();
-  std::vector<facade::BmaTrainingFrame> frames;
-  for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
-    facade::DatasetFrame frame = dataset.readFrame(i, train_options.features.color);
-    frames.push_back({frame.image, frame.disparity_px, frame.building, dataset.frames[i].image});
+  std::vector<facade::Dataset> datasets;
+  for (const std::string& folder : vm["dataset"].as<std::vector<std::string>>()) {
+    datasets.push_back(facade::Dataset::load(folder));
+    datasets.back().requireBuildingLabels();
   }
+  std::vector<facade::BmaTrainingFrame> frames;
+  for (const facade::Dataset& dataset : datasets)
+    for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
+      facade::DatasetFrame frame = dataset.readFrame(i, train_options.features.color);
+      // The geometric features need the camera and the ground of every frame with a disparity.
+      std::optional<facade::SceneGeometry> geometry;
+      if (dataset.calibration && facade::countValidDisparities(frame.disparity_px) > 0)
+        geometry = facade::estimateSceneGeometry(frame.disparity_px, *dataset.calibration);
+      else if (train_options.features.geometry && facade::countValidDisparities(frame.disparity_px) > 0)
+        throw facade::InputError(dataset.folder + ": --geometry needs a calibrated dataset (frame " + frame.name + ")");
+      frames.push_back({frame.image, frame.disparity_px, frame.building, dataset.frames[i].image, geometry});
+    }
   ProgressLine progress;
   facade::BmaTrainingStats stats;
   const facade::BmaClassifier classifier = facade::BmaClassifier::train(

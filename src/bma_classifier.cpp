@@ -137,6 +137,17 @@ cv::Mat resizedNearest(const cv::Mat& in, cv::Size size)
   return out;
 }
 
+/// The geometry of a frame resized from \p width_px to \p working_width_px wide: the calibration scales with it.
+std::optional<SceneGeometry> workingGeometry(const std::optional<SceneGeometry>& geometry, int width_px,
+                                             int working_width_px)
+{
+  if (!geometry)
+    return std::nullopt;
+  SceneGeometry g = *geometry;
+  g.calibration = g.calibration.scaled(static_cast<double>(working_width_px) / width_px);
+  return g;
+}
+
 void checkFrame(const cv::Mat& image, const cv::Mat& disparity_px, const std::string& what)
 {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
@@ -161,7 +172,8 @@ void writeFeatureOptions(cv::FileStorage& fs, const BmaFeatures::Options& o)
   fs << "patch_sides_px" << o.patch_sides_px << "intensity_bins" << o.intensity_bins << "disparity_bins"
      << o.disparity_bins << "max_histogram_disparity_px" << o.max_histogram_disparity_px << "gabor_orientations"
      << o.gabor_orientations << "gabor_wavelength_px" << o.gabor_wavelength_px << "gradient_sigma_px"
-     << o.gradient_sigma_px << "color" << static_cast<int>(o.color) << "color_bins" << o.color_bins << "}";
+     << o.gradient_sigma_px << "color" << static_cast<int>(o.color) << "color_bins" << o.color_bins << "geometry"
+     << static_cast<int>(o.geometry) << "geometry_windows_px" << o.geometry_windows_px << "}";
 }
 
 /// A required entry of a model file, or facade::InputError naming the file and the key.
@@ -211,6 +223,13 @@ BmaFeatures::Options readFeatureOptions(const cv::FileNode& node, const std::str
   o.gradient_sigma_px = readValue<double>(node, "gradient_sigma_px", path);
   o.color = readValue<int>(node, "color", path) != 0;
   o.color_bins = readValue<int>(node, "color_bins", path);
+  // Written since the geometric features exist; a model without the keys has none.
+  if (!node["geometry"].empty()) {
+    o.geometry = readValue<int>(node, "geometry", path) != 0;
+    o.geometry_windows_px.clear();
+    for (const cv::FileNode& window : required(node, "geometry_windows_px", path))
+      o.geometry_windows_px.push_back(static_cast<int>(window));
+  }
   return o;
 }
 
@@ -414,7 +433,14 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     cv::Mat image, disparity;
     toWorkingResolution(options.working_width_px, frame.image, frame.disparity_px, image, disparity);
     const cv::Mat building = resizedNearest(frame.building, image.size());
-    BmaFrame prepared = impl->features.prepare(image, disparity);
+    BmaFrame prepared = [&] {
+      try {
+        return impl->features.prepare(
+            image, disparity, workingGeometry(frame.geometry, frame.image.cols, options.working_width_px));
+      } catch (const InputError& e) {
+        throw InputError(what + ": " + e.what());
+      }
+    }();
     // §3.4: BMA+D trains on pixels consistent up both hierarchies, split by valid disparity; appearance-only BMA on
     // pixels consistent up the intensity hierarchy; point + Haar boosting, which has no aggregates, on all pixels.
     cv::Mat consistent(image.size(), CV_8UC1, cv::Scalar(255));
@@ -504,11 +530,23 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   return BmaClassifier(std::move(impl));
 }
 
-cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model) const
+bool BmaClassifier::needsGeometry() const
+{
+  return impl_->options.features.geometry;
+}
+
+bool BmaClassifier::needsColor() const
+{
+  return impl_->options.features.color;
+}
+
+cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model,
+                             const std::optional<SceneGeometry>& geometry) const
 {
   cv::Mat working_image, working_disparity;
   toWorkingResolution(impl_->options.working_width_px, image, disparity_px, working_image, working_disparity);
-  BmaFrame frame = impl_->features.prepare(working_image, working_disparity);
+  BmaFrame frame = impl_->features.prepare(working_image, working_disparity,
+                                           workingGeometry(geometry, image.cols, impl_->options.working_width_px));
   std::vector<int> pixels(working_image.total());
   for (std::size_t p = 0; p < pixels.size(); ++p)
     pixels[p] = static_cast<int>(p);
@@ -517,7 +555,8 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
   return scores;
 }
 
-cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px, BmaTimings* timings) const
+cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px,
+                               const std::optional<SceneGeometry>& geometry, BmaTimings* timings) const
 {
   const Clock::time_point start = Clock::now();
   BmaTimings local;
@@ -528,7 +567,8 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   t.resize_ms = msSince(start);
 
   Clock::time_point stage = Clock::now();
-  BmaFrame frame = impl_->features.prepare(working_image, working_disparity);
+  BmaFrame frame = impl_->features.prepare(working_image, working_disparity,
+                                           workingGeometry(geometry, image.cols, impl_->options.working_width_px));
   t.coarsening_ms = msSince(stage);
 
   std::vector<int> pixels[2];

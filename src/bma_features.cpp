@@ -12,6 +12,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <Eigen/Core>
 
 #include "facade/errors.h"
 
@@ -25,9 +26,10 @@ enum class Kind
 {
   PointX,
   PointY,
-  Patch,     // a Haar feature of a patch of the gray image or the disparity statistic
-  PixelMap,  // a per-pixel disparity map (gradient, Laplacian, the disparity itself)
-  Aggregate  // a column of a per-aggregate table
+  Patch,        // a Haar feature of a patch of the gray image or the disparity statistic
+  PixelMap,     // a per-pixel disparity map (gradient, Laplacian, the disparity itself)
+  GeometryMap,  // a per-pixel geometry map (height, windowed planarity and tilt)
+  Aggregate     // a column of a per-aggregate table
 };
 
 enum Hierarchy
@@ -74,8 +76,28 @@ enum Group
   kGabor,      // intensity only: mean |response| per orientation, histogram of the strongest orientation
   kColor,      // intensity only: Lab a and b means and histograms
   kGradient,   // disparity only: Eq. 8 gradients and the Laplacian
+  kGeometry,   // intensity only: valid share, plane fit residual and tilt, heights of the valid pixels
   kGroupCount
 };
+
+enum GeometryColumn
+{
+  kValidShare,
+  kPlaneRms,
+  kPlaneTilt,
+  kHeightMean,
+  kHeightMin,
+  kHeightMax,
+  kGeometryCount
+};
+const char* const kGeometryNames[kGeometryCount] = {"valid_share", "plane_rms",  "tilt",
+                                                    "height.mean", "height.min", "height.max"};
+// Values of a geometric feature where it is undefined (no valid disparity, too few pixels for a plane): outside
+// every real value, so a stump's threshold sets them apart.
+constexpr float kNoHeightM = -100.0f;
+constexpr float kNoPlane = -1.0f;
+// A plane fit needs this many valid pixels.
+constexpr int kMinPlanePixels = 6;
 
 enum BaseColumn
 {
@@ -153,11 +175,14 @@ struct BmaFrameData
   cv::Mat lab;        // CV_8UC3 when colour features are on
   cv::Mat statistic;  // CV_32FC1 disparity with invalid at 0
   cv::Mat valid;      // CV_8UC1
+  std::optional<SceneGeometry> geometry;
   AggregateHierarchy hierarchies[2];
 
   // Filled on demand.
   cv::Mat integral[2];                                // CV_64F sums of gray and of the disparity statistic
   std::vector<cv::Mat> pixel_maps;                    // kPixelMapCount CV_32F maps
+  cv::Mat height_m;                                   // CV_32F metres above the ground, kNoHeightM where invalid
+  std::vector<cv::Mat> geometry_maps;                 // height, then per window plane_rms and tilt, CV_32F
   std::vector<cv::Mat> gabor;                         // |response| per orientation, CV_32F
   cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
   std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
@@ -281,6 +306,153 @@ void requireGabor(detail::BmaFrameData& d)
           best = o;
       d.gabor_strongest.at<std::uint8_t>(v, u) = static_cast<std::uint8_t>(best);
     }
+}
+
+/// The least-squares disparity plane D = a u + b v + c of pixels given by their sums (n, Σu, Σv, ΣD, Σu², Σuv, Σv²,
+/// ΣuD, ΣvD, ΣD², in that order), centred; false when they do not determine one.
+bool solvePlaneSums(const double* s, double& a, double& b, double& c, double& rms)
+{
+  const double n = s[0];
+  if (n < kMinPlanePixels)
+    return false;
+  const double mu = s[1] / n, mv = s[2] / n, md = s[3] / n;
+  const double uu = s[4] / n - mu * mu, uv = s[5] / n - mu * mv, vv = s[6] / n - mv * mv;
+  const double ud = s[7] / n - mu * md, vd = s[8] / n - mv * md, dd = s[9] / n - md * md;
+  const double det = uu * vv - uv * uv;
+  if (!(det > 1e-9 * std::max(1.0, uu * vv)))
+    return false;
+  a = (ud * vv - vd * uv) / det;
+  b = (vd * uu - ud * uv) / det;
+  c = md - a * mu - b * mv;
+  rms = std::sqrt(std::max(0.0, dd - a * ud - b * vd));
+  return true;
+}
+
+/// The tilt from vertical (degrees) of the disparity plane (a, b, c) in the frame's geometry; kNoPlane when it has
+/// no metric form.
+float planeTiltDeg(const SceneGeometry& g, double a, double b, double c)
+{
+  // The metric normal lies along (f a, f b, c + a cx + b cy) (docs/frames.md).
+  const Eigen::Vector3d w(g.calibration.focal_px * a, g.calibration.focal_px * b,
+                          c + a * g.calibration.cx_px + b * g.calibration.cy_px);
+  const double tilt = g.ground.tiltFromVerticalDeg(w);
+  return std::isfinite(tilt) ? static_cast<float>(tilt) : kNoPlane;
+}
+
+void requireHeight(detail::BmaFrameData& d)
+{
+  if (!d.height_m.empty())
+    return;
+  const SceneGeometry& g = *d.geometry;
+  const double fb = g.calibration.focalBaseline();
+  d.height_m.create(d.gray.size(), CV_32FC1);
+  for (int v = 0; v < d.height_m.rows; ++v) {
+    const float* s = d.statistic.ptr<float>(v);
+    float* h = d.height_m.ptr<float>(v);
+    for (int u = 0; u < d.height_m.cols; ++u) {
+      if (!(s[u] > 0.0f)) {
+        h[u] = kNoHeightM;
+        continue;
+      }
+      const double z = fb / s[u];
+      const Eigen::Vector3d x((u - g.calibration.cx_px) * z / g.calibration.focal_px,
+                              (v - g.calibration.cy_px) * z / g.calibration.focal_px, z);
+      h[u] = static_cast<float>(g.ground.heightOf(x));
+    }
+  }
+}
+
+/// The per-pixel geometry maps: height, then for each window its plane fit's RMS residual and tilt.
+void requireGeometryMaps(detail::BmaFrameData& d)
+{
+  if (!d.geometry_maps.empty())
+    return;
+  requireHeight(d);
+  d.geometry_maps.push_back(d.height_m);
+  // Integral images of the ten plane-fit sums over the valid pixels, in coordinates centred on the frame.
+  const double cu = 0.5 * d.width, cv = 0.5 * d.height;
+  cv::Mat sums[10];
+  for (cv::Mat& m : sums)
+    m = cv::Mat::zeros(d.gray.size(), CV_64FC1);
+  for (int v = 0; v < d.height_m.rows; ++v) {
+    const float* s = d.statistic.ptr<float>(v);
+    for (int u = 0; u < d.width; ++u) {
+      if (!(s[u] > 0.0f))
+        continue;
+      const double x = u - cu, y = v - cv, z = s[u];
+      const double values[10] = {1.0, x, y, z, x * x, x * y, y * y, x * z, y * z, z * z};
+      for (int k = 0; k < 10; ++k)
+        sums[k].at<double>(v, u) = values[k];
+    }
+  }
+  cv::Mat integrals[10];
+  for (int k = 0; k < 10; ++k)
+    cv::integral(sums[k], integrals[k], CV_64F);
+  for (const int window : d.options.geometry_windows_px) {
+    cv::Mat rms(d.gray.size(), CV_32FC1, cv::Scalar(kNoPlane)), tilt(d.gray.size(), CV_32FC1, cv::Scalar(kNoPlane));
+    const int half = window / 2;
+    for (int v = 0; v < d.height_m.rows; ++v) {
+      const int y0 = std::max(0, v - half), y1 = std::min(d.height_m.rows, v + half + 1);
+      const float* s = d.statistic.ptr<float>(v);
+      for (int u = 0; u < d.width; ++u) {
+        if (!(s[u] > 0.0f))
+          continue;
+        const int x0 = std::max(0, u - half), x1 = std::min(d.width, u + half + 1);
+        double w[10];
+        for (int k = 0; k < 10; ++k)
+          w[k] = integrals[k].at<double>(y1, x1) - integrals[k].at<double>(y0, x1) - integrals[k].at<double>(y1, x0) +
+                 integrals[k].at<double>(y0, x0);
+        double a = 0.0, b = 0.0, c = 0.0, r = 0.0;
+        if (!solvePlaneSums(w, a, b, c, r))
+          continue;
+        rms.at<float>(v, u) = static_cast<float>(r);
+        // Back from frame-centred coordinates: D = a (u - cu) + b (v - cv) + c.
+        tilt.at<float>(v, u) = planeTiltDeg(*d.geometry, a, b, c - a * cu - b * cv);
+      }
+    }
+    d.geometry_maps.push_back(rms);
+    d.geometry_maps.push_back(tilt);
+  }
+}
+
+Table computeGeometry(detail::BmaFrameData& d, const AggregateLevel& level)
+{
+  requireHeight(d);
+  const int count = level.size();
+  std::vector<std::array<double, 10>> sums(count, std::array<double, 10>{});
+  std::vector<double> height_sum(count, 0.0);
+  std::vector<float> height_min(count, std::numeric_limits<float>::infinity()), height_max(count, -height_min[0]);
+  const int* node = level.node_of_pixel.ptr<int>();
+  const double cu = 0.5 * d.width, cv = 0.5 * d.height;
+  for (int v = 0, p = 0; v < d.height_m.rows; ++v) {
+    const float* s = d.statistic.ptr<float>(v);
+    const float* h = d.height_m.ptr<float>(v);
+    for (int u = 0; u < d.width; ++u, ++p) {
+      if (!(s[u] > 0.0f))
+        continue;
+      const int a = node[p];
+      const double x = u - cu, y = v - cv, z = s[u];
+      std::array<double, 10>& t = sums[a];
+      t[0] += 1.0, t[1] += x, t[2] += y, t[3] += z, t[4] += x * x, t[5] += x * y, t[6] += y * y;
+      t[7] += x * z, t[8] += y * z, t[9] += z * z;
+      height_sum[a] += h[u];
+      height_min[a] = std::min(height_min[a], h[u]);
+      height_max[a] = std::max(height_max[a], h[u]);
+    }
+  }
+  Table t(kGeometryCount, std::vector<float>(count));
+  for (int a = 0; a < count; ++a) {
+    const double valid = sums[a][0];
+    t[kValidShare][a] = static_cast<float>(valid / level.mass[a]);
+    double pa = 0.0, pb = 0.0, pc = 0.0, rms = 0.0;
+    const bool plane = solvePlaneSums(sums[a].data(), pa, pb, pc, rms);
+    t[kPlaneRms][a] = plane ? static_cast<float>(rms) : kNoPlane;
+    t[kPlaneTilt][a] = plane ? planeTiltDeg(*d.geometry, pa, pb, pc - pa * cu - pb * cv) : kNoPlane;
+    t[kHeightMean][a] = valid > 0.0 ? static_cast<float>(height_sum[a] / valid) : kNoHeightM;
+    t[kHeightMin][a] = valid > 0.0 ? height_min[a] : kNoHeightM;
+    t[kHeightMax][a] = valid > 0.0 ? height_max[a] : kNoHeightM;
+  }
+  return t;
 }
 
 /// The statistic of hierarchy \p h at pixel index p.
@@ -541,6 +713,9 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
     case kGradient:
       t = computeGradient(d, agg);
       break;
+    case kGeometry:
+      t = computeGeometry(d, agg);
+      break;
     default:
       break;
   }
@@ -556,6 +731,9 @@ void prepareRecipe(detail::BmaFrameData& d, const Recipe& r)
       break;
     case Kind::PixelMap:
       requirePixelMaps(d);
+      break;
+    case Kind::GeometryMap:
+      requireGeometryMaps(d);
       break;
     case Kind::Aggregate:
       requireTable(d, r.hierarchy, r.level, r.group);
@@ -594,6 +772,12 @@ void fillColumn(detail::BmaFrameData& d, const Recipe& r, const std::vector<int>
     }
     case Kind::PixelMap: {
       const float* map = d.pixel_maps[r.column].ptr<float>();
+      for (std::size_t i = 0; i < n; ++i)
+        o[i * step] = map[pixels[i]];
+      break;
+    }
+    case Kind::GeometryMap: {
+      const float* map = d.geometry_maps[r.column].ptr<float>();
       for (std::size_t i = 0; i < n; ++i)
         o[i * step] = map[pixels[i]];
       break;
@@ -658,6 +842,9 @@ void BmaFeatures::Options::validate() const
     throw InputError("BmaFeatures::Options: gradient_sigma_px must be 0.3-16");
   if (color_bins < 2 || color_bins > 64)
     throw InputError("BmaFeatures::Options: color_bins must be 2-64");
+  for (const int window : geometry_windows_px)
+    if (window < 3 || window > 101 || window % 2 == 0)
+      throw InputError("BmaFeatures::Options: geometry window " + std::to_string(window) + " px must be odd, 3-101");
 }
 
 BmaFeatures::Options BmaFeatures::Options::defaults()
@@ -687,6 +874,17 @@ BmaFeatures::BmaFeatures(const Options& options) : options_(options)
   for (int m = 0; m < kPixelMapCount; ++m)
     add(std::string("pixel.disp.") + kPixelMapNames[m], FeatureSource::Pixel, true, -1,
         Recipe{Kind::PixelMap, kDisparity, -1, kBase, m});
+  if (options_.geometry) {
+    add("pixel.height", FeatureSource::Pixel, true, -1, Recipe{Kind::GeometryMap, kDisparity, -1, kBase, 0});
+    for (std::size_t w = 0; w < options_.geometry_windows_px.size(); ++w) {
+      const std::string side = std::to_string(options_.geometry_windows_px[w]);
+      const int map = 1 + 2 * static_cast<int>(w);
+      add("pixel.plane_rms.w" + side, FeatureSource::Pixel, true, -1,
+          Recipe{Kind::GeometryMap, kDisparity, -1, kBase, map});
+      add("pixel.tilt.w" + side, FeatureSource::Pixel, true, -1,
+          Recipe{Kind::GeometryMap, kDisparity, -1, kBase, map + 1});
+    }
+  }
 
   const int levels = options_.intensity_aggregation.levels;
   for (int h : {kIntensity, kDisparity}) {
@@ -713,6 +911,9 @@ BmaFeatures::BmaFeatures(const Options& options) : options_(options)
           column("gabor.mean." + std::to_string(o), kGabor, o);
         for (int o = 0; o < options_.gabor_orientations; ++o)
           column("gabor.hist." + std::to_string(o), kGabor, options_.gabor_orientations + o);
+        if (options_.geometry)
+          for (int c = 0; c < kGeometryCount; ++c)
+            add(at + kGeometryNames[c], source, true, l, Recipe{Kind::Aggregate, h, l, kGeometry, c});
         if (options_.color) {
           column("lab_a.mean", kColor, 0);
           column("lab_b.mean", kColor, 1);
@@ -741,7 +942,8 @@ int BmaFeatures::idOf(const std::string& name) const
   return -1;
 }
 
-BmaFrame BmaFeatures::prepare(const cv::Mat& image, const cv::Mat& disparity_px) const
+BmaFrame BmaFeatures::prepare(const cv::Mat& image, const cv::Mat& disparity_px,
+                              const std::optional<SceneGeometry>& geometry) const
 {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw InputError("BmaFeatures::prepare: the image must be a non-empty CV_8UC1 or CV_8UC3 (BGR) image");
@@ -750,6 +952,8 @@ BmaFrame BmaFeatures::prepare(const cv::Mat& image, const cv::Mat& disparity_px)
                      std::to_string(image.cols) + "x" + std::to_string(image.rows));
   if (options_.color && image.channels() != 3)
     throw InputError("BmaFeatures::prepare: colour features are on but the image is gray");
+  if (geometry)
+    geometry->calibration.validate("BmaFeatures::prepare: geometry");
   auto d = std::make_unique<detail::BmaFrameData>();
   d->options = options_;
   d->recipes = recipes_;
@@ -764,6 +968,14 @@ BmaFrame BmaFeatures::prepare(const cv::Mat& image, const cv::Mat& disparity_px)
   }
   d->statistic = MultilevelAggregation::disparityStatistic(disparity_px);
   d->valid = d->statistic > 0.0f;
+  d->geometry = geometry;
+  if (options_.geometry && !geometry) {
+    // Without a valid disparity every geometric feature is undefined anyway: any camera gives the same values.
+    if (cv::countNonZero(d->valid) > 0)
+      throw InputError("BmaFeatures::prepare: geometric features (height, tilt) are on but no geometry (calibration) "
+                       "was given");
+    d->geometry = SceneGeometry{StereoCalibration{1.0, 1.0, 0.0, 0.0}, GroundPlane{}};
+  }
   d->hierarchies[kIntensity] = MultilevelAggregation(options_.intensity_aggregation).compute(d->gray);
   d->hierarchies[kDisparity] = MultilevelAggregation(options_.disparity_aggregation).compute(d->statistic);
   return BmaFrame(std::move(d));

@@ -12,7 +12,9 @@
 
 #include "facade/errors.h"
 #include "facade/facade_segmenter.h"
+#include "facade/ground_plane.h"
 #include "facade/pcl_baselines.h"
+#include "facade/uvd_cloud.h"
 #include "stopwatch.h"
 
 namespace facade {
@@ -121,13 +123,26 @@ Workers makeWorkers(const DatasetEvaluationOptions& options, double disparity_sc
   return w;
 }
 
+/// The camera and ground of a calibrated frame (for the classifier's geometric features).
+std::optional<SceneGeometry> geometryOf(const DatasetFrame& frame, const std::optional<StereoCalibration>& calibration)
+{
+  if (!calibration || countValidDisparities(frame.disparity_px) == 0)
+    return std::nullopt;
+  return estimateSceneGeometry(frame.disparity_px, *calibration);
+}
+
+BmaTrainingFrame trainingFrame(const DatasetFrame& frame, const std::optional<StereoCalibration>& calibration)
+{
+  return BmaTrainingFrame{frame.image, frame.disparity_px, frame.building, frame.name, geometryOf(frame, calibration)};
+}
+
 FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier& classifier, Workers& workers,
                       const std::optional<StereoCalibration>& calibration, const DatasetEvaluationOptions& options)
 {
   FrameScore score;
   score.name = frame.name;
   Clock::time_point start = Clock::now();
-  const cv::Mat probability = classifier.predict(frame.image, frame.disparity_px);
+  const cv::Mat probability = classifier.predict(frame.image, frame.disparity_px, geometryOf(frame, calibration));
   score.classify_ms = msSince(start);
   const cv::Mat called = probability >= options.probability_threshold;
   if (!frame.building.empty()) {
@@ -339,9 +354,11 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
   const bool color = options.training.features.color;
   const std::vector<DatasetFrame> frames = readAll(dataset, color, options.jobs, sink);
   std::vector<DatasetFrame> extra_frames;
+  std::vector<std::optional<StereoCalibration>> extra_calibration;
   for (const Dataset& d : extra) {
     std::vector<DatasetFrame> read = readAll(d, color, options.jobs, sink);
     std::move(read.begin(), read.end(), std::back_inserter(extra_frames));
+    extra_calibration.resize(extra_frames.size(), d.calibration);
   }
 
   std::vector<int> fold_of(n);
@@ -356,9 +373,9 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
     std::vector<BmaTrainingFrame> training;
     for (std::size_t i = 0; i < n; ++i)
       if (fold_of[i] != fold)
-        training.push_back({frames[i].image, frames[i].disparity_px, frames[i].building, frames[i].name});
-    for (const DatasetFrame& f : extra_frames)
-      training.push_back({f.image, f.disparity_px, f.building, f.name});
+        training.push_back(trainingFrame(frames[i], dataset.calibration));
+    for (std::size_t e = 0; e < extra_frames.size(); ++e)
+      training.push_back(trainingFrame(extra_frames[e], extra_calibration[e]));
     try {
       classifiers[fold] = BmaClassifier::train(training, options.training, &evaluation.training[fold]);
     } catch (const InputError& e) {

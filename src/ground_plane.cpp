@@ -171,4 +171,10 @@ GroundPlane GroundPlaneEstimator::estimate(const cv::Mat& disparity_px, const St
   return ground;
 }
 
+SceneGeometry estimateSceneGeometry(const cv::Mat& disparity_px, const StereoCalibration& calibration,
+                                    const std::optional<Eigen::Vector3d>& up, const GroundPlaneEstimator::Options& options)
+{
+  return SceneGeometry{calibration, GroundPlaneEstimator(options).estimate(disparity_px, calibration, up)};
+}
+
 }  // namespace facade

@@ -32,7 +32,7 @@ SyntheticScene smallScene(unsigned seed)
 
 BmaTrainingFrame trainingFrame(const SyntheticScene& scene)
 {
-  return BmaTrainingFrame{scene.left, scene.disparity, scene.building, "synthetic"};
+  return BmaTrainingFrame{scene.left, scene.disparity, scene.building, "synthetic", std::nullopt};
 }
 
 BmaClassifier::Options smallOptions()
@@ -231,9 +231,9 @@ TEST(BmaClassifier, RejectsTrainingItCannotDo)
   EXPECT_THROW(BmaClassifier::train({}, options), InputError);
   SyntheticScene scene = smallScene(11);
   // No building pixels at all: a model would see one class.
-  BmaTrainingFrame empty{scene.left, scene.disparity, cv::Mat::zeros(scene.left.size(), CV_8UC1), "empty"};
+  BmaTrainingFrame empty{scene.left, scene.disparity, cv::Mat::zeros(scene.left.size(), CV_8UC1), "empty", std::nullopt};
   EXPECT_THROW(BmaClassifier::train({empty}, options), InputError);
-  BmaTrainingFrame wrong{scene.left, scene.disparity, cv::Mat::zeros(3, 3, CV_8UC1), "wrong"};
+  BmaTrainingFrame wrong{scene.left, scene.disparity, cv::Mat::zeros(3, 3, CV_8UC1), "wrong", std::nullopt};
   EXPECT_THROW(BmaClassifier::train({wrong}, options), InputError);
   options.weak_count = 0;
   EXPECT_THROW(BmaClassifier::train({trainingFrame(scene)}, options), InputError);

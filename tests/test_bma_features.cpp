@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "facade/errors.h"
+#include "facade/ground_plane.h"
 #include "facade/synthetic_scene.h"
 
 namespace facade {
@@ -260,6 +261,62 @@ TEST(BmaFeatures, ColourFeaturesReadLab)
   EXPECT_GT(valueOf(features, frame, "int.L1.lab_a.mean", 4, 4), 160.0f);  // a > 128: red
   EXPECT_FLOAT_EQ(valueOf(features, frame, "int.L1.lab_a.hist.3", 4, 4), 1.0f);
   EXPECT_THROW(features.prepare(cv::Mat(10, 10, CV_8UC1, cv::Scalar(5)), cv::Mat(10, 10, CV_32FC1)), InputError);
+}
+
+TEST(BmaFeatures, GeometricFeaturesMeasureHeightTiltAndPlanarity)
+{
+  // The exact disparity of a classic scene: facades are exact planes standing on the ground 1.2 m below the camera.
+  SyntheticSceneGenerator::Options scene_options;
+  scene_options.seed = 7;
+  const SyntheticScene scene = SyntheticSceneGenerator(scene_options).generate();
+  BmaFeatures::Options options = BmaFeatures::Options::defaults();
+  options.geometry = true;
+  const BmaFeatures features(options);
+  GroundPlane ground;
+  ground.camera_height_m = scene_options.camera_height_m;
+  BmaFrame frame = features.prepare(scene.left, scene.disparity_exact, SceneGeometry{scene.calibration, ground});
+  // Every facade pixel: tilt within the scene's ±4° in every window that stays on its facade, a residual of the
+  // exact plane near zero; the ground: tilt 90°, height 0.
+  int facade_checked = 0, ground_checked = 0;
+  const int half = 17 / 2;
+  for (int v = half; v < scene.left.rows - half; v += 7)
+    for (int u = half; u < scene.left.cols - half; u += 7) {
+      const cv::Mat window = scene.facade_ids(cv::Rect(u - half, v - half, 17, 17));
+      const std::uint16_t id = scene.facade_ids.at<std::uint16_t>(v, u);
+      if (id > 0 && cv::countNonZero(window != id) == 0) {
+        ++facade_checked;
+        EXPECT_LT(valueOf(features, frame, "pixel.plane_rms.w17", u, v), 1e-3);
+        EXPECT_LE(valueOf(features, frame, "pixel.tilt.w17", u, v), 4.5f);
+        EXPECT_GE(valueOf(features, frame, "pixel.height", u, v), -0.01f);
+      }
+      const bool ground_window = cv::countNonZero(scene.building(cv::Rect(u - half, v - half, 17, 17))) == 0 &&
+                                 cv::countNonZero(scene.clutter(cv::Rect(u - half, v - half, 17, 17))) == 0 &&
+                                 v > scene.calibration.cy_px + 20;
+      if (ground_window && std::isfinite(scene.disparity_exact.at<float>(v, u))) {
+        ++ground_checked;
+        EXPECT_NEAR(valueOf(features, frame, "pixel.height", u, v), 0.0f, 1e-3);
+        EXPECT_GT(valueOf(features, frame, "pixel.tilt.w17", u, v), 89.0f);
+      }
+    }
+  EXPECT_GT(facade_checked, 50);
+  EXPECT_GT(ground_checked, 50);
+  // Aggregates: the share of valid pixels, and undefined values where there are none (the sky is NaN).
+  for (int v = 0; v < scene.left.rows; v += 13)
+    for (int u = 0; u < scene.left.cols; u += 13) {
+      const float share = valueOf(features, frame, "int.L3.valid_share", u, v);
+      EXPECT_GE(share, 0.0f);
+      EXPECT_LE(share, 1.0f);
+      if (share == 0.0f) {
+        EXPECT_EQ(valueOf(features, frame, "int.L3.height.mean", u, v), -100.0f);
+        EXPECT_EQ(valueOf(features, frame, "int.L3.plane_rms", u, v), -1.0f);
+      }
+    }
+  // Every geometric feature needs the disparity; without a geometry prepare() refuses a frame with disparity.
+  for (const char* name : {"pixel.height", "int.L1.tilt", "int.L6.height.max", "pixel.tilt.w9"})
+    EXPECT_TRUE(features.specs()[features.idOf(name)].uses_disparity) << name;
+  EXPECT_THROW(features.prepare(scene.left, scene.disparity_exact), InputError);
+  const cv::Mat none(scene.left.size(), CV_32FC1, cv::Scalar(kNaN));
+  EXPECT_NO_THROW(features.prepare(scene.left, none));  // no valid disparity: nothing to measure
 }
 
 TEST(BmaFeatures, RowsAndPixelListsGiveTheSameValues)

@@ -250,7 +250,7 @@ TEST(DatasetEvaluation, AGivenModelScoresUnlabelledUncalibratedFramesInUvdWithou
   std::vector<BmaTrainingFrame> frames;
   for (std::size_t i = 0; i < train.frames.size(); ++i) {
     const DatasetFrame f = train.readFrame(i);
-    frames.push_back({f.image, f.disparity_px, f.building, f.name});
+    frames.push_back({f.image, f.disparity_px, f.building, f.name, std::nullopt});
   }
   const DatasetEvaluationOptions o = smallOptions();  // baselines asked for, but they need a calibration
   const BmaClassifier classifier = BmaClassifier::train(frames, o.training);

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct BmaTrainingFrame
   cv::Mat disparity_px;  ///< CV_32FC1, NaN or <= 0 invalid
   cv::Mat building;      ///< CV_8UC1, non-zero = building
   std::string name;      ///< for messages
+  /// The frame's camera (at its own resolution) and ground: needed by geometric features when the frame has a
+  /// valid disparity.
+  std::optional<SceneGeometry> geometry;
 };
 
 /// \brief What training did.
@@ -118,12 +122,20 @@ public:
   void save(const std::string& path) const;
 
   /// \brief P(building) per pixel, CV_32FC1 of the image's size. \p image: CV_8UC1 or CV_8UC3; \p disparity_px:
-  /// CV_32FC1 of the same size, NaN or <= 0 invalid.
-  cv::Mat predict(const cv::Mat& image, const cv::Mat& disparity_px, BmaTimings* timings = nullptr) const;
+  /// CV_32FC1 of the same size, NaN or <= 0 invalid; \p geometry: the camera (at the image's resolution) and the
+  /// ground, which a model with geometric features needs (needsGeometry(); facade::InputError without it).
+  cv::Mat predict(const cv::Mat& image, const cv::Mat& disparity_px,
+                  const std::optional<SceneGeometry>& geometry = std::nullopt, BmaTimings* timings = nullptr) const;
 
   /// \brief The boosted score F per pixel of one model (before P = 1 / (1 + e^(-2F))), at the working resolution.
   /// \p disparity_model: true for the image + disparity model; every pixel is scored by it.
-  cv::Mat score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model) const;
+  cv::Mat score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model,
+                const std::optional<SceneGeometry>& geometry = std::nullopt) const;
+
+  /// \brief Whether the model's features include the geometric ones (predict() then needs a SceneGeometry).
+  bool needsGeometry() const;
+  /// \brief Whether the model's features include colour (it then expects a CV_8UC3 image).
+  bool needsColor() const;
 
   const Options& options() const;
   const BmaFeatures& features() const;

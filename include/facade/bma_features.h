@@ -5,12 +5,14 @@
 /// hierarchical features, plus the disparity-specific gradient (Eq. 8) and Laplacian features.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
 
 #include "facade/aggregation.h"
+#include "facade/ground_plane.h"
 
 namespace facade {
 
@@ -88,6 +90,12 @@ public:
     double gradient_sigma_px = 1.5;  ///< σ of Eq. 8; the kernel spans ±3σ
     bool color = false;              ///< Lab a, b means and histograms (needs a colour image)
     int color_bins = 4;              ///< per channel, over 0-255 of OpenCV's 8-bit Lab
+    /// The disparity's quality and geometry: per intensity aggregate the share of pixels with a valid disparity,
+    /// the RMS residual of a disparity plane fitted to them (planarity), that plane's tilt from vertical and the
+    /// mean / min / max height above the ground of its pixels; per pixel its height and the planarity and tilt of
+    /// the plane fitted in each geometry window. Needs a SceneGeometry (a calibration) in prepare().
+    bool geometry = false;
+    std::vector<int> geometry_windows_px{9, 17};  ///< sides of the per-pixel plane-fit windows
 
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;
@@ -106,9 +114,11 @@ public:
   int idOf(const std::string& name) const;
 
   /// \brief Builds both hierarchies. \p image: CV_8UC1 gray or CV_8UC3 BGR (colour features need BGR);
-  /// \p disparity_px: CV_32FC1 of the same size, NaN or <= 0 where invalid. Throws facade::InputError on a wrong
-  /// type or size, or a colour feature set without a colour image.
-  BmaFrame prepare(const cv::Mat& image, const cv::Mat& disparity_px) const;
+  /// \p disparity_px: CV_32FC1 of the same size, NaN or <= 0 where invalid; \p geometry: the frame's camera and
+  /// ground (geometric features need it, unless no pixel has a valid disparity). Throws facade::InputError on a
+  /// wrong type or size, a colour feature set without a colour image, or geometric features without a geometry.
+  BmaFrame prepare(const cv::Mat& image, const cv::Mat& disparity_px,
+                   const std::optional<SceneGeometry>& geometry = std::nullopt) const;
 
   /// \brief Values of \p feature_ids at \p pixels (row-major indices v·width + u) into \p out, CV_32FC1 of
   /// pixels.size() rows and feature_ids.size() columns. Only what these features need is computed.

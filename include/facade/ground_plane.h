@@ -29,6 +29,14 @@ struct GroundPlane
   double tiltFromVerticalDeg(const Eigen::Vector3d& normal) const;
 };
 
+/// \brief The camera and the ground of a frame: what the classifier's geometric features (height above the ground,
+/// tilt from vertical) and the labeling's verticality prior need. The calibration is that of the frame's pixels.
+struct SceneGeometry
+{
+  StereoCalibration calibration;
+  GroundPlane ground;
+};
+
 /// \brief Fits the ground by RANSAC on the valid disparities of the lower image, among the planes that could be a
 /// ground: normal within max_tilt_deg of the prior up (the given one, else the camera's -y: a roughly level camera),
 /// the camera between min_camera_height_m and max_camera_height_m above it. The plane with most pixels within
@@ -74,5 +82,10 @@ public:
 private:
   Options options_;
 };
+
+/// \brief A frame's SceneGeometry: its calibration and GroundPlaneEstimator(options).estimate() of its disparity.
+SceneGeometry estimateSceneGeometry(const cv::Mat& disparity_px, const StereoCalibration& calibration,
+                                    const std::optional<Eigen::Vector3d>& up = std::nullopt,
+                                    const GroundPlaneEstimator::Options& options = {});
 
 }  // namespace facade

@@ -110,7 +110,7 @@ void BM_Classify(benchmark::State& state)
   const facade::SyntheticScene& s = scene(static_cast<std::size_t>(state.range(0)));
   facade::BmaTimings t, sum;
   for (auto _ : state) {
-    const cv::Mat p = model()->predict(s.left, s.disparity, &t);
+    const cv::Mat p = model()->predict(s.left, s.disparity, std::nullopt, &t);
     benchmark::DoNotOptimize(p.data);
     sum.resize_ms += t.resize_ms;
     sum.coarsening_ms += t.coarsening_ms;

@@ -57,7 +57,7 @@ int main(int argc, char** argv)
   std::vector<facade::BmaTrainingFrame> frames;
   for (std::size_t i = 0; i < train.frames.size(); ++i) {
     const facade::DatasetFrame f = train.readFrame(i);
-    frames.push_back({f.image, f.disparity_px, f.building, f.name});
+    frames.push_back({f.image, f.disparity_px, f.building, f.name, std::nullopt});
   }
   std::vector<facade::DatasetFrame> held_out;
   for (std::size_t i = 0; i < test.frames.size(); ++i)
@@ -79,7 +79,7 @@ int main(int argc, char** argv)
     Scores all, valid, invalid;
     for (const facade::DatasetFrame& f : held_out) {
       facade::BmaTimings t;
-      const cv::Mat p = classifier.predict(f.image, f.disparity_px, &t);
+      const cv::Mat p = classifier.predict(f.image, f.disparity_px, std::nullopt, &t);
       const cv::Mat has_disparity = f.disparity_px == f.disparity_px;  // NaN compares unequal
       all.add(p, f.building, cv::Mat());
       valid.add(p, f.building, has_disparity);

@@ -36,7 +36,8 @@ int main(int argc, char** argv)
     const cv::Mat left = facade::readGrayImage(prefix + "_left_gray.png");
     const cv::Mat right = facade::readGrayImage(prefix + "_right_gray.png");
     frames.push_back(
-        {left, facade::StereoMatcher().compute(left, right), facade::readMask(prefix + "_building_mask.png"), name});
+        {left, facade::StereoMatcher().compute(left, right), facade::readMask(prefix + "_building_mask.png"), name,
+         std::nullopt});
   }
   std::printf("KITTI 2015 leave-one-out, %d weak learners, %d samples per frame and model, features at %d px width\n\n",
               options.weak_count, options.samples_per_frame, options.working_width_px);
