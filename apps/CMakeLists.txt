@@ -4,10 +4,10 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 add_library(facade_app_common STATIC app_common.cpp)
 target_link_libraries(facade_app_common PUBLIC facade Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(facade_app_common PRIVATE ${FACADE_WARNINGS})
-# The shipped classifier model: the installed copy first, then the one in this source tree.
+# The shipped classifier models (gray and colour): the installed copies first, then those in this source tree.
 target_compile_definitions(facade_app_common PRIVATE
-  FACADE_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/facade/bma_default.yml"
-  FACADE_SOURCE_MODEL="${PROJECT_SOURCE_DIR}/data/bma_default.yml")
+  FACADE_INSTALLED_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/facade"
+  FACADE_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data")
 
 set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth facade_train facade_classify facade_convert facade_eval)
 foreach(app IN LISTS FACADE_APPS)
@@ -23,6 +23,8 @@ foreach(app IN LISTS FACADE_APPS)
   set_target_properties(${app} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endforeach()
 install(TARGETS ${FACADE_APPS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-if(EXISTS ${PROJECT_SOURCE_DIR}/data/bma_default.yml)
-  install(FILES ${PROJECT_SOURCE_DIR}/data/bma_default.yml DESTINATION ${CMAKE_INSTALL_DATADIR}/facade)
-endif()
+foreach(model bma_default.yml bma_default_color.yml)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/data/${model})
+    install(FILES ${PROJECT_SOURCE_DIR}/data/${model} DESTINATION ${CMAKE_INSTALL_DATADIR}/facade)
+  endif()
+endforeach()

@@ -2,6 +2,8 @@
 
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <cmath>
 
 #include <pcl/console/print.h>
 #include <opencv2/imgcodecs.hpp>
@@ -32,6 +34,41 @@ DisparityEncoding disparityEncoding(const po::variables_map& vm)
   if (encoding.invalid_value < 0 || encoding.invalid_value > 65535)
     throw UsageError("--invalid must be in 0..65535");
   return encoding;
+}
+
+void addUpOption(po::options_description& options)
+{
+  options.add_options()("up", po::value<std::string>(),
+                        "the world's up direction x,y,z in the left camera frame (x right, y down, z forward), e.g. "
+                        "from an IMU; default: the fitted ground's normal");
+}
+
+std::optional<Eigen::Vector3d> up(const po::variables_map& vm)
+{
+  if (!vm.count("up"))
+    return std::nullopt;
+  const std::string text = vm["up"].as<std::string>();
+  Eigen::Vector3d value;
+  std::stringstream in(text);
+  std::string item;
+  int count = 0;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(x) || count >= 3)
+      throw UsageError("--up '" + text + "': expected three finite numbers x,y,z");
+    value[count++] = x;
+  }
+  if (count != 3)
+    throw UsageError("--up '" + text + "': expected three finite numbers x,y,z");
+  if (!(value.norm() > 0.0))
+    throw UsageError("--up '" + text + "': the up direction has zero length");
+  return value.normalized();
 }
 
 void addCalibrationOption(po::options_description& options)
@@ -183,7 +220,8 @@ void addTrainingOptions(po::options_description& options)
       ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
       ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")      //
       ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")        //
-      ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)");
+      ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")  //
+      ("stack", "the image + disparity model also sees the image-only model's score (stacking)");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -197,6 +235,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.balance_classes = vm.count("balance-classes") > 0;
   options.image_model_on_all_pixels = vm.count("image-model-on-all-pixels") > 0;
   options.features.geometry = vm.count("geometry") > 0;
+  options.stack_image_score = vm.count("stack") > 0;
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());
     options.validate();
@@ -304,25 +343,40 @@ void makeOutputDir(const std::string& dir)
     throw IoError(dir + ": cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
 }
 
-std::string modelPath(const po::variables_map& vm)
+std::string modelPath(const po::variables_map& vm, bool colour_input)
 {
   if (vm.count("model"))
     return vm["model"].as<std::string>();
-  for (const char* candidate : {FACADE_INSTALLED_MODEL, FACADE_SOURCE_MODEL})
-    if (std::filesystem::is_regular_file(candidate))
-      return candidate;
-  throw IoError(std::string("no --model given and the shipped model is at neither ") + FACADE_INSTALLED_MODEL +
-                " nor " + FACADE_SOURCE_MODEL);
+  const std::string name = colour_input ? "bma_default_color.yml" : "bma_default.yml";
+  for (const std::string folder : {FACADE_INSTALLED_MODEL_DIR, FACADE_SOURCE_MODEL_DIR})
+    if (std::filesystem::is_regular_file(folder + "/" + name))
+      return folder + "/" + name;
+  throw IoError("no --model given and the shipped model " + name + " is in neither " + FACADE_INSTALLED_MODEL_DIR +
+                " nor " + FACADE_SOURCE_MODEL_DIR);
+}
+
+bool colourImage(const po::variables_map& vm)
+{
+  return vm.count("image") && imageKind(vm["image"].as<std::string>()).find("colour") != std::string::npos;
 }
 
 LoadedClassifier loadClassifier(const po::variables_map& vm, const cv::Mat& gray,
                                 std::vector<std::pair<std::string, double>>& timing)
 {
   const auto start = std::chrono::steady_clock::now();
-  LoadedClassifier loaded{BmaClassifier::load(modelPath(vm)), gray};
+  const bool colour_input = colourImage(vm);
+  const std::string path = modelPath(vm, colour_input);
+  LoadedClassifier loaded{BmaClassifier::load(path), gray};
   timing.emplace_back("load_model", msSince(start));
-  if (loaded.classifier.options().features.color)
+  // A colour image given to a gray model is classified on its gray conversion; a gray image cannot give a colour
+  // model the colour it was trained on.
+  if (loaded.classifier.needsColor()) {
+    if (!colour_input)
+      throw InputError(path + ": a colour model (Lab colour features), but the image " +
+                       vm["image"].as<std::string>() +
+                       " is gray; give a colour image, or a gray model (data/bma_default.yml)");
     loaded.image = leftColorImage(vm);
+  }
   return loaded;
 }
 

@@ -8,6 +8,8 @@
 
 #include <boost/program_options.hpp>
 
+#include <Eigen/Core>
+
 #include <opencv2/core/mat.hpp>
 
 #include "facade/bma_classifier.h"
@@ -90,9 +92,18 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
                               const DisparityEncoding& encoding, double depth_scale, const std::string& preset,
                               unsigned seed, const std::optional<StereoCalibration>& calibration);
 
-/// --model if given, else the shipped model: the installed copy, or data/bma_default.yml of the source tree
-/// this build came from. IoError naming both places when neither exists.
-std::string modelPath(const boost::program_options::variables_map& vm);
+/// --model if given, else the shipped model for the input's channels: data/bma_default.yml (gray) or
+/// data/bma_default_color.yml (colour), the installed copy first, then the source tree's this build came from.
+/// IoError naming both places when neither exists.
+std::string modelPath(const boost::program_options::variables_map& vm, bool colour_input);
+
+/// Whether --image is a colour (3- or 4-channel) image file.
+bool colourImage(const boost::program_options::variables_map& vm);
+
+/// Adds --up x,y,z.
+void addUpOption(boost::program_options::options_description& options);
+/// The parsed, normalised --up, if given; three finite numbers of non-zero length, else a UsageError.
+std::optional<Eigen::Vector3d> up(const boost::program_options::variables_map& vm);
 
 /// The classifier of --model (or the shipped one) and the image it classifies: \p gray, or --image read in colour
 /// (and rectified like the pair, see leftColorImage()) when the model has colour features. Its load time is appended

@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "facade_detect: building mask, facade segmentation and facade planes of a stereo frame (§4).\n"
     "usage: facade_detect --image I.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
     "                     [--calib f,B,cx,cy] [--probability P.png | --model M.yml] [--preset paper|default]\n"
-    "                     [--seed N] --out DIR\n"
+    "                     [--up x,y,z] [--seed N] --out DIR\n"
     "writes DIR/building.png (255 = building), facades.png (16-bit, k = facade k), probability.png, planes.json,\n"
     "timing.json, overlay.png (facades coloured over the image), cloud.pcd (u, v, -D labelled by facade) and, with\n"
     "--calib, cloud_metric.pcd. P(building) comes from the BMA+D classifier (--model, else the shipped model) or\n"
@@ -63,6 +63,7 @@ int run(int argc, char** argv)
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
   facade::app::addCalibrationOption(options);
+  facade::app::addUpOption(options);
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
@@ -71,6 +72,9 @@ int run(int argc, char** argv)
     throw facade::app::UsageError("give at most one of --probability and --model");
   const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
   const auto calibration = facade::app::calibration(vm);
+  const auto up = facade::app::up(vm);
+  if (up && !calibration)
+    throw facade::app::UsageError("--up needs --calib: the up direction is metric");
   const std::string preset = vm["preset"].as<std::string>();
   const unsigned seed = vm["seed"].as<unsigned>();
   facade::FacadeSegmenter::Options segmenter_options;
@@ -100,8 +104,8 @@ int run(int argc, char** argv)
   const auto start = std::chrono::steady_clock::now();
   const facade::FacadeSegmenter segmenter(segmenter_options);
   const facade::FacadeSegmentation result =
-      classifier ? segmenter.segment(classifier->image, disparity, classifier->classifier, calibration)
-                 : segmenter.segment(disparity, probability, calibration);
+      classifier ? segmenter.segment(classifier->image, disparity, classifier->classifier, calibration, up)
+                 : segmenter.segment(disparity, probability, calibration, up);
   timing.insert(timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // all but "total"
 
   const double depth_scale = segmenter_options.candidates.depth_scale;

@@ -26,6 +26,10 @@ using detail::Clock;
 using detail::msSince;
 
 constexpr const char* kFormat = "facade-bma/1";
+// The stacked column of the image + disparity model: the image-only model's F at the pixel (Options::stack_image_score).
+constexpr const char* kImageScoreName = "image_model.score";
+// Frames are split into this many groups to give the stacked column scores of models that did not see the frame.
+constexpr int kStackFolds = 2;
 // Pixels scored per call to BmaFeatures::compute: the used features of this many pixels stay in cache.
 constexpr int kBandPixels = 4096;
 
@@ -285,13 +289,28 @@ struct BmaClassifier::Impl
       if (wanted)
         columns.push_back(static_cast<int>(id));
     }
+    if (m == 1 && options.stack_image_score)
+      columns.push_back(imageScoreId());
     return columns;
   }
 
-  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels).
-  void scorePixels(BmaFrame& frame, const Model& model, const std::vector<int>& pixels, cv::Mat& scores,
-                   BmaTimings* timings) const
+  /// The id that stands for the stacked image score among a model's columns: one past the catalogue's.
+  int imageScoreId() const { return static_cast<int>(features.specs().size()); }
+  std::string nameOf(int id) const
   {
+    return id == imageScoreId() ? std::string(kImageScoreName) : features.specs()[static_cast<std::size_t>(id)].name;
+  }
+
+  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses the
+  /// stacked image score (the last of its used ids) reads it from \p image_scores, the image-only model's F.
+  void scorePixels(BmaFrame& frame, const Model& model, const std::vector<int>& pixels, cv::Mat& scores,
+                   BmaTimings* timings, const cv::Mat* image_scores = nullptr) const
+  {
+    const bool stacked = !model.flat.used_ids.empty() && model.flat.used_ids.back() == imageScoreId();
+    if (stacked && !image_scores)
+      throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
+    const std::vector<int> catalogue_ids(model.flat.used_ids.begin(),
+                                         model.flat.used_ids.end() - (stacked ? 1 : 0));
     cv::Mat values;
     std::vector<int> band;
     float* out = scores.ptr<float>();
@@ -300,7 +319,17 @@ struct BmaClassifier::Impl
       band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin),
                   pixels.begin() + static_cast<std::ptrdiff_t>(end));
       Clock::time_point start = Clock::now();
-      features.compute(frame, model.flat.used_ids, band, values);
+      if (stacked) {
+        cv::Mat computed;
+        features.compute(frame, catalogue_ids, band, computed);
+        values.create(computed.rows, computed.cols + 1, CV_32FC1);
+        computed.copyTo(values.colRange(0, computed.cols));
+        const float* f = image_scores->ptr<float>();
+        for (std::size_t i = 0; i < band.size(); ++i)
+          values.at<float>(static_cast<int>(i), computed.cols) = f[band[i]];
+      } else {
+        features.compute(frame, catalogue_ids, band, values);
+      }
       if (timings)
         timings->features_ms += msSince(start);
       start = Clock::now();
@@ -360,7 +389,7 @@ std::vector<std::string> BmaClassifier::usedFeatures(bool disparity_model) const
 {
   std::vector<std::string> names;
   for (const int id : impl_->model(disparity_model).flat.used_ids)
-    names.push_back(impl_->features.specs()[id].name);
+    names.push_back(impl_->nameOf(id));
   return names;
 }
 
@@ -423,6 +452,11 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   s = BmaTrainingStats{};
   std::mt19937 rng(options.seed);
   cv::Mat samples[2], responses[2];
+  // With stacking: each image + disparity sample's values over the image-only model's columns, and the frame of every
+  // sample of both models (for the stacking folds).
+  const bool stacking = impl->twoModels() && options.stack_image_score;
+  cv::Mat stack_values;
+  std::vector<int> frame_of[2];
   const Clock::time_point features_start = Clock::now();
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const BmaTrainingFrame& frame = frames[f];
@@ -470,7 +504,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
       };
       const std::size_t wanted = static_cast<std::size_t>(options.samples_per_frame);
       if (options.balance_classes) {
-        const std::size_t building_take = std::min(suitable[1].size(), std::max(wanted / 2, wanted - suitable[0].size()));
+        // Half each; the other class fills in what one lacks.
+        const std::size_t background_short = wanted / 2 > suitable[0].size() ? wanted / 2 - suitable[0].size() : 0;
+        const std::size_t building_take = std::min(suitable[1].size(), wanted - wanted / 2 + background_short);
         draw(suitable[1], building_take);
         draw(suitable[0], wanted - building_take);
       } else {
@@ -487,12 +523,22 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
       if (chosen.empty())
         continue;
       cv::Mat values;
-      impl->features.compute(prepared, impl->models[m].columns, chosen, values);
+      std::vector<int> columns = impl->models[m].columns;
+      if (stacking && m == 1) {
+        columns.pop_back();  // the stacked score, filled in once the image-only models exist
+        cv::Mat image_values;
+        impl->features.compute(prepared, impl->models[0].columns, chosen, image_values);
+        stack_values.push_back(image_values);
+      }
+      impl->features.compute(prepared, columns, chosen, values);
+      if (stacking && m == 1)
+        cv::hconcat(values, cv::Mat::zeros(values.rows, 1, CV_32FC1), values);
       cv::Mat labels(static_cast<int>(chosen.size()), 1, CV_32SC1);
       for (std::size_t i = 0; i < chosen.size(); ++i)
         labels.at<int>(static_cast<int>(i)) = label[chosen[i]] ? 1 : 0;
       samples[m].push_back(values);
       responses[m].push_back(labels);
+      frame_of[m].insert(frame_of[m].end(), chosen.size(), static_cast<int>(f));
     }
     ++s.frames;
     if (progress)
@@ -503,28 +549,52 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   s.samples_disparity = samples[1].rows;
 
   const Clock::time_point training_start = Clock::now();
-  for (int m = model_count - 1; m >= 0; --m) {
+  const auto boost = [&](const cv::Mat& x, const cv::Mat& y) {
+    cv::Ptr<cv::ml::Boost> b = cv::ml::Boost::create();
+    b->setBoostType(cv::ml::Boost::REAL);
+    b->setWeakCount(options.weak_count);
+    b->setMaxDepth(options.max_depth);
+    b->setWeightTrimRate(options.weight_trim_rate);
+    b->setUseSurrogates(false);
+    b->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
+    return b;
+  };
+  const auto twoClasses = [](const cv::Mat& y) {
+    return !y.empty() && cv::countNonZero(y) > 0 && cv::countNonZero(y) < y.rows;
+  };
+  // The image-only model first: the stacked score of the other model comes from it.
+  for (int m = 0; m < model_count; ++m) {
     const char* name = m == 1 ? "image + disparity" : model_count == 2 ? "image-only" : "single";
-    if (samples[m].empty() || cv::countNonZero(responses[m]) == 0 ||
-        cv::countNonZero(responses[m]) == responses[m].rows)
+    if (!twoClasses(responses[m]))
       throw InputError(std::string("BmaClassifier::train: the ") + name +
                        " model has training pixels of one class only (or none): it needs building and background "
                        "pixels" +
-                       (model_count == 1 ? ""
-                        : m == 1         ? " with valid disparity"
-                                         : " with invalid disparity") +
+                       (model_count == 1 || (m == 0 && options.image_model_on_all_pixels) ? ""
+                        : m == 1                                                          ? " with valid disparity"
+                                                                                          : " with invalid disparity") +
                        " among the frames");
-    cv::Ptr<cv::ml::Boost> boost = cv::ml::Boost::create();
-    boost->setBoostType(cv::ml::Boost::REAL);
-    boost->setWeakCount(options.weak_count);
-    boost->setMaxDepth(options.max_depth);
-    boost->setWeightTrimRate(options.weight_trim_rate);
-    boost->setUseSurrogates(false);
-    boost->train(cv::ml::TrainData::create(samples[m], cv::ml::ROW_SAMPLE, responses[m]));
-    impl->models[m].boost = boost;
-    impl->models[m].flat = flatten(*boost, impl->models[m].columns);
+    if (m == 1 && stacking) {
+      // Each image + disparity sample gets the score of an image-only model trained without its frame's fold (the
+      // final model where a fold's complement has one class only).
+      const int score_column = samples[1].cols - 1;
+      for (int fold = 0; fold < kStackFolds; ++fold) {
+        cv::Mat x, y;
+        for (int i = 0; i < samples[0].rows; ++i)
+          if (frame_of[0][static_cast<std::size_t>(i)] % kStackFolds != fold) {
+            x.push_back(samples[0].row(i));
+            y.push_back(responses[0].row(i));
+          }
+        const cv::Ptr<cv::ml::Boost> other = twoClasses(y) ? boost(x, y) : impl->models[0].boost;
+        for (int i = 0; i < samples[1].rows; ++i)
+          if (frame_of[1][static_cast<std::size_t>(i)] % kStackFolds == fold)
+            samples[1].at<float>(i, score_column) =
+                other->predict(stack_values.row(i), cv::noArray(), cv::ml::DTrees::PREDICT_SUM);
+      }
+    }
+    impl->models[m].boost = boost(samples[m], responses[m]);
+    impl->models[m].flat = flatten(*impl->models[m].boost, impl->models[m].columns);
     if (progress)
-      progress(std::string("model ") + name, model_count - m, model_count);
+      progress(std::string("model ") + name, m + 1, model_count);
   }
   s.training_ms = msSince(training_start);
   return BmaClassifier(std::move(impl));
@@ -551,7 +621,13 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
   for (std::size_t p = 0; p < pixels.size(); ++p)
     pixels[p] = static_cast<int>(p);
   cv::Mat scores(working_image.size(), CV_32FC1);
-  impl_->scorePixels(frame, impl_->model(disparity_model), pixels, scores, nullptr);
+  cv::Mat image_scores;
+  if (disparity_model && impl_->twoModels() && impl_->options.stack_image_score) {
+    image_scores.create(working_image.size(), CV_32FC1);
+    impl_->scorePixels(frame, impl_->models[0], pixels, image_scores, nullptr);
+  }
+  impl_->scorePixels(frame, impl_->model(disparity_model), pixels, scores, nullptr,
+                     image_scores.empty() ? nullptr : &image_scores);
   return scores;
 }
 
@@ -576,7 +652,16 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
     pixels[valid[p] ? 1 : 0].push_back(p);
   cv::Mat scores(working_image.size(), CV_32FC1);
-  if (impl_->twoModels()) {
+  if (impl_->twoModels() && impl_->options.stack_image_score) {
+    // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity.
+    std::vector<int> every(working_image.total());
+    for (std::size_t p = 0; p < every.size(); ++p)
+      every[p] = static_cast<int>(p);
+    cv::Mat image_scores(working_image.size(), CV_32FC1);
+    impl_->scorePixels(frame, impl_->models[0], every, image_scores, &t);
+    image_scores.copyTo(scores);
+    impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &image_scores);
+  } else if (impl_->twoModels()) {
     for (int m = 0; m < 2; ++m)
       impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);
   } else {
@@ -610,13 +695,14 @@ void BmaClassifier::save(const std::string& path) const
      << impl_->options.weight_trim_rate << "samples_per_frame" << impl_->options.samples_per_frame
      << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
      << "balance_classes" << static_cast<int>(impl_->options.balance_classes) << "image_model_on_all_pixels"
-     << static_cast<int>(impl_->options.image_model_on_all_pixels) << "}";
+     << static_cast<int>(impl_->options.image_model_on_all_pixels) << "stack_image_score"
+     << static_cast<int>(impl_->options.stack_image_score) << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
     const Model& model = impl_->models[m];
     std::vector<std::string> names;
     for (const int id : model.columns)
-      names.push_back(impl_->features.specs()[id].name);
+      names.push_back(impl_->nameOf(id));
     fs << modelKey(impl_->options.variant, m) << "{";
     fs << "columns" << names;
     fs << "boost"
@@ -664,6 +750,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.balance_classes = readValue<int>(training, "balance_classes", path) != 0;
     if (!training["image_model_on_all_pixels"].empty())
       options.image_model_on_all_pixels = readValue<int>(training, "image_model_on_all_pixels", path) != 0;
+    if (!training["stack_image_score"].empty())
+      options.stack_image_score = readValue<int>(training, "stack_image_score", path) != 0;
     const cv::FileNode variant = required(root, "variant", path);
     try {
       options.variant = variantFromString(variant.isString() ? variant.string() : std::string());
@@ -681,12 +769,18 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       const cv::FileNode node = required(root, key, path);
       Model& model = impl->models[m];
       for (const cv::FileNode& name : required(node, "columns", path)) {
-        const int id = impl->features.idOf(static_cast<std::string>(name));
+        const std::string text = static_cast<std::string>(name);
+        const int id = text == kImageScoreName ? impl->imageScoreId() : impl->features.idOf(text);
         if (id < 0)
-          throw InputError(path + ": " + key + " uses feature '" + static_cast<std::string>(name) +
-                           "', which this build does not compute");
+          throw InputError(path + ": " + key + " uses feature '" + text + "', which this build does not compute");
         model.columns.push_back(id);
       }
+      // The stacked score is the last column of a stacked image + disparity model, and nowhere else.
+      const bool wants_score = m == 1 && impl->twoModels() && options.stack_image_score;
+      const auto score_at = std::find(model.columns.begin(), model.columns.end(), impl->imageScoreId());
+      if (wants_score ? (model.columns.empty() || score_at != model.columns.end() - 1) : score_at != model.columns.end())
+        throw InputError(path + ": " + key + (wants_score ? " lacks " : " holds ") + "the column " + kImageScoreName +
+                         (wants_score ? " as its last column (stack_image_score is set)" : " but is not stacked"));
       model.boost = cv::ml::Boost::create();
       model.boost->read(required(node, "boost", path));
       if (!model.boost->isTrained() || model.boost->getRoots().empty() ||

@@ -222,6 +222,9 @@ void forEachNeighbour(int s, int width, int height, Visit&& visit)
 struct InvalidRegion
 {
   int u0 = 0, v0 = 0, u1 = 0, v1 = 0;  ///< its bounding box, half-open at u1, v1
+  bool touches_border = false;         ///< some pixel of it lies on the frame's border
+  int border_edges = 0;                ///< edges from it to pixels outside it
+  int fill_edges = 0;                  ///< of them, those to pixels with the fill label
   /// The labels across its border (with the fill label), in the order its MRF expands them: the fill label (where
   /// the region starts), then by their edges on the border, fewest first (ties: the lower label).
   std::vector<int> border_labels;
@@ -258,8 +261,11 @@ void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std
       current.u0 = std::min(current.u0, s % width);
       current.u1 = std::max(current.u1, s % width);
       current.v1 = std::max(current.v1, s / width);  // breadth first from the first in row order: v0 is the least
+      const int su = s % width, sv = s / width;
+      current.touches_border = current.touches_border || su == 0 || sv == 0 || su == width - 1 || sv == height - 1;
       forEachNeighbour(s, width, height, [&](int t) {
         if (!inRegions(t)) {
+          ++current.border_edges;
           ++votes[label[t]];  // a background pixel: label 0
         } else if (region_of[static_cast<std::size_t>(t)] < 0) {
           region_of[static_cast<std::size_t>(t)] = r;
@@ -271,6 +277,7 @@ void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std
     ++current.v1;
     const auto best = std::max_element(votes.begin(), votes.end());  // the first of the largest
     const auto fill = static_cast<std::uint16_t>(*best > 0 ? best - votes.begin() : 0);
+    current.fill_edges = *best;
     for (const int s : region)
       label[s] = fill;
     for (int l = 0; l < label_count; ++l)
@@ -356,6 +363,12 @@ void FacadeLabeler::Options::validate() const
     fail("cycles_before_refit must be >= 0");
   if (fill_invalid_regions && !planes_on_building_only)
     fail("fill_invalid_regions needs planes_on_building_only (the background is then fixed at label 0)");
+  if (enclosed_holes_only && !fill_invalid_regions)
+    fail("enclosed_holes_only needs fill_invalid_regions");
+  if (!(hole_border_share > 0.0 && hole_border_share <= 1.0))
+    fail("hole_border_share must be in (0, 1]");
+  if (!(plane_residual_scale_px >= 0.0) || !std::isfinite(plane_residual_scale_px))
+    fail("plane_residual_scale_px must be finite and >= 0");
 }
 
 struct FacadeLabeler::Workspace
@@ -461,7 +474,9 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   const Lease<Workspace> workspace(*workspace_);
   const double max_disparity =
       disparityQuantile(disparity_px, options_.max_disparity_quantile, workspace->valid_disparities);
-  const HighLevelEnergy energy(disparity_px, building_mask, max_disparity, options_.gamma_high);
+  const HighLevelEnergy energy(disparity_px, building_mask,
+                               options_.plane_residual_scale_px > 0.0 ? options_.plane_residual_scale_px : max_disparity,
+                               options_.gamma_high);
 
   FacadeLabels result;
   result.planes = planes;
@@ -601,7 +616,21 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // label costs: every label left is used on the fixed pixels already.
     fillInvalidRegions(result.labels, building_mask, active, static_cast<int>(planes.size()) + 1, workspace->region,
                        workspace->votes, workspace->region_of, workspace->regions);
-    for (std::size_t r = 0; r < workspace->regions.size(); ++r)
+    if (options_.enclosed_holes_only) {
+      // A hole inside one facade keeps that facade's label; any other region gets none.
+      for (std::size_t r = 0; r < workspace->regions.size(); ++r) {
+        const InvalidRegion& region = workspace->regions[r];
+        const bool enclosed = !region.touches_border && region.border_edges > 0 &&
+                              region.fill_edges >= options_.hole_border_share * region.border_edges;
+        if (enclosed)
+          continue;
+        for (int v = region.v0; v < region.v1; ++v)
+          for (int u = region.u0; u < region.u1; ++u)
+            if (workspace->region_of[static_cast<std::size_t>(v) * width + u] == static_cast<int>(r))
+              result.labels.at<std::uint16_t>(v, u) = 0;
+      }
+    }
+    for (std::size_t r = 0; r < workspace->regions.size() && !options_.enclosed_holes_only; ++r)
       if (workspace->regions[r].border_labels.size() > 1)
         labelInvalidRegion(result.labels, workspace->region_of, static_cast<int>(r), workspace->regions[r],
                            options_.gamma_high, options_.max_flow, options_.max_cycles, workspace->region_mrf,

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
+#include <algorithm>
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
@@ -22,6 +24,13 @@ void FacadeSegmenter::Options::validate() const
 {
   candidates.validate();
   labeler.validate();
+  ground.validate();
+  if (!(max_facade_tilt_deg > 0.0 && max_facade_tilt_deg <= 90.0))
+    throw InputError("FacadeSegmenter::Options: max_facade_tilt_deg must be in (0, 90]");
+  if (!(merge_max_angle_deg >= 0.0 && merge_max_angle_deg <= 90.0))
+    throw InputError("FacadeSegmenter::Options: merge_max_angle_deg must be in [0, 90]");
+  if (!(merge_rms_growth >= 1.0) || !std::isfinite(merge_rms_growth))
+    throw InputError("FacadeSegmenter::Options: merge_rms_growth must be finite and >= 1");
 }
 
 FacadeSegmenter::Options FacadeSegmenter::Options::paper(double disparity_scale)
@@ -49,21 +58,138 @@ FacadeSegmenter::Options FacadeSegmenter::Options::preset(const std::string& nam
   throw InputError("unknown preset '" + name + "' (expected paper or default)");
 }
 
+std::optional<SceneGeometry> FacadeSegmenter::geometryOf(const cv::Mat& disparity_px,
+                                                         const std::optional<StereoCalibration>& calibration,
+                                                         const std::optional<Eigen::Vector3d>& up) const
+{
+  if (up && !(up->allFinite() && up->norm() > 0.0))
+    throw InputError("FacadeSegmenter: the up direction must be a finite, non-zero vector");
+  if (!calibration)
+    return std::nullopt;
+  calibration->validate();
+  return estimateSceneGeometry(disparity_px, *calibration, up, options_.ground);
+}
+
 FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const cv::Mat& probability,
-                                            const std::optional<StereoCalibration>& calibration) const
+                                            const std::optional<StereoCalibration>& calibration,
+                                            const std::optional<Eigen::Vector3d>& up) const
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
     throw InputError(
         "FacadeSegmenter: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
+  const auto start = Clock::now();
+  const std::optional<SceneGeometry> geometry = geometryOf(disparity_px, calibration, up);
+  const double ground_ms = msSince(start);
+  FacadeSegmentation result = segmentWith(disparity_px, probability, geometry);
+  result.timing_ms.insert(result.timing_ms.begin(), {"ground", ground_ms});
+  result.timing_ms.back().second = msSince(start);
+  return result;
+}
+
+FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat& disparity_px,
+                                            const BmaClassifier& classifier,
+                                            const std::optional<StereoCalibration>& calibration,
+                                            const std::optional<Eigen::Vector3d>& up) const
+{
+  options_.validate();
+  if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
+    throw InputError(
+        "FacadeSegmenter: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
+  if (classifier.needsGeometry() && !calibration)
+    throw InputError("FacadeSegmenter: the classifier's model has geometric features (height, tilt) and needs a "
+                     "calibration");
+  const auto start = Clock::now();
+  const std::optional<SceneGeometry> geometry = geometryOf(disparity_px, calibration, up);
+  const double ground_ms = msSince(start);
+  auto stage = Clock::now();
+  const cv::Mat probability = classifier.predict(image, disparity_px, geometry);
+  const double classify_ms = msSince(stage);
+  FacadeSegmentation result = segmentWith(disparity_px, probability, geometry);
+  result.timing_ms.insert(result.timing_ms.begin(), {{"ground", ground_ms}, {"classify", classify_ms}});
+  result.timing_ms.back().second = msSince(start);
+  return result;
+}
+
+std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
+                                      const std::optional<StereoCalibration>& calibration, double depth_scale,
+                                      double max_angle_deg, double rms_growth)
+{
+  if (planes.size() != fits.size())
+    throw InputError("groupCoplanarFacades: " + std::to_string(fits.size()) + " fits but " +
+                     std::to_string(planes.size()) + " planes");
+  const std::size_t n = fits.size();
+  std::vector<int> group(n);
+  std::iota(group.begin(), group.end(), 0);
+  std::vector<Plane> plane = planes;
+  for (std::size_t k = 0; k < n; ++k)
+    fits[k].solve(plane[k]);  // left as given when the fit is degenerate
+  std::vector<bool> alive(n, true);
+  const auto rmsOf = [](const PlaneFit& fit) {
+    const double rss = fit.residualSumOfSquares();
+    return fit.count() > 3 && std::isfinite(rss) ? std::sqrt(rss / static_cast<double>(fit.count())) : -1.0;
+  };
+  const auto normalOf = [&](const Plane& p) -> Eigen::Vector3d {
+    if (calibration) {
+      try {
+        return p.metric(*calibration).normal;
+      } catch (const InputError&) {
+      }
+    }
+    return p.uvdNormal(depth_scale);
+  };
+  for (;;) {
+    double best_rms = std::numeric_limits<double>::infinity();
+    std::size_t best_i = n, best_j = n;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n && alive[i]; ++j) {
+        if (!alive[j] || dihedralAngleDeg(normalOf(plane[i]), normalOf(plane[j])) > max_angle_deg)
+          continue;
+        const double rms_i = rmsOf(fits[i]), rms_j = rmsOf(fits[j]);
+        if (rms_i < 0.0 || rms_j < 0.0)
+          continue;
+        PlaneFit both = fits[i];
+        both.merge(fits[j]);
+        const double rms = rmsOf(both);
+        if (rms >= 0.0 && rms <= rms_growth * std::max(rms_i, rms_j) && rms < best_rms) {
+          best_rms = rms;
+          best_i = i;
+          best_j = j;
+        }
+      }
+    if (best_i == n)
+      break;
+    fits[best_i].merge(fits[best_j]);
+    fits[best_i].solve(plane[best_i]);
+    alive[best_j] = false;
+    for (int& g : group)
+      if (g == static_cast<int>(best_j))
+        g = static_cast<int>(best_i);
+  }
+  // Renumber the groups in the order of their first member.
+  std::vector<int> index_of(n, -1), out(n);
+  int next = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (index_of[static_cast<std::size_t>(group[k])] < 0)
+      index_of[static_cast<std::size_t>(group[k])] = next++;
+    out[k] = index_of[static_cast<std::size_t>(group[k])];
+  }
+  return out;
+}
+
+FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, const cv::Mat& probability,
+                                                const std::optional<SceneGeometry>& geometry) const
+{
   if (probability.type() != CV_32FC1 || probability.size() != disparity_px.size())
     throw InputError("FacadeSegmenter: the probability map must be CV_32FC1 of the disparity map's size " +
                      std::to_string(disparity_px.cols) + "x" + std::to_string(disparity_px.rows));
-  if (calibration)
-    calibration->validate();
+  const std::optional<StereoCalibration> calibration =
+      geometry ? std::optional<StereoCalibration>(geometry->calibration) : std::nullopt;
 
   const auto start = Clock::now();
   FacadeSegmentation result;
+  if (geometry)
+    result.ground = geometry->ground;
   const FacadeLabeler& labeler = labeler_;
   // The mid level first: it needs nothing from the planes, and a bad probability map fails before any work.
   const BuildingLabels building = labeler.labelBuilding(probability);
@@ -73,41 +199,83 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
   auto stage = Clock::now();
   result.candidates = candidates_.extract(disparity_px, calibration);
   const double candidates_ms = msSince(stage);
+  // The verticality prior: only candidates standing near vertical are offered as facades.
+  const bool vertical_prior = geometry && options_.max_facade_tilt_deg < 90.0;
+  const auto tooTilted = [&](const Plane& plane) {
+    if (!vertical_prior)
+      return false;
+    try {
+      return !(geometry->ground.tiltFromVerticalDeg(plane.metric(geometry->calibration).normal) <=
+               options_.max_facade_tilt_deg);
+    } catch (const InputError&) {
+      return true;  // no metric form: no facade
+    }
+  };
   std::vector<Plane> candidate_planes;
-  for (const auto& candidate : result.candidates.planes)
-    candidate_planes.push_back(candidate.plane);
+  std::vector<int> candidate_of;  // candidate_planes[k] is result.candidates.planes[candidate_of[k]]
+  for (std::size_t k = 0; k < result.candidates.planes.size(); ++k)
+    if (!tooTilted(result.candidates.planes[k].plane)) {
+      candidate_planes.push_back(result.candidates.planes[k].plane);
+      candidate_of.push_back(static_cast<int>(k));
+    }
 
   const FacadeLabels labels = labeler.labelFacades(disparity_px, result.building, candidate_planes);
   result.high_energy = labels.energy;
 
-  // Facades: the labels in use, numbered 1..n in candidate order.
+  // Facades: the labels in use, numbered 1..n in candidate order, each with the fit of its band inliers.
   stage = Clock::now();
   const int width = disparity_px.cols;
-  std::vector<int> facade_of(candidate_planes.size() + 1, 0);
-  for (std::size_t k = 0; k < labels.pixels.size(); ++k) {
-    if (labels.pixels[k] == 0 || static_cast<std::size_t>(labels.pixels[k]) < options_.min_facade_px)
-      continue;
+  const double band_px = options_.labeler.refit_inlier_px;
+  std::vector<int> kept;  // label k - 1 of each kept facade
+  for (std::size_t k = 0; k < labels.pixels.size(); ++k)
+    if (labels.pixels[k] > 0 && static_cast<std::size_t>(labels.pixels[k]) >= options_.min_facade_px &&
+        !tooTilted(labels.planes[k]))
+      kept.push_back(static_cast<int>(k));
+  std::vector<int> facade_of(candidate_planes.size() + 1, -1);  // label → index into kept
+  for (std::size_t i = 0; i < kept.size(); ++i)
+    facade_of[static_cast<std::size_t>(kept[i]) + 1] = static_cast<int>(i);
+  std::vector<PlaneFit> fits(kept.size());
+  for (int v = 0; v < disparity_px.rows; ++v)
+    for (int u = 0; u < width; ++u) {
+      const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
+      const float d = disparity_px.at<float>(v, u);
+      if (i >= 0 && isValidDisparity(d) && labels.planes[static_cast<std::size_t>(kept[i])].residualPx(u, v, d) < band_px)
+        fits[static_cast<std::size_t>(i)].add(u, v, d);
+    }
+  std::vector<Plane> kept_planes;
+  for (const int k : kept)
+    kept_planes.push_back(labels.planes[static_cast<std::size_t>(k)]);
+  // One facade, one label: merging moves each kept facade into a group, whose plane is the fit of its union.
+  std::vector<int> group_of(kept.size());
+  std::iota(group_of.begin(), group_of.end(), 0);
+  if (options_.merge_coplanar && kept.size() > 1)
+    group_of = groupCoplanarFacades(fits, kept_planes, calibration, options_.candidates.depth_scale,
+                                    options_.merge_max_angle_deg, options_.merge_rms_growth);
+  const int groups = kept.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1;
+  for (int g = 0; g < groups; ++g) {
     SegmentedFacade facade;
-    facade.id = static_cast<int>(result.planes.size()) + 1;
-    facade.candidate_id = result.candidates.planes[k].id;
-    facade.plane = labels.planes[k];
-    facade.indices.indices.reserve(static_cast<std::size_t>(labels.pixels[k]));
-    facade_of[k + 1] = facade.id;
+    facade.id = g + 1;
+    const auto first = static_cast<std::size_t>(std::find(group_of.begin(), group_of.end(), g) - group_of.begin());
+    facade.candidate_id = result.candidates.planes[static_cast<std::size_t>(candidate_of[kept[first]])].id;
+    facade.plane = kept_planes[first];
+    if (std::count(group_of.begin(), group_of.end(), g) > 1)
+      fits[first].solve(facade.plane);  // the merged facades' plane: the fit of their union
     result.planes.push_back(std::move(facade));
   }
   result.facades = cv::Mat(disparity_px.size(), CV_16UC1, cv::Scalar(0));
-  std::vector<PlaneFit> fits(result.planes.size());
+  std::vector<PlaneFit> facade_fits(result.planes.size());
   for (int v = 0; v < disparity_px.rows; ++v)
     for (int u = 0; u < width; ++u) {
-      const int id = facade_of[labels.labels.at<std::uint16_t>(v, u)];
-      if (id == 0)
+      const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
+      if (i < 0)
         continue;
+      const int id = group_of[static_cast<std::size_t>(i)] + 1;
       result.facades.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(id);
       SegmentedFacade& facade = result.planes[static_cast<std::size_t>(id - 1)];
       facade.indices.indices.push_back(v * width + u);
       const float d = disparity_px.at<float>(v, u);
-      if (isValidDisparity(d) && facade.plane.residualPx(u, v, d) < options_.labeler.refit_inlier_px) {
-        fits[static_cast<std::size_t>(id - 1)].add(u, v, d);
+      if (isValidDisparity(d) && facade.plane.residualPx(u, v, d) < band_px) {
+        facade_fits[static_cast<std::size_t>(id - 1)].add(u, v, d);
         ++facade.inliers;
       }
     }
@@ -117,8 +285,8 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
     Plane fitted;
     facade.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
     facade.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
-    if (fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
-      facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, options_.labeler.refit_inlier_px);
+    if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
+      facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, band_px);
     facade.normal_uvd = facade.plane.uvdNormal(depth_scale);
     facade.coefficients = facade.plane.toModelCoefficients(depth_scale);
     if (calibration)
@@ -130,19 +298,6 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
                       {"high_level", labels.ms},
                       {"facades", msSince(stage)},
                       {"total", msSince(start)}};
-  return result;
-}
-
-FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat& disparity_px,
-                                            const BmaClassifier& classifier,
-                                            const std::optional<StereoCalibration>& calibration) const
-{
-  const auto start = Clock::now();
-  const cv::Mat probability = classifier.predict(image, disparity_px);
-  const double classify_ms = msSince(start);
-  FacadeSegmentation result = segment(disparity_px, probability, calibration);
-  result.timing_ms.insert(result.timing_ms.begin(), {"classify", classify_ms});
-  result.timing_ms.back().second = msSince(start);
   return result;
 }
 

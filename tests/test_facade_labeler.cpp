@@ -247,6 +247,62 @@ TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelUnderDefault)
   EXPECT_NEAR(filled.energy, in_mrf.energy, 2.0 * options.gamma_high);  // a step in the cut, at most
 }
 
+TEST(FacadeLabeler, OnlyHolesInsideAFacadeInheritItsLabel)
+{
+  // Four regions of building pixels without a disparity: a hole inside the left facade (inherits label 1), a band
+  // on the frame's left border (the matcher's unmatched columns: no label), a patch between the facades (its border
+  // is half label 1, half label 2: no label) and a strip under the top border (the sky above a roof: no label).
+  TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  scene.disparity(cv::Rect(10, 12, 12, 10)).setTo(nan);  // hole in the left facade
+  scene.disparity(cv::Rect(0, 20, 5, 20)).setTo(nan);    // left border band
+  scene.disparity(cv::Rect(44, 30, 12, 8)).setTo(nan);   // across u = 50
+  scene.disparity(cv::Rect(55, 0, 20, 3)).setTo(nan);    // along the top border
+  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  options.enclosed_holes_only = true;
+  const auto result = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  const auto labelled = [&](const cv::Rect& r) { return cv::countNonZero(result.labels(r)); };
+  EXPECT_EQ(labelled(cv::Rect(10, 12, 12, 10)), 120);
+  EXPECT_EQ(cv::countNonZero(result.labels(cv::Rect(10, 12, 12, 10)) == 1), 120);
+  EXPECT_EQ(labelled(cv::Rect(0, 20, 5, 20)), 0);
+  EXPECT_EQ(labelled(cv::Rect(44, 30, 12, 8)), 0);
+  EXPECT_EQ(labelled(cv::Rect(55, 0, 20, 3)), 0);
+  // The pixels with a disparity keep the labels the MRF gave them.
+  options.enclosed_holes_only = false;
+  const auto filled_all = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  EXPECT_EQ(cv::countNonZero((result.labels != filled_all.labels) & (scene.disparity == scene.disparity)), 0);
+  EXPECT_GT(cv::countNonZero(filled_all.labels(cv::Rect(0, 20, 5, 20))), 0);  // the old fill labels the band
+  EXPECT_EQ(result.pixels[0] + result.pixels[1], cv::countNonZero(result.labels));
+  // The patch across u = 50 borders label 1 over 20 of its 40 edges and label 2 over the other 20: with
+  // hole_border_share 0.5 one label's half suffices and it inherits (label 1: the lower of a tie).
+  options.enclosed_holes_only = true;
+  options.hole_border_share = 0.5;
+  const auto lenient = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  EXPECT_EQ(cv::countNonZero(lenient.labels(cv::Rect(44, 30, 12, 8))), 96);
+  EXPECT_EQ(cv::countNonZero(lenient.labels(cv::Rect(0, 20, 5, 20))), 0);  // the border band still gets none
+}
+
+TEST(FacadeLabeler, ResidualScaleLeavesPixelsNoPlaneExplainsUnlabelled)
+{
+  // A blob of the left facade 4 px in front of it (a tree crown, a sign): with D_max (paper) any plane is cheaper
+  // than no plane on a building pixel; with a 1 px residual scale the blob gets no plane.
+  TwoPlanes scene;
+  const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
+  scene.disparity(cv::Rect(15, 15, 12, 12)) += 4.0f;
+  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  options.refit_iterations = 0;
+  const auto d_max = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  options.plane_residual_scale_px = 1.0;
+  const auto scaled = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
+  EXPECT_EQ(cv::countNonZero(d_max.labels(cv::Rect(15, 15, 12, 12))), 144);
+  EXPECT_LT(cv::countNonZero(scaled.labels(cv::Rect(17, 17, 8, 8))), 4);  // the blob's inside: no plane
+  // Pixels on the planes keep them.
+  EXPECT_GT(cv::countNonZero(scaled.labels), 0.95 * (scene.disparity.total() - 144));
+  options.plane_residual_scale_px = -1.0;
+  EXPECT_THROW(FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left}), facade::InputError);
+}
+
 /// γ·[l_s ≠ l_t] over the frame's edges with at least one end in \p region: what the labels of a region without a
 /// disparity cost, every other pixel fixed (every label's data cost is the same there).
 double regionPotts(const cv::Mat& labels, const cv::Rect& region, double gamma)

@@ -1,6 +1,9 @@
 #include <algorithm>
 #include <cstdint>
+#include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -73,6 +76,74 @@ TEST(FacadeSegmenter, DegenerateFramesGiveNoFacades)
   const auto blind = segmenter.segment(invalid, facade::noisyBuildingProbability(scene().building), scene().calibration);
   EXPECT_TRUE(blind.candidates.planes.empty());
   EXPECT_TRUE(blind.planes.empty());
+}
+
+/// The fit of a disparity plane's pixels in [u0, u1) × [v0, v1), with Gaussian noise.
+facade::PlaneFit noisyFit(const facade::Plane& plane, int u0, int u1, int v0, int v1, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  facade::PlaneFit fit;
+  for (int v = v0; v < v1; ++v)
+    for (int u = u0; u < u1; ++u)
+      fit.add(u, v, plane.disparityAt(u, v) + noise(rng));
+  return fit;
+}
+
+TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
+{
+  const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
+  // A wall 8 m away yawed 30°, seen in three pieces (a tree trunk and a pole in front of it); a parallel wall 1 px of
+  // disparity behind it; a wall crossing it at 20°.
+  const auto wall = [&](double yaw_deg, double distance_m) {
+    const double yaw = yaw_deg * M_PI / 180.0;
+    return facade::Plane::fromMetric({Eigen::Vector3d(std::sin(yaw), 0.0, std::cos(yaw)), distance_m}, calibration);
+  };
+  const facade::Plane a = wall(30.0, 8.0);
+  const facade::Plane behind(a.a(), a.b(), a.c() - 1.0);
+  const facade::Plane crossing = wall(50.0, 8.0);
+  std::vector<facade::PlaneFit> fits{noisyFit(a, 0, 60, 50, 150, 1),        noisyFit(behind, 200, 260, 50, 150, 2),
+                                     noisyFit(a, 80, 140, 50, 150, 3),      noisyFit(crossing, 300, 360, 50, 150, 4),
+                                     noisyFit(a, 150, 190, 50, 150, 5)};
+  const std::vector<facade::Plane> planes{a, behind, a, crossing, a};
+  const std::vector<int> groups = facade::groupCoplanarFacades(fits, planes, calibration, 100.0, 6.0, 1.3);
+  EXPECT_EQ(groups, (std::vector<int>{0, 1, 0, 2, 0}));
+  EXPECT_EQ(fits[0].count(), 3u * 100u * 60u - 100u * 20u);  // the three pieces' pixels in the first one's fit
+  facade::Plane merged;
+  ASSERT_TRUE(fits[0].solve(merged));
+  EXPECT_LT(facade::dihedralAngleDeg(merged.metric(calibration).normal, a.metric(calibration).normal), 0.2);
+  // Without a calibration the (u, v, -D) normals decide.
+  std::vector<facade::PlaneFit> again{noisyFit(a, 0, 60, 50, 150, 1), noisyFit(a, 80, 140, 50, 150, 3)};
+  EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 6.0, 1.3), (std::vector<int>{0, 0}));
+  EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 6.0, 1.3), facade::InputError);
+}
+
+TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
+{
+  // P(building) that calls the road building too: without the prior the road's candidate can become a facade.
+  cv::Mat truth = scene().building.clone();
+  truth.rowRange(truth.rows * 3 / 4, truth.rows).setTo(255);
+  const cv::Mat probability = facade::noisyBuildingProbability(truth);
+  FacadeSegmenter::Options options = FacadeSegmenter::Options::defaults(16.0);
+  options.max_facade_tilt_deg = 90.0;
+  const auto free = FacadeSegmenter(options).segment(scene().disparity, probability, scene().calibration);
+  options.max_facade_tilt_deg = 25.0;
+  const auto prior = FacadeSegmenter(options).segment(scene().disparity, probability, scene().calibration);
+  ASSERT_TRUE(prior.ground.has_value());
+  const auto maxTilt = [&](const facade::FacadeSegmentation& r) {
+    double worst = 0.0;
+    for (const auto& f : r.planes)
+      worst = std::max(worst, r.ground->tiltFromVerticalDeg(f.metric->normal));
+    return worst;
+  };
+  EXPECT_GT(maxTilt(free), 60.0);  // the road became a facade
+  EXPECT_LE(maxTilt(prior), 25.0);
+  EXPECT_FALSE(prior.planes.empty());
+  // Without a calibration there is no up direction: the prior does nothing.
+  EXPECT_NO_THROW(FacadeSegmenter(options).segment(scene().disparity, probability));
+  EXPECT_THROW(FacadeSegmenter(options).segment(scene().disparity, probability, scene().calibration,
+                                                Eigen::Vector3d::Zero()),
+               facade::InputError);
 }
 
 TEST(FacadeSegmenter, RejectsMismatchedInputs)

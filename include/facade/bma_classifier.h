@@ -98,6 +98,11 @@ public:
     /// ones only): appearance is the same with or without a match, and frames without disparity (labelled images)
     /// then teach it as much as stereo frames. Its pixels need only be consistent in the intensity hierarchy.
     bool image_model_on_all_pixels = false;
+    /// BMA+D only: the image + disparity model also sees the image-only model's score F at the pixel (stacking), so
+    /// that what the image-only model learnt from labelled images without disparity (real streets) reaches the
+    /// pixels with a disparity too. Its training pixels are scored by image-only models trained on the other half of
+    /// the frames, so that it learns how far the score is to be trusted on frames the image model has not seen.
+    bool stack_image_score = false;
     /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
     /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
     double label_consistency = 1.0;

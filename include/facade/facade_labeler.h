@@ -69,6 +69,17 @@ public:
     /// cut. A block of the same minimisation, taken after the rest rather than with it.
     /// Needs planes_on_building_only. Paper: off.
     bool fill_invalid_regions = false;
+    /// With fill_invalid_regions: only a hole inside a facade inherits its label. A region of building pixels
+    /// without a disparity takes plane k when it does not touch the frame's border and at least hole_border_share
+    /// of the edges across its border lead to pixels labelled k; every other region (the matcher's border band, the
+    /// sky above a roof line, an occlusion beside a facade) gets no plane: the classifier called it building, but
+    /// nothing measured says which plane it lies on, or that it lies on one.
+    bool enclosed_holes_only = false;
+    double hole_border_share = 0.9;
+    /// E_p of Eq. 19 is |a'u + b'v + c' - D| divided by this (pixels of disparity) instead of D_max, so that a
+    /// pixel this far from every plane costs as much on a plane as off one (b_s = 1 gives E_0 = 1): the pixels no
+    /// candidate explains (a tree crown, SGBM's noise) get no plane. 0: D_max (paper).
+    double plane_residual_scale_px = 0.0;
     /// Label, then refit each plane by least squares to its labelled pixels with valid disparity within
     /// refit_inlier_px of it; repeat with the refitted planes, up to this many label-and-refit rounds (fewer once
     /// the planes stop moving). The planes returned are then fitted to the labels returned. 0: one labelling with

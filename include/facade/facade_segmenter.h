@@ -16,8 +16,10 @@
 #include "facade/bma_classifier.h"
 #include "facade/calibration.h"
 #include "facade/facade_labeler.h"
+#include "facade/ground_plane.h"
 #include "facade/plane.h"
 #include "facade/plane_candidates.h"
+#include "facade/plane_fit.h"
 
 namespace facade {
 
@@ -36,6 +38,15 @@ struct SegmentedFacade
   std::size_t inliers = 0;  ///< labelled pixels with valid disparity within the labeler's refit band of the plane
 };
 
+/// \brief One facade, one label: which facades one plane fits. Greedily, the pair whose union one plane fits with the
+/// smallest RMS residual is merged, while a pair qualifies: their planes (the fits', else \p planes; metric normals
+/// with a calibration, else (u, v, -depth_scale·D)) within \p max_angle_deg, and the union's RMS residual at most
+/// \p rms_growth times the larger of the two. \p fits (the facades' pixels) are merged in place: a group's sums end
+/// up in its first facade's fit. Returns the group of each facade, 0..g-1 in the order of the groups' first facades.
+std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
+                                      const std::optional<StereoCalibration>& calibration, double depth_scale,
+                                      double max_angle_deg, double rms_growth);
+
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
 {
@@ -44,6 +55,7 @@ struct FacadeSegmentation
   cv::Mat facades;      ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
   std::vector<SegmentedFacade> planes;
   PlaneCandidates candidates;                             ///< the candidate planes the labels chose from
+  std::optional<GroundPlane> ground;                      ///< the ground and up direction, when calibrated
   double mid_energy = 0.0, high_energy = 0.0;             ///< Eq. 18 and Eq. 20 of the final labels
   std::vector<std::pair<std::string, double>> timing_ms;  ///< per stage, in order, then "total"
 };
@@ -67,6 +79,17 @@ public:
     PlaneCandidateExtractor::Options candidates;
     FacadeLabeler::Options labeler;
     std::size_t min_facade_px = 0;  ///< facades with fewer labelled pixels become label 0
+    /// The verticality prior (the paper's future work): with a calibration, candidate planes tilted more than this
+    /// from vertical (the up direction: given, else the fitted ground's) are not offered as facade labels, and a
+    /// facade whose refitted plane is tilted more gets none. 90: off (paper).
+    double max_facade_tilt_deg = 90.0;
+    /// One facade, one label: facades whose planes are within merge_max_angle_deg of each other and whose pixels one
+    /// plane fits about as well as two (the RMS residual of the union's fit at most merge_rms_growth times the
+    /// larger of the two fits' RMS) become one, its plane the fit of the union. Off in paper.
+    bool merge_coplanar = false;
+    double merge_max_angle_deg = 6.0;
+    double merge_rms_growth = 1.3;
+    GroundPlaneEstimator::Options ground;
 
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;
@@ -94,17 +117,28 @@ public:
   }
 
   /// \brief The whole chain on a CV_32F disparity map (pixels, NaN invalid) and a CV_32F P(building) in [0, 1] of
-  /// the same size. Throws facade::InputError for a wrong type or size; an all-invalid disparity, an all-background
-  /// probability or a frame without candidate planes gives a valid result with no facades.
+  /// the same size. With a calibration the ground is fitted (GroundPlaneEstimator; \p up, e.g. an IMU's, in the left
+  /// camera frame, y down, is its prior and the up direction of the verticality prior). Throws facade::InputError
+  /// for a wrong type or size or a zero \p up; an all-invalid disparity, an all-background probability or a frame
+  /// without candidate planes gives a valid result with no facades.
   FacadeSegmentation segment(const cv::Mat& disparity_px, const cv::Mat& probability,
-                             const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+                             const std::optional<StereoCalibration>& calibration = std::nullopt,
+                             const std::optional<Eigen::Vector3d>& up = std::nullopt) const;
 
   /// \brief The whole chain from the left image (CV_8UC1 or CV_8UC3) and its disparity, with P(building) from the
-  /// BMA+D \p classifier (§2-3); timing_ms starts with its "classify" stage.
+  /// BMA+D \p classifier (§2-3; a model with geometric features needs the calibration); timing_ms starts with its
+  /// "ground" and "classify" stages.
   FacadeSegmentation segment(const cv::Mat& image, const cv::Mat& disparity_px, const BmaClassifier& classifier,
-                             const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+                             const std::optional<StereoCalibration>& calibration = std::nullopt,
+                             const std::optional<Eigen::Vector3d>& up = std::nullopt) const;
 
 private:
+  FacadeSegmentation segmentWith(const cv::Mat& disparity_px, const cv::Mat& probability,
+                                 const std::optional<SceneGeometry>& geometry) const;
+  std::optional<SceneGeometry> geometryOf(const cv::Mat& disparity_px,
+                                          const std::optional<StereoCalibration>& calibration,
+                                          const std::optional<Eigen::Vector3d>& up) const;
+
   Options options_;
   // One of each for every frame: they keep their full-frame buffers from one frame to the next.
   PlaneCandidateExtractor candidates_;
