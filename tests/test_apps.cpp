@@ -262,13 +262,24 @@ TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
   EXPECT_EQ(slurp(work_.path() / "d" / "probability.png"), slurp(work_.path() / "c" / "probability.png"));
   EXPECT_NE(slurp(work_.path() / "d" / "timing.json").find("\"classify\""), std::string::npos);
 
-  // A model with colour features reads the image in colour (here a gray image, replicated).
+  // A model with colour features (trained here on gray frames read as three equal channels) reads the image in
+  // colour; a gray image cannot give it colour: refused, naming the model and the image.
   ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " +
                            work_.file("colour.yml") + " --color --weak-count 3 --samples-per-frame 200",
                        &output),
             0)
       << output;
-  ASSERT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+  EXPECT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+                           frame("disparity") + " --model " + work_.file("colour.yml") + " --out " + work_.file("cg"),
+                       &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("colour.yml: a colour model"), std::string::npos) << output;
+  EXPECT_NE(output.find("synth_0007_image.png is gray"), std::string::npos) << output;
+  cv::Mat colour;
+  cv::cvtColor(facade::readGrayImage(frame("image")), colour, cv::COLOR_GRAY2BGR);
+  facade::writePng(work_.file("colour_image.png"), colour);
+  ASSERT_EQ(runCommand(appPath("facade_classify") + " --image " + work_.file("colour_image.png") + " --disparity " +
                            frame("disparity") + " --model " + work_.file("colour.yml") + " --out " + work_.file("cc"),
                        &output),
             0)
