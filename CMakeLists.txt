@@ -56,6 +56,7 @@ add_library(facade
   src/cpu_dispatch.cpp
   src/aggregation.cpp
   src/bma_features.cpp
+  src/real_adaboost.cpp
   src/bma_classifier.cpp
   src/dataset.cpp
   src/evaluation.cpp

@@ -221,7 +221,9 @@ void addTrainingOptions(po::options_description& options)
       ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")      //
       ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")        //
       ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")  //
-      ("stack", "the image + disparity model also sees the image-only model's score (stacking)");
+      ("stack", "the image + disparity model also sees the image-only model's score (stacking)")  //
+      ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
+       "a training pixel's aggregates must share its label on this fraction of their pixels (1: §3.4 literally)");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -236,6 +238,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.image_model_on_all_pixels = vm.count("image-model-on-all-pixels") > 0;
   options.features.geometry = vm.count("geometry") > 0;
   options.stack_image_score = vm.count("stack") > 0;
+  options.label_consistency = vm["label-consistency"].as<double>();
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());
     options.validate();

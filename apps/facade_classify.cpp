@@ -1,11 +1,14 @@
 // facade_classify: P(building) per pixel of one frame by the BMA+D classifier (§3) → probability.png.
 
+#include <chrono>
 #include <iostream>
 #include <string>
 
 #include "app_common.h"
 #include "facade/aggregation.h"
 #include "facade/bma_classifier.h"
+#include "facade/errors.h"
+#include "facade/ground_plane.h"
 #include "facade/io.h"
 
 namespace po = boost::program_options;
@@ -15,7 +18,7 @@ namespace {
 constexpr const char* kUsage =
     "facade_classify: P(building) per pixel of a stereo frame by the BMA+D classifier (§2-3).\n"
     "usage: facade_classify --image L.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
-    "                       [--model M.yml] [--levels] --out DIR\n"
+    "                       [--calib f,B,cx,cy | FILE [--up x,y,z]] [--model M.yml] [--levels] --out DIR\n"
     "writes DIR/probability.png (8-bit, p = v/255) and DIR/timing.json; with --levels also the aggregate levels of\n"
     "both hierarchies, at the classifier's working width, as DIR/intensity_levelK.png and DIR/disparity_levelK.png\n"
     "(random gray per aggregate, like the paper's Fig. 3). Without --model, the shipped model is used.";
@@ -32,6 +35,8 @@ int run(int argc, char** argv)
       ("levels", "also write the aggregate levels as images")                                           //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
+  facade::app::addCalibrationOption(options);
+  facade::app::addUpOption(options);
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
@@ -46,8 +51,22 @@ int run(int argc, char** argv)
   const std::string out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out);
 
+  // A model with geometric features needs the camera and the ground.
+  const auto calibration = facade::app::calibration(vm);
+  const auto up = facade::app::up(vm);
+  if (up && !calibration)
+    throw facade::app::UsageError("--up needs --calib: the up direction is metric");
+  if (classifier.needsGeometry() && !calibration)
+    throw facade::InputError(facade::app::modelPath(vm, loaded.image.channels() == 3) +
+                             ": the model has geometric features (height, tilt) and needs --calib");
+  std::optional<facade::SceneGeometry> geometry;
+  if (calibration) {
+    const auto start = std::chrono::steady_clock::now();
+    geometry = facade::estimateSceneGeometry(disparity, *calibration, up);
+    timing.emplace_back("ground", facade::app::msSince(start));
+  }
   facade::BmaTimings t;
-  const cv::Mat probability = classifier.predict(image, disparity, std::nullopt, &t);
+  const cv::Mat probability = classifier.predict(image, disparity, geometry, &t);
   timing.emplace_back("resize", t.resize_ms);
   timing.emplace_back("coarsening", t.coarsening_ms);
   timing.emplace_back("features", t.features_ms);

@@ -16,6 +16,7 @@
 
 #include "facade/errors.h"
 #include "facade/io.h"
+#include "real_adaboost.h"
 #include "stopwatch.h"
 
 namespace facade {
@@ -25,7 +26,10 @@ namespace {
 using detail::Clock;
 using detail::msSince;
 
-constexpr const char* kFormat = "facade-bma/1";
+// Version 2 holds stumps of the library's own trainer; version 1 (still read and written for Trainer::OpenCv)
+// OpenCV's cv::ml::Boost models.
+constexpr const char* kFormat = "facade-bma/2";
+constexpr const char* kOpenCvFormat = "facade-bma/1";
 // The stacked column of the image + disparity model: the image-only model's F at the pixel (Options::stack_image_score).
 constexpr const char* kImageScoreName = "image_model.score";
 // Frames are split into this many groups to give the stacked column scores of models that did not see the frame.
@@ -127,11 +131,41 @@ FlatModel flatten(const cv::ml::Boost& boost, const std::vector<int>& columns)
   return flat;
 }
 
+/// Stumps over sample columns laid out as flatten() lays out an OpenCV model's.
+FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<int>& columns)
+{
+  FlatModel flat;
+  for (const detail::Stump& s : stumps)
+    if (s.column >= 0)
+      flat.used_ids.push_back(columns.at(static_cast<std::size_t>(s.column)));
+  std::sort(flat.used_ids.begin(), flat.used_ids.end());
+  flat.used_ids.erase(std::unique(flat.used_ids.begin(), flat.used_ids.end()), flat.used_ids.end());
+  for (const detail::Stump& s : stumps) {
+    if (s.column < 0) {
+      flat.stumps.push_back({-1, 0.0f, s.left, s.left});
+      continue;
+    }
+    const int id = columns.at(static_cast<std::size_t>(s.column));
+    const int feature =
+        static_cast<int>(std::lower_bound(flat.used_ids.begin(), flat.used_ids.end(), id) - flat.used_ids.begin());
+    flat.stumps.push_back({feature, s.threshold, s.left, s.right});
+  }
+  return flat;
+}
+
 struct Model
 {
-  cv::Ptr<cv::ml::Boost> boost;
+  cv::Ptr<cv::ml::Boost> boost;        // Trainer::OpenCv
+  std::vector<detail::Stump> stumps;   // Trainer::Stumps
   std::vector<int> columns;  // catalogue id of each sample column
   FlatModel flat;
+
+  /// F of one sample row over the model's columns.
+  double score(const cv::Mat& row) const
+  {
+    return boost ? boost->predict(row, cv::noArray(), cv::ml::DTrees::PREDICT_SUM)
+                 : detail::stumpSum(stumps, row.ptr<float>());
+  }
 };
 
 cv::Mat resizedNearest(const cv::Mat& in, cv::Size size)
@@ -355,6 +389,11 @@ void BmaClassifier::Options::validate() const
     throw InputError("BmaClassifier::Options: weight_trim_rate must be in [0, 1]");
   if (samples_per_frame < 1)
     throw InputError("BmaClassifier::Options: samples_per_frame must be positive");
+  if (trainer == Trainer::Stumps && (max_depth != 1 || weight_trim_rate != 0.0))
+    throw InputError("BmaClassifier::Options: the stump trainer needs max_depth 1 and weight_trim_rate 0 (use "
+                     "Trainer::OpenCv for deeper trees or trimming)");
+  if (threshold_bins < 2 || threshold_bins > 256)
+    throw InputError("BmaClassifier::Options: threshold_bins must be 2-256");
   if (!(label_consistency > 0.5 && label_consistency <= 1.0))
     throw InputError("BmaClassifier::Options: label_consistency must be in (0.5, 1]");
 }
@@ -547,17 +586,28 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   s.features_ms = msSince(features_start);
   s.samples_image = samples[0].rows;
   s.samples_disparity = samples[1].rows;
+  s.building_samples_image = responses[0].empty() ? 0 : cv::countNonZero(responses[0]);
+  s.building_samples_disparity = responses[1].empty() ? 0 : cv::countNonZero(responses[1]);
 
   const Clock::time_point training_start = Clock::now();
-  const auto boost = [&](const cv::Mat& x, const cv::Mat& y) {
-    cv::Ptr<cv::ml::Boost> b = cv::ml::Boost::create();
-    b->setBoostType(cv::ml::Boost::REAL);
-    b->setWeakCount(options.weak_count);
-    b->setMaxDepth(options.max_depth);
-    b->setWeightTrimRate(options.weight_trim_rate);
-    b->setUseSurrogates(false);
-    b->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
-    return b;
+  // A model over the given columns trained on (x, y), by the chosen trainer.
+  const auto trainModel = [&](const cv::Mat& x, const cv::Mat& y, const std::vector<int>& columns) {
+    Model model;
+    model.columns = columns;
+    if (options.trainer == Trainer::OpenCv) {
+      model.boost = cv::ml::Boost::create();
+      model.boost->setBoostType(cv::ml::Boost::REAL);
+      model.boost->setWeakCount(options.weak_count);
+      model.boost->setMaxDepth(options.max_depth);
+      model.boost->setWeightTrimRate(options.weight_trim_rate);
+      model.boost->setUseSurrogates(false);
+      model.boost->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
+      model.flat = flatten(*model.boost, columns);
+    } else {
+      model.stumps = detail::trainRealAdaBoost(x, y, {options.weak_count, options.threshold_bins});
+      model.flat = flatten(model.stumps, columns);
+    }
+    return model;
   };
   const auto twoClasses = [](const cv::Mat& y) {
     return !y.empty() && cv::countNonZero(y) > 0 && cv::countNonZero(y) < y.rows;
@@ -584,15 +634,13 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
             x.push_back(samples[0].row(i));
             y.push_back(responses[0].row(i));
           }
-        const cv::Ptr<cv::ml::Boost> other = twoClasses(y) ? boost(x, y) : impl->models[0].boost;
+        const Model other = twoClasses(y) ? trainModel(x, y, impl->models[0].columns) : impl->models[0];
         for (int i = 0; i < samples[1].rows; ++i)
           if (frame_of[1][static_cast<std::size_t>(i)] % kStackFolds == fold)
-            samples[1].at<float>(i, score_column) =
-                other->predict(stack_values.row(i), cv::noArray(), cv::ml::DTrees::PREDICT_SUM);
+            samples[1].at<float>(i, score_column) = static_cast<float>(other.score(stack_values.row(i)));
       }
     }
-    impl->models[m].boost = boost(samples[m], responses[m]);
-    impl->models[m].flat = flatten(*impl->models[m].boost, impl->models[m].columns);
+    impl->models[m] = trainModel(samples[m], responses[m], impl->models[m].columns);
     if (progress)
       progress(std::string("model ") + name, m + 1, model_count);
   }
@@ -686,7 +734,8 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
 void BmaClassifier::save(const std::string& path) const
 {
   cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs << "format" << kFormat;
+  const bool opencv = impl_->options.trainer == Trainer::OpenCv;
+  fs << "format" << (opencv ? kOpenCvFormat : kFormat);
   fs << "working_width_px" << impl_->options.working_width_px;
   writeFeatureOptions(fs, impl_->options.features);
   fs << "training"
@@ -705,10 +754,25 @@ void BmaClassifier::save(const std::string& path) const
       names.push_back(impl_->nameOf(id));
     fs << modelKey(impl_->options.variant, m) << "{";
     fs << "columns" << names;
-    fs << "boost"
-       << "{";
-    model.boost->write(fs);
-    fs << "}";
+    if (opencv) {
+      fs << "boost"
+         << "{";
+      model.boost->write(fs);
+      fs << "}";
+    } else {
+      // The stumps as four parallel lists: sample column (-1: a constant), threshold (x <= t goes left), leaf values.
+      std::vector<int> column;
+      std::vector<double> threshold, left, right;
+      for (const detail::Stump& st : model.stumps) {
+        column.push_back(st.column);
+        threshold.push_back(st.threshold);
+        left.push_back(st.left);
+        right.push_back(st.right);
+      }
+      fs << "stumps"
+         << "{"
+         << "column" << column << "threshold" << threshold << "left" << left << "right" << right << "}";
+    }
     fs << "}";
   }
   writeTextFile(path, fs.releaseAndGetString());
@@ -732,10 +796,11 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       throw InputError(path + ": not a readable YAML model file");
     const cv::FileNode root = fs.root();
     const cv::FileNode format = required(root, "format", path);
-    if (!format.isString() || format.string() != kFormat)
+    if (!format.isString() || (format.string() != kFormat && format.string() != kOpenCvFormat))
       throw InputError(path + ": format is '" + (format.isString() ? format.string() : std::string("?")) +
-                       "', this build reads '" + kFormat + "'");
+                       "', this build reads '" + kFormat + "' and '" + kOpenCvFormat + "'");
     Options options;
+    options.trainer = format.string() == kOpenCvFormat ? Trainer::OpenCv : Trainer::Stumps;
     options.working_width_px = readValue<int>(root, "working_width_px", path);
     options.features = readFeatureOptions(required(root, "features", path), path);
     const cv::FileNode training = required(root, "training", path);
@@ -752,6 +817,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.image_model_on_all_pixels = readValue<int>(training, "image_model_on_all_pixels", path) != 0;
     if (!training["stack_image_score"].empty())
       options.stack_image_score = readValue<int>(training, "stack_image_score", path) != 0;
+    if (!training["threshold_bins"].empty())
+      options.threshold_bins = readValue<int>(training, "threshold_bins", path);
     const cv::FileNode variant = required(root, "variant", path);
     try {
       options.variant = variantFromString(variant.isString() ? variant.string() : std::string());
@@ -781,16 +848,37 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       if (wants_score ? (model.columns.empty() || score_at != model.columns.end() - 1) : score_at != model.columns.end())
         throw InputError(path + ": " + key + (wants_score ? " lacks " : " holds ") + "the column " + kImageScoreName +
                          (wants_score ? " as its last column (stack_image_score is set)" : " but is not stacked"));
-      model.boost = cv::ml::Boost::create();
-      model.boost->read(required(node, "boost", path));
-      if (!model.boost->isTrained() || model.boost->getRoots().empty() ||
-          model.boost->getVarCount() != static_cast<int>(model.columns.size()))
-        throw InputError(path + ": " + key + " holds no trained boosted model over its " +
-                         std::to_string(model.columns.size()) + " columns");
-      try {
-        model.flat = flatten(*model.boost, model.columns);
-      } catch (const InputError& e) {
-        throw InputError(path + ": " + key + ": " + e.what());
+      if (options.trainer == Trainer::OpenCv) {
+        model.boost = cv::ml::Boost::create();
+        model.boost->read(required(node, "boost", path));
+        if (!model.boost->isTrained() || model.boost->getRoots().empty() ||
+            model.boost->getVarCount() != static_cast<int>(model.columns.size()))
+          throw InputError(path + ": " + key + " holds no trained boosted model over its " +
+                           std::to_string(model.columns.size()) + " columns");
+        try {
+          model.flat = flatten(*model.boost, model.columns);
+        } catch (const InputError& e) {
+          throw InputError(path + ": " + key + ": " + e.what());
+        }
+      } else {
+        const cv::FileNode stumps = required(node, "stumps", path);
+        std::vector<int> column;
+        std::vector<double> threshold, left, right;
+        required(stumps, "column", path) >> column;
+        required(stumps, "threshold", path) >> threshold;
+        required(stumps, "left", path) >> left;
+        required(stumps, "right", path) >> right;
+        if (column.empty() || threshold.size() != column.size() || left.size() != column.size() ||
+            right.size() != column.size())
+          throw InputError(path + ": " + key + ": the stumps' lists are empty or of different lengths");
+        for (std::size_t k = 0; k < column.size(); ++k) {
+          if (column[k] < -1 || column[k] >= static_cast<int>(model.columns.size()) || !std::isfinite(threshold[k]) ||
+              !std::isfinite(left[k]) || !std::isfinite(right[k]))
+            throw InputError(path + ": " + key + ": stump " + std::to_string(k) +
+                             " has a column outside its model's or a non-finite value");
+          model.stumps.push_back({column[k], static_cast<float>(threshold[k]), left[k], right[k]});
+        }
+        model.flat = flatten(model.stumps, model.columns);
       }
     }
     return BmaClassifier(std::move(impl));

@@ -1,5 +1,6 @@
 #include "facade/bma_classifier.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -41,10 +42,11 @@ BmaClassifier::Options smallOptions()
   options.working_width_px = 160;
   options.weak_count = 20;
   options.samples_per_frame = 400;
+  options.trainer = BmaClassifier::Trainer::OpenCv;  // compared with OpenCV's own prediction below
   return options;
 }
 
-/// One classifier for the whole file: training is the slow part.
+/// One classifier for the whole file, trained by OpenCV: training is the slow part.
 const BmaClassifier& trainedClassifier()
 {
   static const BmaClassifier classifier = [] {
@@ -126,7 +128,7 @@ TEST(BmaClassifier, DeeperTreesAreWalkedAsOpenCvDoes)
 {
   // Depth-2 trees take the general node walk rather than the stump layout.
   BmaClassifier::Options options = smallOptions();
-  options.max_depth = 2;
+  options.max_depth = 2;  // OpenCV's trainer (smallOptions)
   options.weak_count = 8;
   options.variant = BmaClassifier::Variant::Bma;
   const BmaClassifier classifier =
@@ -223,6 +225,72 @@ TEST(BmaClassifier, AWrongOrCorruptModelFileIsAClearError)
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
   }
+}
+
+/// A classifier trained by the stump trainer, with the options that real frames want: balanced classes, the image
+/// model on every pixel, the image + disparity model stacked on its score.
+const BmaClassifier& stackedClassifier()
+{
+  static const BmaClassifier classifier = [] {
+    BmaClassifier::Options options = smallOptions();
+    options.trainer = BmaClassifier::Trainer::Stumps;
+    options.balance_classes = true;
+    options.image_model_on_all_pixels = true;
+    options.stack_image_score = true;
+    std::vector<BmaTrainingFrame> frames;
+    for (unsigned seed : {11u, 12u, 13u, 14u})
+      frames.push_back(trainingFrame(smallScene(seed)));
+    return BmaClassifier::train(frames, options);
+  }();
+  return classifier;
+}
+
+TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
+{
+  const BmaClassifier& classifier = stackedClassifier();
+  EXPECT_FALSE(classifier.boost(true));  // no OpenCV model behind it
+  const std::vector<int>& columns = classifier.columns(true);
+  ASSERT_FALSE(columns.empty());
+  EXPECT_EQ(columns.back(), static_cast<int>(classifier.features().specs().size()));  // the stacked score, last
+  const std::vector<std::string> used = classifier.usedFeatures(true);
+  EXPECT_NE(std::find(used.begin(), used.end(), "image_model.score"), used.end());
+  const SyntheticScene scene = smallScene(22);
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);
+  EXPECT_GT(cv::mean(p, scene.building)[0], cv::mean(p, scene.building == 0)[0] + 0.3);
+  const test::TempDir dir;
+  classifier.save(dir.file("stacked.yml"));
+  std::ifstream in(dir.file("stacked.yml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("facade-bma/2"), std::string::npos);
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("stacked.yml"));
+  EXPECT_TRUE(loaded.options().stack_image_score);
+  EXPECT_EQ(loaded.options().trainer, BmaClassifier::Trainer::Stumps);
+  EXPECT_EQ(cv::norm(loaded.predict(scene.left, scene.disparity), p, cv::NORM_INF), 0.0);
+  // The stacked column anywhere but last, or in an unstacked model, is refused.
+  const std::string moved = std::regex_replace(text.str(), std::regex("stack_image_score: 1"), "stack_image_score: 0");
+  std::ofstream(dir.file("moved.yml")) << moved;
+  EXPECT_THROW(BmaClassifier::load(dir.file("moved.yml")), InputError);
+}
+
+TEST(BmaClassifier, BalancedSamplingTakesHalfOfEachClass)
+{
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.weak_count = 2;
+  options.samples_per_frame = 200;
+  options.image_model_on_all_pixels = true;  // these small frames have no building pixel without a disparity
+  const std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12))};
+  BmaTrainingStats stats;
+  options.balance_classes = true;
+  BmaClassifier::train(frames, options, &stats);
+  EXPECT_EQ(stats.building_samples_disparity, stats.samples_disparity / 2);
+  options.balance_classes = false;
+  BmaClassifier::train(frames, options, &stats);
+  EXPECT_NE(stats.building_samples_disparity, stats.samples_disparity / 2);
+  // The stump trainer has no deeper trees and no trimming.
+  options.max_depth = 2;
+  EXPECT_THROW(BmaClassifier::train(frames, options), InputError);
 }
 
 TEST(BmaClassifier, RejectsTrainingItCannotDo)

@@ -40,6 +40,8 @@ struct BmaTrainingStats
                                         ///< variants: every pixel they may train on)
   int samples_disparity = 0;            ///< drawn from them to train the image + disparity model
   int samples_image = 0;                ///< drawn to train the image-only model (or the one-model variants' model)
+  int building_samples_disparity = 0;   ///< of samples_disparity, those on building
+  int building_samples_image = 0;       ///< of samples_image, those on building
   double features_ms = 0.0;
   double training_ms = 0.0;
 };
@@ -79,9 +81,18 @@ public:
     PointHaar  ///< standard boosting on point (x, y) and patch Haar features of the image, trained on all pixels
   };
 
+  /// \brief How the boosted models are trained.
+  enum class Trainer
+  {
+    Stumps,  ///< Real AdaBoost with stumps on pre-binned features (fast; max_depth 1, no weight trimming)
+    OpenCv   ///< cv::ml::Boost, Real AdaBoost (slow: re-sorts every feature at every node; any depth, trimming)
+  };
+
   struct Options
   {
     Variant variant = Variant::BmaD;
+    Trainer trainer = Trainer::Stumps;
+    int threshold_bins = 64;  ///< Stumps: candidate thresholds per feature (at quantiles of its values), 2-256
     BmaFeatures::Options features = BmaFeatures::Options::defaults();
     int working_width_px = 500;
     int weak_count = 100;  ///< boosting rounds per model
@@ -147,7 +158,8 @@ public:
   /// \brief Names of the features a model's trees split on, in the order of the catalogue.
   std::vector<std::string> usedFeatures(bool disparity_model) const;
   /// \brief The trained OpenCV model (sample columns: columns(disparity_model)), for inspection; do not retrain it.
-  /// The one-model variants answer with their model for both values of \p disparity_model.
+  /// The one-model variants answer with their model for both values of \p disparity_model. Empty for a model trained
+  /// by Trainer::Stumps.
   cv::Ptr<cv::ml::Boost> boost(bool disparity_model) const;
   /// \brief Catalogue ids of a model's sample columns: every feature for the image + disparity model, the image
   /// features for the other.
