@@ -1,9 +1,9 @@
 #include "app_common.h"
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
-#include <cmath>
 
 #include <pcl/console/print.h>
 #include <opencv2/imgcodecs.hpp>
@@ -216,12 +216,14 @@ void addTrainingOptions(po::options_description& options)
       ("working-width", po::value<int>()->default_value(defaults.working_width_px),
        "features are computed on frames resized to this width (px)")  //
       ("variant", po::value<std::string>()->default_value("bma+d"),
-       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")  //
+       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")                    //
       ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
-      ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")      //
-      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")        //
+      ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")       //
+      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")         //
       ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")  //
-      ("stack", "the image + disparity model also sees the image-only model's score (stacking)")  //
+      ("stack", "the image + disparity model also sees the image-only model's score (stacking)")               //
+      ("score-level", po::value<int>()->default_value(defaults.score_aggregate_level),
+       "P(building) averaged over the intensity aggregates of this level (0: per pixel)")  //
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
        "a training pixel's aggregates must share its label on this fraction of their pixels (1: §3.4 literally)");
 }
@@ -239,6 +241,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.features.geometry = vm.count("geometry") > 0;
   options.stack_image_score = vm.count("stack") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
+  options.score_aggregate_level = vm["score-level"].as<int>();
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());
     options.validate();
@@ -375,8 +378,7 @@ LoadedClassifier loadClassifier(const po::variables_map& vm, const cv::Mat& gray
   // model the colour it was trained on.
   if (loaded.classifier.needsColor()) {
     if (!colour_input)
-      throw InputError(path + ": a colour model (Lab colour features), but the image " +
-                       vm["image"].as<std::string>() +
+      throw InputError(path + ": a colour model (Lab colour features), but the image " + vm["image"].as<std::string>() +
                        " is gray; give a colour image, or a gray model (data/bma_default.yml)");
     loaded.image = leftColorImage(vm);
   }

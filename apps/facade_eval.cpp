@@ -25,7 +25,8 @@ constexpr const char* kUsage =
     "facade_eval: evaluates the whole chain on a dataset folder as the paper's §5 does: the BMA+D classifier by\n"
     "k-fold cross-validation (trained inside each fold) or a given model, FacadeSegmenter under each preset, and\n"
     "PCL's plane segmentations on the same frames; writes report.md, metrics.json, frames.csv and PNG plots.\n"
-    "usage: facade_eval --dataset DIR --out DIR [--folds K [--extra-training DIR]... | --model M]\n"
+    "usage: facade_eval --dataset DIR --out DIR [--folds K [--extra-training DIR]... | --model M | "
+    "--truth-probability]\n"
     "                   [--presets paper,default] [--no-baselines]\n"
     "                   [--min-coverage C] [--seed N] [--jobs N] [--no-plots] [training flags of facade_train]";
 
@@ -112,10 +113,11 @@ int run(int argc, char** argv)
       ("out", po::value<std::string>()->required(), "report folder to write (replaced if it holds a report)")     //
       ("folds", po::value<int>()->default_value(defaults.folds), "k of k-fold cross-validation")                  //
       ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
+      ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")      //
       ("extra-training", po::value<std::vector<std::string>>()->composing(),
-       "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
-      ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")   //
-      ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")               //
+       "a dataset folder every fold's classifier also trains on (never tested on); repeatable")                  //
+      ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")  //
+      ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")              //
       ("min-coverage",
        po::value<double>()->default_value(defaults.facade.min_coverage, shortest(defaults.facade.min_coverage)),
        "a facade is detected when plane labels cover this share of its pixels")  //
@@ -147,6 +149,8 @@ int run(int argc, char** argv)
   }
   if (vm.count("model") && !vm["folds"].defaulted())
     throw facade::app::UsageError("--folds and --model exclude each other");
+  if (vm.count("truth-probability") && (vm.count("model") || !vm["folds"].defaulted() || vm.count("extra-training")))
+    throw facade::app::UsageError("--truth-probability excludes --model, --folds and --extra-training");
   if (vm.count("model") && vm.count("extra-training"))
     throw facade::app::UsageError("--extra-training trains the folds' classifiers; --model uses a trained one");
 
@@ -157,7 +161,9 @@ int run(int argc, char** argv)
     line(stage, done, total);
   };
   facade::DatasetEvaluation evaluation;
-  if (vm.count("model")) {
+  if (vm.count("truth-probability")) {
+    evaluation = facade::evaluateWithTruthProbability(dataset, eval, progress);
+  } else if (vm.count("model")) {
     const std::string path = vm["model"].as<std::string>();
     const facade::BmaClassifier classifier = facade::BmaClassifier::load(path);
     evaluation = facade::evaluateWithModel(dataset, classifier, path, eval, progress);

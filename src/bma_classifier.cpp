@@ -30,7 +30,8 @@ using detail::msSince;
 // OpenCV's cv::ml::Boost models.
 constexpr const char* kFormat = "facade-bma/2";
 constexpr const char* kOpenCvFormat = "facade-bma/1";
-// The stacked column of the image + disparity model: the image-only model's F at the pixel (Options::stack_image_score).
+// The stacked column of the image + disparity model: the image-only model's F at the pixel
+// (Options::stack_image_score).
 constexpr const char* kImageScoreName = "image_model.score";
 // Frames are split into this many groups to give the stacked column scores of models that did not see the frame.
 constexpr int kStackFolds = 2;
@@ -155,9 +156,9 @@ FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<in
 
 struct Model
 {
-  cv::Ptr<cv::ml::Boost> boost;        // Trainer::OpenCv
-  std::vector<detail::Stump> stumps;   // Trainer::Stumps
-  std::vector<int> columns;  // catalogue id of each sample column
+  cv::Ptr<cv::ml::Boost> boost;       // Trainer::OpenCv
+  std::vector<detail::Stump> stumps;  // Trainer::Stumps
+  std::vector<int> columns;           // catalogue id of each sample column
   FlatModel flat;
 
   /// F of one sample row over the model's columns.
@@ -343,8 +344,7 @@ struct BmaClassifier::Impl
     const bool stacked = !model.flat.used_ids.empty() && model.flat.used_ids.back() == imageScoreId();
     if (stacked && !image_scores)
       throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
-    const std::vector<int> catalogue_ids(model.flat.used_ids.begin(),
-                                         model.flat.used_ids.end() - (stacked ? 1 : 0));
+    const std::vector<int> catalogue_ids(model.flat.used_ids.begin(), model.flat.used_ids.end() - (stacked ? 1 : 0));
     cv::Mat values;
     std::vector<int> band;
     float* out = scores.ptr<float>();
@@ -390,10 +390,14 @@ void BmaClassifier::Options::validate() const
   if (samples_per_frame < 1)
     throw InputError("BmaClassifier::Options: samples_per_frame must be positive");
   if (trainer == Trainer::Stumps && (max_depth != 1 || weight_trim_rate != 0.0))
-    throw InputError("BmaClassifier::Options: the stump trainer needs max_depth 1 and weight_trim_rate 0 (use "
-                     "Trainer::OpenCv for deeper trees or trimming)");
+    throw InputError(
+        "BmaClassifier::Options: the stump trainer needs max_depth 1 and weight_trim_rate 0 (use "
+        "Trainer::OpenCv for deeper trees or trimming)");
   if (threshold_bins < 2 || threshold_bins > 256)
     throw InputError("BmaClassifier::Options: threshold_bins must be 2-256");
+  if (score_aggregate_level < 0 || score_aggregate_level > features.intensity_aggregation.levels)
+    throw InputError("BmaClassifier::Options: score_aggregate_level must be 0 (off) to the hierarchy's " +
+                     std::to_string(features.intensity_aggregation.levels) + " levels");
   if (!(label_consistency > 0.5 && label_consistency <= 1.0))
     throw InputError("BmaClassifier::Options: label_consistency must be in (0.5, 1]");
 }
@@ -508,8 +512,8 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     const cv::Mat building = resizedNearest(frame.building, image.size());
     BmaFrame prepared = [&] {
       try {
-        return impl->features.prepare(
-            image, disparity, workingGeometry(frame.geometry, frame.image.cols, options.working_width_px));
+        return impl->features.prepare(image, disparity,
+                                      workingGeometry(frame.geometry, frame.image.cols, options.working_width_px));
       } catch (const InputError& e) {
         throw InputError(what + ": " + e.what());
       }
@@ -717,6 +721,21 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
     impl_->scorePixels(frame, impl_->models[0], pixels[0], scores, &t);
   }
 
+  if (impl_->options.score_aggregate_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
+    // The mean F over each aggregate of the chosen level.
+    // A frame whose coarsening stopped early (a small or flat image) uses its top level.
+    const AggregateHierarchy& hierarchy = frame.intensityHierarchy();
+    const AggregateLevel& level = hierarchy.levels[static_cast<std::size_t>(
+        std::min(impl_->options.score_aggregate_level, hierarchy.levelCount()) - 1)];
+    std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
+    const int* node = level.node_of_pixel.ptr<int>();
+    float* f = scores.ptr<float>();
+    const int n = static_cast<int>(scores.total());
+    for (int p = 0; p < n; ++p)
+      sum[static_cast<std::size_t>(node[p])] += f[p];
+    for (int p = 0; p < n; ++p)
+      f[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / level.mass[node[p]]);
+  }
   // P = 1 / (1 + e^(-2F)) for Real AdaBoost's F (Friedman, Hastie, Tibshirani 2000).
   cv::Mat probability;
   cv::exp(scores * -2.0, probability);
@@ -745,7 +764,8 @@ void BmaClassifier::save(const std::string& path) const
      << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
      << "balance_classes" << static_cast<int>(impl_->options.balance_classes) << "image_model_on_all_pixels"
      << static_cast<int>(impl_->options.image_model_on_all_pixels) << "stack_image_score"
-     << static_cast<int>(impl_->options.stack_image_score) << "}";
+     << static_cast<int>(impl_->options.stack_image_score) << "threshold_bins" << impl_->options.threshold_bins
+     << "score_aggregate_level" << impl_->options.score_aggregate_level << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
     const Model& model = impl_->models[m];
@@ -819,6 +839,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.stack_image_score = readValue<int>(training, "stack_image_score", path) != 0;
     if (!training["threshold_bins"].empty())
       options.threshold_bins = readValue<int>(training, "threshold_bins", path);
+    if (!training["score_aggregate_level"].empty())
+      options.score_aggregate_level = readValue<int>(training, "score_aggregate_level", path);
     const cv::FileNode variant = required(root, "variant", path);
     try {
       options.variant = variantFromString(variant.isString() ? variant.string() : std::string());
@@ -845,7 +867,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       // The stacked score is the last column of a stacked image + disparity model, and nowhere else.
       const bool wants_score = m == 1 && impl->twoModels() && options.stack_image_score;
       const auto score_at = std::find(model.columns.begin(), model.columns.end(), impl->imageScoreId());
-      if (wants_score ? (model.columns.empty() || score_at != model.columns.end() - 1) : score_at != model.columns.end())
+      if (wants_score ? (model.columns.empty() || score_at != model.columns.end() - 1)
+                      : score_at != model.columns.end())
         throw InputError(path + ": " + key + (wants_score ? " lacks " : " holds ") + "the column " + kImageScoreName +
                          (wants_score ? " as its last column (stack_image_score is set)" : " but is not stacked"));
       if (options.trainer == Trainer::OpenCv) {

@@ -136,13 +136,18 @@ BmaTrainingFrame trainingFrame(const DatasetFrame& frame, const std::optional<St
   return BmaTrainingFrame{frame.image, frame.disparity_px, frame.building, frame.name, geometryOf(frame, calibration)};
 }
 
-FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier& classifier, Workers& workers,
+FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier* classifier, Workers& workers,
                       const std::optional<StereoCalibration>& calibration, const DatasetEvaluationOptions& options)
 {
   FrameScore score;
   score.name = frame.name;
   Clock::time_point start = Clock::now();
-  const cv::Mat probability = classifier.predict(frame.image, frame.disparity_px, geometryOf(frame, calibration));
+  cv::Mat probability;
+  if (classifier) {
+    probability = classifier->predict(frame.image, frame.disparity_px, geometryOf(frame, calibration));
+  } else {
+    frame.building.convertTo(probability, CV_32F, 1.0 / 255.0);  // the truth, as P(building)
+  }
   score.classify_ms = msSince(start);
   const cv::Mat called = probability >= options.probability_threshold;
   if (!frame.building.empty()) {
@@ -209,13 +214,14 @@ void accumulate(std::optional<T>& total, const std::optional<T>& part)
     *total += *part;
 }
 
-std::vector<DatasetFrame> readAll(const Dataset& dataset, bool color, int jobs, ProgressSink& sink)
+std::vector<DatasetFrame> readAll(const Dataset& dataset, bool color, int jobs, ProgressSink& sink,
+                                  const std::string& stage = "reading")
 {
   std::vector<DatasetFrame> frames(dataset.frames.size());
   const int n = static_cast<int>(frames.size());
   parallelFor(n, jobs, [&](int i, int) {
     frames[i] = dataset.readFrame(static_cast<std::size_t>(i), color);
-    sink.step("reading", n);
+    sink.step(stage, n);
   });
   return frames;
 }
@@ -249,7 +255,7 @@ DatasetEvaluation run(const Dataset& dataset, const std::vector<DatasetFrame>& f
   evaluation.frames.resize(frames.size());
   parallelFor(n, jobs, [&](int i, int worker) {
     try {
-      evaluation.frames[i] = scoreFrame(frames[i], *classifier_of[i], workers[worker], dataset.calibration, options);
+      evaluation.frames[i] = scoreFrame(frames[i], classifier_of[i], workers[worker], dataset.calibration, options);
     } catch (const InputError& e) {
       throw InputError("frame '" + frames[i].name + "' of " + dataset.folder + ": " + e.what());
     }
@@ -356,7 +362,7 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
   std::vector<DatasetFrame> extra_frames;
   std::vector<std::optional<StereoCalibration>> extra_calibration;
   for (const Dataset& d : extra) {
-    std::vector<DatasetFrame> read = readAll(d, color, options.jobs, sink);
+    std::vector<DatasetFrame> read = readAll(d, color, options.jobs, sink, "reading " + d.folder);
     std::move(read.begin(), read.end(), std::back_inserter(extra_frames));
     extra_calibration.resize(extra_frames.size(), d.calibration);
   }
@@ -403,6 +409,23 @@ DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier&
   const std::vector<int> fold_of(frames.size(), -1);
   DatasetEvaluation evaluation;
   evaluation.model = model_name;
+  evaluation = run(dataset, frames, classifier_of, fold_of, options, sink, std::move(evaluation));
+  evaluation.wall_ms = msSince(start);
+  return evaluation;
+}
+
+DatasetEvaluation evaluateWithTruthProbability(const Dataset& dataset, const DatasetEvaluationOptions& options,
+                                               const EvaluationProgress& progress)
+{
+  options.validate();
+  dataset.requireBuildingLabels();
+  const Clock::time_point start = Clock::now();
+  ProgressSink sink(progress);
+  const std::vector<DatasetFrame> frames = readAll(dataset, false, options.jobs, sink);
+  const std::vector<const BmaClassifier*> classifier_of(frames.size(), nullptr);
+  const std::vector<int> fold_of(frames.size(), -1);
+  DatasetEvaluation evaluation;
+  evaluation.model = kTruthProbabilityModel;
   evaluation = run(dataset, frames, classifier_of, fold_of, options, sink, std::move(evaluation));
   evaluation.wall_ms = msSince(start);
   return evaluation;

@@ -200,8 +200,9 @@ void facadeTable(std::ostringstream& md, const DatasetEvaluation& e, bool exact)
 {
   const std::string frame = angleFrame(e);
   md << "| method | facades | detected | rate | mean angle, " << frame << (e.metric ? " | mean angle, (u, v, -D)" : "")
-     << " | largest: angle | largest: % of facade | best: angle | best: % of facade | planes / frame | ms / frame |\n"
-     << "|---|---:|---:|---:|---:|" << (e.metric ? "---:|" : "") << "---:|---:|---:|---:|---:|---:|\n";
+     << " | largest: angle | largest: % of facade | best: angle | best: % of facade | labels per detected facade | "
+        "planes / frame | ms / frame |\n"
+     << "|---|---:|---:|---:|---:|" << (e.metric ? "---:|" : "") << "---:|---:|---:|---:|---:|---:|---:|\n";
   const double frames = static_cast<double>(e.frames.size());
   for (std::size_t m = 0; m < e.methods.size(); ++m) {
     const std::optional<FacadeEvaluation>& f = exact ? e.totals[m].exact : e.totals[m].fitted;
@@ -215,6 +216,7 @@ void facadeTable(std::ostringstream& md, const DatasetEvaluation& e, bool exact)
       md << fixed(f->meanAngleDeg(true), 2) << "° | ";
     md << fixed(largest.mean_angle_deg, 2) << "° | " << fixed(largest.mean_share_percent, 1) << " | "
        << fixed(best.mean_angle_deg, 2) << "° | " << fixed(best.mean_share_percent, 1) << " | "
+       << fixed(f->segmentsPerDetectedFacade(), 2) << " | "
        << fixed(static_cast<double>(e.totals[m].planes) / frames, 1) << " | " << fixed(e.totals[m].time_ms / frames, 0)
        << " |\n";
   }
@@ -339,9 +341,8 @@ std::vector<int> clutterIds()
 
 bool anyRealFrameScores(const DatasetEvaluation& e)
 {
-  return std::any_of(e.totals.begin(), e.totals.end(), [](const MethodTotals& t) {
-    return t.classes.has_value() || t.truth_disparity.has_value();
-  });
+  return std::any_of(e.totals.begin(), e.totals.end(),
+                     [](const MethodTotals& t) { return t.classes.has_value() || t.truth_disparity.has_value(); });
 }
 
 std::string shareOf(long long part, long long whole)
@@ -378,9 +379,8 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
       const MethodFrameScore& s = f.methods[m];
       if (!s.mask && !s.classes)
         continue;
-      md << "| " << f.name << " | " << e.methods[m] << " | "
-         << (f.classifier ? fixed(f.classifier->fScore(), 3) : "–") << " | "
-         << (s.mask ? fixed(s.mask->fScore(), 3) : "–") << " | " << s.planes << " | ";
+      md << "| " << f.name << " | " << e.methods[m] << " | " << (f.classifier ? fixed(f.classifier->fScore(), 3) : "–")
+         << " | " << (s.mask ? fixed(s.mask->fScore(), 3) : "–") << " | " << s.planes << " | ";
       if (s.truth_disparity)
         md << s.truth_disparity->pixels << " | " << percent(s.truth_disparity->labelledShare()) << " % | "
            << fixed(s.truth_disparity->quantilePx(0.5), 2) << " | " << fixed(s.truth_disparity->quantilePx(0.9), 2)
@@ -477,7 +477,10 @@ std::string reportMarkdown(const DatasetEvaluation& e)
   const DatasetEvaluationOptions& o = e.options;
   md << "# facade_eval report: " << e.dataset << "\n\n"
      << "- Frames: " << e.frames.size() << "; calibration: " << (e.metric ? "yes (angles in metres)" : "none") << ".\n";
-  if (e.folds > 0) {
+  if (e.model == kTruthProbabilityModel) {
+    md << "- P(building): the truth labels (NAME_building.png as 0 / 1), not a classifier: the segmentation alone is "
+          "measured.\n";
+  } else if (e.folds > 0) {
     md << "- Classifier: BMA+D, " << e.folds << "-fold cross-validation, trained inside each fold on the other folds' "
        << "frames (" << toString(o.training.variant) << ", " << o.training.weak_count << " rounds, depth "
        << o.training.max_depth << ", " << o.training.samples_per_frame << " samples per frame and model, seed "

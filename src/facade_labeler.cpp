@@ -349,6 +349,8 @@ void FacadeLabeler::Options::validate() const
     fail("gamma_mid must be finite and >= 0");
   if (!(gamma_high >= 0.0) || !std::isfinite(gamma_high))
     fail("gamma_high must be finite and >= 0");
+  if (smoothness_reference_width_px < 0)
+    fail("smoothness_reference_width_px must be >= 0 (0: off)");
   if (!(max_disparity_quantile > 0.0 && max_disparity_quantile <= 1.0))
     fail("max_disparity_quantile must be in (0, 1]");
   if (refit_iterations < 0)
@@ -398,7 +400,11 @@ FacadeLabeler::Options FacadeLabeler::Options::defaults()
   Options options;
   // Each difference from paper() is measured in docs/facade_labeling.md.
   options.gamma_mid = 1.0;
-  options.gamma_high = 0.05;
+  options.gamma_high = 0.4;  // at 500 px: 1 (the paper's) at 1242
+  options.smoothness_reference_width_px = 500;
+  options.enclosed_holes_only = true;
+  options.hole_border_share = 0.9;
+  options.plane_residual_scale_px = 1.5;
   options.max_disparity_quantile = 0.99;
   options.planes_on_building_only = true;
   options.fill_invalid_regions = true;
@@ -438,11 +444,12 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
     }
   }
   // -γ_m x_s x_t is -γ_m on an uncut edge and +γ_m on a cut one: a Potts weight of 2γ_m and a constant.
-  mrf.setSmoothness(2.0 * options_.gamma_mid);
+  const double gamma_mid = options_.gammaMid(width);
+  mrf.setSmoothness(2.0 * gamma_mid);
   BuildingLabels result;
   result.summary = mrf.solve(options_.max_cycles);
   const double edges = static_cast<double>(width - 1) * height + static_cast<double>(width) * (height - 1);
-  result.energy = result.summary.energy - options_.gamma_mid * edges;
+  result.energy = result.summary.energy - gamma_mid * edges;
   result.mask = cv::Mat(height, width, CV_8UC1);
   const std::vector<int>& labels = mrf.labels();
   for (int v = 0; v < height; ++v)
@@ -474,9 +481,10 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   const Lease<Workspace> workspace(*workspace_);
   const double max_disparity =
       disparityQuantile(disparity_px, options_.max_disparity_quantile, workspace->valid_disparities);
-  const HighLevelEnergy energy(disparity_px, building_mask,
-                               options_.plane_residual_scale_px > 0.0 ? options_.plane_residual_scale_px : max_disparity,
-                               options_.gamma_high);
+  const HighLevelEnergy energy(
+      disparity_px, building_mask,
+      options_.plane_residual_scale_px > 0.0 ? options_.plane_residual_scale_px : max_disparity,
+      options_.gammaHigh(width));
 
   FacadeLabels result;
   result.planes = planes;
@@ -533,13 +541,13 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     mrf.setMaxFlow(options_.max_flow);
     if (fixed_background)
       mrf.setActiveMask(active);
-    mrf.setSmoothness(options_.gamma_high);
+    mrf.setSmoothness(options_.gammaHigh(width));
     for (int l = 1; l < labels; ++l)
       mrf.setLabelCost(l, options_.plane_label_cost);
     for (int l = 0; l < labels; ++l) {
       const Plane* plane = l == 0 ? nullptr : &result.planes[offered[static_cast<std::size_t>(l - 1)]];
       // Straight into the MRF's own array: no W·H·L array on this side, no copy.
-      energy.fillCosts(plane, runs, background_neighbours, options_.gamma_high, mrf.dataCosts(l));
+      energy.fillCosts(plane, runs, background_neighbours, options_.gammaHigh(width), mrf.dataCosts(l));
     }
     if (!previous.empty()) {
       std::vector<int> label_of(planes.size() + 1, 0);  // plane index + 1 → MRF label
@@ -633,7 +641,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     for (std::size_t r = 0; r < workspace->regions.size() && !options_.enclosed_holes_only; ++r)
       if (workspace->regions[r].border_labels.size() > 1)
         labelInvalidRegion(result.labels, workspace->region_of, static_cast<int>(r), workspace->regions[r],
-                           options_.gamma_high, options_.max_flow, options_.max_cycles, workspace->region_mrf,
+                           options_.gammaHigh(width), options_.max_flow, options_.max_cycles, workspace->region_mrf,
                            workspace->inside, workspace->start);
   }
   for (int v = 0; v < height; ++v)

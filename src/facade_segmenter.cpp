@@ -1,10 +1,11 @@
 #include "facade/facade_segmenter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <algorithm>
+#include <string>
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
@@ -46,6 +47,12 @@ FacadeSegmenter::Options FacadeSegmenter::Options::defaults(double disparity_sca
   Options options;
   options.candidates = PlaneCandidateExtractor::Options::defaults(disparity_scale);
   options.labeler = FacadeLabeler::Options::defaults();
+  // Each difference from paper() is measured in docs/facade_labeling.md.
+  options.max_facade_tilt_deg = 25.0;
+  options.merge_coplanar = true;
+  options.merge_max_angle_deg = 10.0;
+  options.merge_rms_growth = 1.0;
+  options.merge_rms_slack_px = 0.0;
   return options;
 }
 
@@ -97,8 +104,9 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat&
     throw InputError(
         "FacadeSegmenter: the disparity map must be a non-empty 1-channel CV_32F image (pixels, NaN invalid)");
   if (classifier.needsGeometry() && !calibration)
-    throw InputError("FacadeSegmenter: the classifier's model has geometric features (height, tilt) and needs a "
-                     "calibration");
+    throw InputError(
+        "FacadeSegmenter: the classifier's model has geometric features (height, tilt) and needs a "
+        "calibration");
   const auto start = Clock::now();
   const std::optional<SceneGeometry> geometry = geometryOf(disparity_px, calibration, up);
   const double ground_ms = msSince(start);
@@ -113,7 +121,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat&
 
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
-                                      double max_angle_deg, double rms_growth)
+                                      double max_angle_deg, double rms_growth, double rms_slack_px)
 {
   if (planes.size() != fits.size())
     throw InputError("groupCoplanarFacades: " + std::to_string(fits.size()) + " fits but " +
@@ -151,7 +159,7 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
         PlaneFit both = fits[i];
         both.merge(fits[j]);
         const double rms = rmsOf(both);
-        if (rms >= 0.0 && rms <= rms_growth * std::max(rms_i, rms_j) && rms < best_rms) {
+        if (rms >= 0.0 && rms <= rms_growth * std::max(rms_i, rms_j) + rms_slack_px && rms < best_rms) {
           best_rms = rms;
           best_i = i;
           best_j = j;
@@ -239,7 +247,8 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     for (int u = 0; u < width; ++u) {
       const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
       const float d = disparity_px.at<float>(v, u);
-      if (i >= 0 && isValidDisparity(d) && labels.planes[static_cast<std::size_t>(kept[i])].residualPx(u, v, d) < band_px)
+      if (i >= 0 && isValidDisparity(d) &&
+          labels.planes[static_cast<std::size_t>(kept[i])].residualPx(u, v, d) < band_px)
         fits[static_cast<std::size_t>(i)].add(u, v, d);
     }
   std::vector<Plane> kept_planes;
@@ -249,8 +258,9 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   std::vector<int> group_of(kept.size());
   std::iota(group_of.begin(), group_of.end(), 0);
   if (options_.merge_coplanar && kept.size() > 1)
-    group_of = groupCoplanarFacades(fits, kept_planes, calibration, options_.candidates.depth_scale,
-                                    options_.merge_max_angle_deg, options_.merge_rms_growth);
+    group_of =
+        groupCoplanarFacades(fits, kept_planes, calibration, options_.candidates.depth_scale,
+                             options_.merge_max_angle_deg, options_.merge_rms_growth, options_.merge_rms_slack_px);
   const int groups = kept.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1;
   for (int g = 0; g < groups; ++g) {
     SegmentedFacade facade;

@@ -273,6 +273,39 @@ TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
   EXPECT_THROW(BmaClassifier::load(dir.file("moved.yml")), InputError);
 }
 
+TEST(BmaClassifier, ScoreAggregateLevelMakesPConstantOverEachAggregate)
+{
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.score_aggregate_level = 2;
+  options.image_model_on_all_pixels = true;  // these small frames have no building pixel without a disparity
+  const std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12))};
+  const BmaClassifier classifier = BmaClassifier::train(frames, options);
+  const SyntheticScene scene = smallScene(22);
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);  // at the working width: no resize
+  const BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+  const AggregateLevel& level = frame.intensityHierarchy().levels[1];
+  std::vector<float> value(static_cast<std::size_t>(level.size()), -1.0f);
+  int differing = 0;
+  for (int v = 0; v < p.rows; ++v)
+    for (int u = 0; u < p.cols; ++u) {
+      float& seen = value[static_cast<std::size_t>(level.node_of_pixel.at<int>(v, u))];
+      if (seen < 0.0f)
+        seen = p.at<float>(v, u);
+      differing += seen != p.at<float>(v, u);
+    }
+  EXPECT_EQ(differing, 0);
+  // P still separates the classes, and the level is part of the model.
+  EXPECT_GT(cv::mean(p, scene.building)[0], cv::mean(p, scene.building == 0)[0] + 0.3);
+  const test::TempDir dir;
+  classifier.save(dir.file("level.yml"));
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("level.yml"));
+  EXPECT_EQ(loaded.options().score_aggregate_level, 2);
+  EXPECT_EQ(cv::norm(loaded.predict(scene.left, scene.disparity), p, cv::NORM_INF), 0.0);
+  options.score_aggregate_level = options.features.intensity_aggregation.levels + 1;
+  EXPECT_THROW(options.validate(), InputError);
+}
+
 TEST(BmaClassifier, BalancedSamplingTakesHalfOfEachClass)
 {
   BmaClassifier::Options options = smallOptions();
@@ -299,7 +332,8 @@ TEST(BmaClassifier, RejectsTrainingItCannotDo)
   EXPECT_THROW(BmaClassifier::train({}, options), InputError);
   SyntheticScene scene = smallScene(11);
   // No building pixels at all: a model would see one class.
-  BmaTrainingFrame empty{scene.left, scene.disparity, cv::Mat::zeros(scene.left.size(), CV_8UC1), "empty", std::nullopt};
+  BmaTrainingFrame empty{scene.left, scene.disparity, cv::Mat::zeros(scene.left.size(), CV_8UC1), "empty",
+                         std::nullopt};
   EXPECT_THROW(BmaClassifier::train({empty}, options), InputError);
   BmaTrainingFrame wrong{scene.left, scene.disparity, cv::Mat::zeros(3, 3, CV_8UC1), "wrong", std::nullopt};
   EXPECT_THROW(BmaClassifier::train({wrong}, options), InputError);

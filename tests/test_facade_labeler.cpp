@@ -86,6 +86,18 @@ TEST(FacadeLabeler, RejectsBadProbabilityMaps)
 }
 
 /// Two planes meeting at column 50 of an 80×50 frame, with disparity noise.
+/// defaults() with every hole filled by its border's label and the per-region MRF (enclosed_holes_only off), the
+/// data term normalised by D_max and γ_h = 0.05 whatever the width: the fill of invalid regions as a mechanism.
+FacadeLabeler::Options regionFillOptions()
+{
+  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  options.enclosed_holes_only = false;
+  options.plane_residual_scale_px = 0.0;
+  options.smoothness_reference_width_px = 0;
+  options.gamma_high = 0.05;
+  return options;
+}
+
 struct TwoPlanes
 {
   facade::Plane left{0.02, 0.01, 20.0};
@@ -200,7 +212,7 @@ TEST(FacadeLabeler, BackgroundStaysLabelZeroUnderDefault)
   EXPECT_EQ(cv::countNonZero(result.labels(cv::Rect(10, 10, 15, 20))), 0);
 }
 
-TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelUnderDefault)
+TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelWithTheRegionFill)
 {
   // Three regions of building pixels without a disparity: a hole inside the left facade (its label, as the MRF
   // gives it), a band across the border between the facades (cut where they meet), a strip between two trees
@@ -216,7 +228,7 @@ TEST(FacadeLabeler, InvalidRegionsTakeTheirBordersLabelUnderDefault)
   building(cv::Rect(62, 0, 18, 8)).setTo(0);            // background around a blob
   building(cv::Rect(68, 2, 6, 4)).setTo(255);
   scene.disparity(cv::Rect(62, 0, 18, 8)).setTo(nan);
-  FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+  FacadeLabeler::Options options = regionFillOptions();
   ASSERT_TRUE(options.fill_invalid_regions);
   const auto filled = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
   options.fill_invalid_regions = false;
@@ -292,6 +304,7 @@ TEST(FacadeLabeler, ResidualScaleLeavesPixelsNoPlaneExplainsUnlabelled)
   scene.disparity(cv::Rect(15, 15, 12, 12)) += 4.0f;
   FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
   options.refit_iterations = 0;
+  options.plane_residual_scale_px = 0.0;  // D_max
   const auto d_max = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
   options.plane_residual_scale_px = 1.0;
   const auto scaled = FacadeLabeler(options).labelFacades(scene.disparity, building, {scene.left, scene.right});
@@ -350,7 +363,7 @@ TEST(FacadeLabeler, EachInvalidRegionIsLabelledByItsOwnMrf)
       disparity(c.tree).setTo(nan);
     }
     disparity(c.region).setTo(nan);
-    const FacadeLabeler::Options options = FacadeLabeler::Options::defaults();
+    const FacadeLabeler::Options options = regionFillOptions();
     const double gamma = options.gamma_high;
     const auto result = FacadeLabeler(options).labelFacades(disparity, building, {scene.left, scene.right});
     const double got = regionPotts(result.labels, c.region, gamma);

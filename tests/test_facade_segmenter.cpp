@@ -1,6 +1,6 @@
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -30,8 +30,8 @@ TEST(FacadeSegmenter, ResultIsConsistent)
 {
   const cv::Mat probability = facade::noisyBuildingProbability(scene().building);
   for (const auto* preset : {"paper", "default"}) {
-    const auto result =
-        FacadeSegmenter(FacadeSegmenter::Options::preset(preset, 16.0)).segment(scene().disparity, probability, scene().calibration);
+    const auto result = FacadeSegmenter(FacadeSegmenter::Options::preset(preset, 16.0))
+                            .segment(scene().disparity, probability, scene().calibration);
     ASSERT_EQ(result.building.size(), scene().disparity.size());
     ASSERT_EQ(result.facades.type(), CV_16UC1);
     ASSERT_FALSE(result.planes.empty()) << preset;
@@ -73,7 +73,8 @@ TEST(FacadeSegmenter, DegenerateFramesGiveNoFacades)
   EXPECT_TRUE(none.planes.empty());
   EXPECT_EQ(cv::countNonZero(none.facades), 0);
   const cv::Mat invalid(scene().disparity.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
-  const auto blind = segmenter.segment(invalid, facade::noisyBuildingProbability(scene().building), scene().calibration);
+  const auto blind =
+      segmenter.segment(invalid, facade::noisyBuildingProbability(scene().building), scene().calibration);
   EXPECT_TRUE(blind.candidates.planes.empty());
   EXPECT_TRUE(blind.planes.empty());
 }
@@ -102,11 +103,11 @@ TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
   const facade::Plane a = wall(30.0, 8.0);
   const facade::Plane behind(a.a(), a.b(), a.c() - 1.0);
   const facade::Plane crossing = wall(50.0, 8.0);
-  std::vector<facade::PlaneFit> fits{noisyFit(a, 0, 60, 50, 150, 1),        noisyFit(behind, 200, 260, 50, 150, 2),
-                                     noisyFit(a, 80, 140, 50, 150, 3),      noisyFit(crossing, 300, 360, 50, 150, 4),
+  std::vector<facade::PlaneFit> fits{noisyFit(a, 0, 60, 50, 150, 1), noisyFit(behind, 200, 260, 50, 150, 2),
+                                     noisyFit(a, 80, 140, 50, 150, 3), noisyFit(crossing, 300, 360, 50, 150, 4),
                                      noisyFit(a, 150, 190, 50, 150, 5)};
   const std::vector<facade::Plane> planes{a, behind, a, crossing, a};
-  const std::vector<int> groups = facade::groupCoplanarFacades(fits, planes, calibration, 100.0, 6.0, 1.3);
+  const std::vector<int> groups = facade::groupCoplanarFacades(fits, planes, calibration, 100.0, 6.0, 1.3, 0.0);
   EXPECT_EQ(groups, (std::vector<int>{0, 1, 0, 2, 0}));
   EXPECT_EQ(fits[0].count(), 3u * 100u * 60u - 100u * 20u);  // the three pieces' pixels in the first one's fit
   facade::Plane merged;
@@ -114,8 +115,8 @@ TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
   EXPECT_LT(facade::dihedralAngleDeg(merged.metric(calibration).normal, a.metric(calibration).normal), 0.2);
   // Without a calibration the (u, v, -D) normals decide.
   std::vector<facade::PlaneFit> again{noisyFit(a, 0, 60, 50, 150, 1), noisyFit(a, 80, 140, 50, 150, 3)};
-  EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 6.0, 1.3), (std::vector<int>{0, 0}));
-  EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 6.0, 1.3), facade::InputError);
+  EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 6.0, 1.3, 0.0), (std::vector<int>{0, 0}));
+  EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 6.0, 1.3, 0.0), facade::InputError);
 }
 
 TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
@@ -141,9 +142,9 @@ TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
   EXPECT_FALSE(prior.planes.empty());
   // Without a calibration there is no up direction: the prior does nothing.
   EXPECT_NO_THROW(FacadeSegmenter(options).segment(scene().disparity, probability));
-  EXPECT_THROW(FacadeSegmenter(options).segment(scene().disparity, probability, scene().calibration,
-                                                Eigen::Vector3d::Zero()),
-               facade::InputError);
+  EXPECT_THROW(
+      FacadeSegmenter(options).segment(scene().disparity, probability, scene().calibration, Eigen::Vector3d::Zero()),
+      facade::InputError);
 }
 
 TEST(FacadeSegmenter, RejectsMismatchedInputs)

@@ -114,6 +114,10 @@ public:
     /// pixels with a disparity too. Its training pixels are scored by image-only models trained on the other half of
     /// the frames, so that it learns how far the score is to be trusted on frames the image model has not seen.
     bool stack_image_score = false;
+    /// Prediction: each pixel's score F is replaced by the mean F over its aggregate at this level of the intensity
+    /// hierarchy (1-based; 0: off), so that P(building) follows the regions the image is made of instead of
+    /// changing from pixel to pixel inside one of them. Saved with the model.
+    int score_aggregate_level = 0;
     /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
     /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
     double label_consistency = 1.0;

@@ -30,8 +30,8 @@ struct DatasetEvaluationOptions
   /// Dataset folders whose frames every fold's classifier trains on besides the other folds' frames (real images
   /// without disparity, synthetic scenes): they are never tested on.
   std::vector<std::string> extra_training;
-  unsigned seed = 1;                   ///< the presets' candidate sampling and the truth-plane RANSAC
-  int jobs = 1;                        ///< folds trained and frames evaluated at once
+  unsigned seed = 1;  ///< the presets' candidate sampling and the truth-plane RANSAC
+  int jobs = 1;       ///< folds trained and frames evaluated at once
 
   /// \brief Throws facade::InputError naming the first bad field.
   void validate() const;
@@ -62,9 +62,9 @@ struct MethodFrameScore
 struct FrameScore
 {
   std::string name;
-  int fold = -1;                              ///< the fold it was tested in; -1 with a given model
-  std::optional<ConfusionMatrix> classifier;  ///< P >= probability_threshold against the labels
-  std::optional<RocCurve> roc;                ///< P against the labels
+  int fold = -1;                                     ///< the fold it was tested in; -1 with a given model
+  std::optional<ConfusionMatrix> classifier;         ///< P >= probability_threshold against the labels
+  std::optional<RocCurve> roc;                       ///< P against the labels
   std::optional<ClassBreakdown> classifier_classes;  ///< P >= probability_threshold per class of NAME_classes.png
   double classify_ms = 0.0;
   std::vector<MethodFrameScore> methods;  ///< in DatasetEvaluation::methods' order
@@ -118,6 +118,15 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
 DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier& classifier,
                                     const std::string& model_name, const DatasetEvaluationOptions& options,
                                     const EvaluationProgress& progress = {});
+
+/// \brief DatasetEvaluation::model of evaluateWithTruthProbability().
+inline constexpr const char* kTruthProbabilityModel = "truth";
+
+/// \brief The segmentation alone: P(building) of every frame is its truth labels (1 on NAME_building.png, else 0),
+/// so that the presets' facades are measured without a classifier's errors. Throws facade::InputError naming the
+/// first frame without NAME_building.png.
+DatasetEvaluation evaluateWithTruthProbability(const Dataset& dataset, const DatasetEvaluationOptions& options,
+                                               const EvaluationProgress& progress = {});
 
 /// \brief The fold ⌊index·folds/frames⌋ of frame \p index: contiguous blocks of sizes differing by at most one.
 int foldOf(std::size_t index, std::size_t frames, int folds);

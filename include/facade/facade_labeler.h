@@ -55,6 +55,17 @@ public:
   {
     double gamma_mid = 10.0;  ///< γ_m of Eq. 18 (paper: 10)
     double gamma_high = 1.0;  ///< γ_h of Eq. 20 (paper: 1)
+    /// With a width here, γ_m and γ_h are those of a frame this wide and scale with the frame's width: a region of a
+    /// frame twice as wide has four times the pixels (data terms) but twice the border (Potts terms), so the same
+    /// scene keeps the same labels at any resolution. 0: γ as given, whatever the width (paper).
+    int smoothness_reference_width_px = 0;
+    /// \brief γ_m and γ_h for a frame \p width_px wide.
+    double gammaMid(int width_px) const { return gamma_mid * widthFactor(width_px); }
+    double gammaHigh(int width_px) const { return gamma_high * widthFactor(width_px); }
+    double widthFactor(int width_px) const
+    {
+      return smoothness_reference_width_px > 0 ? static_cast<double>(width_px) / smoothness_reference_width_px : 1.0;
+    }
     /// D_max of Eq. 19 is this quantile of the frame's valid disparities: 1 = the maximum (paper).
     double max_disparity_quantile = 1.0;
     /// Background pixels (b_s = 0) take label 0: §4.3's "only building pixels are assigned planes". The paper's

@@ -41,11 +41,12 @@ struct SegmentedFacade
 /// \brief One facade, one label: which facades one plane fits. Greedily, the pair whose union one plane fits with the
 /// smallest RMS residual is merged, while a pair qualifies: their planes (the fits', else \p planes; metric normals
 /// with a calibration, else (u, v, -depth_scale·D)) within \p max_angle_deg, and the union's RMS residual at most
-/// \p rms_growth times the larger of the two. \p fits (the facades' pixels) are merged in place: a group's sums end
-/// up in its first facade's fit. Returns the group of each facade, 0..g-1 in the order of the groups' first facades.
+/// \p rms_growth times the larger of the two plus \p rms_slack_px. \p fits (the facades' pixels) are merged in place: a
+/// group's sums end up in its first facade's fit. Returns the group of each facade, 0..g-1 in the order of the groups'
+/// first facades.
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
-                                      double max_angle_deg, double rms_growth);
+                                      double max_angle_deg, double rms_growth, double rms_slack_px);
 
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
@@ -85,10 +86,12 @@ public:
     double max_facade_tilt_deg = 90.0;
     /// One facade, one label: facades whose planes are within merge_max_angle_deg of each other and whose pixels one
     /// plane fits about as well as two (the RMS residual of the union's fit at most merge_rms_growth times the
-    /// larger of the two fits' RMS) become one, its plane the fit of the union. Off in paper.
+    /// larger of the two fits' RMS plus merge_rms_slack_px) become one, its plane the fit of the union. Off in
+    /// paper.
     bool merge_coplanar = false;
-    double merge_max_angle_deg = 6.0;
-    double merge_rms_growth = 1.3;
+    double merge_max_angle_deg = 10.0;
+    double merge_rms_growth = 1.0;
+    double merge_rms_slack_px = 0.0;  ///< added to the bound: merging may cost this much RMS (pixels of disparity)
     GroundPlaneEstimator::Options ground;
 
     /// \brief Throws facade::InputError naming the first bad field.

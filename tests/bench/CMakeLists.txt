@@ -50,10 +50,3 @@ set_target_properties(classifier_accuracy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 # BMA+D classification stages with the shipped model.
 facade_add_benchmark(bench_classifier LIBS opencv_core)
 target_compile_definitions(bench_classifier PRIVATE FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-
-# kitti_classifier: leave-one-out on the three KITTI frames (docs/bma.md); skips without ../shared/data.
-add_executable(kitti_classifier kitti_classifier.cpp)
-target_link_libraries(kitti_classifier PRIVATE facade opencv_core)
-target_compile_options(kitti_classifier PRIVATE ${FACADE_WARNINGS})
-target_compile_definitions(kitti_classifier PRIVATE FACADE_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-set_target_properties(kitti_classifier PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -1,5 +1,5 @@
 #pragma once
-// Pixel-wise scores of a P(building) map against the true mask for classifier_accuracy and kitti_classifier: the
+// Pixel-wise scores of a P(building) map against the true mask for classifier_accuracy: the
 // library's ConfusionMatrix (at P > 0.5) and RocCurve, plus a calibration table.
 
 #include <algorithm>
