@@ -81,13 +81,24 @@ std::string shortest(double value)
   return out.str();
 }
 
+/// "a,b{k=v;k=v},c" → a, b{k=v;k=v}, c: commas inside braces do not split.
 std::vector<std::string> splitList(const std::string& text)
 {
   std::vector<std::string> items;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty())
-      items.push_back(item);
+  std::string item;
+  int depth = 0;
+  for (const char c : text) {
+    depth += c == '{' ? 1 : c == '}' ? -1 : 0;
+    if (c == ',' && depth == 0) {
+      if (!item.empty())
+        items.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  if (!item.empty())
+    items.push_back(item);
   return items;
 }
 
@@ -115,9 +126,11 @@ int run(int argc, char** argv)
       ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
       ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")      //
       ("extra-training", po::value<std::vector<std::string>>()->composing(),
-       "a dataset folder every fold's classifier also trains on (never tested on); repeatable")                  //
-      ("presets", po::value<std::string>()->default_value("paper,default"), "FacadeSegmenter presets to score")  //
-      ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")              //
+       "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
+      ("presets", po::value<std::string>()->default_value("paper,default"),
+       "FacadeSegmenter presets to score, each 'paper', 'default' or a preset with fields changed, e.g. "
+       "'default{merge_coplanar=0;labeler.gamma_mid=2}' (keys: FacadeSegmenter::Options::set)")      //
+      ("no-baselines", "skip PCL's OrganizedMultiPlaneSegmentation and SACSegmentationFromNormals")  //
       ("min-coverage",
        po::value<double>()->default_value(defaults.facade.min_coverage, shortest(defaults.facade.min_coverage)),
        "a facade is detected when plane labels cover this share of its pixels")  //

@@ -112,7 +112,7 @@ Workers makeWorkers(const DatasetEvaluationOptions& options, double disparity_sc
 {
   Workers w;
   for (const std::string& preset : options.presets) {
-    FacadeSegmenter::Options o = FacadeSegmenter::Options::preset(preset, disparity_scale);
+    FacadeSegmenter::Options o = FacadeSegmenter::Options::fromSpec(preset, disparity_scale);
     o.candidates.seed = options.seed;  // the presets' candidate sampling seed is the evaluation's
     w.segmenters.emplace_back(o);
   }
@@ -312,8 +312,7 @@ void DatasetEvaluationOptions::validate() const
     throw InputError("DatasetEvaluationOptions: folds must be at least 2");
   training.validate();
   for (const std::string& preset : presets)
-    if (preset != "paper" && preset != "default")
-      throw InputError("DatasetEvaluationOptions: preset '" + preset + "' is neither 'paper' nor 'default'");
+    FacadeSegmenter::Options::fromSpec(preset, 16.0);  // throws naming what is wrong
   if (!(facade.min_coverage > 0.0 && facade.min_coverage <= 1.0))
     throw InputError("DatasetEvaluationOptions: facade.min_coverage must be in (0, 1]");
   if (!(facade.min_segment_share >= 0.0 && facade.min_segment_share <= 1.0))

@@ -30,8 +30,10 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: max_facade_tilt_deg must be in (0, 90]");
   if (!(merge_max_angle_deg >= 0.0 && merge_max_angle_deg <= 90.0))
     throw InputError("FacadeSegmenter::Options: merge_max_angle_deg must be in [0, 90]");
-  if (!(merge_rms_growth >= 1.0) || !std::isfinite(merge_rms_growth))
-    throw InputError("FacadeSegmenter::Options: merge_rms_growth must be finite and >= 1");
+  if (!(merge_max_turn_deg >= 0.0 && merge_max_turn_deg <= 90.0))
+    throw InputError("FacadeSegmenter::Options: merge_max_turn_deg must be in [0, 90]");
+  if (!(merge_max_extra_rms >= 0.0) || !std::isfinite(merge_max_extra_rms))
+    throw InputError("FacadeSegmenter::Options: merge_max_extra_rms must be finite and >= 0");
 }
 
 FacadeSegmenter::Options FacadeSegmenter::Options::paper(double disparity_scale)
@@ -50,9 +52,9 @@ FacadeSegmenter::Options FacadeSegmenter::Options::defaults(double disparity_sca
   // Each difference from paper() is measured in docs/facade_labeling.md.
   options.max_facade_tilt_deg = 25.0;
   options.merge_coplanar = true;
-  options.merge_max_angle_deg = 10.0;
-  options.merge_rms_growth = 1.0;
-  options.merge_rms_slack_px = 0.0;
+  options.merge_max_angle_deg = 60.0;
+  options.merge_max_turn_deg = 10.0;
+  options.merge_max_extra_rms = 1.5;
   return options;
 }
 
@@ -63,6 +65,103 @@ FacadeSegmenter::Options FacadeSegmenter::Options::preset(const std::string& nam
   if (name == "default")
     return defaults(disparity_scale);
   throw InputError("unknown preset '" + name + "' (expected paper or default)");
+}
+
+namespace {
+
+double strictNumber(const std::string& key, const std::string& text)
+{
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(value) || text.find_first_of("xXpP") != std::string::npos)
+    throw InputError("segmenter setting " + key + ": '" + text + "' is not a number");
+  return value;
+}
+
+int strictInt(const std::string& key, const std::string& text)
+{
+  const double value = strictNumber(key, text);
+  if (value != std::floor(value) || std::abs(value) > 1e9)
+    throw InputError("segmenter setting " + key + ": '" + text + "' is not an integer");
+  return static_cast<int>(value);
+}
+
+bool strictBool(const std::string& key, const std::string& text)
+{
+  if (text == "1" || text == "true")
+    return true;
+  if (text == "0" || text == "false")
+    return false;
+  throw InputError("segmenter setting " + key + ": '" + text + "' is not true / false / 1 / 0");
+}
+
+}  // namespace
+
+void FacadeSegmenter::Options::set(const std::string& key, const std::string& value)
+{
+  FacadeLabeler::Options& l = labeler;
+  if (key == "max_facade_tilt_deg")
+    max_facade_tilt_deg = strictNumber(key, value);
+  else if (key == "merge_coplanar")
+    merge_coplanar = strictBool(key, value);
+  else if (key == "merge_max_angle_deg")
+    merge_max_angle_deg = strictNumber(key, value);
+  else if (key == "merge_max_turn_deg")
+    merge_max_turn_deg = strictNumber(key, value);
+  else if (key == "merge_max_extra_rms")
+    merge_max_extra_rms = strictNumber(key, value);
+  else if (key == "min_facade_px")
+    min_facade_px = static_cast<std::size_t>(std::max(0, strictInt(key, value)));
+  else if (key == "labeler.gamma_mid")
+    l.gamma_mid = strictNumber(key, value);
+  else if (key == "labeler.gamma_high")
+    l.gamma_high = strictNumber(key, value);
+  else if (key == "labeler.smoothness_reference_width_px")
+    l.smoothness_reference_width_px = strictInt(key, value);
+  else if (key == "labeler.max_disparity_quantile")
+    l.max_disparity_quantile = strictNumber(key, value);
+  else if (key == "labeler.enclosed_holes_only")
+    l.enclosed_holes_only = strictBool(key, value);
+  else if (key == "labeler.hole_border_share")
+    l.hole_border_share = strictNumber(key, value);
+  else if (key == "labeler.plane_residual_scale_px")
+    l.plane_residual_scale_px = strictNumber(key, value);
+  else if (key == "labeler.fill_invalid_regions")
+    l.fill_invalid_regions = strictBool(key, value);
+  else if (key == "labeler.refit_iterations")
+    l.refit_iterations = strictInt(key, value);
+  else if (key == "labeler.plane_label_cost")
+    l.plane_label_cost = strictNumber(key, value);
+  else
+    throw InputError("unknown segmenter setting '" + key + "' (FacadeSegmenter::Options::set lists them)");
+}
+
+FacadeSegmenter::Options FacadeSegmenter::Options::fromSpec(const std::string& spec, double disparity_scale)
+{
+  const std::size_t open = spec.find('{');
+  if (open == std::string::npos)
+    return preset(spec, disparity_scale);
+  if (spec.back() != '}')
+    throw InputError("segmenter spec '" + spec + "': expected PRESET{key=value;...}");
+  Options options = preset(spec.substr(0, open), disparity_scale);
+  const std::string body = spec.substr(open + 1, spec.size() - open - 2);
+  std::size_t start = 0;
+  while (start <= body.size()) {
+    const std::size_t end = std::min(body.find(';', start), body.size());
+    const std::string item = body.substr(start, end - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("segmenter spec '" + spec + "': '" + item + "' is not key=value");
+    options.set(item.substr(0, eq), item.substr(eq + 1));
+    start = end + 1;
+  }
+  options.validate();
+  return options;
 }
 
 std::optional<SceneGeometry> FacadeSegmenter::geometryOf(const cv::Mat& disparity_px,
@@ -121,7 +220,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat&
 
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
-                                      double max_angle_deg, double rms_growth, double rms_slack_px)
+                                      double max_angle_deg, double max_turn_deg, double max_extra_rms_ratio)
 {
   if (planes.size() != fits.size())
     throw InputError("groupCoplanarFacades: " + std::to_string(fits.size()) + " fits but " +
@@ -153,13 +252,23 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
       for (std::size_t j = i + 1; j < n && alive[i]; ++j) {
         if (!alive[j] || dihedralAngleDeg(normalOf(plane[i]), normalOf(plane[j])) > max_angle_deg)
           continue;
-        const double rms_i = rmsOf(fits[i]), rms_j = rmsOf(fits[j]);
-        if (rms_i < 0.0 || rms_j < 0.0)
+        if (rmsOf(fits[i]) < 0.0 || rmsOf(fits[j]) < 0.0)
           continue;
         PlaneFit both = fits[i];
         both.merge(fits[j]);
         const double rms = rmsOf(both);
-        if (rms >= 0.0 && rms <= rms_growth * std::max(rms_i, rms_j) + rms_slack_px && rms < best_rms) {
+        // What one plane costs over two: the RMS the union's fit adds to the pieces' residuals, against their own.
+        const double rss_i = fits[i].residualSumOfSquares(), rss_j = fits[j].residualSumOfSquares();
+        const double n_both = static_cast<double>(both.count());
+        const double extra = std::sqrt(std::max(0.0, both.residualSumOfSquares() - rss_i - rss_j) / n_both);
+        const double pooled = std::sqrt((rss_i + rss_j) / n_both);
+        // The union's plane must stay that of the larger piece: two parallel walls side by side, one behind the
+        // other, are fitted by one tilted plane with little extra residual.
+        Plane union_plane;
+        const bool ok = extra <= max_extra_rms_ratio * pooled && both.solve(union_plane) &&
+                        dihedralAngleDeg(normalOf(union_plane),
+                                         normalOf(plane[fits[i].count() >= fits[j].count() ? i : j])) <= max_turn_deg;
+        if (rms >= 0.0 && ok && rms < best_rms) {
           best_rms = rms;
           best_i = i;
           best_j = j;
@@ -260,7 +369,7 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   if (options_.merge_coplanar && kept.size() > 1)
     group_of =
         groupCoplanarFacades(fits, kept_planes, calibration, options_.candidates.depth_scale,
-                             options_.merge_max_angle_deg, options_.merge_rms_growth, options_.merge_rms_slack_px);
+                             options_.merge_max_angle_deg, options_.merge_max_turn_deg, options_.merge_max_extra_rms);
   const int groups = kept.empty() ? 0 : *std::max_element(group_of.begin(), group_of.end()) + 1;
   for (int g = 0; g < groups; ++g) {
     SegmentedFacade facade;
@@ -271,6 +380,27 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     if (std::count(group_of.begin(), group_of.end(), g) > 1)
       fits[first].solve(facade.plane);  // the merged facades' plane: the fit of their union
     result.planes.push_back(std::move(facade));
+  }
+  // A merged facade's plane is refitted to the union's pixels within the band of that plane (twice): the pieces'
+  // own bands held pixels the union's plane does not explain.
+  std::vector<bool> merged(static_cast<std::size_t>(groups), false);
+  for (int g = 0; g < groups; ++g)
+    merged[static_cast<std::size_t>(g)] = std::count(group_of.begin(), group_of.end(), g) > 1;
+  for (int round = 0; round < 2 && std::find(merged.begin(), merged.end(), true) != merged.end(); ++round) {
+    std::vector<PlaneFit> union_fits(static_cast<std::size_t>(groups));
+    for (int v = 0; v < disparity_px.rows; ++v)
+      for (int u = 0; u < width; ++u) {
+        const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
+        if (i < 0)
+          continue;
+        const auto g = static_cast<std::size_t>(group_of[static_cast<std::size_t>(i)]);
+        const float d = disparity_px.at<float>(v, u);
+        if (merged[g] && isValidDisparity(d) && result.planes[g].plane.residualPx(u, v, d) < band_px)
+          union_fits[g].add(u, v, d);
+      }
+    for (std::size_t g = 0; g < union_fits.size(); ++g)
+      if (merged[g])
+        union_fits[g].solve(result.planes[g].plane);
   }
   result.facades = cv::Mat(disparity_px.size(), CV_16UC1, cv::Scalar(0));
   std::vector<PlaneFit> facade_fits(result.planes.size());

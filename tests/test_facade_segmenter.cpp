@@ -107,16 +107,23 @@ TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
                                      noisyFit(a, 80, 140, 50, 150, 3), noisyFit(crossing, 300, 360, 50, 150, 4),
                                      noisyFit(a, 150, 190, 50, 150, 5)};
   const std::vector<facade::Plane> planes{a, behind, a, crossing, a};
-  const std::vector<int> groups = facade::groupCoplanarFacades(fits, planes, calibration, 100.0, 6.0, 1.3, 0.0);
+  const std::vector<int> groups = facade::groupCoplanarFacades(fits, planes, calibration, 100.0, 60.0, 6.0, 1.5);
   EXPECT_EQ(groups, (std::vector<int>{0, 1, 0, 2, 0}));
   EXPECT_EQ(fits[0].count(), 3u * 100u * 60u - 100u * 20u);  // the three pieces' pixels in the first one's fit
   facade::Plane merged;
   ASSERT_TRUE(fits[0].solve(merged));
   EXPECT_LT(facade::dihedralAngleDeg(merged.metric(calibration).normal, a.metric(calibration).normal), 0.2);
+  // Pieces of one wall with a local bias of half the noise, as SGBM leaves them, are one facade; the wall 1 px
+  // behind is not, however wide the pieces' angle bound.
+  const facade::Plane biased(a.a(), a.b(), a.c() + 0.1);
+  std::vector<facade::PlaneFit> pieces{noisyFit(a, 0, 60, 50, 150, 6), noisyFit(biased, 80, 140, 50, 150, 7),
+                                       noisyFit(behind, 200, 260, 50, 150, 8)};
+  EXPECT_EQ(facade::groupCoplanarFacades(pieces, {a, biased, behind}, calibration, 100.0, 90.0, 6.0, 1.5),
+            (std::vector<int>{0, 0, 1}));
   // Without a calibration the (u, v, -D) normals decide.
   std::vector<facade::PlaneFit> again{noisyFit(a, 0, 60, 50, 150, 1), noisyFit(a, 80, 140, 50, 150, 3)};
-  EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 6.0, 1.3, 0.0), (std::vector<int>{0, 0}));
-  EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 6.0, 1.3, 0.0), facade::InputError);
+  EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 60.0, 6.0, 1.5), (std::vector<int>{0, 0}));
+  EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 60.0, 6.0, 1.5), facade::InputError);
 }
 
 TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
@@ -157,6 +164,25 @@ TEST(FacadeSegmenter, RejectsMismatchedInputs)
   EXPECT_THROW(segmenter.segment(scene().disparity, as_bytes), facade::InputError);
   EXPECT_THROW(segmenter.segment(cv::Mat(), probability), facade::InputError);
   EXPECT_THROW(FacadeSegmenter::Options::preset("fast", 16.0), facade::InputError);
+}
+
+TEST(FacadeSegmenter, SpecChangesNamedFieldsOfAPreset)
+{
+  using Options = FacadeSegmenter::Options;
+  const Options plain = Options::fromSpec("default", 16.0);
+  EXPECT_TRUE(plain.merge_coplanar);
+  const Options changed =
+      Options::fromSpec("default{merge_coplanar=0;labeler.gamma_mid=2.5;labeler.refit_iterations=1}", 16.0);
+  EXPECT_FALSE(changed.merge_coplanar);
+  EXPECT_EQ(changed.labeler.gamma_mid, 2.5);
+  EXPECT_EQ(changed.labeler.refit_iterations, 1);
+  EXPECT_EQ(changed.max_facade_tilt_deg, plain.max_facade_tilt_deg);  // the rest is the preset's
+  EXPECT_EQ(Options::fromSpec("paper{max_facade_tilt_deg=30}", 16.0).labeler.gamma_mid, 10.0);
+  for (const char* bad :
+       {"fast", "default{", "default{merge_coplanar}", "default{nothing=1}", "default{labeler.gamma_mid=0x10}",
+        "default{labeler.gamma_mid=2px}", "default{labeler.refit_iterations=1.5}", "default{merge_coplanar=yes}",
+        "default{labeler.gamma_mid=-1}", "default{labeler.gamma_mid=1e999}"})
+    EXPECT_THROW(Options::fromSpec(bad, 16.0), facade::InputError) << bad;
 }
 
 TEST(NoisyBuildingProbability, IsSeededAndSidesWithTheTruth)

@@ -20,7 +20,9 @@ struct DatasetEvaluationOptions
 {
   int folds = 6;                    ///< k of k-fold cross-validation (the paper's 6); unused with a given model
   BmaClassifier::Options training;  ///< the classifier trained inside each fold
-  std::vector<std::string> presets{"paper", "default"};  ///< FacadeSegmenter presets, each scored
+  /// FacadeSegmenter presets, each scored: "paper", "default" or FacadeSegmenter::Options::fromSpec's
+  /// "default{key=value;...}"
+  std::vector<std::string> presets{"paper", "default"};
   bool baselines = true;  ///< also PclPlaneBaseline's two pipelines (needs a calibration and facade ids)
   /// Minimum coverage and segment share; the (u, v, -k·D) angles use k = 100, the `default` preset's depth_scale
   /// (with k = 1 a facade's disparity slope is so small that every (u, v, -D) normal is within a degree of (0, 0, 1)).

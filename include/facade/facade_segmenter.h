@@ -40,13 +40,17 @@ struct SegmentedFacade
 
 /// \brief One facade, one label: which facades one plane fits. Greedily, the pair whose union one plane fits with the
 /// smallest RMS residual is merged, while a pair qualifies: their planes (the fits', else \p planes; metric normals
-/// with a calibration, else (u, v, -depth_scale·D)) within \p max_angle_deg, and the union's RMS residual at most
-/// \p rms_growth times the larger of the two plus \p rms_slack_px. \p fits (the facades' pixels) are merged in place: a
-/// group's sums end up in its first facade's fit. Returns the group of each facade, 0..g-1 in the order of the groups'
-/// first facades.
+/// with a calibration, else (u, v, -depth_scale·D)) within \p max_angle_deg of each other (a small piece's normal is
+/// unreliable: this only keeps walls at a corner apart); the union's plane within \p max_turn_deg of the larger
+/// piece's (two parallel walls side by side, one behind the other, are fitted by one plane turned away from both,
+/// with little extra residual); and the RMS that one plane adds over two, sqrt((RSS_union − RSS_a − RSS_b) / n), at
+/// most \p max_extra_rms times the two fits' own pooled RMS sqrt((RSS_a + RSS_b) / n) — a merge may cost what the
+/// disparity's own noise costs (SGBM's local biases between pieces of one wall), not what a plane several noise
+/// widths off costs. \p fits (the facades' pixels) are merged in place: a group's sums end up in its first facade's
+/// fit. Returns the group of each facade, 0..g-1 in the order of the groups' first facades.
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
-                                      double max_angle_deg, double rms_growth, double rms_slack_px);
+                                      double max_angle_deg, double max_turn_deg, double max_extra_rms);
 
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
@@ -84,14 +88,13 @@ public:
     /// from vertical (the up direction: given, else the fitted ground's) are not offered as facade labels, and a
     /// facade whose refitted plane is tilted more gets none. 90: off (paper).
     double max_facade_tilt_deg = 90.0;
-    /// One facade, one label: facades whose planes are within merge_max_angle_deg of each other and whose pixels one
-    /// plane fits about as well as two (the RMS residual of the union's fit at most merge_rms_growth times the
-    /// larger of the two fits' RMS plus merge_rms_slack_px) become one, its plane the fit of the union. Off in
+    /// One facade, one label: facades that one plane fits within the disparity's noise (groupCoplanarFacades with
+    /// these three bounds) become one, its plane refitted to the union's pixels in the band of that plane. Off in
     /// paper.
     bool merge_coplanar = false;
-    double merge_max_angle_deg = 10.0;
-    double merge_rms_growth = 1.0;
-    double merge_rms_slack_px = 0.0;  ///< added to the bound: merging may cost this much RMS (pixels of disparity)
+    double merge_max_angle_deg = 60.0;  ///< between the two pieces' planes
+    double merge_max_turn_deg = 10.0;   ///< between the union's plane and the larger piece's
+    double merge_max_extra_rms = 1.5;   ///< RMS added by one plane over two, in units of the pieces' own RMS
     GroundPlaneEstimator::Options ground;
 
     /// \brief Throws facade::InputError naming the first bad field.
@@ -102,6 +105,16 @@ public:
     static Options defaults(double disparity_scale);
     /// \brief "paper" or "default"; anything else throws facade::InputError.
     static Options preset(const std::string& name, double disparity_scale);
+    /// \brief A preset with some fields changed: "default" or "default{merge_coplanar=0;labeler.gamma_mid=2}", the
+    /// keys those of set(). Throws facade::InputError naming what is wrong.
+    static Options fromSpec(const std::string& spec, double disparity_scale);
+    /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
+    /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
+    /// min_facade_px, and labeler.gamma_mid, labeler.gamma_high, labeler.smoothness_reference_width_px,
+    /// labeler.max_disparity_quantile, labeler.enclosed_holes_only, labeler.hole_border_share,
+    /// labeler.plane_residual_scale_px, labeler.fill_invalid_regions, labeler.refit_iterations,
+    /// labeler.plane_label_cost. Throws facade::InputError for another key or a value that is not one.
+    void set(const std::string& key, const std::string& value);
   };
 
   FacadeSegmenter() = default;
