@@ -319,6 +319,31 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
   EXPECT_THROW(crossValidate(Dataset::load(dir.file("set")), o), IoError);
 }
 
+TEST(DatasetEvaluation, TruthProbabilityScoresTheSegmentationAloneUnderEachSpec)
+{
+  const test::TempDir dir;
+  writeSyntheticDataset(dir.path() / "set", 2);
+  DatasetEvaluationOptions o = smallOptions();
+  o.presets = {"default", "default{merge_coplanar=0;max_facade_tilt_deg=90}"};
+  o.baselines = false;
+  const DatasetEvaluation e = evaluateWithTruthProbability(Dataset::load(dir.file("set")), o);
+  EXPECT_EQ(e.model, kTruthProbabilityModel);
+  ASSERT_TRUE(e.classifier.has_value());
+  EXPECT_EQ(e.classifier->fScore(), 1.0);  // the "classifier" is the truth
+  ASSERT_EQ(e.methods, o.presets);         // each spec is a method named by its text
+  for (const MethodTotals& t : e.totals) {
+    ASSERT_TRUE(t.mask.has_value());
+    EXPECT_GT(t.mask->fScore(), 0.97);  // the mid level keeps what P = truth says
+    ASSERT_TRUE(t.fitted.has_value());
+    EXPECT_GT(t.fitted->detectionRate(), 0.8);
+  }
+  writeEvaluationReport(e, dir.file("report"), {});
+  EXPECT_NE(slurp(dir.path() / "report" / "report.md").find("default{merge_coplanar=0;max_facade_tilt_deg=90}"),
+            std::string::npos);
+  o.presets = {"default{nothing=1}"};
+  EXPECT_THROW(evaluateWithTruthProbability(Dataset::load(dir.file("set")), o), InputError);
+}
+
 TEST(DatasetEvaluation, RefusesMoreFoldsThanFramesAndBadOptions)
 {
   const test::TempDir dir;

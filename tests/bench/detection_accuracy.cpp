@@ -62,8 +62,13 @@ int main(int argc, char** argv)
               [](Options& o) {
                 o.labeler.planes_on_building_only = false;
                 o.labeler.fill_invalid_regions = false;  // needs the background fixed
+                o.labeler.enclosed_holes_only = false;   // a mode of the fill
               }),
-      variant("default, invalid pixels in the MRF (paper)", [](Options& o) { o.labeler.fill_invalid_regions = false; }),
+      variant("default, invalid pixels in the MRF (paper)",
+              [](Options& o) {
+                o.labeler.fill_invalid_regions = false;
+                o.labeler.enclosed_holes_only = false;
+              }),
       variant("default, no refit", [](Options& o) { o.labeler.refit_iterations = 0; }),
       variant("default, one label-and-refit round", [](Options& o) { o.labeler.refit_iterations = 1; }),
       variant("default, converged before the refit", [](Options& o) { o.labeler.cycles_before_refit = 0; }),
@@ -80,11 +85,11 @@ int main(int argc, char** argv)
       variant("default, paper's candidates",
               [](Options& o) { o.candidates = facade::PlaneCandidateExtractor::Options::paper(16.0); }),
   };
-  // DETECTION_ROWS=a,b,...: only the rows whose name is one of these (e.g. "paper,default").
+  // DETECTION_ROWS=a;b;...: only the rows whose name is one of these (e.g. "paper;default").
   if (const char* only = std::getenv("DETECTION_ROWS")) {
-    const std::string wanted = std::string(",") + only + ",";
+    const std::string wanted = std::string(";") + only + ";";
     rows.erase(std::remove_if(rows.begin(), rows.end(),
-                              [&](const Row& r) { return wanted.find("," + r.name + ",") == std::string::npos; }),
+                              [&](const Row& r) { return wanted.find(";" + r.name + ";") == std::string::npos; }),
                rows.end());
   }
 
