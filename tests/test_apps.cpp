@@ -160,6 +160,28 @@ TEST_F(Apps, BadInputFilesExitTwoAndWriteNothing)
   }
 }
 
+TEST_F(Apps, ARightImageOfAnotherTypeOrAZeroUpIsAClearError)
+{
+  // A 16-bit right image beside an 8-bit left one: exit 2, the file named, nothing written.
+  const std::string deep = work_.file("deep_right.png");
+  cv::imwrite(deep, cv::Mat(312, 500, CV_16UC1, cv::Scalar(1000)));
+  std::string output;
+  EXPECT_EQ(detect("--image " + frame("image") + " --right " + deep + " --probability " + frame("probability"),
+                   work_.file("r"), &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("deep_right.png"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "r" / "planes.json"));
+  // An up direction of zero length: a usage error naming --up.
+  EXPECT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                       frame("probability") + " --calib " + kCalib + " --up 0,0,0",
+                   work_.file("u"), &output),
+            1)
+      << output;
+  EXPECT_NE(output.find("--up"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "u" / "planes.json"));
+}
+
 TEST_F(Apps, AllInvalidDisparityGivesAValidEmptyResult)
 {
   const std::string invalid = work_.file("invalid.png");
@@ -312,9 +334,9 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
   // Three small frames, 3-fold cross-validation with a quick classifier, one preset, the PCL baselines.
   const std::string set = work_.file("eval_set");
   std::string output;
-  ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + set + " --count 3 --seed 31 --width 250 --height 156",
-                       &output),
-            0)
+  ASSERT_EQ(
+      runCommand(appPath("facade_synth") + " --out " + set + " --count 3 --seed 31 --width 250 --height 156", &output),
+      0)
       << output;
   const std::string eval = appPath("facade_eval") + " --dataset " + set +
                            " --weak-count 4 --samples-per-frame 100 --working-width 250 --presets default --jobs 2";
@@ -325,9 +347,8 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
     EXPECT_TRUE(fs::exists(work_.path() / "report" / file)) << file << "\n" << output;
   EXPECT_NE(slurp(work_.path() / "report" / "report.md").find("3-fold cross-validation"), std::string::npos);
   // A given model instead of folds.
-  ASSERT_EQ(runCommand(appPath("facade_eval") + " --dataset " + set + " --model " +
-                           std::string(FACADE_SOURCE_DIR) + "/data/bma_default.yml --no-baselines --no-plots --out " +
-                           work_.file("report_model"),
+  ASSERT_EQ(runCommand(appPath("facade_eval") + " --dataset " + set + " --model " + std::string(FACADE_SOURCE_DIR) +
+                           "/data/bma_default.yml --no-baselines --no-plots --out " + work_.file("report_model"),
                        &output),
             0)
       << output;
@@ -337,7 +358,8 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
   const auto refused = [&](const std::string& dataset, const std::string& args, const std::string& named) {
     const std::string out = work_.file("refused");
     EXPECT_EQ(runCommand(appPath("facade_eval") + " --dataset " + dataset + " " + args + " --out " + out, &output), 2)
-        << dataset << " " << args << "\n" << output;
+        << dataset << " " << args << "\n"
+        << output;
     EXPECT_NE(output.find(named), std::string::npos) << output;
     EXPECT_FALSE(fs::exists(out)) << dataset;
   };

@@ -50,3 +50,7 @@ set_target_properties(classifier_accuracy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 # BMA+D classification stages with the shipped model.
 facade_add_benchmark(bench_classifier LIBS opencv_core)
 target_compile_definitions(bench_classifier PRIVATE FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The whole chain with the shipped models, classification to facades (docs/benchmarks.md, "End to end").
+facade_add_benchmark(bench_pipeline LIBS opencv_core)
+target_compile_definitions(bench_pipeline PRIVATE FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
