@@ -61,6 +61,46 @@ struct FlatModel
   std::vector<int> roots;
   std::vector<int> used_ids;  // catalogue ids, ascending
   std::vector<Stump> stumps;  // one per tree when every tree is a stump or a leaf, else empty
+  /// The stump trainer's models as a sum of step functions, one per used feature: the stumps on feature k add
+  /// Σ right + Σ_{thresholds ≥ x} (left − right), found by one binary search instead of one comparison per stump.
+  /// Empty for OpenCV's models, which are summed stump by stump in tree order to match OpenCV to the bit.
+  struct Steps
+  {
+    int feature = 0;
+    std::vector<float> thresholds;  // ascending
+    std::vector<double> suffix;     // suffix[i] = Σ_{j ≥ i} (left_j − right_j); suffix.back() = 0
+  };
+  std::vector<Steps> steps;
+  double steps_base = 0.0;  // Σ right over the stumps, and the constant stumps' values
+
+  void buildSteps()
+  {
+    steps.clear();
+    steps_base = 0.0;
+    std::vector<std::vector<std::pair<float, double>>> by_feature(used_ids.size());
+    for (const Stump& t : stumps) {
+      if (t.feature < 0) {
+        steps_base += t.left;
+        continue;
+      }
+      steps_base += t.right;
+      by_feature[static_cast<std::size_t>(t.feature)].emplace_back(t.threshold, t.left - t.right);
+    }
+    for (std::size_t k = 0; k < by_feature.size(); ++k) {
+      auto& list = by_feature[k];
+      if (list.empty())
+        continue;
+      std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      Steps st;
+      st.feature = static_cast<int>(k);
+      st.suffix.assign(list.size() + 1, 0.0);
+      for (std::size_t i = list.size(); i-- > 0;)
+        st.suffix[i] = st.suffix[i + 1] + list[i].second;
+      for (const auto& [threshold, delta] : list)
+        st.thresholds.push_back(threshold);
+      steps.push_back(std::move(st));
+    }
+  }
 
   /// F = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM) returns: an ordered
   /// split sends x <= c to the left child (a NaN would go right; features are always finite here). Summed in double
@@ -68,6 +108,25 @@ struct FlatModel
   double sum(const float* x) const
   {
     double f = 0.0;
+    if (!steps.empty()) {
+      f = steps_base;
+      for (const Steps& st : steps) {
+        // x <= t for every threshold from the first t >= x on: its index is the count of thresholds below x,
+        // counted without branches when there are few (most features carry one to three stumps).
+        const float v = x[st.feature];
+        const std::size_t n = st.thresholds.size();
+        std::size_t below = 0;
+        if (n <= 16) {
+          for (std::size_t i = 0; i < n; ++i)
+            below += st.thresholds[i] < v;
+        } else {
+          below = static_cast<std::size_t>(std::lower_bound(st.thresholds.begin(), st.thresholds.end(), v) -
+                                           st.thresholds.begin());
+        }
+        f += st.suffix[below];
+      }
+      return f;
+    }
     if (!stumps.empty()) {
       for (const Stump& t : stumps)
         f += t.feature < 0 || x[t.feature] <= t.threshold ? t.left : t.right;
@@ -151,6 +210,7 @@ FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<in
         static_cast<int>(std::lower_bound(flat.used_ids.begin(), flat.used_ids.end(), id) - flat.used_ids.begin());
     flat.stumps.push_back({feature, s.threshold, s.left, s.right});
   }
+  flat.buildSteps();
   return flat;
 }
 

@@ -273,6 +273,47 @@ TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
   EXPECT_THROW(BmaClassifier::load(dir.file("moved.yml")), InputError);
 }
 
+TEST(BmaClassifier, StumpModelsSumAsTheirStumpsDo)
+{
+  // Prediction sums a stump model as step functions per feature; the reference is each stump of the saved model,
+  // one after the other, over the full sample vector.
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.weak_count = 60;
+  options.image_model_on_all_pixels = true;
+  const std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12))};
+  const BmaClassifier classifier = BmaClassifier::train(frames, options);
+  const test::TempDir dir;
+  classifier.save(dir.file("stumps.yml"));
+  cv::FileStorage fs(dir.file("stumps.yml"), cv::FileStorage::READ);
+  const SyntheticScene scene = smallScene(23);
+  BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+  for (const bool disparity_model : {true, false}) {
+    const cv::FileNode stumps = fs[disparity_model ? "disparity_model" : "image_model"]["stumps"];
+    std::vector<int> column;
+    std::vector<double> threshold, left, right;
+    stumps["column"] >> column;
+    stumps["threshold"] >> threshold;
+    stumps["left"] >> left;
+    stumps["right"] >> right;
+    ASSERT_EQ(column.size(), 60u);
+    const cv::Mat ours = classifier.score(scene.left, scene.disparity, disparity_model);
+    std::vector<int> pixels;
+    for (int p = 0; p < scene.left.cols * scene.left.rows; p += 7)
+      pixels.push_back(p);
+    cv::Mat full;
+    classifier.features().compute(frame, classifier.columns(disparity_model), pixels, full);
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+      double f = 0.0;
+      for (std::size_t k = 0; k < column.size(); ++k)
+        f += column[k] < 0 || full.at<float>(static_cast<int>(i), column[k]) <= static_cast<float>(threshold[k])
+                 ? left[k]
+                 : right[k];
+      EXPECT_NEAR(ours.ptr<float>()[pixels[i]], f, 1e-5 * (1.0 + std::abs(f))) << "pixel " << pixels[i];
+    }
+  }
+}
+
 TEST(BmaClassifier, ScoreAggregateLevelMakesPConstantOverEachAggregate)
 {
   BmaClassifier::Options options = smallOptions();

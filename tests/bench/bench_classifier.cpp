@@ -90,7 +90,8 @@ void BM_UsedFeatures(benchmark::State& state)
   std::vector<int> used;
   for (const bool disparity_model : {true, false})
     for (const std::string& name : model()->usedFeatures(disparity_model))
-      used.push_back(model()->features().idOf(name));
+      if (model()->features().idOf(name) >= 0)  // not the stacked image_model.score: no catalogue feature
+        used.push_back(model()->features().idOf(name));
   cv::Mat values;
   for (auto _ : state) {
     state.PauseTiming();

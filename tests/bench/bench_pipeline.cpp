@@ -52,6 +52,7 @@ const facade::SyntheticScene& streetScene()
   static const facade::SyntheticScene scene = [] {
     facade::SyntheticSceneGenerator::Options options = facade::SyntheticSceneGenerator::Options::street();
     options.seed = 5001;
+    options.color = true;
     options.width = 500;
     options.height = 312;
     return facade::SyntheticSceneGenerator(options).generate();
