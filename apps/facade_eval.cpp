@@ -127,6 +127,8 @@ int run(int argc, char** argv)
       ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")      //
       ("extra-training", po::value<std::vector<std::string>>()->composing(),
        "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
+      ("frame-weight", po::value<double>()->default_value(1.0),
+       "with --extra-training: each training frame of DIR draws this many times the samples of an extra frame")  //
       ("presets", po::value<std::string>()->default_value("paper,default"),
        "FacadeSegmenter presets to score, each 'paper', 'default' or a preset with fields changed, e.g. "
        "'default{merge_coplanar=0;labeler.gamma_mid=2}' (keys: FacadeSegmenter::Options::set)")      //
@@ -147,6 +149,7 @@ int run(int argc, char** argv)
   facade::DatasetEvaluationOptions eval;
   eval.folds = vm["folds"].as<int>();
   eval.presets = splitList(vm["presets"].as<std::string>());
+  eval.frame_weight = vm["frame-weight"].as<double>();
   eval.baselines = vm.count("no-baselines") == 0;
   eval.facade.min_coverage = vm["min-coverage"].as<double>();
   eval.facade.depth_scale = vm["uvd-depth-scale"].as<double>();

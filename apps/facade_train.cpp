@@ -1,8 +1,10 @@
 // facade_train: trains the BMA+D classifier (§3.4) on a dataset folder's labelled frames → one model file.
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,7 +25,8 @@ constexpr const char* kUsage =
     "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
     "on every frame of one or more dataset folders (each frame needs NAME_building.png), and writes both models\n"
     "to one file.\n"
-    "usage: facade_train --dataset DIR [--dataset DIR]... --out model.yml [--variant bma+d|bma|point+haar]\n"
+    "usage: facade_train --dataset DIR [--dataset DIR]... [--dataset-weights W,...] --out model.yml\n"
+    "                    [--variant bma+d|bma|point+haar]\n"
     "                    [--weak-count N] [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N]\n"
     "                    [--color] [--geometry] [--balance-classes] [--image-model-on-all-pixels] [--threads N]";
 
@@ -52,12 +55,15 @@ int run(int argc, char** argv)
 {
   const facade::BmaClassifier::Options defaults;
   po::options_description options("options");
-  options.add_options()                                                                      //
-      ("help,h", "print this help")                                                          //
+  options.add_options()              //
+      ("help,h", "print this help")  //
       ("dataset", po::value<std::vector<std::string>>()->required()->composing(),
        "dataset folder (docs/dataset.md); repeatable: the model trains on every frame of each")  //
-      ("out", po::value<std::string>()->required(), "model file to write (YAML)")            //
-      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")   //
+      ("dataset-weights", po::value<std::string>(),
+       "W1,W2,...: one per --dataset, in order: each frame of that dataset draws W times --samples-per-frame "
+       "(e.g. more for a few real stereo frames beside many synthetic ones; default 1 each)")  //
+      ("out", po::value<std::string>()->required(), "model file to write (YAML)")              //
+      ("seed", po::value<unsigned>()->default_value(defaults.seed), "pixel sampling seed")     //
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
   facade::app::addTrainingOptions(options);
   po::variables_map vm;
@@ -74,9 +80,33 @@ int run(int argc, char** argv)
     datasets.push_back(facade::Dataset::load(folder));
     datasets.back().requireBuildingLabels();
   }
+  std::vector<double> weights(datasets.size(), 1.0);
+  if (vm.count("dataset-weights")) {
+    const std::string text = vm["dataset-weights"].as<std::string>();
+    std::vector<double> given;
+    std::stringstream in(text);
+    for (std::string item; std::getline(in, item, ',');) {
+      std::size_t used = 0;
+      double w = 0.0;
+      try {
+        w = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (item.empty() || used != item.size() || !std::isfinite(w) || !(w > 0.0) ||
+          item.find_first_of("xXpP") != std::string::npos)
+        throw facade::app::UsageError("--dataset-weights '" + text + "': '" + item + "' is not a positive number");
+      given.push_back(w);
+    }
+    if (given.size() != datasets.size())
+      throw facade::app::UsageError("--dataset-weights '" + text + "': " + std::to_string(given.size()) +
+                                    " weights for " + std::to_string(datasets.size()) + " --dataset folders");
+    weights = given;
+  }
   std::vector<facade::BmaTrainingFrame> frames;
-  for (const facade::Dataset& dataset : datasets)
-    for (std::size_t i = 0; i < dataset.frames.size(); ++i) {
+  for (std::size_t d = 0; d < datasets.size(); ++d)
+    for (std::size_t i = 0; i < datasets[d].frames.size(); ++i) {
+      const facade::Dataset& dataset = datasets[d];
       facade::DatasetFrame frame = dataset.readFrame(i, train_options.features.color);
       // The geometric features need the camera and the ground of every frame with a disparity.
       std::optional<facade::SceneGeometry> geometry;
@@ -84,7 +114,8 @@ int run(int argc, char** argv)
         geometry = facade::estimateSceneGeometry(frame.disparity_px, *dataset.calibration);
       else if (train_options.features.geometry && facade::countValidDisparities(frame.disparity_px) > 0)
         throw facade::InputError(dataset.folder + ": --geometry needs a calibrated dataset (frame " + frame.name + ")");
-      frames.push_back({frame.image, frame.disparity_px, frame.building, dataset.frames[i].image, geometry});
+      frames.push_back(
+          {frame.image, frame.disparity_px, frame.building, dataset.frames[i].image, geometry, weights[d]});
     }
   ProgressLine progress;
   facade::BmaTrainingStats stats;

@@ -567,6 +567,8 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     checkFrame(frame.image, frame.disparity_px, what);
     if (frame.building.type() != CV_8UC1 || frame.building.size() != frame.image.size())
       throw InputError(what + ": the building labels must be CV_8UC1 of the image's size");
+    if (!(frame.sample_weight > 0.0) || !std::isfinite(frame.sample_weight))
+      throw InputError(what + ": sample_weight must be finite and positive");
     cv::Mat image, disparity;
     toWorkingResolution(options.working_width_px, frame.image, frame.disparity_px, image, disparity);
     const cv::Mat building = resizedNearest(frame.building, image.size());
@@ -605,7 +607,8 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           std::swap(from[i], from[std::uniform_int_distribution<std::size_t>(i, from.size() - 1)(rng)]);
         from.resize(take);
       };
-      const std::size_t wanted = static_cast<std::size_t>(options.samples_per_frame);
+      const std::size_t wanted =
+          static_cast<std::size_t>(std::lround(options.samples_per_frame * frames[f].sample_weight));
       if (options.balance_classes) {
         // Half each; the other class fills in what one lacks.
         const std::size_t background_short = wanted / 2 > suitable[0].size() ? wanted / 2 - suitable[0].size() : 0;

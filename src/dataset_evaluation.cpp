@@ -310,6 +310,8 @@ void DatasetEvaluationOptions::validate() const
 {
   if (folds < 2)
     throw InputError("DatasetEvaluationOptions: folds must be at least 2");
+  if (!(frame_weight > 0.0) || !std::isfinite(frame_weight))
+    throw InputError("DatasetEvaluationOptions: frame_weight must be finite and positive");
   training.validate();
   for (const std::string& preset : presets)
     FacadeSegmenter::Options::fromSpec(preset, 16.0);  // throws naming what is wrong
@@ -377,8 +379,10 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
   parallelFor(options.folds, options.jobs, [&](int fold, int) {
     std::vector<BmaTrainingFrame> training;
     for (std::size_t i = 0; i < n; ++i)
-      if (fold_of[i] != fold)
+      if (fold_of[i] != fold) {
         training.push_back(trainingFrame(frames[i], dataset.calibration));
+        training.back().sample_weight = options.frame_weight;
+      }
     for (std::size_t e = 0; e < extra_frames.size(); ++e)
       training.push_back(trainingFrame(extra_frames[e], extra_calibration[e]));
     try {

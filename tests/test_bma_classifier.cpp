@@ -367,6 +367,25 @@ TEST(BmaClassifier, BalancedSamplingTakesHalfOfEachClass)
   EXPECT_THROW(BmaClassifier::train(frames, options), InputError);
 }
 
+TEST(BmaClassifier, ASampleWeightDrawsThatManyTimesTheSamples)
+{
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.weak_count = 2;
+  options.samples_per_frame = 100;
+  options.image_model_on_all_pixels = true;
+  std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12))};
+  BmaTrainingStats plain, weighted;
+  BmaClassifier::train(frames, options, &plain);
+  frames[1].sample_weight = 3.0;
+  BmaClassifier::train(frames, options, &weighted);
+  EXPECT_EQ(plain.samples_disparity, 200);
+  EXPECT_EQ(weighted.samples_disparity, 100 + 300);
+  EXPECT_EQ(weighted.samples_image, 100 + 300);
+  frames[1].sample_weight = 0.0;
+  EXPECT_THROW(BmaClassifier::train(frames, options), InputError);
+}
+
 TEST(BmaClassifier, RejectsTrainingItCannotDo)
 {
   BmaClassifier::Options options = smallOptions();

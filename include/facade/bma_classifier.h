@@ -29,6 +29,9 @@ struct BmaTrainingFrame
   /// The frame's camera (at its own resolution) and ground: needed by geometric features when the frame has a
   /// valid disparity.
   std::optional<SceneGeometry> geometry;
+  /// The frame draws this many times Options::samples_per_frame training pixels per model (e.g. more for the few
+  /// real stereo frames among many synthetic ones); > 0.
+  double sample_weight = 1.0;
 };
 
 /// \brief What training did.

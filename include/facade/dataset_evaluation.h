@@ -29,6 +29,9 @@ struct DatasetEvaluationOptions
   FacadeEvaluationOptions facade = withDepthScale(100.0);
   double truth_inlier_px = 0.5;        ///< fitTruthPlanes' RANSAC threshold (§5.3's fitted truth planes)
   double probability_threshold = 0.5;  ///< P(building) >= this is the classifier's building call (Tables 1 and 3)
+  /// Each training frame of the evaluated dataset draws this many times the samples an extra-training frame draws
+  /// (BmaTrainingFrame::sample_weight): a few real stereo frames beside many synthetic ones.
+  double frame_weight = 1.0;
   /// Dataset folders whose frames every fold's classifier trains on besides the other folds' frames (real images
   /// without disparity, synthetic scenes): they are never tested on.
   std::vector<std::string> extra_training;
