@@ -101,7 +101,8 @@ public:
     void validate() const;
     /// \brief PlaneCandidateExtractor::Options::paper and FacadeLabeler::Options::paper.
     static Options paper(double disparity_scale);
-    /// \brief PlaneCandidateExtractor::Options::defaults and FacadeLabeler::Options::defaults.
+    /// \brief PlaneCandidateExtractor::Options::defaults and FacadeLabeler::Options::defaults, the verticality prior
+    /// at 25° and the coplanar merge (docs/facade_labeling.md measures each).
     static Options defaults(double disparity_scale);
     /// \brief "paper" or "default"; anything else throws facade::InputError.
     static Options preset(const std::string& name, double disparity_scale);
