@@ -111,7 +111,10 @@ public:
     double cx_px = 255.9;          ///< for 500×312; scaled by width / 500
     double cy_px = 155.8;          ///< for 500×312; scaled by height / 312 (= width / 500 for the same aspect)
     double camera_height_m = 1.2;  ///< height of the camera above the ground plane
-    int min_facades = 1;           ///< visible facades per scene, 0..16 (a facade clutter hides entirely is dropped)
+    /// Visible facades per scene, 0..16 (a facade clutter hides entirely is dropped). Layout::Classic only, as are
+    /// min_distance_m, max_distance_m, max_tilt_deg and max_clutter: the street layout draws its own facade rows
+    /// and clutter along the street.
+    int min_facades = 1;
     int max_facades = 4;
     double min_distance_m = 4.0;  ///< range of a facade's anchor (base centre or shared corner edge) from the camera
                                   ///< along its view ray; a facade's distance_m (of its plane) is at most this
