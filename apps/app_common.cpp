@@ -43,16 +43,11 @@ void addUpOption(po::options_description& options)
                         "from an IMU; default: the fitted ground's normal");
 }
 
-std::optional<Eigen::Vector3d> up(const po::variables_map& vm)
+std::vector<double> numberList(const std::string& option, const std::string& text)
 {
-  if (!vm.count("up"))
-    return std::nullopt;
-  const std::string text = vm["up"].as<std::string>();
-  Eigen::Vector3d value;
+  std::vector<double> values;
   std::stringstream in(text);
-  std::string item;
-  int count = 0;
-  while (std::getline(in, item, ',')) {
+  for (std::string item; std::getline(in, item, ',');) {
     std::size_t used = 0;
     double x = 0.0;
     try {
@@ -60,12 +55,24 @@ std::optional<Eigen::Vector3d> up(const po::variables_map& vm)
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || !std::isfinite(x) || count >= 3)
-      throw UsageError("--up '" + text + "': expected three finite numbers x,y,z");
-    value[count++] = x;
+    if (item.empty() || used != item.size() || !std::isfinite(x) || item.find_first_of("xXpP") != std::string::npos)
+      throw UsageError(option + " '" + text + "': '" + item + "' is not a finite number");
+    values.push_back(x);
   }
-  if (count != 3)
+  if (values.empty() || text.back() == ',')
+    throw UsageError(option + " '" + text + "': expected comma-separated numbers");
+  return values;
+}
+
+std::optional<Eigen::Vector3d> up(const po::variables_map& vm)
+{
+  if (!vm.count("up"))
+    return std::nullopt;
+  const std::string text = vm["up"].as<std::string>();
+  const std::vector<double> values = numberList("--up", text);
+  if (values.size() != 3)
     throw UsageError("--up '" + text + "': expected three finite numbers x,y,z");
+  const Eigen::Vector3d value(values[0], values[1], values[2]);
   if (!(value.norm() > 0.0))
     throw UsageError("--up '" + text + "': the up direction has zero length");
   return value.normalized();

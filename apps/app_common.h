@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <boost/program_options.hpp>
 
@@ -38,6 +39,10 @@ struct UsageError : std::runtime_error
 /// Adds --disparity-scale and --invalid (the DisparityEncoding of input and output disparity maps).
 void addDisparityEncodingOptions(boost::program_options::options_description& options);
 DisparityEncoding disparityEncoding(const boost::program_options::variables_map& vm);
+
+/// \brief The comma-separated numbers \p text of \p option, each read whole (no stray characters, no hex, finite);
+/// anything else is a UsageError naming the option and the item.
+std::vector<double> numberList(const std::string& option, const std::string& text);
 
 /// Adds --calib (f,B,cx,cy or a calibration file), --rectify auto|yes|no and --kitti-left 2|0.
 void addCalibrationOption(boost::program_options::options_description& options);

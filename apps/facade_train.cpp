@@ -1,10 +1,8 @@
 // facade_train: trains the BMA+D classifier (§3.4) on a dataset folder's labelled frames → one model file.
 
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -83,21 +81,10 @@ int run(int argc, char** argv)
   std::vector<double> weights(datasets.size(), 1.0);
   if (vm.count("dataset-weights")) {
     const std::string text = vm["dataset-weights"].as<std::string>();
-    std::vector<double> given;
-    std::stringstream in(text);
-    for (std::string item; std::getline(in, item, ',');) {
-      std::size_t used = 0;
-      double w = 0.0;
-      try {
-        w = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (item.empty() || used != item.size() || !std::isfinite(w) || !(w > 0.0) ||
-          item.find_first_of("xXpP") != std::string::npos)
-        throw facade::app::UsageError("--dataset-weights '" + text + "': '" + item + "' is not a positive number");
-      given.push_back(w);
-    }
+    const std::vector<double> given = facade::app::numberList("--dataset-weights", text);
+    for (const double w : given)
+      if (!(w > 0.0))
+        throw facade::app::UsageError("--dataset-weights '" + text + "': weights must be positive");
     if (given.size() != datasets.size())
       throw facade::app::UsageError("--dataset-weights '" + text + "': " + std::to_string(given.size()) +
                                     " weights for " + std::to_string(datasets.size()) + " --dataset folders");

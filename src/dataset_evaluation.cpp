@@ -400,15 +400,17 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
   return evaluation;
 }
 
-DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier& classifier,
-                                    const std::string& model_name, const DatasetEvaluationOptions& options,
-                                    const EvaluationProgress& progress)
+namespace {
+
+/// Every frame scored with one classifier (nullptr: P(building) is the frame's truth labels).
+DatasetEvaluation evaluateAll(const Dataset& dataset, const BmaClassifier* classifier, const std::string& model_name,
+                              const DatasetEvaluationOptions& options, const EvaluationProgress& progress)
 {
-  options.validate();
   const Clock::time_point start = Clock::now();
   ProgressSink sink(progress);
-  const std::vector<DatasetFrame> frames = readAll(dataset, classifier.options().features.color, options.jobs, sink);
-  const std::vector<const BmaClassifier*> classifier_of(frames.size(), &classifier);
+  const bool color = classifier && classifier->options().features.color;
+  const std::vector<DatasetFrame> frames = readAll(dataset, color, options.jobs, sink);
+  const std::vector<const BmaClassifier*> classifier_of(frames.size(), classifier);
   const std::vector<int> fold_of(frames.size(), -1);
   DatasetEvaluation evaluation;
   evaluation.model = model_name;
@@ -417,21 +419,22 @@ DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier&
   return evaluation;
 }
 
+}  // namespace
+
+DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier& classifier,
+                                    const std::string& model_name, const DatasetEvaluationOptions& options,
+                                    const EvaluationProgress& progress)
+{
+  options.validate();
+  return evaluateAll(dataset, &classifier, model_name, options, progress);
+}
+
 DatasetEvaluation evaluateWithTruthProbability(const Dataset& dataset, const DatasetEvaluationOptions& options,
                                                const EvaluationProgress& progress)
 {
   options.validate();
   dataset.requireBuildingLabels();
-  const Clock::time_point start = Clock::now();
-  ProgressSink sink(progress);
-  const std::vector<DatasetFrame> frames = readAll(dataset, false, options.jobs, sink);
-  const std::vector<const BmaClassifier*> classifier_of(frames.size(), nullptr);
-  const std::vector<int> fold_of(frames.size(), -1);
-  DatasetEvaluation evaluation;
-  evaluation.model = kTruthProbabilityModel;
-  evaluation = run(dataset, frames, classifier_of, fold_of, options, sink, std::move(evaluation));
-  evaluation.wall_ms = msSince(start);
-  return evaluation;
+  return evaluateAll(dataset, nullptr, kTruthProbabilityModel, options, progress);
 }
 
 }  // namespace facade

@@ -180,6 +180,23 @@ TEST_F(Apps, ARightImageOfAnotherTypeOrAZeroUpIsAClearError)
       << output;
   EXPECT_NE(output.find("--up"), std::string::npos) << output;
   EXPECT_FALSE(fs::exists(work_.path() / "u" / "planes.json"));
+  // Two numbers, hex, a stray character, an empty item: usage errors naming --up.
+  for (const char* bad : {"0,1", "0x1,0,0", "0,-1m,0", "0,,1"}) {
+    EXPECT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                         frame("probability") + " --calib " + kCalib + " --up " + bad,
+                     work_.file("u"), &output),
+              1)
+        << bad << ": " << output;
+    EXPECT_NE(output.find("--up"), std::string::npos) << output;
+  }
+  // facade_train's --dataset-weights: one positive number per --dataset.
+  const std::string train = appPath("facade_train") + " --dataset " + data_->file("set") + " --out " +
+                            work_.file("w.yml") + " --dataset-weights ";
+  for (const char* bad : {"1,2", "0", "x"}) {
+    EXPECT_EQ(runCommand(train + bad, &output), 1) << bad << ": " << output;
+    EXPECT_NE(output.find("--dataset-weights"), std::string::npos) << output;
+  }
+  EXPECT_FALSE(fs::exists(work_.path() / "w.yml"));
 }
 
 TEST_F(Apps, AllInvalidDisparityGivesAValidEmptyResult)
