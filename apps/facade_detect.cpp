@@ -21,7 +21,7 @@ namespace {
 constexpr const char* kUsage =
     "facade_detect: building mask, facade segmentation and facade planes of a stereo frame (§4).\n"
     "usage: facade_detect --image I.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
-    "                     [--calib f,B,cx,cy] [--probability P.png | --model M.yml] [--preset paper|default]\n"
+    "                     [--calib f,B,cx,cy] [--probability P.png | --model M.yml] [--preset SPEC]\n"
     "                     [--up x,y,z] [--seed N] --out DIR\n"
     "writes DIR/building.png (255 = building), facades.png (16-bit, k = facade k), probability.png, planes.json,\n"
     "timing.json, overlay.png (facades coloured over the image), cloud.pcd (u, v, -D labelled by facade) and, with\n"
@@ -58,7 +58,9 @@ int run(int argc, char** argv)
       ("right", po::value<std::string>(), "right image, rectified with the left: disparity by SGBM")              //
       ("probability", po::value<std::string>(), "P(building) map, 8- or 16-bit PNG, the image's size")            //
       ("model", po::value<std::string>(), "BMA+D classifier model from facade_train (default: the shipped one)")  //
-      ("preset", po::value<std::string>()->default_value("default"), "paper | default")                           //
+      ("preset", po::value<std::string>()->default_value("default"),
+       "paper | default | a preset with fields changed, e.g. 'default{grow_facades=1}' (keys: "
+       "FacadeSegmenter::Options::set)")  //
       ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")                      //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
@@ -79,7 +81,7 @@ int run(int argc, char** argv)
   const unsigned seed = vm["seed"].as<unsigned>();
   facade::FacadeSegmenter::Options segmenter_options;
   try {
-    segmenter_options = facade::FacadeSegmenter::Options::preset(preset, encoding.disparity_scale);
+    segmenter_options = facade::FacadeSegmenter::Options::fromSpec(preset, encoding.disparity_scale);
   } catch (const facade::InputError& e) {
     throw facade::app::UsageError(std::string("--preset: ") + e.what());
   }

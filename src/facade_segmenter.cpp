@@ -34,6 +34,10 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: merge_max_turn_deg must be in [0, 90]");
   if (!(merge_max_extra_rms >= 0.0) || !std::isfinite(merge_max_extra_rms))
     throw InputError("FacadeSegmenter::Options: merge_max_extra_rms must be finite and >= 0");
+  if (!(grow_band_px > 0.0) || !std::isfinite(grow_band_px))
+    throw InputError("FacadeSegmenter::Options: grow_band_px must be finite and > 0");
+  if (!(grow_min_probability >= 0.0 && grow_min_probability <= 1.0))
+    throw InputError("FacadeSegmenter::Options: grow_min_probability must be in [0, 1]");
 }
 
 FacadeSegmenter::Options FacadeSegmenter::Options::paper(double disparity_scale)
@@ -117,6 +121,12 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     merge_max_extra_rms = strictNumber(key, value);
   else if (key == "min_facade_px")
     min_facade_px = static_cast<std::size_t>(std::max(0, strictInt(key, value)));
+  else if (key == "grow_facades")
+    grow_facades = strictBool(key, value);
+  else if (key == "grow_band_px")
+    grow_band_px = strictNumber(key, value);
+  else if (key == "grow_min_probability")
+    grow_min_probability = strictNumber(key, value);
   else if (key == "labeler.gamma_mid")
     l.gamma_mid = strictNumber(key, value);
   else if (key == "labeler.gamma_high")
@@ -216,6 +226,58 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat&
   result.timing_ms.insert(result.timing_ms.begin(), {{"ground", ground_ms}, {"classify", classify_ms}});
   result.timing_ms.back().second = msSince(start);
   return result;
+}
+
+std::size_t growFacades(const cv::Mat& disparity_px, const cv::Mat& probability, const std::vector<Plane>& planes,
+                        double band_px, double min_probability, cv::Mat& facades)
+{
+  if (disparity_px.type() != CV_32FC1 || probability.type() != CV_32FC1 || facades.type() != CV_16UC1 ||
+      probability.size() != disparity_px.size() || facades.size() != disparity_px.size())
+    throw InputError("growFacades: expected a CV_32F disparity, a CV_32F probability and CV_16U labels of one size");
+  const int width = disparity_px.cols, height = disparity_px.rows;
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      if (facades.at<std::uint16_t>(v, u) > planes.size())
+        throw InputError("growFacades: label " + std::to_string(facades.at<std::uint16_t>(v, u)) + " at (" +
+                         std::to_string(u) + ", " + std::to_string(v) + ") has no plane");
+  // Breadth first, one generation at a time, so that no facade outruns another by the order of the queue.
+  std::vector<int> frontier, next;
+  for (int i = 0; i < width * height; ++i)
+    if (facades.at<std::uint16_t>(i / width, i % width) != 0)
+      frontier.push_back(i);
+  std::vector<int> claimed_in(static_cast<std::size_t>(width) * height, -1);  // the generation that labelled it
+  std::size_t grown = 0;
+  const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
+  for (int generation = 0; !frontier.empty(); ++generation) {
+    next.clear();
+    for (const int i : frontier) {
+      const int u = i % width, v = i / width;
+      const std::uint16_t k = facades.at<std::uint16_t>(v, u);
+      const Plane& plane = planes[static_cast<std::size_t>(k) - 1];
+      for (int n = 0; n < 4; ++n) {
+        const int nu = u + du[n], nv = v + dv[n];
+        if (nu < 0 || nv < 0 || nu >= width || nv >= height)
+          continue;
+        const int j = nv * width + nu;
+        std::uint16_t& label = facades.at<std::uint16_t>(nv, nu);
+        const bool open = label == 0 || (claimed_in[static_cast<std::size_t>(j)] == generation && k < label);
+        if (!open)
+          continue;
+        const float d = disparity_px.at<float>(nv, nu);
+        if (!isValidDisparity(d) || !(probability.at<float>(nv, nu) >= min_probability) ||
+            !(plane.residualPx(nu, nv, d) < band_px))
+          continue;
+        if (label == 0) {
+          next.push_back(j);
+          ++grown;
+        }
+        label = k;
+        claimed_in[static_cast<std::size_t>(j)] = generation;
+      }
+    }
+    frontier.swap(next);
+  }
+  return grown;
 }
 
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
@@ -403,14 +465,27 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
         union_fits[g].solve(result.planes[g].plane);
   }
   result.facades = cv::Mat(disparity_px.size(), CV_16UC1, cv::Scalar(0));
-  std::vector<PlaneFit> facade_fits(result.planes.size());
   for (int v = 0; v < disparity_px.rows; ++v)
     for (int u = 0; u < width; ++u) {
       const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
-      if (i < 0)
+      if (i >= 0)
+        result.facades.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(group_of[static_cast<std::size_t>(i)] + 1);
+    }
+  if (options_.grow_facades && !result.planes.empty()) {
+    std::vector<Plane> facade_planes;
+    for (const SegmentedFacade& facade : result.planes)
+      facade_planes.push_back(facade.plane);
+    growFacades(disparity_px, probability, facade_planes, options_.grow_band_px, options_.grow_min_probability,
+                result.facades);
+    result.building = result.building.clone();  // the labeler's mask stays as it was
+    result.building.setTo(255, result.facades != 0);
+  }
+  std::vector<PlaneFit> facade_fits(result.planes.size());
+  for (int v = 0; v < disparity_px.rows; ++v)
+    for (int u = 0; u < width; ++u) {
+      const int id = result.facades.at<std::uint16_t>(v, u);
+      if (id == 0)
         continue;
-      const int id = group_of[static_cast<std::size_t>(i)] + 1;
-      result.facades.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(id);
       SegmentedFacade& facade = result.planes[static_cast<std::size_t>(id - 1)];
       facade.indices.indices.push_back(v * width + u);
       const float d = disparity_px.at<float>(v, u);

@@ -239,6 +239,14 @@ TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
       << output;
   EXPECT_FALSE(fs::exists(work_.path() / "p" / "cloud_metric.pcd"));
   EXPECT_EQ(facade::readPlanesJson(work_.file("p/planes.json")).preset, "paper");
+  // A preset with fields changed: the facades grown onto their planes join the building mask.
+  ASSERT_EQ(detect(args + " --preset 'default{grow_facades=1}'", work_.file("g"), &output), 0) << output;
+  EXPECT_EQ(facade::readPlanesJson(work_.file("g/planes.json")).preset, "default{grow_facades=1}");
+  const cv::Mat grown = cv::imread(work_.file("g/facades.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_GE(cv::countNonZero(grown), cv::countNonZero(facades));
+  EXPECT_EQ(cv::countNonZero((grown > 0) & (facade::readMask(work_.file("g/building.png")) == 0)), 0);
+  EXPECT_EQ(detect(args + " --preset 'default{grow=1}'", work_.file("e"), &output), 1);
+  EXPECT_NE(output.find("grow"), std::string::npos) << output;
 }
 
 TEST_F(Apps, DetectRefusesBadProbabilityMaps)

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -29,10 +30,12 @@ const facade::SyntheticScene& scene()
 TEST(FacadeSegmenter, ResultIsConsistent)
 {
   const cv::Mat probability = facade::noisyBuildingProbability(scene().building);
-  for (const auto* preset : {"paper", "default"}) {
-    const auto result = FacadeSegmenter(FacadeSegmenter::Options::preset(preset, 16.0))
+  for (const auto* preset : {"paper", "default", "default{grow_facades=1}"}) {
+    const auto result = FacadeSegmenter(FacadeSegmenter::Options::fromSpec(preset, 16.0))
                             .segment(scene().disparity, probability, scene().calibration);
     ASSERT_EQ(result.building.size(), scene().disparity.size());
+    if (std::string(preset) != "paper")  // the planes only on the building, which holds what the facades grew onto
+      EXPECT_EQ(cv::countNonZero(result.facades != 0 & result.building == 0), 0) << preset;
     ASSERT_EQ(result.facades.type(), CV_16UC1);
     ASSERT_FALSE(result.planes.empty()) << preset;
     std::size_t labelled = 0;
@@ -124,6 +127,58 @@ TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
   std::vector<facade::PlaneFit> again{noisyFit(a, 0, 60, 50, 150, 1), noisyFit(a, 80, 140, 50, 150, 3)};
   EXPECT_EQ(facade::groupCoplanarFacades(again, {a, a}, std::nullopt, 100.0, 60.0, 6.0, 1.5), (std::vector<int>{0, 0}));
   EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 60.0, 6.0, 1.5), facade::InputError);
+}
+
+TEST(FacadeSegmenter, FacadesGrowOntoThePixelsTheirPlanesExplain)
+{
+  // Two walls side by side (columns 0-19 and 20-39, the second 4 px of disparity nearer), a car 3 px in front of the
+  // first wall's lower rows, sky without disparity above row 5, and the road (P = 0) below row 25.
+  const int width = 40, height = 30;
+  const facade::Plane left(0.05, 0.0, 20.0), right(-0.05, 0.0, 25.0);
+  cv::Mat disparity(height, width, CV_32FC1), probability(height, width, CV_32FC1, cv::Scalar(0.3f));
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const facade::Plane& wall = u < 20 ? left : right;
+      float d = static_cast<float>(wall.disparityAt(u, v));
+      if (v < 5)
+        d = std::numeric_limits<float>::quiet_NaN();
+      else if (u >= 4 && u < 12 && v >= 18 && v < 25)
+        d += 3.0f;
+      disparity.at<float>(v, u) = d;
+      if (v >= 25)
+        probability.at<float>(v, u) = 0.0f;
+    }
+  cv::Mat facades(height, width, CV_16UC1, cv::Scalar(0));
+  facades.at<std::uint16_t>(10, 15) = 1;  // one seed pixel on each wall
+  facades.at<std::uint16_t>(10, 30) = 2;
+  cv::Mat before = facades.clone();
+  const std::size_t grown = facade::growFacades(disparity, probability, {left, right}, 1.0, 0.2, facades);
+  EXPECT_EQ(grown, static_cast<std::size_t>(cv::countNonZero(facades)) - 2u);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const bool car = u >= 4 && u < 12 && v >= 18 && v < 25;
+      const int expected = v < 5 || v >= 25 || car ? 0 : u < 20 ? 1 : 2;
+      ASSERT_EQ(facades.at<std::uint16_t>(v, u), expected) << u << ", " << v;
+    }
+  // A gate above every probability grows nothing; a band wide enough to take the car's step takes the car too.
+  cv::Mat none = before.clone();
+  EXPECT_EQ(facade::growFacades(disparity, probability, {left, right}, 1.0, 0.5, none), 0u);
+  EXPECT_EQ(cv::countNonZero(none != before), 0);
+  cv::Mat wide = before.clone();
+  facade::growFacades(disparity, probability, {left, right}, 3.5, 0.2, wide);
+  EXPECT_EQ(wide.at<std::uint16_t>(20, 8), 1);
+  // Where two facades reach a pixel in the same step, the lower label takes it; labels are never overwritten.
+  const facade::Plane flat(0.0, 0.0, 10.0);
+  cv::Mat even(1, 5, CV_32FC1, cv::Scalar(10.0f)), pair(1, 5, CV_16UC1, cv::Scalar(0));
+  pair.at<std::uint16_t>(0, 0) = 2;
+  pair.at<std::uint16_t>(0, 4) = 1;
+  facade::growFacades(even, cv::Mat(1, 5, CV_32FC1, cv::Scalar(1.0f)), {flat, flat}, 1.0, 0.2, pair);
+  EXPECT_EQ(pair.at<std::uint16_t>(0, 1), 2);
+  EXPECT_EQ(pair.at<std::uint16_t>(0, 2), 1);
+  EXPECT_EQ(pair.at<std::uint16_t>(0, 3), 1);
+  cv::Mat bad = before.clone();
+  bad.at<std::uint16_t>(0, 0) = 3;
+  EXPECT_THROW(facade::growFacades(disparity, probability, {left, right}, 1.0, 0.2, bad), facade::InputError);
 }
 
 TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)

@@ -52,16 +52,25 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
                                       double max_angle_deg, double max_turn_deg, double max_extra_rms);
 
+/// \brief Facades grown onto the pixels their planes explain: from every pixel labelled k in \p facades (CV_16UC1,
+/// 0 = none, k = planes[k - 1]), the label spreads to 4-neighbours labelled 0 that have a valid disparity within
+/// \p band_px of plane k and P(building) of at least \p min_probability in \p probability (CV_32FC1), breadth first
+/// from all facades at once (a pixel two facades reach in the same step goes to the lower label). The growth stops
+/// at a depth step (a tree or a car in front of the wall), at pixels without disparity (sky, the matcher's border
+/// band) and where the classifier is sure of background (road). Returns the pixels it labelled.
+std::size_t growFacades(const cv::Mat& disparity_px, const cv::Mat& probability, const std::vector<Plane>& planes,
+                        double band_px, double min_probability, cv::Mat& facades);
+
 /// \brief Everything FacadeSegmenter::segment() produced and measured.
 struct FacadeSegmentation
 {
   cv::Mat probability;  ///< CV_32FC1 P(building): the caller's, or the classifier's
-  cv::Mat building;     ///< CV_8UC1, 255 = building (the mid-level labels)
+  cv::Mat building;     ///< CV_8UC1, 255 = building (the mid-level labels, and the pixels the facades grew onto)
   cv::Mat facades;      ///< CV_16UC1, 0 = no facade, k = facades[k - 1]
   std::vector<SegmentedFacade> planes;
   PlaneCandidates candidates;                             ///< the candidate planes the labels chose from
   std::optional<GroundPlane> ground;                      ///< the ground and up direction, when calibrated
-  double mid_energy = 0.0, high_energy = 0.0;             ///< Eq. 18 and Eq. 20 of the final labels
+  double mid_energy = 0.0, high_energy = 0.0;             ///< Eq. 18 of the mid-level mask, Eq. 20 of the labels
   std::vector<std::pair<std::string, double>> timing_ms;  ///< per stage, in order, then "total"
 };
 
@@ -95,6 +104,13 @@ public:
     double merge_max_angle_deg = 60.0;  ///< between the two pieces' planes
     double merge_max_turn_deg = 10.0;   ///< between the union's plane and the larger piece's
     double merge_max_extra_rms = 1.5;   ///< RMS added by one plane over two, in units of the pieces' own RMS
+    /// Facades grown (growFacades) onto the neighbouring pixels their final planes explain within grow_band_px whose
+    /// P(building) is at least grow_min_probability; those pixels join the building mask. The classifier misses
+    /// parts of real walls (shadows, windows, unusual textures) that the disparity shows lie on a facade's plane.
+    /// Off in paper.
+    bool grow_facades = false;
+    double grow_band_px = 1.0;
+    double grow_min_probability = 0.2;
     GroundPlaneEstimator::Options ground;
 
     /// \brief Throws facade::InputError naming the first bad field.
@@ -111,10 +127,11 @@ public:
     static Options fromSpec(const std::string& spec, double disparity_scale);
     /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
     /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
-    /// min_facade_px, and labeler.gamma_mid, labeler.gamma_high, labeler.smoothness_reference_width_px,
-    /// labeler.max_disparity_quantile, labeler.enclosed_holes_only, labeler.hole_border_share,
-    /// labeler.plane_residual_scale_px, labeler.fill_invalid_regions, labeler.refit_iterations,
-    /// labeler.plane_label_cost. Throws facade::InputError for another key or a value that is not one.
+    /// min_facade_px, grow_facades, grow_band_px, grow_min_probability, and labeler.gamma_mid, labeler.gamma_high,
+    /// labeler.smoothness_reference_width_px, labeler.max_disparity_quantile, labeler.enclosed_holes_only,
+    /// labeler.hole_border_share, labeler.plane_residual_scale_px, labeler.fill_invalid_regions,
+    /// labeler.refit_iterations, labeler.plane_label_cost. Throws facade::InputError for another key or a value that is
+    /// not one.
     void set(const std::string& key, const std::string& value);
   };
 
