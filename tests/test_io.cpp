@@ -467,14 +467,25 @@ TEST(Io, WriteIntoMissingFolderIsIoError)
 
 TEST(Io, WriteIntoReadOnlyFolderIsIoError)
 {
-  if (::geteuid() == 0)
-    GTEST_SKIP() << "running as root, which may write into a read-only folder";
+  // A folder nobody may create files in, root included: sysfs refuses new files to everyone (procfs too).
+  for (const char* folder : {"/sys", "/proc"}) {
+    if (!std::filesystem::is_directory(folder))
+      continue;
+    const std::string path = std::string(folder) + "/facade-test-out.png";
+    expectErrorNaming<IoError>([&] { writePng(path, cv::Mat(2, 2, CV_8UC1, cv::Scalar(1))); }, path);
+    expectErrorNaming<IoError>([&] { writeTextFile(path, "x"); }, path);
+    expectErrorNaming<IoError>([&] { writePcd(path, pcl::PointCloud<pcl::PointXYZ>(2, 2)); }, path);
+    EXPECT_FALSE(std::filesystem::exists(path));
+  }
+  // A folder without write permission refuses everyone but root.
   TempDir dir;
   std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   const std::string path = dir.file("out.png");
-  expectErrorNaming<IoError>([&] { writePng(path, cv::Mat(2, 2, CV_8UC1, cv::Scalar(1))); }, path);
+  if (::geteuid() != 0)
+    expectErrorNaming<IoError>([&] { writePng(path, cv::Mat(2, 2, CV_8UC1, cv::Scalar(1))); }, path);
   std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_all);
-  EXPECT_TRUE(folderEntries(dir.path()).empty());
+  if (::geteuid() != 0)
+    EXPECT_TRUE(folderEntries(dir.path()).empty());
 }
 
 TEST(Io, WriteUnderARegularFileIsIoError)
