@@ -145,6 +145,8 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     l.fill_invalid_regions = strictBool(key, value);
   else if (key == "labeler.refit_iterations")
     l.refit_iterations = strictInt(key, value);
+  else if (key == "labeler.refit_inlier_px")
+    l.refit_inlier_px = strictNumber(key, value);
   else if (key == "labeler.plane_label_cost")
     l.plane_label_cost = strictNumber(key, value);
   else

@@ -233,10 +233,17 @@ TEST(FacadeSegmenter, SpecChangesNamedFieldsOfAPreset)
   EXPECT_EQ(changed.labeler.refit_iterations, 1);
   EXPECT_EQ(changed.max_facade_tilt_deg, plain.max_facade_tilt_deg);  // the rest is the preset's
   EXPECT_EQ(Options::fromSpec("paper{max_facade_tilt_deg=30}", 16.0).labeler.gamma_mid, 10.0);
+  const Options grown = Options::fromSpec(
+      "default{grow_facades=1;grow_band_px=0.75;grow_min_probability=0.3;labeler.refit_inlier_px=1}", 16.0);
+  EXPECT_TRUE(grown.grow_facades);
+  EXPECT_EQ(grown.grow_band_px, 0.75);
+  EXPECT_EQ(grown.grow_min_probability, 0.3);
+  EXPECT_EQ(grown.labeler.refit_inlier_px, 1.0);
   for (const char* bad :
        {"fast", "default{", "default{merge_coplanar}", "default{nothing=1}", "default{labeler.gamma_mid=0x10}",
         "default{labeler.gamma_mid=2px}", "default{labeler.refit_iterations=1.5}", "default{merge_coplanar=yes}",
-        "default{labeler.gamma_mid=-1}", "default{labeler.gamma_mid=1e999}"})
+        "default{labeler.gamma_mid=-1}", "default{labeler.gamma_mid=1e999}", "default{grow_band_px=0}",
+        "default{grow_min_probability=1.5}", "default{labeler.refit_inlier_px=-1}"})
     EXPECT_THROW(Options::fromSpec(bad, 16.0), facade::InputError) << bad;
 }
 

@@ -130,8 +130,8 @@ public:
     /// min_facade_px, grow_facades, grow_band_px, grow_min_probability, and labeler.gamma_mid, labeler.gamma_high,
     /// labeler.smoothness_reference_width_px, labeler.max_disparity_quantile, labeler.enclosed_holes_only,
     /// labeler.hole_border_share, labeler.plane_residual_scale_px, labeler.fill_invalid_regions,
-    /// labeler.refit_iterations, labeler.plane_label_cost. Throws facade::InputError for another key or a value that is
-    /// not one.
+    /// labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost. Throws facade::InputError for
+    /// another key or a value that is not one.
     void set(const std::string& key, const std::string& value);
   };
 
