@@ -39,6 +39,10 @@ endif()
 
 set(FACADE_WARNINGS -Wall -Wextra)
 
+# Three libraries. facade (facade::facade): what a robot links — lifting, normals, the SAC model, candidate planes,
+# the classifier, the MRF, the segmenter, stereo and calibration, image / disparity / planes.json I/O.
+# facade_pcd (facade::pcd): PCD files, apart because pcl_io loads VTK. facade_evaluation (facade::evaluation):
+# dataset folders, the evaluation and its report, the synthetic renderer and the PCL baselines.
 add_library(facade
   src/errors.cpp
   src/calibration.cpp
@@ -58,19 +62,10 @@ add_library(facade
   src/bma_features.cpp
   src/real_adaboost.cpp
   src/bma_classifier.cpp
-  src/dataset.cpp
-  src/evaluation.cpp
-  src/dataset_evaluation.cpp
-  src/evaluation_report.cpp
-  src/pcl_baselines.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp
   src/facade_segmenter.cpp
-  src/synthetic_scene.cpp
-  src/synthetic_camera.cpp
-  src/synthetic_street_layout.cpp
-  src/synthetic_street_render.cpp
 )
 add_library(facade::facade ALIAS facade)
 target_include_directories(facade PUBLIC
@@ -88,10 +83,37 @@ target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
-  PRIVATE ${PCL_IO_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES} Threads::Threads opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
+  PRIVATE Threads::Threads opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
 # Boost.Graph (the MRF's reference max-flow) is header-only; find_package(PCL) has found Boost already.
 target_link_libraries(facade PRIVATE Boost::headers)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)
+
+add_library(facade_pcd src/pcd_io.cpp)
+add_library(facade::pcd ALIAS facade_pcd)
+target_compile_options(facade_pcd PRIVATE ${FACADE_WARNINGS})
+target_link_libraries(facade_pcd PUBLIC facade PRIVATE ${PCL_IO_LIBRARIES})
+set_target_properties(facade_pcd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON
+  EXPORT_NAME pcd)
+
+add_library(facade_evaluation
+  src/dataset.cpp
+  src/evaluation.cpp
+  src/dataset_evaluation.cpp
+  src/evaluation_report.cpp
+  src/pcl_baselines.cpp
+  src/synthetic_scene.cpp
+  src/synthetic_camera.cpp
+  src/synthetic_street_layout.cpp
+  src/synthetic_street_render.cpp
+)
+add_library(facade::evaluation ALIAS facade_evaluation)
+target_compile_options(facade_evaluation PRIVATE ${FACADE_WARNINGS})
+target_link_libraries(facade_evaluation
+  PUBLIC facade
+  PRIVATE ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} Threads::Threads opencv_imgproc opencv_imgcodecs
+          opencv_calib3d nlohmann_json::nlohmann_json)
+set_target_properties(facade_evaluation PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+  POSITION_INDEPENDENT_CODE ON EXPORT_NAME evaluation)
 
 if(FACADE_BUILD_APPS)
   add_subdirectory(apps)
@@ -103,7 +125,7 @@ if(FACADE_BUILD_TESTS OR FACADE_BUILD_BENCHMARKS)
 endif()
 
 # ---- install + package config: find_package(facade) then link facade::facade ----
-install(TARGETS facade EXPORT facadeTargets
+install(TARGETS facade facade_pcd facade_evaluation EXPORT facadeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

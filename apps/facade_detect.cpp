@@ -11,6 +11,7 @@
 #include "facade/errors.h"
 #include "facade/facade_segmenter.h"
 #include "facade/io.h"
+#include "facade/pcd_io.h"
 #include "facade/overlay.h"
 #include "facade/uvd_cloud.h"
 

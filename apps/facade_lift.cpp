@@ -9,6 +9,7 @@
 
 #include "app_common.h"
 #include "facade/errors.h"
+#include "facade/pcd_io.h"
 #include "facade/uvd_cloud.h"
 
 namespace po = boost::program_options;

@@ -7,6 +7,7 @@
 #include "app_common.h"
 #include "facade/errors.h"
 #include "facade/io.h"
+#include "facade/pcd_io.h"
 #include "facade/overlay.h"
 #include "facade/plane_candidates.h"
 #include "facade/uvd_cloud.h"

@@ -15,9 +15,6 @@
 
 #include <unistd.h>
 
-#include <pcl/common/io.h>
-#include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -34,15 +31,6 @@ constexpr const char* kTimingFormat = "facade-timing/1";
 constexpr int kMaxRaw16 = 65535;
 
 // ---- reading ----
-
-void requireRegularFile(const std::string& path)
-{
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw IoError(path + ": file not found");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw IoError(path + ": not a regular file");
-}
 
 std::string readFile(const std::string& path)
 {
@@ -164,23 +152,6 @@ void validateEncoding(const DisparityEncoding& encoding, const std::string& path
 
 // ---- writing ----
 
-// Writes through `<path>.tmp-<pid>` and a rename, so that `path` never holds a partial file; `write_temp` throws a
-// std::exception saying what failed.
-void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write_temp)
-{
-  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
-  std::error_code ec;
-  try {
-    write_temp(temp);
-    std::filesystem::rename(temp, path, ec);
-    if (ec)
-      throw std::runtime_error("cannot rename the temporary file into place: " + ec.message());
-  } catch (const std::exception& e) {
-    std::filesystem::remove(temp, ec);
-    throw IoError(path + ": cannot write: " + e.what());
-  }
-}
-
 void writeBytes(const std::string& path, const void* data, size_t size)
 {
   writeAtomically(path, [&](const std::string& temp) {
@@ -204,28 +175,6 @@ void writeEncodedPng(const std::string& path, const cv::Mat& image)
     throw IoError(path + ": cannot encode PNG: " + e.what());
   }
   writeBytes(path, png.data(), png.size());
-}
-
-// PCL's PCD reader and writer report some failures by throwing (pcl::IOException, std::out_of_range) instead of
-// returning a negative status.
-template <typename Read>
-bool pclSucceeded(const Read& read)
-{
-  try {
-    return read() >= 0;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-template <typename PointT>
-void writePcdCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud)
-{
-  writeAtomically(path, [&](const std::string& temp) {
-    errno = 0;
-    if (!pclSucceeded([&] { return pcl::io::savePCDFileBinary(temp, cloud); }))
-      throw std::runtime_error(errno != 0 ? std::strerror(errno) : "PCL could not write the PCD file");
-  });
 }
 
 // ---- planes.json ----
@@ -382,7 +331,10 @@ cv::Mat readEightBit(const std::string& path, int channels)
 {
   cv::Mat image = readImage(path, kGrayKind);
   // cvtColor codes by [channels in file][channels wanted / 2]: 1 → {none, gray to BGR}, 3 → {BGR to gray, none}, ...
-  static const int kCodes[5][2] = {{-1, -1}, {-1, cv::COLOR_GRAY2BGR}, {-1, -1}, {cv::COLOR_BGR2GRAY, -1},
+  static const int kCodes[5][2] = {{-1, -1},
+                                   {-1, cv::COLOR_GRAY2BGR},
+                                   {-1, -1},
+                                   {cv::COLOR_BGR2GRAY, -1},
                                    {cv::COLOR_BGRA2GRAY, cv::COLOR_BGRA2BGR}};
   const int code = kCodes[image.channels()][channels / 2];
   if (code >= 0)
@@ -518,47 +470,28 @@ void requireSize(const cv::Mat& image, const cv::Size& expected, const std::stri
                    size(expected) + ")");
 }
 
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
+void requireRegularFile(const std::string& path)
 {
-  writePcdCloud(path, cloud);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw IoError(path + ": file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw IoError(path + ": not a regular file");
 }
 
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud)
+void writeAtomically(const std::string& path, const std::function<void(const std::string& temp)>& write_temp)
 {
-  writePcdCloud(path, cloud);
-}
-
-pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
-{
-  requireRegularFile(path);
-  pcl::PCDReader reader;
-  pcl::PCLPointCloud2 blob;
-  // PCL's full read crashes on a header without a DATA line (any text file), so the header is checked first.
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int data_type = 0;
-  unsigned int data_index = 0;
-  const auto read_header = [&] {
-    return reader.readHeader(path, blob, origin, orientation, version, data_type, data_index);
-  };
-  if (!pclSucceeded(read_header) || data_index == 0)
-    throw IoError(path + ": not a PCD file (no complete header)");
-  if (!pclSucceeded([&] { return reader.read(path, blob); }))
-    throw IoError(path + ": cannot read PCD (truncated or corrupt)");
-  // pcl::fromPCLPointCloud2 silently leaves a field unset when its type does not match the point type.
-  for (const char* name : {"x", "y", "z"}) {
-    const int index = pcl::getFieldIndex(blob, name);
-    if (index < 0 || blob.fields[index].datatype != pcl::PCLPointField::FLOAT32 || blob.fields[index].count != 1)
-      throw InputError(path + ": PCD field '" + name + "' " + (index < 0 ? "missing" : "is not a single float32") +
-                       "; expected float32 x, y and z (TYPE F, SIZE 4, COUNT 1)");
+  const std::string temp = path + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  try {
+    write_temp(temp);
+    std::filesystem::rename(temp, path, ec);
+    if (ec)
+      throw std::runtime_error("cannot rename the temporary file into place: " + ec.message());
+  } catch (const std::exception& e) {
+    std::filesystem::remove(temp, ec);
+    throw IoError(path + ": cannot write: " + e.what());
   }
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  // fromPCLPointCloud2 takes &data[0] even when there is no data (undefined behaviour on an empty vector).
-  if (blob.data.empty())
-    return cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  return cloud;
 }
 
 void writeTextFile(const std::string& path, const std::string& content)

@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 set(FACADE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding kitti2015/ and karlsruhe-urban/")
 
 add_library(facade_test_support STATIC test_support.cpp)
-target_link_libraries(facade_test_support PUBLIC facade GTest::gtest)
+target_link_libraries(facade_test_support PUBLIC facade facade_pcd facade_evaluation GTest::gtest)
 target_compile_definitions(facade_test_support PUBLIC
   FACADE_SHARED_DATA_DIR="${FACADE_SHARED_DATA_DIR}"
   FACADE_BINARY_DIR="${PROJECT_BINARY_DIR}"

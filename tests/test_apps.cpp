@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "facade/io.h"
+#include "facade/pcd_io.h"
 #include "test_support.h"
 
 namespace {

@@ -1,4 +1,5 @@
 #include "facade/io.h"
+#include "facade/pcd_io.h"
 
 #include <algorithm>
 #include <cmath>

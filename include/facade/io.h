@@ -1,19 +1,19 @@
 #pragma once
 /// \file io.h
-/// \brief Reading and validating images, disparity, label and probability maps; writing PNG, PCD and JSON outputs.
+/// \brief Reading and validating images, disparity, label and probability maps; writing PNG and JSON outputs (PCD:
+/// pcd_io.h, in the facade_pcd library).
 ///
 /// Every reader throws facade::IoError when a file cannot be opened or decoded (missing, truncated, not an image)
 /// and facade::InputError when it decodes but is the wrong kind (channel count, bit depth, size); the message starts
 /// with the path. Every writer writes to a temporary name beside the target and renames it, so a failed write never
 /// leaves a partial file under the target name.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 #include <opencv2/core/mat.hpp>
 
 #include "facade/calibration.h"
@@ -68,12 +68,14 @@ void writePng(const std::string& path, const cv::Mat& image);
 void requireSize(const cv::Mat& image, const cv::Size& expected, const std::string& path,
                  const std::string& expected_what);
 
-/// \brief Writes a cloud as binary PCD.
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud);
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud);
+/// \brief Throws facade::IoError "<path>: file not found" or "<path>: not a regular file".
+void requireRegularFile(const std::string& path);
 
-/// \brief Reads an organised or unorganised PCD holding at least x, y, z.
-pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path);
+/// \brief Calls \p write_temp with a temporary name beside \p path (`<path>.tmp-<pid>`), then renames that file
+/// to \p path, so that \p path never holds a partial file. When \p write_temp throws a std::exception (saying what
+/// failed) or the rename fails, the temporary file is removed and facade::IoError "<path>: cannot write: ..." is
+/// thrown. Every writer here and in pcd_io.h writes through it.
+void writeAtomically(const std::string& path, const std::function<void(const std::string& temp)>& write_temp);
 
 /// \brief Writes \p content to \p path through a temporary file and a rename.
 void writeTextFile(const std::string& path, const std::string& content);

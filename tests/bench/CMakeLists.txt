@@ -7,7 +7,7 @@ find_package(benchmark REQUIRED)
 function(facade_add_benchmark name)
   cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE facade benchmark::benchmark ${B_LIBS})
+  target_link_libraries(${name} PRIVATE facade facade_evaluation benchmark::benchmark ${B_LIBS})
   target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endfunction()
@@ -23,14 +23,14 @@ facade_add_benchmark(bench_segmentation LIBS opencv_core)
 
 # kitti_report: candidate planes of the KITTI 2015 frames against their ground truth (docs/kitti.md).
 add_executable(kitti_report kitti_report.cpp)
-target_link_libraries(kitti_report PRIVATE facade)
+target_link_libraries(kitti_report PRIVATE facade facade_evaluation)
 target_compile_options(kitti_report PRIVATE ${FACADE_WARNINGS})
 set_target_properties(kitti_report PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
 # Accuracy and experiment tools behind docs/plane_candidates.md, docs/normal_weight.md and docs/facade_labeling.md.
 foreach(tool candidates_accuracy normal_weight_sweep detection_accuracy far_facades)
   add_executable(${tool} ${tool}.cpp)
-  target_link_libraries(${tool} PRIVATE facade)
+  target_link_libraries(${tool} PRIVATE facade facade_evaluation)
   target_compile_options(${tool} PRIVATE ${FACADE_WARNINGS})
   set_target_properties(${tool} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
@@ -43,7 +43,7 @@ target_include_directories(kitti_report PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
 # classifier_accuracy: the three classifiers of the paper's Table 1 on two dataset folders (docs/bma.md).
 add_executable(classifier_accuracy classifier_accuracy.cpp)
-target_link_libraries(classifier_accuracy PRIVATE facade opencv_core)
+target_link_libraries(classifier_accuracy PRIVATE facade facade_evaluation opencv_core)
 target_compile_options(classifier_accuracy PRIVATE ${FACADE_WARNINGS})
 set_target_properties(classifier_accuracy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
