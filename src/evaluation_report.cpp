@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <sstream>
 #include <tuple>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -167,12 +169,28 @@ std::string csvField(const std::string& text)
   return quoted + "\"";
 }
 
-std::string shellQuote(const std::string& text)
+/// Runs \p program with \p argument in \p folder, its output and errors into \p log, without a shell (nothing in
+/// the names is interpreted); the program's exit code, 127 when it cannot be started, -1 when it did not exit.
+int runInFolder(const std::string& program, const std::string& argument, const fs::path& folder, const fs::path& log)
 {
-  std::string quoted = "'";
-  for (const char c : text)
-    quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
+  const pid_t child = ::fork();
+  if (child < 0)
+    return -1;
+  if (child == 0) {
+    // Only async-signal-safe calls between fork and exec.
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0 || ::chdir(folder.c_str()) != 0 || ::dup2(fd, STDOUT_FILENO) < 0 || ::dup2(fd, STDERR_FILENO) < 0)
+      ::_exit(126);
+    ::close(fd);
+    char* const argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(argument.c_str()), nullptr};
+    ::execvp(argv[0], argv);
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0)
+    if (errno != EINTR)
+      return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 /// Fig. 10 as a table: chosen segments per (size bin, 10° angle bin).
@@ -698,10 +716,7 @@ std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluati
     writeTextFile((temp / "metrics.json").string(), metricsJson(evaluation));
     writeTextFile((temp / "frames.csv").string(), framesCsv(evaluation));
     if (writePlotFiles(evaluation, temp) && options.plots) {
-      const std::string command =
-          "cd " + shellQuote(temp.string()) + " && " + shellQuote(options.gnuplot) + " plots.gp > gnuplot.log 2>&1";
-      const int status = std::system(command.c_str());
-      const int code = status == -1 ? -1 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      const int code = runInFolder(options.gnuplot, "plots.gp", fs::absolute(temp), fs::absolute(temp / "gnuplot.log"));
       if (code == 0) {
         fs::remove(temp / "gnuplot.log", ec);
       } else if (code == 127) {

@@ -239,6 +239,19 @@ TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndReplacesOnlyAReport)
   ASSERT_EQ(missing.size(), 1u);
   EXPECT_NE(missing[0].find("plots.gp"), std::string::npos) << missing[0];
   EXPECT_TRUE(fs::exists(dir_->path() / "r2" / "report.md"));
+  // The plotting program runs without a shell: a name with shell syntax is only a name, and a program that fails
+  // leaves its log.
+  const fs::path marker = dir_->path() / "shell-ran";
+  const std::vector<std::string> literal =
+      writeEvaluationReport(*evaluation_, (dir_->path() / "r3").string(), {true, "true; touch " + marker.string()});
+  ASSERT_EQ(literal.size(), 1u);
+  EXPECT_NE(literal[0].find("not found"), std::string::npos) << literal[0];
+  EXPECT_FALSE(fs::exists(marker));
+  const std::vector<std::string> failed =
+      writeEvaluationReport(*evaluation_, (dir_->path() / "r4").string(), {true, "false"});
+  ASSERT_EQ(failed.size(), 1u);
+  EXPECT_NE(failed[0].find("exit 1"), std::string::npos) << failed[0];
+  EXPECT_TRUE(fs::exists(dir_->path() / "r4" / "gnuplot.log"));
 }
 
 TEST(DatasetEvaluation, AGivenModelScoresUnlabelledUncalibratedFramesInUvdWithoutPixelScoresOrBaselines)

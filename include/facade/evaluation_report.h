@@ -14,7 +14,7 @@ namespace facade {
 struct EvaluationReportOptions
 {
   bool plots = true;                ///< run gnuplot on plots.gp (the data and the script are written either way)
-  std::string gnuplot = "gnuplot";  ///< the program, looked up on PATH
+  std::string gnuplot = "gnuplot";  ///< the program, looked up on PATH and run without a shell (fork and exec)
 };
 
 /// \brief Writes the report into \p folder: everything goes into a temporary sibling folder first, which then
