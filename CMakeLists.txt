@@ -84,8 +84,6 @@ target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
   PRIVATE Threads::Threads opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
-# Boost.Graph (the MRF's reference max-flow) is header-only; find_package(PCL) has found Boost already.
-target_link_libraries(facade PRIVATE Boost::headers)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)
 
 add_library(facade_pcd src/pcd_io.cpp)

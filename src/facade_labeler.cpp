@@ -297,7 +297,7 @@ void fillInvalidRegions(cv::Mat& labels, const cv::Mat& building_mask, const std
 /// only lengthen the borders, so it is never the better choice. The MRF is the region's bounding box, with only
 /// its pixels active, so that its buffers and cuts are the region's size, not the frame's.
 void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int index, const InvalidRegion& region,
-                        double gamma, GraphCutMrf::MaxFlow max_flow, int max_cycles, std::optional<GraphCutMrf>& slot,
+                        double gamma, int max_cycles, std::optional<GraphCutMrf>& slot,
                         std::vector<std::uint8_t>& inside, std::vector<int>& start)
 {
   const int width = labels.cols, height = labels.rows;
@@ -306,7 +306,6 @@ void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int 
   const int local_labels = static_cast<int>(offered.size());
   auto* label_at = labels.ptr<std::uint16_t>();
   GraphCutMrf& mrf = mrfIn(slot, box_width, box_height, local_labels);
-  mrf.setMaxFlow(max_flow);
   mrf.setSmoothness(gamma);
   const std::size_t box_sites = static_cast<std::size_t>(box_width) * box_height;
   inside.assign(box_sites, 0);
@@ -432,7 +431,6 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   const int width = probability.cols, height = probability.rows;
   const Lease<Workspace> workspace(*workspace_);
   GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
-  mrf.setMaxFlow(options_.max_flow);
   double* background = mrf.dataCosts(0);
   double* building = mrf.dataCosts(1);
   for (int v = 0; v < height; ++v) {
@@ -538,7 +536,6 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // One MRF (and one set of max-flow buffers) for every labelling and frame: reset() keeps its memory.
     const int labels = static_cast<int>(offered.size()) + 1;
     GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
-    mrf.setMaxFlow(options_.max_flow);
     if (fixed_background)
       mrf.setActiveMask(active);
     mrf.setSmoothness(options_.gammaHigh(width));
@@ -641,8 +638,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     for (std::size_t r = 0; r < workspace->regions.size() && !options_.enclosed_holes_only; ++r)
       if (workspace->regions[r].border_labels.size() > 1)
         labelInvalidRegion(result.labels, workspace->region_of, static_cast<int>(r), workspace->regions[r],
-                           options_.gammaHigh(width), options_.max_flow, options_.max_cycles, workspace->region_mrf,
-                           workspace->inside, workspace->start);
+                           options_.gammaHigh(width), options_.max_cycles, workspace->region_mrf, workspace->inside,
+                           workspace->start);
   }
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u)

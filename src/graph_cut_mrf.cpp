@@ -5,16 +5,9 @@
 #include <string>
 #include <utility>
 
-// GCC 12 takes the boost::optional inside adjacency_list's edge iterator for uninitialised (a false positive).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
-#include <boost/property_map/property_map.hpp>
-#pragma GCC diagnostic pop
-
 #include "facade/errors.h"
 #include "grid_max_flow.h"
+#include "max_flow_solver.h"
 
 namespace facade {
 
@@ -71,86 +64,6 @@ void checkCosts(const char* where, const std::vector<double>& costs, bool non_ne
       checkCost(where, c, non_negative);
 }
 
-/// The cut on boost::boykov_kolmogorov_max_flow, the graph rebuilt for every cut: the reference for GridMaxFlow,
-/// with the same calls.
-class BoostMaxFlow
-{
-public:
-  using Direction = detail::GridMaxFlow::Direction;
-  static constexpr Direction kRight = detail::GridMaxFlow::kRight, kDown = detail::GridMaxFlow::kDown;
-
-  void setGrid(int width, int height, int extra_nodes, std::size_t /*max_extra_edges*/)
-  {
-    width_ = width;
-    nodes_ = width * height + extra_nodes;
-  }
-
-  void clear()
-  {
-    graph_ = Graph(static_cast<std::size_t>(nodes_) + 2);
-    terminal_.assign(static_cast<std::size_t>(nodes_), 0);
-  }
-
-  void addSite(int site, Capacity terminal, unsigned /*arcs*/) { terminal_[site] = terminal; }
-  void setTerminal(int node, Capacity capacity) { terminal_[node] = capacity; }
-  void addTerminal(int node, Capacity capacity) { terminal_[node] += capacity; }
-
-  void setGridEdge(int site, Direction direction, Capacity capacity, Capacity reverse_capacity)
-  {
-    if (capacity != 0 || reverse_capacity != 0)
-      addEdge(site, direction == kRight ? site + 1 : site + width_, capacity, reverse_capacity);
-  }
-
-  void addEdge(int from, int to, Capacity capacity, Capacity reverse_capacity)
-  {
-    const Traits::edge_descriptor forward = boost::add_edge(from, to, graph_).first;
-    const Traits::edge_descriptor backward = boost::add_edge(to, from, graph_).first;
-    graph_[forward] = {capacity, 0, backward};
-    graph_[backward] = {reverse_capacity, 0, forward};
-  }
-
-  Capacity maxFlow()
-  {
-    const int source = static_cast<int>(terminal_.size()), sink = source + 1;
-    for (int node = 0; node < source; ++node) {
-      if (terminal_[node] > 0)
-        addEdge(source, node, terminal_[node], 0);
-      else if (terminal_[node] < 0)
-        addEdge(node, sink, -terminal_[node], 0);
-    }
-    const std::size_t vertices = boost::num_vertices(graph_);
-    colour_.assign(vertices, boost::white_color);
-    predecessor_.assign(vertices, Traits::edge_descriptor());
-    distance_.assign(vertices, 0);
-    const auto index = boost::get(boost::vertex_index, graph_);
-    return boost::boykov_kolmogorov_max_flow(
-        graph_, boost::get(&Edge::capacity, graph_), boost::get(&Edge::residual, graph_),
-        boost::get(&Edge::reverse, graph_), boost::make_iterator_property_map(predecessor_.begin(), index),
-        boost::make_iterator_property_map(colour_.begin(), index),
-        boost::make_iterator_property_map(distance_.begin(), index), index, source, sink);
-  }
-
-  /// Boost colours the sink tree white, the source tree black and free nodes grey.
-  bool isSinkSide(int node) const { return colour_[node] == boost::white_color; }
-
-private:
-  using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-  struct Edge
-  {
-    Capacity capacity = 0;
-    Capacity residual = 0;
-    Traits::edge_descriptor reverse;
-  };
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property, Edge>;
-
-  int width_ = 0, nodes_ = 0;
-  Graph graph_;
-  std::vector<Capacity> terminal_;
-  std::vector<boost::default_color_type> colour_;
-  std::vector<Traits::edge_descriptor> predecessor_;
-  std::vector<std::size_t> distance_;
-};
-
 }  // namespace
 
 struct GraphCutMrf::Impl
@@ -189,8 +102,8 @@ struct GraphCutMrf::Impl
   bool per_edge = false;
   std::vector<double> horizontal, vertical;  // when per_edge
   std::vector<double> label_costs;
-  std::vector<int> initial;  // empty: start from the cheapest data costs
-  MaxFlow max_flow = MaxFlow::Grid;
+  std::vector<int> initial;                       // empty: start from the cheapest data costs
+  std::shared_ptr<detail::MaxFlowSolver> solver;  // a test's max-flow instead of grid (max_flow_solver.h)
 
   // The current labelling: solve()'s result until the mask or the initial labels change; before that, the labelling
   // solve() would start from, recomputed on demand after the data costs change.
@@ -216,7 +129,6 @@ struct GraphCutMrf::Impl
   std::vector<int> switched;           // expand()'s result: the sites its cut moves to α
   std::vector<int> working, proposal;  // solve()'s labelling and solveBinary()'s cut, kept for their memory
   detail::GridMaxFlow grid;
-  BoostMaxFlow boost;
 
   bool isActive(int site) const { return active[site] != 0; }
 
@@ -625,14 +537,10 @@ struct GraphCutMrf::Impl
 
   void expand(int alpha, const std::vector<int>& from)
   {
-    switch (max_flow) {
-      case MaxFlow::Grid:
-        expand(grid, alpha, from);
-        return;
-      case MaxFlow::Boost:
-        expand(boost, alpha, from);
-        return;
-    }
+    if (solver)
+      expand(*solver, alpha, from);
+    else
+      expand(grid, alpha, from);
   }
 
   /// Sizes the chosen backend's graph and the scratch buffers for this solve's cuts (after chooseScale()).
@@ -647,14 +555,10 @@ struct GraphCutMrf::Impl
     free_site.assign(static_cast<std::size_t>(sites), 0);
     move_cost.resize(static_cast<std::size_t>(sites));
     most_saved.resize(static_cast<std::size_t>(sites));
-    switch (max_flow) {
-      case MaxFlow::Grid:
-        grid.setGrid(width, height, label_count, maxAuxEdges());
-        break;
-      case MaxFlow::Boost:
-        boost.setGrid(width, height, label_count, maxAuxEdges());
-        break;
-    }
+    if (solver)
+      solver->setGrid(width, height, label_count, maxAuxEdges());
+    else
+      grid.setGrid(width, height, label_count, maxAuxEdges());
   }
 
   /// Two labels: the expansion of label 1 from all 0 reaches every labelling, so its cut is the global optimum.
@@ -894,14 +798,14 @@ GraphCutMrf::Summary GraphCutMrf::solve(int max_cycles)
   return summary;
 }
 
-void GraphCutMrf::setMaxFlow(MaxFlow max_flow)
+void detail::GraphCutMrfAccess::setSolver(GraphCutMrf& mrf, std::shared_ptr<MaxFlowSolver> solver)
 {
-  impl_->max_flow = max_flow;
+  mrf.impl_->solver = std::move(solver);
 }
 
-GraphCutMrf::MaxFlow GraphCutMrf::maxFlow() const
+bool detail::GraphCutMrfAccess::hasSolver(const GraphCutMrf& mrf)
 {
-  return impl_->max_flow;
+  return mrf.impl_->solver != nullptr;
 }
 
 const std::vector<int>& GraphCutMrf::labels() const

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <tuple>
 #include <vector>
@@ -9,13 +10,19 @@
 #include <gtest/gtest.h>
 
 #include "../src/grid_max_flow.h"
+#include "boost_max_flow.h"
 #include "facade/errors.h"
 #include "facade/graph_cut_mrf.h"
 
 namespace {
 
 using facade::GraphCutMrf;
-using MaxFlow = GraphCutMrf::MaxFlow;
+/// The max-flow under the cuts: the library's grid solver, or Boost.Graph's as the reference.
+enum class MaxFlow
+{
+  Grid,
+  Boost
+};
 
 const char* name(MaxFlow backend)
 {
@@ -97,7 +104,8 @@ void load(GraphCutMrf& mrf, const Problem& p, MaxFlow backend)
   for (int l = 0; l < p.labels; ++l)
     mrf.setLabelCost(l, p.label_costs[l]);
   mrf.setActiveMask(p.mask);
-  mrf.setMaxFlow(backend);
+  facade::detail::GraphCutMrfAccess::setSolver(
+      mrf, backend == MaxFlow::Boost ? std::make_shared<facade::test::BoostMaxFlow>() : nullptr);
 }
 
 GraphCutMrf makeMrf(const Problem& p, MaxFlow backend = MaxFlow::Grid)

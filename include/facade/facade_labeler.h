@@ -109,7 +109,6 @@ public:
     /// h of every plane label (GraphCutMrf label cost): a plane must explain enough pixels to be worth keeping.
     double plane_label_cost = 0.0;
     int max_cycles = 100;  ///< alpha-expansion cycles per labelling
-    GraphCutMrf::MaxFlow max_flow = GraphCutMrf::MaxFlow::Grid;
 
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;

@@ -10,6 +10,10 @@
 
 namespace facade {
 
+namespace detail {
+struct GraphCutMrfAccess;
+}  // namespace detail
+
 /// \brief Energy on a W×H grid, sites s = v·W + u, 4-connected, over labels 0..L-1:
 ///
 ///   E(l) = Σ_s D_s(l_s) + Σ_{s~t} w_st·[l_s ≠ l_t] + Σ_{labels λ used} h_λ
@@ -17,7 +21,9 @@ namespace facade {
 /// with data costs D_s, non-negative Potts edge weights w_st (uniform or per edge) and non-negative label costs h_λ
 /// (paid once if any active site takes λ). Sites outside the optional active mask are not part of the energy: they
 /// keep label -1 and their edges are dropped. All costs are doubles; the max-flow runs on int64 capacities, the costs
-/// quantised with one scale per solve chosen so that no sum can overflow (integer costs below 2^20 are exact).
+/// quantised with one scale per solve chosen so that no sum can overflow (integer costs below 2^20 are exact). The
+/// cuts run on this project's Boykov-Kolmogorov max-flow over flat arrays (its buffers reused between cuts), tested
+/// against Boost.Graph's on random problems.
 /// A move is kept only when it lowers the exact (double) energy, so the energy never rises.
 ///
 /// Usage (the API is as small as gco's):
@@ -32,13 +38,6 @@ namespace facade {
 class GraphCutMrf
 {
 public:
-  /// \brief Which max-flow implementation solves the cuts (both exact; docs/benchmarks.md compares them).
-  enum class MaxFlow
-  {
-    Grid,  ///< this project's Boykov-Kolmogorov on flat arrays, buffers reused between cuts (the default)
-    Boost  ///< boost::boykov_kolmogorov_max_flow on a boost::adjacency_list rebuilt per cut
-  };
-
   /// \brief What solve() did.
   struct Summary
   {
@@ -57,7 +56,7 @@ public:
   GraphCutMrf& operator=(GraphCutMrf&&) noexcept;
 
   /// \brief Starts over as GraphCutMrf(width, height, labels) would (all costs 0, every site active, no initial
-  /// labels), keeping the memory of the buffers this one holds and its max-flow choice. Solving frame after frame
+  /// labels), keeping the memory of the buffers this one holds. Solving frame after frame
   /// with one GraphCutMrf spares each frame the allocation of its graph, whose fresh pages cost as much as a cut.
   void reset(int width, int height, int labels);
 
@@ -98,9 +97,6 @@ public:
   /// lowers nothing or max_cycles is reached (max_cycles >= 1).
   Summary solve(int max_cycles = 100);
 
-  void setMaxFlow(MaxFlow max_flow);
-  MaxFlow maxFlow() const;
-
   /// \brief The current labelling (after solve(), or the initial one): W·H entries, -1 on inactive sites.
   const std::vector<int>& labels() const;
 
@@ -115,6 +111,7 @@ public:
   EnergyTerms energyTerms(const std::vector<int>& labels) const;
 
 private:
+  friend struct detail::GraphCutMrfAccess;  // a test's reference max-flow (src/max_flow_solver.h)
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

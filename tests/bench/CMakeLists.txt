@@ -15,10 +15,10 @@ endfunction()
 # PCL's organised and SAC pipelines are the baselines: their libraries are linked here only.
 facade_add_benchmark(bench_candidates
   LIBS ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_SEARCH_LIBRARIES} opencv_core)
-# The MRF's two max-flow backends on grid energies like the app's.
-facade_add_benchmark(bench_mrf LIBS opencv_core)
+# The MRF on grid energies like the app's, on the grid max-flow and on Boost.Graph's (tests/boost_max_flow.h).
+facade_add_benchmark(bench_mrf LIBS opencv_core Boost::headers)
 
-# The MRF stages and the whole segmenter, per preset and max-flow implementation.
+# The MRF stages and the whole segmenter, per preset.
 facade_add_benchmark(bench_segmentation LIBS opencv_core)
 
 # kitti_report: candidate planes of the KITTI 2015 frames against their ground truth (docs/kitti.md).

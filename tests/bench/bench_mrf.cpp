@@ -1,6 +1,6 @@
 /// \file bench_mrf.cpp
 /// \brief GraphCutMrf::solve() with each max-flow backend (Grid: this project's Boykov-Kolmogorov on flat arrays;
-/// Boost: boost::boykov_kolmogorov_max_flow)
+/// Boost: boost::boykov_kolmogorov_max_flow, the tests' reference, tests/boost_max_flow.h)
 /// on energies like the app's two MRF stages, at 500×312 and at 2× and 4× the pixel count, single-threaded:
 ///  - Binary: an Ising-like facade / not-facade cut, D_s(0) = p_s, D_s(1) = 1 - p_s for a smooth random
 ///    probability field with noise, uniform Potts weight kBinaryWeight; one min cut.
@@ -24,6 +24,7 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
 
+#include "../boost_max_flow.h"
 #include "facade/graph_cut_mrf.h"
 
 #include "bench_sizes.h"
@@ -146,10 +147,18 @@ GraphCutMrf& mrf(Energy energy, std::size_t size_index)
   return *slot;
 }
 
-void bmSolve(benchmark::State& state, Energy energy, GraphCutMrf::MaxFlow backend, std::size_t size_index)
+/// The max-flow under the cuts: the library's grid solver, or Boost.Graph's (the reference, tests/boost_max_flow.h).
+enum class MaxFlow
+{
+  Grid,
+  Boost
+};
+
+void bmSolve(benchmark::State& state, Energy energy, MaxFlow backend, std::size_t size_index)
 {
   GraphCutMrf& m = mrf(energy, size_index);
-  m.setMaxFlow(backend);
+  facade::detail::GraphCutMrfAccess::setSolver(
+      m, backend == MaxFlow::Boost ? std::make_shared<facade::test::BoostMaxFlow>() : nullptr);
   GraphCutMrf::Summary summary;
   for (auto _ : state) {
     summary = m.solve();
@@ -166,8 +175,7 @@ void registerAll()
 {
   const std::array<std::pair<Energy, const char*>, 3> energies{
       {{Energy::Binary, "Binary"}, {Energy::BinaryPaper, "BinaryPaper"}, {Energy::Planes, "Planes"}}};
-  const std::array<std::pair<GraphCutMrf::MaxFlow, const char*>, 2> backends{
-      {{GraphCutMrf::MaxFlow::Grid, "Grid"}, {GraphCutMrf::MaxFlow::Boost, "Boost"}}};
+  const std::array<std::pair<MaxFlow, const char*>, 2> backends{{{MaxFlow::Grid, "Grid"}, {MaxFlow::Boost, "Boost"}}};
   for (const auto& [energy, energy_name] : energies)
     for (std::size_t i = 0; i < (energy == Energy::BinaryPaper ? 1 : kSizes.size()); ++i)
       for (const auto& [backend, backend_name] : backends) {

@@ -1,6 +1,7 @@
 /// \file bench_segmentation.cpp
 /// \brief The two MRF stages of §4.3-4.4 and the whole FacadeSegmenter, per preset, on one synthetic frame at
-/// 500×312 and at 2× and 4× the pixel count, single-threaded, with both max-flow implementations of GraphCutMrf.
+/// 500×312 and at 2× and 4× the pixel count, single-threaded (the library's grid max-flow; bench_mrf also times
+/// Boost.Graph's).
 ///
 /// The frame is bench_candidates' (noisy mode, seed 14) with the P(building) of noisyBuildingProbability; the
 /// high-level stage gets the frame's own candidate planes and mid-level mask, computed once outside the timing. The
@@ -71,24 +72,20 @@ const Frame& frame(std::size_t size_index)
   return *frames[size_index];
 }
 
-facade::FacadeLabeler::Options labelerOptions(const std::string& preset, facade::GraphCutMrf::MaxFlow max_flow)
+facade::FacadeLabeler::Options labelerOptions(const std::string& preset)
 {
-  auto options =
-      facade::FacadeSegmenter::Options::preset(preset == kFixedPlanes ? "default" : preset, kDisparityScale).labeler;
-  options.max_flow = max_flow;
-  return options;
+  return facade::FacadeSegmenter::Options::preset(preset == kFixedPlanes ? "default" : preset, kDisparityScale).labeler;
 }
 
-void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow,
-                bool cold)
+void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
+  const facade::FacadeLabeler warm_labeler(labelerOptions(preset));
   facade::BuildingLabels result;
   if (!cold)
     result = warm_labeler.labelBuilding(f.probability);  // untimed: the buffers a robot's labeler holds after a frame
   for (auto _ : state) {
-    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
+    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset)) : warm_labeler;
     result = labeler.labelBuilding(f.probability);
     benchmark::DoNotOptimize(result.mask.data);
   }
@@ -98,16 +95,15 @@ void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, f
 
 /// \p cold: a new labeler per frame, which allocates its buffers anew (a first frame); otherwise one labeler for
 /// every frame, as a robot runs it.
-void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, facade::GraphCutMrf::MaxFlow max_flow,
-                 bool cold)
+void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler warm_labeler(labelerOptions(preset, max_flow));
+  const facade::FacadeLabeler warm_labeler(labelerOptions(preset));
   facade::FacadeLabels result;
   if (!cold)  // untimed, as in bmMidLevel
     result = warm_labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
   for (auto _ : state) {
-    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset, max_flow)) : warm_labeler;
+    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset)) : warm_labeler;
     result = labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
     benchmark::DoNotOptimize(result.labels.data);
   }
@@ -134,25 +130,20 @@ void bmEndToEnd(benchmark::State& state, std::size_t size, std::string preset)
 
 void registerAll()
 {
-  using MaxFlow = facade::GraphCutMrf::MaxFlow;
-  const std::vector<std::pair<std::string, MaxFlow>> flows = {{"Grid", MaxFlow::Grid}, {"Boost", MaxFlow::Boost}};
   for (std::size_t i = 0; i < kSizes.size(); ++i)
     for (const std::string preset : {"paper", "default"}) {
       const std::string suffix = "/" + preset + "/" + kSizes[i].name;
-      for (const auto& [flow_name, flow] : flows) {
-        const auto flow_value = flow;
-        benchmark::RegisterBenchmark(("BM_MidLevel" + flow_name + suffix).c_str(), [=](benchmark::State& s) {
-          bmMidLevel(s, i, preset, flow_value, false);
-        })->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("BM_HighLevel" + flow_name + suffix).c_str(), [=](benchmark::State& s) {
-          bmHighLevel(s, i, preset, flow_value, false);
-        })->Unit(benchmark::kMillisecond);
-      }
+      benchmark::RegisterBenchmark(("BM_MidLevelGrid" + suffix).c_str(), [=](benchmark::State& s) {
+        bmMidLevel(s, i, preset, false);
+      })->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark(("BM_HighLevelGrid" + suffix).c_str(), [=](benchmark::State& s) {
+        bmHighLevel(s, i, preset, false);
+      })->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_MidLevelCold" + suffix).c_str(), [=](benchmark::State& s) {
-        bmMidLevel(s, i, preset, MaxFlow::Grid, true);
+        bmMidLevel(s, i, preset, true);
       })->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_HighLevelCold" + suffix).c_str(), [=](benchmark::State& s) {
-        bmHighLevel(s, i, preset, MaxFlow::Grid, true);
+        bmHighLevel(s, i, preset, true);
       })->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark(("BM_EndToEnd" + suffix).c_str(), [=](benchmark::State& s) {
         bmEndToEnd(s, i, preset);
@@ -162,7 +153,7 @@ void registerAll()
   // many at every size since the minimum support is a share of the frame; these rows are the control.)
   for (std::size_t i = 0; i < kSizes.size(); ++i)
     benchmark::RegisterBenchmark(("BM_HighLevelGrid/" + kFixedPlanes + "/" + kSizes[i].name).c_str(),
-                                 [=](benchmark::State& s) { bmHighLevel(s, i, kFixedPlanes, MaxFlow::Grid, false); })
+                                 [=](benchmark::State& s) { bmHighLevel(s, i, kFixedPlanes, false); })
         ->Unit(benchmark::kMillisecond);
 }
 
