@@ -358,6 +358,44 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
   return out;
 }
 
+namespace {
+
+/// Each facade of result.facades: its pixels, the band inliers of its plane, their fit's covariance and residual,
+/// and the plane's derived forms.
+void describeFacades(const cv::Mat& disparity_px, double band_px, double depth_scale,
+                     const std::optional<StereoCalibration>& calibration, FacadeSegmentation& result)
+{
+  const int width = disparity_px.cols;
+  std::vector<PlaneFit> facade_fits(result.planes.size());
+  for (int v = 0; v < disparity_px.rows; ++v)
+    for (int u = 0; u < width; ++u) {
+      const int id = result.facades.at<std::uint16_t>(v, u);
+      if (id == 0)
+        continue;
+      SegmentedFacade& facade = result.planes[static_cast<std::size_t>(id - 1)];
+      facade.indices.indices.push_back(v * width + u);
+      const float d = disparity_px.at<float>(v, u);
+      if (isValidDisparity(d) && facade.plane.residualPx(u, v, d) < band_px) {
+        facade_fits[static_cast<std::size_t>(id - 1)].add(u, v, d);
+        ++facade.inliers;
+      }
+    }
+  for (std::size_t i = 0; i < result.planes.size(); ++i) {
+    SegmentedFacade& facade = result.planes[i];
+    Plane fitted;
+    facade.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    facade.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
+    if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
+      facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, band_px);
+    facade.normal_uvd = facade.plane.uvdNormal(depth_scale);
+    facade.coefficients = facade.plane.toModelCoefficients(depth_scale);
+    if (calibration)
+      facade.metric = facade.plane.metric(*calibration);
+  }
+}
+
+}  // namespace
+
 FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, const cv::Mat& probability,
                                                 const std::optional<SceneGeometry>& geometry) const
 {
@@ -482,33 +520,7 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     result.building = result.building.clone();  // the labeler's mask stays as it was
     result.building.setTo(255, result.facades != 0);
   }
-  std::vector<PlaneFit> facade_fits(result.planes.size());
-  for (int v = 0; v < disparity_px.rows; ++v)
-    for (int u = 0; u < width; ++u) {
-      const int id = result.facades.at<std::uint16_t>(v, u);
-      if (id == 0)
-        continue;
-      SegmentedFacade& facade = result.planes[static_cast<std::size_t>(id - 1)];
-      facade.indices.indices.push_back(v * width + u);
-      const float d = disparity_px.at<float>(v, u);
-      if (isValidDisparity(d) && facade.plane.residualPx(u, v, d) < band_px) {
-        facade_fits[static_cast<std::size_t>(id - 1)].add(u, v, d);
-        ++facade.inliers;
-      }
-    }
-  const double depth_scale = options_.candidates.depth_scale;
-  for (std::size_t i = 0; i < result.planes.size(); ++i) {
-    SegmentedFacade& facade = result.planes[i];
-    Plane fitted;
-    facade.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
-    facade.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
-    if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
-      facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, band_px);
-    facade.normal_uvd = facade.plane.uvdNormal(depth_scale);
-    facade.coefficients = facade.plane.toModelCoefficients(depth_scale);
-    if (calibration)
-      facade.metric = facade.plane.metric(*calibration);
-  }
+  describeFacades(disparity_px, band_px, options_.candidates.depth_scale, calibration, result);
   result.probability = probability;
   result.timing_ms = {{"candidates", candidates_ms},
                       {"mid_level", building.ms},
