@@ -482,11 +482,14 @@ TEST(Io, WriteIntoReadOnlyFolderIsIoError)
   TempDir dir;
   std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   const std::string path = dir.file("out.png");
-  if (::geteuid() != 0)
+  const bool root = ::geteuid() == 0;
+  if (!root) {
     expectErrorNaming<IoError>([&] { writePng(path, cv::Mat(2, 2, CV_8UC1, cv::Scalar(1))); }, path);
+  }
   std::filesystem::permissions(dir.path(), std::filesystem::perms::owner_all);
-  if (::geteuid() != 0)
+  if (!root) {
     EXPECT_TRUE(folderEntries(dir.path()).empty());
+  }
 }
 
 TEST(Io, WriteUnderARegularFileIsIoError)
