@@ -34,8 +34,9 @@ TEST(FacadeSegmenter, ResultIsConsistent)
     const auto result = FacadeSegmenter(FacadeSegmenter::Options::fromSpec(preset, 16.0))
                             .segment(scene().disparity, probability, scene().calibration);
     ASSERT_EQ(result.building.size(), scene().disparity.size());
-    if (std::string(preset) != "paper")  // the planes only on the building, which holds what the facades grew onto
-      EXPECT_EQ(cv::countNonZero(result.facades != 0 & result.building == 0), 0) << preset;
+    if (std::string(preset) != "paper") {  // planes only on the building, which holds what the facades grew onto
+      EXPECT_EQ(cv::countNonZero((result.facades != 0) & (result.building == 0)), 0) << preset;
+    }
     ASSERT_EQ(result.facades.type(), CV_16UC1);
     ASSERT_FALSE(result.planes.empty()) << preset;
     std::size_t labelled = 0;
