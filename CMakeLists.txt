@@ -61,6 +61,8 @@ add_library(facade
   src/aggregation.cpp
   src/bma_features.cpp
   src/real_adaboost.cpp
+  src/bma_model.cpp
+  src/bma_model_file.cpp
   src/bma_classifier.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp

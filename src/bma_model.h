@@ -1,0 +1,234 @@
+#pragma once
+// BmaClassifier's models as prediction and the model file see them (private to libfacade): the boosted trees
+// flattened over the features they use, and BmaClassifier::Impl. bma_classifier.cpp trains and predicts,
+// bma_model.cpp flattens, bma_model_file.cpp saves and loads.
+
+#include <algorithm>
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
+
+#include "facade/bma_classifier.h"
+#include "facade/errors.h"
+#include "real_adaboost.h"
+#include "stopwatch.h"
+
+namespace facade {
+namespace detail {
+
+// Version 2 holds stumps of the library's own trainer; version 1 (still read and written for Trainer::OpenCv)
+// OpenCV's cv::ml::Boost models.
+constexpr const char* kFormat = "facade-bma/2";
+constexpr const char* kOpenCvFormat = "facade-bma/1";
+// The stacked column of the image + disparity model: the image-only model's F at the pixel
+// (Options::stack_image_score).
+constexpr const char* kImageScoreName = "image_model.score";
+// Frames are split into this many groups to give the stacked column scores of models that did not see the frame.
+constexpr int kStackFolds = 2;
+// Pixels scored per call to BmaFeatures::compute: the used features of this many pixels stay in cache.
+constexpr int kBandPixels = 4096;
+
+/// One trained model flattened for evaluation: its trees over the catalogue features it uses.
+struct FlatModel
+{
+  struct Node
+  {
+    int feature = -1;  // index into used_ids; -1 = leaf
+    float threshold = 0.0f;
+    int left = -1;
+    int right = -1;
+    double value = 0.0;
+  };
+  /// A tree of depth ≤ 1 (the default weak learner), laid out for a branch-free walk.
+  struct Stump
+  {
+    int feature = 0;  // index into used_ids, or -1 for a single leaf (left == right)
+    float threshold = 0.0f;
+    double left = 0.0;
+    double right = 0.0;
+  };
+  std::vector<Node> nodes;
+  std::vector<int> roots;
+  std::vector<int> used_ids;  // catalogue ids, ascending
+  std::vector<Stump> stumps;  // one per tree when every tree is a stump or a leaf, else empty
+  /// The stump trainer's models as a sum of step functions, one per used feature: the stumps on feature k add
+  /// Σ right + Σ_{thresholds ≥ x} (left − right), found by one binary search instead of one comparison per stump.
+  /// Empty for OpenCV's models, which are summed stump by stump in tree order to match OpenCV to the bit.
+  struct Steps
+  {
+    int feature = 0;
+    std::vector<float> thresholds;  // ascending
+    std::vector<double> suffix;     // suffix[i] = Σ_{j ≥ i} (left_j − right_j); suffix.back() = 0
+  };
+  std::vector<Steps> steps;
+  double steps_base = 0.0;  // Σ right over the stumps, and the constant stumps' values
+
+  void buildSteps()
+  {
+    steps.clear();
+    steps_base = 0.0;
+    std::vector<std::vector<std::pair<float, double>>> by_feature(used_ids.size());
+    for (const Stump& t : stumps) {
+      if (t.feature < 0) {
+        steps_base += t.left;
+        continue;
+      }
+      steps_base += t.right;
+      by_feature[static_cast<std::size_t>(t.feature)].emplace_back(t.threshold, t.left - t.right);
+    }
+    for (std::size_t k = 0; k < by_feature.size(); ++k) {
+      auto& list = by_feature[k];
+      if (list.empty())
+        continue;
+      std::sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      Steps st;
+      st.feature = static_cast<int>(k);
+      st.suffix.assign(list.size() + 1, 0.0);
+      for (std::size_t i = list.size(); i-- > 0;)
+        st.suffix[i] = st.suffix[i + 1] + list[i].second;
+      for (const auto& [threshold, delta] : list)
+        st.thresholds.push_back(threshold);
+      steps.push_back(std::move(st));
+    }
+  }
+
+  /// F = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM) returns: an ordered
+  /// split sends x <= c to the left child (a NaN would go right; features are always finite here). Summed in double
+  /// in tree order, as OpenCV does, so the two agree to the bit.
+  double sum(const float* x) const
+  {
+    double f = 0.0;
+    if (!steps.empty()) {
+      f = steps_base;
+      for (const Steps& st : steps) {
+        // x <= t for every threshold from the first t >= x on: its index is the count of thresholds below x,
+        // counted without branches when there are few (most features carry one to three stumps).
+        const float v = x[st.feature];
+        const std::size_t n = st.thresholds.size();
+        std::size_t below = 0;
+        if (n <= 16) {
+          for (std::size_t i = 0; i < n; ++i)
+            below += st.thresholds[i] < v;
+        } else {
+          below = static_cast<std::size_t>(std::lower_bound(st.thresholds.begin(), st.thresholds.end(), v) -
+                                           st.thresholds.begin());
+        }
+        f += st.suffix[below];
+      }
+      return f;
+    }
+    if (!stumps.empty()) {
+      for (const Stump& t : stumps)
+        f += t.feature < 0 || x[t.feature] <= t.threshold ? t.left : t.right;
+      return f;
+    }
+    for (const int root : roots) {
+      int n = root;
+      while (nodes[n].feature >= 0)
+        n = x[nodes[n].feature] <= nodes[n].threshold ? nodes[n].left : nodes[n].right;
+      f += nodes[n].value;
+    }
+    return f;
+  }
+};
+
+/// The trees of \p boost, whose sample columns are the catalogue ids \p columns.
+FlatModel flatten(const cv::ml::Boost& boost, const std::vector<int>& columns);
+/// The same for stumps of the library's own trainer.
+FlatModel flatten(const std::vector<Stump>& stumps, const std::vector<int>& columns);
+
+struct Model
+{
+  cv::Ptr<cv::ml::Boost> boost;       // Trainer::OpenCv
+  std::vector<detail::Stump> stumps;  // Trainer::Stumps
+  std::vector<int> columns;           // catalogue id of each sample column
+  FlatModel flat;
+
+  /// F of one sample row over the model's columns.
+  double score(const cv::Mat& row) const
+  {
+    return boost ? boost->predict(row, cv::noArray(), cv::ml::DTrees::PREDICT_SUM)
+                 : detail::stumpSum(stumps, row.ptr<float>());
+  }
+};
+
+}  // namespace detail
+
+struct BmaClassifier::Impl
+{
+  Options options;
+  BmaFeatures features;
+  detail::Model models[2];  // BmaD: [0] image only, [1] image + disparity; the other variants: [0] only
+
+  bool twoModels() const { return options.variant == Variant::BmaD; }
+  const detail::Model& model(bool disparity_model) const { return models[disparity_model && twoModels() ? 1 : 0]; }
+
+  /// The sample columns of model \p m.
+  std::vector<int> columnsOf(int m) const
+  {
+    std::vector<int> columns;
+    for (std::size_t id = 0; id < features.specs().size(); ++id) {
+      const FeatureSpec& spec = features.specs()[id];
+      const bool wanted = options.variant == Variant::PointHaar
+                              ? spec.source == FeatureSource::Pixel && !spec.uses_disparity
+                              : m == 1 || !spec.uses_disparity;
+      if (wanted)
+        columns.push_back(static_cast<int>(id));
+    }
+    if (m == 1 && options.stack_image_score)
+      columns.push_back(imageScoreId());
+    return columns;
+  }
+
+  /// The id that stands for the stacked image score among a model's columns: one past the catalogue's.
+  int imageScoreId() const { return static_cast<int>(features.specs().size()); }
+  std::string nameOf(int id) const
+  {
+    return id == imageScoreId() ? std::string(detail::kImageScoreName)
+                                : features.specs()[static_cast<std::size_t>(id)].name;
+  }
+
+  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses the
+  /// stacked image score (the last of its used ids) reads it from \p image_scores, the image-only model's F.
+  void scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels, cv::Mat& scores,
+                   BmaTimings* timings, const cv::Mat* image_scores = nullptr) const
+  {
+    const bool stacked = !model.flat.used_ids.empty() && model.flat.used_ids.back() == imageScoreId();
+    if (stacked && !image_scores)
+      throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
+    const std::vector<int> catalogue_ids(model.flat.used_ids.begin(), model.flat.used_ids.end() - (stacked ? 1 : 0));
+    cv::Mat values;
+    std::vector<int> band;
+    float* out = scores.ptr<float>();
+    for (std::size_t begin = 0; begin < pixels.size(); begin += detail::kBandPixels) {
+      const std::size_t end = std::min(pixels.size(), begin + detail::kBandPixels);
+      band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin),
+                  pixels.begin() + static_cast<std::ptrdiff_t>(end));
+      detail::Clock::time_point start = detail::Clock::now();
+      if (stacked) {
+        cv::Mat computed;
+        features.compute(frame, catalogue_ids, band, computed);
+        values.create(computed.rows, computed.cols + 1, CV_32FC1);
+        computed.copyTo(values.colRange(0, computed.cols));
+        const float* f = image_scores->ptr<float>();
+        for (std::size_t i = 0; i < band.size(); ++i)
+          values.at<float>(static_cast<int>(i), computed.cols) = f[band[i]];
+      } else {
+        features.compute(frame, catalogue_ids, band, values);
+      }
+      if (timings)
+        timings->features_ms += detail::msSince(start);
+      start = detail::Clock::now();
+      for (std::size_t i = 0; i < band.size(); ++i)
+        out[band[i]] = static_cast<float>(model.flat.sum(values.ptr<float>(static_cast<int>(i))));
+      if (timings)
+        timings->prediction_ms += detail::msSince(start);
+    }
+  }
+};
+
+}  // namespace facade
