@@ -60,6 +60,8 @@ add_library(facade
   src/cpu_dispatch.cpp
   src/aggregation.cpp
   src/bma_features.cpp
+  src/bma_feature_maps.cpp
+  src/bma_feature_tables.cpp
   src/real_adaboost.cpp
   src/bma_model.cpp
   src/bma_model_file.cpp

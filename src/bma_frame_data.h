@@ -1,0 +1,223 @@
+#pragma once
+// What BmaFeatures computes a frame's features from (private to libfacade): the feature recipes, the frame's data
+// with the maps and per-aggregate tables filled on demand, and the functions that fill them. bma_features.cpp holds
+// the catalogue and evaluation, bma_feature_maps.cpp the per-pixel maps, bma_feature_tables.cpp the per-aggregate
+// tables.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "facade/aggregation.h"
+#include "facade/bma_features.h"
+#include "facade/ground_plane.h"
+
+namespace facade::detail {
+
+constexpr double kPi = 3.14159265358979323846;
+
+enum class Kind
+{
+  PointX,
+  PointY,
+  Patch,        // a Haar feature of a patch of the gray image or the disparity statistic
+  PixelMap,     // a per-pixel disparity map (gradient, Laplacian, the disparity itself)
+  GeometryMap,  // a per-pixel geometry map (height, windowed planarity and tilt)
+  Aggregate     // a column of a per-aggregate table
+};
+
+enum Hierarchy
+{
+  kIntensity = 0,
+  kDisparity = 1
+};
+
+// The Haar shapes, on a patch or on an aggregate's bounding box.
+enum Haar
+{
+  kMean,
+  kEdgeH,    // upper half minus lower half
+  kEdgeV,    // left half minus right half
+  kLineH,    // the middle third of the rows minus the whole
+  kLineV,    // the middle third of the columns minus the whole
+  kChecker,  // (upper left + lower right - upper right - lower left) / 2
+  kCentre,   // the middle third in both directions minus the whole
+  kHaarCount
+};
+const char* const kHaarNames[kHaarCount] = {"mean", "edge_h", "edge_v", "line_h", "line_v", "checker", "centre"};
+
+enum PixelMapIndex
+{
+  kPixelDisparity,
+  kPixelGradX,
+  kPixelGradY,
+  kPixelGradMagnitude,
+  kPixelGradAngle,
+  kPixelLaplacian,
+  kPixelMapCount
+};
+const char* const kPixelMapNames[kPixelMapCount] = {"value",          "grad_x",     "grad_y",
+                                                    "grad_magnitude", "grad_angle", "laplacian"};
+
+// The groups of per-aggregate columns; a group's table is computed for a level the first time one of its columns
+// is asked for.
+enum Group
+{
+  kBase,       // statistic moments, position, shape, PCA, mass, neighbours
+  kContext,    // min / max / mean |s_u - s_v| over the neighbours
+  kHistogram,  // of the statistic
+  kRelHaar,    // Haar shapes on the bounding box
+  kGabor,      // intensity only: mean |response| per orientation, histogram of the strongest orientation
+  kColor,      // intensity only: Lab a and b means and histograms
+  kGradient,   // disparity only: Eq. 8 gradients and the Laplacian
+  kGeometry,   // intensity only: valid share, plane fit residual and tilt, heights of the valid pixels
+  kGroupCount
+};
+
+enum GeometryColumn
+{
+  kValidShare,
+  kPlaneRms,
+  kPlaneTilt,
+  kHeightMean,
+  kHeightMin,
+  kHeightMax,
+  kGeometryCount
+};
+const char* const kGeometryNames[kGeometryCount] = {"valid_share", "plane_rms",  "tilt",
+                                                    "height.mean", "height.min", "height.max"};
+// Values of a geometric feature where it is undefined (no valid disparity, too few pixels for a plane): outside
+// every real value, so a stump's threshold sets them apart.
+constexpr float kNoHeightM = -100.0f;
+constexpr float kNoPlane = -1.0f;
+// A plane fit needs this many valid pixels.
+constexpr int kMinPlanePixels = 6;
+
+enum BaseColumn
+{
+  kBaseMean,
+  kBaseM2,
+  kBaseM3,
+  kBaseX,
+  kBaseY,
+  kBaseMx2,
+  kBaseMy2,
+  kBaseElongation,
+  kBaseRectangularity,
+  kBasePcaL1,
+  kBasePcaL2,
+  kBasePcaRatio,
+  kBasePcaCov,
+  kBaseMass,
+  kBaseNeighbours,
+  kBaseCount
+};
+const char* const kBaseNames[kBaseCount] = {
+    "mean",           "m2",     "m3",     "x",         "y",       "x.m2", "y.m2",      "elongation",
+    "rectangularity", "pca.l1", "pca.l2", "pca.ratio", "pca.cov", "mass", "neighbours"};
+
+enum GradientColumn
+{
+  kGradXMean,
+  kGradYMean,
+  kGradXRange,
+  kGradYRange,
+  kGradMagnitude,
+  kGradAngle,
+  kLaplacianMean,
+  kLaplacianAbsMean,
+  kGradientCount
+};
+const char* const kGradientNames[kGradientCount] = {"grad_x.mean",    "grad_y.mean",       "grad_x.range",
+                                                    "grad_y.range",   "grad.magnitude",    "grad.angle",
+                                                    "laplacian.mean", "laplacian.abs_mean"};
+
+struct Recipe
+{
+  Kind kind = Kind::PointX;
+  int hierarchy = kIntensity;  // Patch: the image patched; Aggregate: the hierarchy
+  int level = -1;
+  int group = kBase;
+  int column = 0;  // Patch: Haar shape; PixelMap: map index; Aggregate: column in the group's table
+  int side = 0;    // Patch side in pixels
+};
+
+using Table = std::vector<std::vector<float>>;  // columns × aggregates
+
+/// Each aggregate's bounding box, [x0, x1] × [y0, y1] in pixels (inclusive), indexed by aggregate.
+struct Boxes
+{
+  std::vector<int> x0, x1, y0, y1;
+};
+
+struct BmaRecipes
+{
+  std::vector<Recipe> list;
+};
+
+struct BmaFrameData
+{
+  BmaFeatures::Options options;
+  std::shared_ptr<const BmaRecipes> recipes;
+  int width = 0;
+  int height = 0;
+  cv::Mat gray;       // CV_8UC1
+  cv::Mat lab;        // CV_8UC3 when colour features are on
+  cv::Mat statistic;  // CV_32FC1 disparity with invalid at 0
+  cv::Mat valid;      // CV_8UC1
+  std::optional<SceneGeometry> geometry;
+  AggregateHierarchy hierarchies[2];
+
+  // Filled on demand.
+  cv::Mat integral[2];                                // CV_64F sums of gray and of the disparity statistic
+  std::vector<cv::Mat> pixel_maps;                    // kPixelMapCount CV_32F maps
+  cv::Mat height_m;                                   // CV_32F metres above the ground, kNoHeightM where invalid
+  std::vector<cv::Mat> geometry_maps;                 // height, then per window plane_rms and tilt, CV_32F
+  std::vector<cv::Mat> gabor;                         // |response| per orientation, CV_32F
+  cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
+  std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
+  std::map<std::pair<int, int>, Boxes> boxes;         // (hierarchy, level): shape and relative Haar features
+};
+
+// ---- per-pixel maps and patch sums (bma_feature_maps.cpp) ----
+
+/// Mean of the statistic over [x0, x1) × [y0, y1) clipped to the frame; \p fallback when nothing is left.
+double rectMean(const cv::Mat& integral, int x0, int y0, int x1, int y1, double fallback);
+
+/// A Haar shape on the box [x0, x1) × [y0, y1) (which may stick out of the frame).
+double haarValue(const cv::Mat& integral, int shape, int x0, int y0, int x1, int y1);
+
+/// Eq. 8 sampled on [-3σ, 3σ], as a correlation kernel scaled so that a ramp of slope a gives exactly a.
+cv::Mat gaussianDerivativeKernel(double sigma);
+
+void requireIntegral(detail::BmaFrameData& d, int which);
+
+void requirePixelMaps(detail::BmaFrameData& d);
+
+void requireGabor(detail::BmaFrameData& d);
+
+/// The least-squares disparity plane D = a u + b v + c of pixels given by their sums (n, Σu, Σv, ΣD, Σu², Σuv, Σv²,
+/// ΣuD, ΣvD, ΣD², in that order), centred; false when they do not determine one.
+bool solvePlaneSums(const double* s, double& a, double& b, double& c, double& rms);
+
+/// The tilt from vertical (degrees) of the disparity plane (a, b, c) in the frame's geometry; kNoPlane when it has
+/// no metric form.
+float planeTiltDeg(const SceneGeometry& g, double a, double b, double c);
+
+void requireHeight(detail::BmaFrameData& d);
+
+/// The per-pixel geometry maps: height, then for each window its plane fit's RMS residual and tilt.
+void requireGeometryMaps(detail::BmaFrameData& d);
+
+// ---- per-aggregate tables (bma_feature_tables.cpp) ----
+
+/// The table of \p group for level \p level of hierarchy \p h, computed the first time it is asked for.
+const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group);
+
+}  // namespace facade::detail
