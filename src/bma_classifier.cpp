@@ -55,6 +55,36 @@ void checkFrame(const cv::Mat& image, const cv::Mat& disparity_px, const std::st
                      std::to_string(image.rows));
 }
 
+/// \p wanted of the suitable pixels (background, building), in pixel order: half of each class with \p balance
+/// (the other class fills in what one lacks), else uniformly over both; each a uniform sample without replacement
+/// (partial Fisher-Yates).
+std::vector<int> drawSamples(std::vector<int> (&suitable)[2], std::size_t wanted, bool balance, std::mt19937& rng)
+{
+  const auto draw = [&](std::vector<int>& from, std::size_t take) {
+    take = std::min(take, from.size());
+    for (std::size_t i = 0; i < take; ++i)
+      std::swap(from[i], from[std::uniform_int_distribution<std::size_t>(i, from.size() - 1)(rng)]);
+    from.resize(take);
+  };
+  if (balance) {
+    const std::size_t background_short = wanted / 2 > suitable[0].size() ? wanted / 2 - suitable[0].size() : 0;
+    const std::size_t building_take = std::min(suitable[1].size(), wanted - wanted / 2 + background_short);
+    draw(suitable[1], building_take);
+    draw(suitable[0], wanted - building_take);
+  } else {
+    std::vector<int> all = suitable[0];
+    all.insert(all.end(), suitable[1].begin(), suitable[1].end());
+    std::sort(all.begin(), all.end());
+    draw(all, wanted);
+    suitable[0] = std::move(all);
+    suitable[1].clear();
+  }
+  std::vector<int> chosen = suitable[0];
+  chosen.insert(chosen.end(), suitable[1].begin(), suitable[1].end());
+  std::sort(chosen.begin(), chosen.end());
+  return chosen;
+}
+
 }  // namespace
 
 std::string toString(BmaClassifier::Variant variant)
@@ -244,32 +274,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           suitable[label[p] ? 1 : 0].push_back(p);
       (m == 1 ? s.suitable_disparity_px : s.suitable_image_px) +=
           static_cast<long long>(suitable[0].size() + suitable[1].size());
-      // A uniform sample without replacement (partial Fisher-Yates) of each class, in pixel order.
-      const auto draw = [&](std::vector<int>& from, std::size_t take) {
-        take = std::min(take, from.size());
-        for (std::size_t i = 0; i < take; ++i)
-          std::swap(from[i], from[std::uniform_int_distribution<std::size_t>(i, from.size() - 1)(rng)]);
-        from.resize(take);
-      };
       const std::size_t wanted =
           static_cast<std::size_t>(std::lround(options.samples_per_frame * frames[f].sample_weight));
-      if (options.balance_classes) {
-        // Half each; the other class fills in what one lacks.
-        const std::size_t background_short = wanted / 2 > suitable[0].size() ? wanted / 2 - suitable[0].size() : 0;
-        const std::size_t building_take = std::min(suitable[1].size(), wanted - wanted / 2 + background_short);
-        draw(suitable[1], building_take);
-        draw(suitable[0], wanted - building_take);
-      } else {
-        std::vector<int> all = suitable[0];
-        all.insert(all.end(), suitable[1].begin(), suitable[1].end());
-        std::sort(all.begin(), all.end());
-        draw(all, wanted);
-        suitable[0] = std::move(all);
-        suitable[1].clear();
-      }
-      std::vector<int> chosen = suitable[0];
-      chosen.insert(chosen.end(), suitable[1].begin(), suitable[1].end());
-      std::sort(chosen.begin(), chosen.end());
+      const std::vector<int> chosen = drawSamples(suitable, wanted, options.balance_classes, rng);
       if (chosen.empty())
         continue;
       cv::Mat values;
