@@ -339,6 +339,57 @@ void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int 
         label_at[v * width + u] = static_cast<std::uint16_t>(offered[static_cast<std::size_t>(solved[b])]);
 }
 
+/// Refits each plane to its labelled pixels (\p labels: k = planes[k - 1]) with a valid disparity within \p band_px
+/// of it: the labels say which facade a pixel belongs to, the band keeps out what smoothing attached to it (an
+/// awning, a window recess). A plane with too few such pixels stays. \p used[k]: plane k holds some label. Returns
+/// how far the planes moved, in pixels of disparity at the frame's corners (where a plane's change is largest).
+double refitPlanes(const cv::Mat& disparity_px, const cv::Mat& labels, double band_px, std::vector<Plane>& planes,
+                   std::vector<std::uint8_t>& used)
+{
+  const int width = labels.cols, height = labels.rows;
+  std::vector<PlaneFit> fits(planes.size());
+  used.assign(planes.size(), 0);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const int l = labels.at<std::uint16_t>(v, u);
+      if (l == 0)
+        continue;
+      used[static_cast<std::size_t>(l - 1)] = 1;
+      const float d = disparity_px.at<float>(v, u);
+      if (isValidDisparity(d) && planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < band_px)
+        fits[static_cast<std::size_t>(l - 1)].add(u, v, d);
+    }
+  double moved_px = 0.0;
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    Plane refitted;
+    if (!fits[k].solve(refitted))
+      continue;
+    for (const auto& [u, v] : {std::pair<int, int>{0, 0}, {width - 1, 0}, {0, height - 1}, {width - 1, height - 1}})
+      moved_px = std::max(moved_px, std::abs(refitted.disparityAt(u, v) - planes[k].disparityAt(u, v)));
+    planes[k] = refitted;
+  }
+  return moved_px;
+}
+
+/// Only a hole inside one facade keeps that facade's label: a region of building pixels without a disparity that
+/// touches the frame's border, or whose border is less than \p border_share one facade's, gets label 0.
+void clearUnenclosedHoles(const std::vector<InvalidRegion>& regions, const std::vector<int>& region_of,
+                          double border_share, cv::Mat& labels)
+{
+  const int width = labels.cols;
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const InvalidRegion& region = regions[r];
+    const bool enclosed =
+        !region.touches_border && region.border_edges > 0 && region.fill_edges >= border_share * region.border_edges;
+    if (enclosed)
+      continue;
+    for (int v = region.v0; v < region.v1; ++v)
+      for (int u = region.u0; u < region.u1; ++u)
+        if (region_of[static_cast<std::size_t>(v) * width + u] == static_cast<int>(r))
+          labels.at<std::uint16_t>(v, u) = 0;
+  }
+}
+
 }  // namespace
 
 void FacadeLabeler::Options::validate() const
@@ -579,29 +630,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // Refit each plane to its labelled pixels that lie within refit_inlier_px of it: the labels say which facade a
     // pixel belongs to, the band keeps out what smoothing attached to it (an awning, a window recess). The last
     // refit is not followed by a labelling: the planes returned are those of the labels returned.
-    std::vector<PlaneFit> fits(planes.size());
-    std::vector<std::uint8_t> used(planes.size(), 0);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u) {
-        const int l = result.labels.at<std::uint16_t>(v, u);
-        if (l == 0)
-          continue;
-        used[static_cast<std::size_t>(l - 1)] = 1;
-        const float d = disparity_px.at<float>(v, u);
-        if (isValidDisparity(d) &&
-            result.planes[static_cast<std::size_t>(l - 1)].residualPx(u, v, d) < options_.refit_inlier_px)
-          fits[static_cast<std::size_t>(l - 1)].add(u, v, d);
-      }
-    double moved_px = 0.0;
-    for (std::size_t k = 0; k < fits.size(); ++k) {
-      Plane refitted;
-      if (!fits[k].solve(refitted))
-        continue;
-      // How far the plane moved, at the frame's corners (a plane's change is largest at one of them).
-      for (const auto& [u, v] : {std::pair<int, int>{0, 0}, {width - 1, 0}, {0, height - 1}, {width - 1, height - 1}})
-        moved_px = std::max(moved_px, std::abs(refitted.disparityAt(u, v) - result.planes[k].disparityAt(u, v)));
-      result.planes[k] = refitted;
-    }
+    std::vector<std::uint8_t> used;
+    const double moved_px = refitPlanes(disparity_px, result.labels, options_.refit_inlier_px, result.planes, used);
     if (!more_rounds || (moved_px < kRefitStillPx && result.summary.converged))
       break;
     if (options_.drop_unused_planes) {
@@ -621,20 +651,8 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     // label costs: every label left is used on the fixed pixels already.
     fillInvalidRegions(result.labels, building_mask, active, static_cast<int>(planes.size()) + 1, workspace->region,
                        workspace->votes, workspace->region_of, workspace->regions);
-    if (options_.enclosed_holes_only) {
-      // A hole inside one facade keeps that facade's label; any other region gets none.
-      for (std::size_t r = 0; r < workspace->regions.size(); ++r) {
-        const InvalidRegion& region = workspace->regions[r];
-        const bool enclosed = !region.touches_border && region.border_edges > 0 &&
-                              region.fill_edges >= options_.hole_border_share * region.border_edges;
-        if (enclosed)
-          continue;
-        for (int v = region.v0; v < region.v1; ++v)
-          for (int u = region.u0; u < region.u1; ++u)
-            if (workspace->region_of[static_cast<std::size_t>(v) * width + u] == static_cast<int>(r))
-              result.labels.at<std::uint16_t>(v, u) = 0;
-      }
-    }
+    if (options_.enclosed_holes_only)
+      clearUnenclosedHoles(workspace->regions, workspace->region_of, options_.hole_border_share, result.labels);
     for (std::size_t r = 0; r < workspace->regions.size() && !options_.enclosed_holes_only; ++r)
       if (workspace->regions[r].border_labels.size() > 1)
         labelInvalidRegion(result.labels, workspace->region_of, static_cast<int>(r), workspace->regions[r],
