@@ -339,6 +339,37 @@ void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int 
         label_at[v * width + u] = static_cast<std::uint16_t>(offered[static_cast<std::size_t>(solved[b])]);
 }
 
+/// The sites of the high-level MRF: with \p fixed_background only the building pixels (\p active; with
+/// \p invalid_after also only those with a valid disparity, the others labelled after it), each with its count of
+/// background neighbours, whose Potts terms become unary costs on the plane labels. Without: every site (active
+/// and background_neighbours empty).
+void highLevelSites(const cv::Mat& disparity_px, const cv::Mat& building_mask, bool fixed_background,
+                    bool invalid_after, std::vector<std::uint8_t>& active,
+                    std::vector<std::uint8_t>& background_neighbours)
+{
+  const int width = disparity_px.cols, height = disparity_px.rows;
+  const std::size_t sites = static_cast<std::size_t>(width) * height;
+  active.clear();
+  background_neighbours.clear();
+  if (!fixed_background)
+    return;
+  active.resize(sites);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      active[static_cast<std::size_t>(v) * width + u] =
+          building_mask.at<std::uint8_t>(v, u) != 0 &&
+                  (!invalid_after || isValidDisparity(disparity_px.at<float>(v, u)))
+              ? 1
+              : 0;
+  background_neighbours.assign(sites, 0);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u)
+      if (active[static_cast<std::size_t>(v) * width + u] != 0)
+        forEachNeighbour(v * width + u, width, height, [&](int t) {
+          background_neighbours[static_cast<std::size_t>(v) * width + u] += building_mask.ptr<std::uint8_t>()[t] == 0;
+        });
+}
+
 /// Refits each plane to its labelled pixels (\p labels: k = planes[k - 1]) with a valid disparity within \p band_px
 /// of it: the labels say which facade a pixel belongs to, the band keeps out what smoothing attached to it (an
 /// awning, a window recess). A plane with too few such pixels stays. \p used[k]: plane k holds some label. Returns
@@ -550,31 +581,9 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   // minimised is still the whole frame's.
   const bool fixed_background = options_.planes_on_building_only;
   std::vector<std::uint8_t>& active = workspace->active;
-  active.clear();
-  if (fixed_background) {
-    active.resize(sites);
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u)
-        active[static_cast<std::size_t>(v) * width + u] =
-            building_mask.at<std::uint8_t>(v, u) != 0 &&
-                    (!options_.fill_invalid_regions || isValidDisparity(disparity_px.at<float>(v, u)))
-                ? 1
-                : 0;
-  }
-  const auto isActive = [&](int u, int v) {
-    return !fixed_background || active[static_cast<std::size_t>(v) * width + u] != 0;
-  };
-
-  // Background neighbours of each building pixel: their Potts terms become unary costs on the plane labels.
   std::vector<std::uint8_t>& background_neighbours = workspace->background_neighbours;
-  background_neighbours.assign(fixed_background ? sites : 0, 0);
-  if (fixed_background)
-    for (int v = 0; v < height; ++v)
-      for (int u = 0; u < width; ++u)
-        if (isActive(u, v))
-          forEachNeighbour(v * width + u, width, height, [&](int t) {
-            background_neighbours[static_cast<std::size_t>(v) * width + u] += building_mask.ptr<std::uint8_t>()[t] == 0;
-          });
+  highLevelSites(disparity_px, building_mask, fixed_background, options_.fill_invalid_regions, active,
+                 background_neighbours);
   const std::vector<HighLevelEnergy::Run> runs = energy.runs(active);  // the sites the MRF labels
 
   // offered[k - 1]: the plane (index into result.planes) that MRF label k stands for in this labelling.
