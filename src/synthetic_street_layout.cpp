@@ -69,14 +69,14 @@ FacadeMaterial sampleFacadeMaterial(double width_m, double height_m, Random& rng
   static const std::vector<Rgb> kPlaster = {{0.78, 0.72, 0.60}, {0.80, 0.79, 0.75}, {0.72, 0.58, 0.38},
                                             {0.76, 0.62, 0.56}, {0.62, 0.62, 0.60}, {0.80, 0.74, 0.50},
                                             {0.60, 0.66, 0.62}, {0.58, 0.52, 0.46}, {0.70, 0.48, 0.36}};
-  static const std::vector<Rgb> kBrick = {{0.42, 0.18, 0.11}, {0.50, 0.28, 0.17}, {0.35, 0.22, 0.16},
-                                          {0.55, 0.42, 0.30}};
+  static const std::vector<Rgb> kBrick = {
+      {0.42, 0.18, 0.11}, {0.50, 0.28, 0.17}, {0.35, 0.22, 0.16}, {0.55, 0.42, 0.30}};
   static const std::vector<Rgb> kStone = {{0.58, 0.46, 0.34}, {0.50, 0.48, 0.44}, {0.62, 0.55, 0.45}};
   static const std::vector<Rgb> kPanel = {{0.55, 0.55, 0.53}, {0.45, 0.45, 0.47}, {0.65, 0.62, 0.56}};
-  static const std::vector<Rgb> kTrim = {{0.85, 0.85, 0.82}, {0.30, 0.20, 0.12}, {0.15, 0.15, 0.15},
-                                         {0.60, 0.58, 0.52}};
-  static const std::vector<Rgb> kAccent = {{0.55, 0.05, 0.04}, {0.05, 0.15, 0.45}, {0.10, 0.35, 0.10},
-                                           {0.70, 0.55, 0.05}, {0.85, 0.85, 0.85}};
+  static const std::vector<Rgb> kTrim = {
+      {0.85, 0.85, 0.82}, {0.30, 0.20, 0.12}, {0.15, 0.15, 0.15}, {0.60, 0.58, 0.52}};
+  static const std::vector<Rgb> kAccent = {
+      {0.55, 0.05, 0.04}, {0.05, 0.15, 0.45}, {0.10, 0.35, 0.10}, {0.70, 0.55, 0.05}, {0.85, 0.85, 0.85}};
   FacadeMaterial m;
   const double pick_wall = rng.uniform();
   m.wall = pick_wall < 0.5    ? WallKind::Plaster
@@ -169,15 +169,16 @@ void addCylinder(StreetScene& s, const Cylinder& c)
 {
   const Vec3 r = Vec3::Constant(c.radius);
   s.cylinders.push_back(c);
-  s.primitives.push_back(
-      bounds(PrimitiveKind::Cylinder, static_cast<int>(s.cylinders.size()) - 1, c.a.cwiseMin(c.b) - r, c.a.cwiseMax(c.b) + r));
+  s.primitives.push_back(bounds(PrimitiveKind::Cylinder, static_cast<int>(s.cylinders.size()) - 1,
+                                c.a.cwiseMin(c.b) - r, c.a.cwiseMax(c.b) + r));
 }
 
 void addPlate(StreetScene& s, const Plate& p)
 {
   const Vec3 e = p.half_m * (p.right.cwiseAbs() + p.up.cwiseAbs()) + Vec3::Constant(0.01);
   s.plates.push_back(p);
-  s.primitives.push_back(bounds(PrimitiveKind::Plate, static_cast<int>(s.plates.size()) - 1, p.centre - e, p.centre + e));
+  s.primitives.push_back(
+      bounds(PrimitiveKind::Plate, static_cast<int>(s.plates.size()) - 1, p.centre - e, p.centre + e));
 }
 
 /// A plant of leaf clumps: a crown envelope (an ellipsoid of radii rh, rv about centre) filled with clumps.
@@ -205,7 +206,8 @@ void addCrown(StreetScene& s, const Vec3& centre, double rh, double rv, int clum
     extent = std::max(extent, (c.centre - centre).norm() + c.radius);
     s.clumps.push_back(c);
     const Vec3 r = Vec3::Constant(c.radius);
-    s.primitives.push_back(bounds(PrimitiveKind::Clump, static_cast<int>(s.clumps.size()) - 1, c.centre - r, c.centre + r));
+    s.primitives.push_back(
+        bounds(PrimitiveKind::Clump, static_cast<int>(s.clumps.size()) - 1, c.centre - r, c.centre + r));
   }
   plant.radius = extent;
   plant.clump_count = clumps;
@@ -452,7 +454,7 @@ void addTrafficLight(StreetScene& s, int side, double kerb_x, double z, double g
 
 Vehicle makeVehicle(VehicleKind kind, const Vec3& ground_centre, double yaw, Random& rng)
 {
-  static const std::vector<Rgb> kPaint = {{0.02, 0.02, 0.02}, {0.7, 0.7, 0.7},   {0.35, 0.36, 0.38},
+  static const std::vector<Rgb> kPaint = {{0.02, 0.02, 0.02}, {0.7, 0.7, 0.7},    {0.35, 0.36, 0.38},
                                           {0.15, 0.15, 0.16}, {0.45, 0.04, 0.03}, {0.04, 0.08, 0.3},
                                           {0.5, 0.5, 0.52},   {0.1, 0.2, 0.12},   {0.75, 0.74, 0.7}};
   Vehicle v;
@@ -533,7 +535,8 @@ Lighting sampleLighting(Random& rng)
   l.overcast = rng.chance(0.2);
   const double azimuth = rng.uniform(-kPi, kPi);
   const double elevation = rng.uniform(15.0, 60.0) * kDegToRad;
-  l.to_sun = Vec3(std::cos(elevation) * std::sin(azimuth), -std::sin(elevation), std::cos(elevation) * std::cos(azimuth));
+  l.to_sun =
+      Vec3(std::cos(elevation) * std::sin(azimuth), -std::sin(elevation), std::cos(elevation) * std::cos(azimuth));
   // Colour temperature: a low sun is warmer.
   const double warmth = std::clamp(1.0 - (elevation / kDegToRad - 15.0) / 45.0, 0.0, 1.0) * rng.uniform(0.5, 1.0);
   const Rgb sun_colour(1.0 + 0.12 * warmth, 1.0, 1.0 - 0.25 * warmth);
@@ -547,6 +550,185 @@ Lighting sampleLighting(Random& rng)
   l.exposure = 0.22 / mid * std::pow(2.0, rng.uniform(-0.5, 0.5));
   l.sky_salt = rng.bits();
   return l;
+}
+
+/// The road, kerbs, sidewalks, markings and surfaces.
+void sampleGround(Ground& g, double ground_y, Random& rng)
+{
+  g.road_y = ground_y;
+  g.kerb_m = rng.uniform(0.08, 0.16);
+  const double road = rng.uniform(kMinRoadWidthM, kMaxRoadWidthM);
+  // The car drives in the right half (traffic on the right), or anywhere on a narrow street.
+  const double offset = rng.uniform(-0.1, 0.3) * road;
+  g.left_kerb_x = -0.5 * road - offset;
+  g.right_kerb_x = 0.5 * road - offset;
+  g.left_sidewalk_m = rng.uniform(kMinSidewalkM, kMaxSidewalkM);
+  g.right_sidewalk_m = rng.uniform(kMinSidewalkM, kMaxSidewalkM);
+  g.lane_width_m = road / std::max(1.0, std::round(road / 3.3));
+  g.centre_line = rng.chance(0.7);
+  g.edge_lines = rng.chance(0.3);
+  g.tram = road > 10.0 && rng.chance(0.35);
+  g.tram_x_m = g.left_kerb_x + road * rng.uniform(0.35, 0.65);
+  g.asphalt = jitter(Rgb(0.12, 0.12, 0.125), 0.3, rng);
+  static const std::vector<Rgb> kPaving = {
+      {0.36, 0.35, 0.33}, {0.30, 0.28, 0.26}, {0.40, 0.30, 0.26}, {0.25, 0.25, 0.25}};
+  g.paving = jitter(pick(kPaving, rng), 0.15, rng);
+  g.paving_tile_m = rng.chance(0.5) ? rng.uniform(0.25, 0.5) : rng.uniform(0.1, 0.16);
+  g.grass = jitter(rng.chance(0.7) ? Rgb(0.07, 0.11, 0.03) : Rgb(0.14, 0.13, 0.06), 0.2, rng);
+  if (rng.chance(kCrossStreetProbability)) {
+    const double z0 = rng.uniform(12.0, 60.0), w = rng.uniform(7.0, 14.0);
+    g.cross_streets.emplace_back(z0, z0 + w);
+    g.zebra = rng.chance(0.4);
+  }
+  if (rng.chance(0.3))
+    g.wet.push_back({rng.uniform(g.left_kerb_x + 1.0, g.right_kerb_x - 1.0), rng.uniform(8.0, 30.0),
+                     rng.uniform(0.8, 2.0), rng.uniform(1.5, 4.0)});
+  g.salt = rng.bits();
+}
+
+/// One side of the street (-1 left, 1 right): a building row with hedges and bushes or a field of trees, street
+/// trees, lamps, signs, traffic lights and parked vehicles. True when it holds a building row.
+bool populateSide(StreetScene& s, int side, double ground_y, double end_z, Random& rng)
+{
+  Ground& g = s.ground;  // which verge is grass
+  bool any_row = false;
+  const double kerb_x = side < 0 ? g.left_kerb_x : g.right_kerb_x;
+  const double sidewalk = side < 0 ? g.left_sidewalk_m : g.right_sidewalk_m;
+  const bool field = rng.chance(kFieldSideProbability);
+  const double verge = field ? 0.0 : (rng.chance(0.5) ? rng.uniform(0.0, 0.5) : rng.uniform(1.5, 6.0));
+  const bool grass = field || (verge > 1.0 && rng.chance(0.6));
+  (side < 0 ? g.left_grass : g.right_grass) = grass;
+  const double line_x = kerb_x + side * (sidewalk + verge);
+  if (!field) {
+    any_row = true;
+    addBuildingRow(s, side, line_x, ground_y - g.kerb_m, end_z, rng);
+    if (verge > 1.0 && rng.chance(kHedgeProbability)) {
+      for (double z = kStreetStartZ; z < end_z; z += rng.uniform(8.0, 25.0)) {
+        const double len = rng.uniform(4.0, 14.0);
+        addHedge(s, line_x - side * rng.uniform(0.5, 0.9), z, z + len, ground_y - g.kerb_m, rng);
+        z += len;
+      }
+    }
+    if (verge > 1.0)
+      for (int i = rng.uniformInt(0, 4); i > 0; --i)
+        addBush(s, line_x - side * rng.uniform(0.8, verge), rng.uniform(2.0, 60.0), ground_y - g.kerb_m, rng);
+  } else {
+    // Fields: clusters of trees, hedges and bushes at varied distance from the road.
+    for (double z = kStreetStartZ + rng.uniform(0.0, 6.0); z < end_z; z += rng.uniform(5.0, 16.0)) {
+      const double x = kerb_x + side * (sidewalk + rng.uniform(1.0, 25.0));
+      if (rng.chance(0.6))
+        addTree(s, x, z, ground_y - g.kerb_m, rng.uniform(0.9, 1.6), rng);
+      else if (rng.chance(0.5))
+        addHedge(s, x, z, z + rng.uniform(4.0, 12.0), ground_y - g.kerb_m, rng);
+      else
+        addBush(s, x, z, ground_y - g.kerb_m, rng);
+    }
+  }
+  // Street trees along the kerb.
+  if (rng.chance(field ? 0.3 : kStreetTreeProbability)) {
+    const double spacing = rng.uniform(7.0, 14.0);
+    for (double z = kStreetStartZ + rng.uniform(0.0, spacing); z < end_z; z += spacing * rng.uniform(0.8, 1.25)) {
+      bool in_cross = false;
+      for (const Eigen::Vector2d& c : g.cross_streets)
+        in_cross = in_cross || (z > c.x() - 1.0 && z < c.y() + 1.0);
+      if (!in_cross)
+        addTree(s, kerb_x + side * rng.uniform(0.7, 1.4), z, ground_y - g.kerb_m, rng.uniform(0.8, 1.2), rng);
+    }
+  }
+  // Lamps and signs.
+  for (double z = rng.uniform(-5.0, 20.0); z < std::min(end_z, 120.0); z += rng.uniform(18.0, 40.0))
+    addStreetLamp(s, side, kerb_x, z, ground_y - g.kerb_m, rng);
+  for (int i = rng.uniformInt(0, 3); i > 0; --i)
+    addSign(s, side, kerb_x, rng.uniform(6.0, 70.0), ground_y - g.kerb_m, rng);
+  for (const Eigen::Vector2d& c : g.cross_streets)
+    if (rng.chance(0.6))
+      addTrafficLight(s, side, kerb_x, c.x() - rng.uniform(0.5, 2.0), ground_y - g.kerb_m, rng);
+  // Parked vehicles along the kerb.
+  if (rng.chance(kParkedRowProbability)) {
+    for (double z = kStreetStartZ + rng.uniform(0.0, 5.0); z < std::min(end_z, 110.0);) {
+      const VehicleKind kind = rng.chance(kVanProbability) ? VehicleKind::Van : VehicleKind::Car;
+      const double gap = rng.chance(0.25) ? rng.uniform(3.0, 15.0) : rng.uniform(0.4, 1.5);
+      Vehicle v = makeVehicle(kind, Vec3::Zero(), 0.0, rng);
+      const double centre_z = z + 0.5 * v.length_m;
+      bool in_cross = false;
+      for (const Eigen::Vector2d& c : g.cross_streets)
+        in_cross = in_cross || (centre_z > c.x() - 4.0 && centre_z < c.y() + 3.0);
+      const double x = kerb_x - side * (0.5 * v.width_m + rng.uniform(0.1, 0.4));
+      const double yaw_v = (rng.chance(0.5) ? 0.0 : kPi) + rng.uniform(-3.0, 3.0) * kDegToRad - 0.5 * kPi;
+      if (!in_cross) {
+        Vehicle placed = makeVehicle(kind, Vec3(x, ground_y, centre_z), yaw_v, rng);
+        addVehicle(s, placed);
+        z += placed.length_m + gap;
+      } else {
+        z += v.length_m + gap;
+      }
+    }
+  }
+  return any_row;
+}
+
+/// The closed end of the street: a building across it at \p end_z.
+void addClosedEnd(StreetScene& s, double ground_y, double end_z, Random& rng)
+{
+  const Ground& g = s.ground;
+  FacadeRect f;
+  const double half = 0.5 * (g.right_kerb_x - g.left_kerb_x) + 25.0;
+  const double centre = 0.5 * (g.right_kerb_x + g.left_kerb_x);
+  f.origin = Vec3(centre + half, ground_y - g.kerb_m, end_z + 3.0);
+  f.along = Vec3(-1.0, 0.0, 0.0);
+  f.outward = Vec3(0.0, 0.0, -1.0);
+  f.width_m = 2.0 * half;
+  f.height_m = skewedHeight(rng);
+  f.material = sampleFacadeMaterial(f.width_m, f.height_m, rng);
+  addFacade(s, f);
+  Box block;
+  block.centre = Vec3(centre, ground_y - 0.5 * f.height_m, end_z + 3.0 + 0.5 * kBuildingDepthM);
+  block.half = Vec3(half, 0.5 * f.height_m, 0.5 * kBuildingDepthM);
+  s.blocks.push_back(block);
+}
+
+/// Traffic on the road ahead: same direction in the camera's lane and to its left, oncoming on the left.
+void addTraffic(StreetScene& s, double ground_y, Random& rng)
+{
+  const Ground& g = s.ground;
+  const int driving = rng.uniformInt(0, kMaxDrivingVehicles);
+  for (int i = 0; i < driving; ++i) {
+    const double lane_x = rng.uniform(g.left_kerb_x + 1.5, g.right_kerb_x - 1.5);
+    const double z = rng.uniform(8.0, 80.0);
+    const bool oncoming = lane_x < 0.0 && rng.chance(0.6);
+    const double yaw_v = (oncoming ? 0.5 * kPi : -0.5 * kPi) + rng.uniform(-3.0, 3.0) * kDegToRad;
+    const VehicleKind kind = rng.chance(kVanProbability) ? VehicleKind::Van : VehicleKind::Car;
+    bool clear = true;
+    for (const Vehicle& other : s.vehicles)
+      clear = clear && (Eigen::Vector2d(other.ground_centre.x() - lane_x, other.ground_centre.z() - z).norm() > 6.0);
+    Vehicle v = makeVehicle(kind, Vec3(lane_x, ground_y, z), yaw_v, rng);
+    if (clear)
+      addVehicle(s, v);
+  }
+}
+
+/// People on the sidewalks, cyclists at the road's edge.
+void addPeople(StreetScene& s, double ground_y, Random& rng)
+{
+  const Ground& g = s.ground;
+  const int people = rng.uniformInt(0, kMaxPedestrians);
+  for (int i = 0; i < people; ++i) {
+    const int side = rng.chance(0.5) ? -1 : 1;
+    const double kerb_x = side < 0 ? g.left_kerb_x : g.right_kerb_x;
+    const bool cyclist = rng.chance(kCyclistProbability);
+    const double z = rng.uniform(5.0, 50.0);
+    const double x = cyclist
+                         ? kerb_x - side * rng.uniform(0.6, 1.2)
+                         : kerb_x + side * rng.uniform(0.5, (side < 0 ? g.left_sidewalk_m : g.right_sidewalk_m) - 0.3);
+    const double foot_y = cyclist ? ground_y : ground_y - g.kerb_m;
+    const double heading = (rng.chance(0.5) ? 0.0 : kPi) + rng.uniform(-0.3, 0.3);
+    bool clear = true;
+    for (const Vehicle& v : s.vehicles)
+      clear = clear && (Eigen::Vector2d(v.ground_centre.x() - x, v.ground_centre.z() - z).norm() > 3.5);
+    Human h = makeHuman(Vec3(x, foot_y, z), heading, cyclist, rng);
+    if (clear)
+      addHuman(s, h);
+  }
 }
 
 }  // namespace
@@ -564,165 +746,18 @@ StreetScene sampleStreetScene(const Options& opt)
                    .toRotationMatrix();
   const double ground_y = s.camera_height_m;
 
-  Ground& g = s.ground;
-  g.road_y = ground_y;
-  g.kerb_m = rng.uniform(0.08, 0.16);
-  const double road = rng.uniform(kMinRoadWidthM, kMaxRoadWidthM);
-  // The car drives in the right half (traffic on the right), or anywhere on a narrow street.
-  const double offset = rng.uniform(-0.1, 0.3) * road;
-  g.left_kerb_x = -0.5 * road - offset;
-  g.right_kerb_x = 0.5 * road - offset;
-  g.left_sidewalk_m = rng.uniform(kMinSidewalkM, kMaxSidewalkM);
-  g.right_sidewalk_m = rng.uniform(kMinSidewalkM, kMaxSidewalkM);
-  g.lane_width_m = road / std::max(1.0, std::round(road / 3.3));
-  g.centre_line = rng.chance(0.7);
-  g.edge_lines = rng.chance(0.3);
-  g.tram = road > 10.0 && rng.chance(0.35);
-  g.tram_x_m = g.left_kerb_x + road * rng.uniform(0.35, 0.65);
-  g.asphalt = jitter(Rgb(0.12, 0.12, 0.125), 0.3, rng);
-  static const std::vector<Rgb> kPaving = {{0.36, 0.35, 0.33}, {0.30, 0.28, 0.26}, {0.40, 0.30, 0.26},
-                                           {0.25, 0.25, 0.25}};
-  g.paving = jitter(pick(kPaving, rng), 0.15, rng);
-  g.paving_tile_m = rng.chance(0.5) ? rng.uniform(0.25, 0.5) : rng.uniform(0.1, 0.16);
-  g.grass = jitter(rng.chance(0.7) ? Rgb(0.07, 0.11, 0.03) : Rgb(0.14, 0.13, 0.06), 0.2, rng);
-  if (rng.chance(kCrossStreetProbability)) {
-    const double z0 = rng.uniform(12.0, 60.0), w = rng.uniform(7.0, 14.0);
-    g.cross_streets.emplace_back(z0, z0 + w);
-    g.zebra = rng.chance(0.4);
-  }
-  if (rng.chance(0.3))
-    g.wet.push_back({rng.uniform(g.left_kerb_x + 1.0, g.right_kerb_x - 1.0), rng.uniform(8.0, 30.0),
-                     rng.uniform(0.8, 2.0), rng.uniform(1.5, 4.0)});
-  g.salt = rng.bits();
+  sampleGround(s.ground, ground_y, rng);
 
   const bool closed_end = rng.chance(kClosedEndProbability);
   const double end_z = closed_end ? rng.uniform(50.0, 150.0) : kStreetEndZ;
   const int sides[2] = {-1, 1};
   bool any_row = false;
-  for (const int side : sides) {
-    const double kerb_x = side < 0 ? g.left_kerb_x : g.right_kerb_x;
-    const double sidewalk = side < 0 ? g.left_sidewalk_m : g.right_sidewalk_m;
-    const bool field = rng.chance(kFieldSideProbability);
-    const double verge = field ? 0.0 : (rng.chance(0.5) ? rng.uniform(0.0, 0.5) : rng.uniform(1.5, 6.0));
-    const bool grass = field || (verge > 1.0 && rng.chance(0.6));
-    (side < 0 ? g.left_grass : g.right_grass) = grass;
-    const double line_x = kerb_x + side * (sidewalk + verge);
-    if (!field) {
-      any_row = true;
-      addBuildingRow(s, side, line_x, ground_y - g.kerb_m, end_z, rng);
-      if (verge > 1.0 && rng.chance(kHedgeProbability)) {
-        for (double z = kStreetStartZ; z < end_z; z += rng.uniform(8.0, 25.0)) {
-          const double len = rng.uniform(4.0, 14.0);
-          addHedge(s, line_x - side * rng.uniform(0.5, 0.9), z, z + len, ground_y - g.kerb_m, rng);
-          z += len;
-        }
-      }
-      if (verge > 1.0)
-        for (int i = rng.uniformInt(0, 4); i > 0; --i)
-          addBush(s, line_x - side * rng.uniform(0.8, verge), rng.uniform(2.0, 60.0), ground_y - g.kerb_m, rng);
-    } else {
-      // Fields: clusters of trees, hedges and bushes at varied distance from the road.
-      for (double z = kStreetStartZ + rng.uniform(0.0, 6.0); z < end_z; z += rng.uniform(5.0, 16.0)) {
-        const double x = kerb_x + side * (sidewalk + rng.uniform(1.0, 25.0));
-        if (rng.chance(0.6))
-          addTree(s, x, z, ground_y - g.kerb_m, rng.uniform(0.9, 1.6), rng);
-        else if (rng.chance(0.5))
-          addHedge(s, x, z, z + rng.uniform(4.0, 12.0), ground_y - g.kerb_m, rng);
-        else
-          addBush(s, x, z, ground_y - g.kerb_m, rng);
-      }
-    }
-    // Street trees along the kerb.
-    if (rng.chance(field ? 0.3 : kStreetTreeProbability)) {
-      const double spacing = rng.uniform(7.0, 14.0);
-      for (double z = kStreetStartZ + rng.uniform(0.0, spacing); z < end_z; z += spacing * rng.uniform(0.8, 1.25)) {
-        bool in_cross = false;
-        for (const Eigen::Vector2d& c : g.cross_streets)
-          in_cross = in_cross || (z > c.x() - 1.0 && z < c.y() + 1.0);
-        if (!in_cross)
-          addTree(s, kerb_x + side * rng.uniform(0.7, 1.4), z, ground_y - g.kerb_m, rng.uniform(0.8, 1.2), rng);
-      }
-    }
-    // Lamps and signs.
-    for (double z = rng.uniform(-5.0, 20.0); z < std::min(end_z, 120.0); z += rng.uniform(18.0, 40.0))
-      addStreetLamp(s, side, kerb_x, z, ground_y - g.kerb_m, rng);
-    for (int i = rng.uniformInt(0, 3); i > 0; --i)
-      addSign(s, side, kerb_x, rng.uniform(6.0, 70.0), ground_y - g.kerb_m, rng);
-    for (const Eigen::Vector2d& c : g.cross_streets)
-      if (rng.chance(0.6))
-        addTrafficLight(s, side, kerb_x, c.x() - rng.uniform(0.5, 2.0), ground_y - g.kerb_m, rng);
-    // Parked vehicles along the kerb.
-    if (rng.chance(kParkedRowProbability)) {
-      for (double z = kStreetStartZ + rng.uniform(0.0, 5.0); z < std::min(end_z, 110.0);) {
-        const VehicleKind kind = rng.chance(kVanProbability) ? VehicleKind::Van : VehicleKind::Car;
-        const double gap = rng.chance(0.25) ? rng.uniform(3.0, 15.0) : rng.uniform(0.4, 1.5);
-        Vehicle v = makeVehicle(kind, Vec3::Zero(), 0.0, rng);
-        const double centre_z = z + 0.5 * v.length_m;
-        bool in_cross = false;
-        for (const Eigen::Vector2d& c : g.cross_streets)
-          in_cross = in_cross || (centre_z > c.x() - 4.0 && centre_z < c.y() + 3.0);
-        const double x = kerb_x - side * (0.5 * v.width_m + rng.uniform(0.1, 0.4));
-        const double yaw_v = (rng.chance(0.5) ? 0.0 : kPi) + rng.uniform(-3.0, 3.0) * kDegToRad - 0.5 * kPi;
-        if (!in_cross) {
-          Vehicle placed = makeVehicle(kind, Vec3(x, ground_y, centre_z), yaw_v, rng);
-          addVehicle(s, placed);
-          z += placed.length_m + gap;
-        } else {
-          z += v.length_m + gap;
-        }
-      }
-    }
-  }
-  // The far end: a building across the street.
-  if (closed_end) {
-    FacadeRect f;
-    const double half = 0.5 * (g.right_kerb_x - g.left_kerb_x) + 25.0;
-    const double centre = 0.5 * (g.right_kerb_x + g.left_kerb_x);
-    f.origin = Vec3(centre + half, ground_y - g.kerb_m, end_z + 3.0);
-    f.along = Vec3(-1.0, 0.0, 0.0);
-    f.outward = Vec3(0.0, 0.0, -1.0);
-    f.width_m = 2.0 * half;
-    f.height_m = skewedHeight(rng);
-    f.material = sampleFacadeMaterial(f.width_m, f.height_m, rng);
-    addFacade(s, f);
-    Box block;
-    block.centre = Vec3(centre, ground_y - 0.5 * f.height_m, end_z + 3.0 + 0.5 * kBuildingDepthM);
-    block.half = Vec3(half, 0.5 * f.height_m, 0.5 * kBuildingDepthM);
-    s.blocks.push_back(block);
-  }
-  // Traffic on the road ahead: same direction in the camera's lane and to its left, oncoming on the left.
-  const int driving = rng.uniformInt(0, kMaxDrivingVehicles);
-  for (int i = 0; i < driving; ++i) {
-    const double lane_x = rng.uniform(g.left_kerb_x + 1.5, g.right_kerb_x - 1.5);
-    const double z = rng.uniform(8.0, 80.0);
-    const bool oncoming = lane_x < 0.0 && rng.chance(0.6);
-    const double yaw_v = (oncoming ? 0.5 * kPi : -0.5 * kPi) + rng.uniform(-3.0, 3.0) * kDegToRad;
-    const VehicleKind kind = rng.chance(kVanProbability) ? VehicleKind::Van : VehicleKind::Car;
-    bool clear = true;
-    for (const Vehicle& other : s.vehicles)
-      clear = clear && (Eigen::Vector2d(other.ground_centre.x() - lane_x, other.ground_centre.z() - z).norm() > 6.0);
-    Vehicle v = makeVehicle(kind, Vec3(lane_x, ground_y, z), yaw_v, rng);
-    if (clear)
-      addVehicle(s, v);
-  }
-  // People on the sidewalks, cyclists at the road's edge.
-  const int people = rng.uniformInt(0, kMaxPedestrians);
-  for (int i = 0; i < people; ++i) {
-    const int side = rng.chance(0.5) ? -1 : 1;
-    const double kerb_x = side < 0 ? g.left_kerb_x : g.right_kerb_x;
-    const bool cyclist = rng.chance(kCyclistProbability);
-    const double z = rng.uniform(5.0, 50.0);
-    const double x = cyclist ? kerb_x - side * rng.uniform(0.6, 1.2)
-                             : kerb_x + side * rng.uniform(0.5, (side < 0 ? g.left_sidewalk_m : g.right_sidewalk_m) - 0.3);
-    const double foot_y = cyclist ? ground_y : ground_y - g.kerb_m;
-    const double heading = (rng.chance(0.5) ? 0.0 : kPi) + rng.uniform(-0.3, 0.3);
-    bool clear = true;
-    for (const Vehicle& v : s.vehicles)
-      clear = clear && (Eigen::Vector2d(v.ground_centre.x() - x, v.ground_centre.z() - z).norm() > 3.5);
-    Human h = makeHuman(Vec3(x, foot_y, z), heading, cyclist, rng);
-    if (clear)
-      addHuman(s, h);
-  }
+  for (const int side : sides)
+    any_row = populateSide(s, side, ground_y, end_z, rng) || any_row;
+  if (closed_end)  // the far end: a building across the street
+    addClosedEnd(s, ground_y, end_z, rng);
+  addTraffic(s, ground_y, rng);
+  addPeople(s, ground_y, rng);
   s.backdrop_z_m = closed_end ? 1e9 : rng.uniform(250.0, 450.0);
   s.backdrop_urban = any_row && rng.chance(0.5);
   s.backdrop_salt = rng.bits();
