@@ -56,6 +56,9 @@ add_library(facade
   src/valid_point_sampler.cpp
   src/window_normal_estimation.cpp
   src/sac_model_normal_weighted_plane.cpp
+  src/candidate_support.cpp
+  src/candidate_kernels.cpp
+  src/candidate_ransac.cpp
   src/plane_candidates.cpp
   src/cpu_dispatch.cpp
   src/aggregation.cpp
