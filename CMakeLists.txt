@@ -107,6 +107,8 @@ add_library(facade_evaluation
   src/evaluation_report.cpp
   src/pcl_baselines.cpp
   src/synthetic_scene.cpp
+  src/synthetic_classic_layout.cpp
+  src/synthetic_classic_render.cpp
   src/synthetic_camera.cpp
   src/synthetic_street_layout.cpp
   src/synthetic_street_render.cpp
