@@ -112,6 +112,7 @@ add_library(facade_evaluation
   src/synthetic_camera.cpp
   src/synthetic_street_layout.cpp
   src/synthetic_street_render.cpp
+  src/synthetic_street_shading.cpp
 )
 add_library(facade::evaluation ALIAS facade_evaluation)
 target_compile_options(facade_evaluation PRIVATE ${FACADE_WARNINGS})
