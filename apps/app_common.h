@@ -21,7 +21,7 @@
 
 namespace facade::app {
 
-/// Exit codes of every app (DESIGN.md): 0 ok, 1 usage, 2 input, 3 processing.
+/// Exit codes of every app (docs/design.md): 0 ok, 1 usage, 2 input, 3 processing.
 enum ExitCode : int
 {
   kOk = 0,

@@ -1,5 +1,5 @@
 // facade_detect: the main job. One frame (image + disparity, or a rectified pair) → P(building), building mask,
-// facade segmentation and the plane of each facade (§4), with every output of DESIGN.md.
+// facade segmentation and the plane of each facade (§4), with every output of docs/design.md.
 
 #include <chrono>
 #include <iostream>

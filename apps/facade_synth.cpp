@@ -1,4 +1,4 @@
-// facade_synth: writes a dataset folder (DESIGN.md, "Dataset folder") of seeded synthetic scenes with exact truth.
+// facade_synth: writes a dataset folder (docs/dataset.md) of seeded synthetic scenes with exact truth.
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file dataset.h
-/// \brief The dataset folder of DESIGN.md (docs/dataset.md): `dataset.json` and per frame NAME_image.png,
+/// \brief The dataset folder of docs/design.md (docs/dataset.md): `dataset.json` and per frame NAME_image.png,
 /// NAME_disparity.png or NAME_right.png, NAME_building.png, NAME_facades.png, NAME_truth.json, and for real frames
 /// NAME_classes.png (Cityscapes label ids) and NAME_disparity_truth.png (e.g. KITTI's LiDAR disparity).
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file facade_segmenter.h
-/// \brief The whole chain of DESIGN.md's data flow for one frame: candidate planes (§4.2), the mid-level building
+/// \brief The whole chain of docs/design.md's data flow for one frame: candidate planes (§4.2), the mid-level building
 /// mask and the high-level facade labels (§4.3-4.4), and each facade's plane in every form.
 
 #include <optional>

@@ -80,7 +80,7 @@ void writeAtomically(const std::string& path, const std::function<void(const std
 /// \brief Writes \p content to \p path through a temporary file and a rename.
 void writeTextFile(const std::string& path, const std::string& content);
 
-/// \brief One plane of planes.json (DESIGN.md, "Files").
+/// \brief One plane of planes.json (docs/design.md, "Files").
 struct PlaneRecord
 {
   int id = 0;
@@ -104,7 +104,7 @@ struct PlanesDocument
   std::vector<PlaneRecord> planes;
 };
 
-/// \brief Writes planes.json exactly as DESIGN.md specifies ("format": "facade-planes/1"); numbers are printed
+/// \brief Writes planes.json exactly as docs/design.md ("Files") lists ("format": "facade-planes/1"); numbers are printed
 /// with round-trip precision so the same result gives the same bytes.
 void writePlanesJson(const std::string& path, const PlanesDocument& document);
 /// \brief Reads planes.json back; throws facade::InputError naming the file and the field on malformed content.

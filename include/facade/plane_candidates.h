@@ -20,7 +20,7 @@
 
 namespace facade {
 
-/// \brief One candidate plane, in every form of DESIGN.md.
+/// \brief One candidate plane, in every form of docs/frames.md.
 struct PlaneCandidate
 {
   int id = 0;                         ///< 1..n in extraction order (RANSAC's best supported first)

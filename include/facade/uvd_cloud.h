@@ -12,7 +12,7 @@
 
 namespace facade {
 
-/// \brief Whether a disparity in pixels is valid: finite and > 0 (DESIGN.md; in memory invalid pixels are NaN).
+/// \brief Whether a disparity in pixels is valid: finite and > 0 (docs/frames.md; in memory invalid pixels are NaN).
 inline bool isValidDisparity(float disparity_px)
 {
   return std::isfinite(disparity_px) && disparity_px > 0.0f;
