@@ -100,7 +100,8 @@ double invalidPercent(const cv::Mat& disparity_px)
 int main(int argc, char** argv)
 {
   return facade::app::run("facade_synth", [&]() -> int {
-    const facade::SyntheticSceneGenerator::Options defaults, street = facade::SyntheticSceneGenerator::Options::street();
+    const facade::SyntheticSceneGenerator::Options defaults,
+        street = facade::SyntheticSceneGenerator::Options::street();
     po::options_description options("Options");
     options.add_options()                                                                            //
         ("help", "print this help and exit")                                                         //
@@ -109,7 +110,7 @@ int main(int argc, char** argv)
         ("seed", po::value<unsigned>()->default_value(defaults.seed),
          "seed of the first frame; frame i uses seed + i and is named synth_<seed>")  //
         ("mode", po::value<std::string>()->default_value("noisy"),
-         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")            //
+         "disparity: noisy (model of an onboard stereo camera) or sgbm (StereoSGBM on the rendered pair)")  //
         ("layout", po::value<std::string>()->default_value("classic"),
          "scene model: classic (1-4 facades facing the camera, the paper's 500x312 camera) or street (a street seen "
          "from a car, KITTI's 1242x375 camera, colour, f = 721.5 px, B = 0.54 m)")  //
@@ -117,8 +118,9 @@ int main(int argc, char** argv)
          "frame width, px (default 500 classic, 1242 street; f, cx scale with width / that default)")  //
         ("height", po::value<int>(),
          "frame height, px (default 312 classic, 375 street; cy scales with height / that default)")  //
-        ("focal", po::value<double>(), "focal length, px, at the layout's default width (412.6 classic, 721.5377 street)")  //
-        ("baseline", po::value<double>(), "stereo baseline, m (0.14 classic, 0.54 street)")                       //
+        ("focal", po::value<double>(),
+         "focal length, px, at the layout's default width (412.6 classic, 721.5377 street)")  //
+        ("baseline", po::value<double>(), "stereo baseline, m (0.14 classic, 0.54 street)")   //
         ("color",
          "write NAME_image.png and NAME_right.png as 8-bit BGR colour (their gray is cv::cvtColor BGR2GRAY of it; "
          "the classic layout is gray, written in three equal channels)")  //
@@ -133,17 +135,18 @@ int main(int argc, char** argv)
          "the classifier, see noisyBuildingProbability), seeded by the frame's seed");
 
     po::variables_map vm;
-    if (!facade::app::parse(argc, argv, options,
-                            "Usage: facade_synth --out DIR --count N [--seed S] [--mode noisy|sgbm] [--layout "
-                            "classic|street]\n"
-                            "                    [--width W --height H] [--focal F] [--baseline B] [--color] "
-                            "[--sky-disparity S]\n"
-                            "Renders N seeded synthetic urban stereo scenes (facades, ground, trees, cars, people,\n"
-                            "sky) and writes them as a dataset folder: dataset.json and, per frame synth_<seed>, the\n"
-                            "left and right images, 16-bit disparity (raw = 16 D, 0 = invalid), building mask, facade\n"
-                            "ids, the exact planes in NAME_truth.json and a Cityscapes class map (NAME_classes.png); with\n"
-                            "--probability also a noisy P(building).",
-                            vm))
+    if (!facade::app::parse(
+            argc, argv, options,
+            "Usage: facade_synth --out DIR --count N [--seed S] [--mode noisy|sgbm] [--layout "
+            "classic|street]\n"
+            "                    [--width W --height H] [--focal F] [--baseline B] [--color] "
+            "[--sky-disparity S]\n"
+            "Renders N seeded synthetic urban stereo scenes (facades, ground, trees, cars, people,\n"
+            "sky) and writes them as a dataset folder: dataset.json and, per frame synth_<seed>, the\n"
+            "left and right images, 16-bit disparity (raw = 16 D, 0 = invalid), building mask, facade\n"
+            "ids, the exact planes in NAME_truth.json and a Cityscapes class map (NAME_classes.png); with\n"
+            "--probability also a noisy P(building).",
+            vm))
       return facade::app::kOk;
 
     const int count = vm["count"].as<int>();

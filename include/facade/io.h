@@ -104,8 +104,8 @@ struct PlanesDocument
   std::vector<PlaneRecord> planes;
 };
 
-/// \brief Writes planes.json exactly as docs/design.md ("Files") lists ("format": "facade-planes/1"); numbers are printed
-/// with round-trip precision so the same result gives the same bytes.
+/// \brief Writes planes.json exactly as docs/design.md ("Files") lists ("format": "facade-planes/1"); numbers are
+/// printed with round-trip precision so the same result gives the same bytes.
 void writePlanesJson(const std::string& path, const PlanesDocument& document);
 /// \brief Reads planes.json back; throws facade::InputError naming the file and the field on malformed content.
 PlanesDocument readPlanesJson(const std::string& path);
