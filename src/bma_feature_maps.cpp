@@ -19,48 +19,6 @@
 
 namespace facade::detail {
 
-/// Mean of the statistic over [x0, x1) × [y0, y1) clipped to the frame; \p fallback when nothing is left.
-double rectMean(const cv::Mat& integral, int x0, int y0, int x1, int y1, double fallback)
-{
-  x0 = std::max(x0, 0);
-  y0 = std::max(y0, 0);
-  x1 = std::min(x1, integral.cols - 1);
-  y1 = std::min(y1, integral.rows - 1);
-  if (x1 <= x0 || y1 <= y0)
-    return fallback;
-  const double sum = integral.at<double>(y1, x1) - integral.at<double>(y0, x1) - integral.at<double>(y1, x0) +
-                     integral.at<double>(y0, x0);
-  return sum / (static_cast<double>(x1 - x0) * (y1 - y0));
-}
-
-/// A Haar shape on the box [x0, x1) × [y0, y1) (which may stick out of the frame).
-double haarValue(const cv::Mat& integral, int shape, int x0, int y0, int x1, int y1)
-{
-  const double whole = rectMean(integral, x0, y0, x1, y1, 0.0);
-  const int xm = (x0 + x1) / 2, ym = (y0 + y1) / 2;
-  const int x13 = x0 + (x1 - x0) / 3, x23 = x1 - (x1 - x0) / 3;
-  const int y13 = y0 + (y1 - y0) / 3, y23 = y1 - (y1 - y0) / 3;
-  switch (shape) {
-    case kMean:
-      return whole;
-    case kEdgeH:
-      return rectMean(integral, x0, y0, x1, ym, whole) - rectMean(integral, x0, ym, x1, y1, whole);
-    case kEdgeV:
-      return rectMean(integral, x0, y0, xm, y1, whole) - rectMean(integral, xm, y0, x1, y1, whole);
-    case kLineH:
-      return rectMean(integral, x0, y13, x1, y23, whole) - whole;
-    case kLineV:
-      return rectMean(integral, x13, y0, x23, y1, whole) - whole;
-    case kChecker:
-      return 0.5 * (rectMean(integral, x0, y0, xm, ym, whole) + rectMean(integral, xm, ym, x1, y1, whole) -
-                    rectMean(integral, xm, y0, x1, ym, whole) - rectMean(integral, x0, ym, xm, y1, whole));
-    case kCentre:
-      return rectMean(integral, x13, y13, x23, y23, whole) - whole;
-    default:
-      return 0.0;
-  }
-}
-
 /// Eq. 8 sampled on [-3σ, 3σ], as a correlation kernel scaled so that a ramp of slope a gives exactly a.
 cv::Mat gaussianDerivativeKernel(double sigma)
 {
