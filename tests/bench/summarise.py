@@ -39,6 +39,7 @@ def main():
     parser.add_argument("json")
     parser.add_argument("--counters", default=None, help="comma-separated counter names (default: all)")
     parser.add_argument("--filter", default=None, help="only benchmarks whose run name matches this regex")
+    parser.add_argument("--context", action="store_true", help="also print the run's date, CPUs and load")
     args = parser.parse_args()
     with open(args.json) as f:
         data = json.load(f)
@@ -64,8 +65,9 @@ def main():
                     counters.append(key)
 
     context = data.get("context", {})
-    print(f"Run: {context.get('date', '?')}, {context.get('num_cpus', '?')} CPUs at {context.get('mhz_per_cpu', '?')} "
-          f"MHz, load average {context.get('load_avg', '?')}\n")
+    if args.context:  # the run's date and load: for the record, not for docs/ (which hold no clock times)
+        print(f"Run: {context.get('date', '?')}, {context.get('num_cpus', '?')} CPUs at "
+              f"{context.get('mhz_per_cpu', '?')} MHz, load average {context.get('load_avg', '?')}\n")
     print("| benchmark | CPU ms | wall ms | " + " | ".join(counters) + " |")
     print("|---|---:|---:|" + "---:|" * len(counters))
     for name in order:
