@@ -29,8 +29,14 @@ DisparityEncoding disparityEncoding(const po::variables_map& vm)
   DisparityEncoding encoding;
   encoding.disparity_scale = vm["disparity-scale"].as<double>();
   encoding.invalid_value = vm["invalid"].as<int>();
-  if (!(encoding.disparity_scale > 0.0))
-    throw UsageError("--disparity-scale must be > 0");
+  // Above the largest raw value (65535) every disparity of a 16-bit map would be under one pixel: a mistake.
+  if (!(encoding.disparity_scale > 0.0 && encoding.disparity_scale <= 65535.0)) {
+    std::ostringstream value;
+    value << encoding.disparity_scale;
+    throw UsageError("--disparity-scale " + value.str() +
+                     ": must be > 0 and at most 65535 (raw units per pixel of disparity: 16 for StereoSGBM, 256 for "
+                     "KITTI)");
+  }
   if (encoding.invalid_value < 0 || encoding.invalid_value > 65535)
     throw UsageError("--invalid must be in 0..65535");
   return encoding;
@@ -262,7 +268,21 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
            po::variables_map& vm)
 {
   try {
-    po::store(po::command_line_parser(argc, argv).options(options).run(), vm);
+    const po::parsed_options parsed = po::command_line_parser(argc, argv).options(options).run();
+    // No positional arguments: a stray word is a mistake, never silently ignored.
+    const std::vector<std::string> stray = po::collect_unrecognized(parsed.options, po::include_positional);
+    if (!stray.empty())
+      throw UsageError("unexpected argument '" + stray.front() + "' (every input is given by an option)");
+    // Unsigned options read "-1" as 4294967295: refuse a sign on them.
+    for (const po::option& option : parsed.options) {
+      const po::option_description* described = options.find_nothrow(option.string_key, false);
+      if (!described || !dynamic_cast<const po::typed_value<unsigned>*>(described->semantic().get()))
+        continue;
+      for (const std::string& value : option.value)
+        if (value.find_first_not_of(" \t") != std::string::npos && value[value.find_first_not_of(" \t")] == '-')
+          throw UsageError("--" + option.string_key + " " + value + ": must be a non-negative integer");
+    }
+    po::store(parsed, vm);
     if (vm.count("help")) {
       std::cout << usage << "\n\n" << options << "\n";
       return false;

@@ -18,14 +18,25 @@
 
 namespace facade {
 
+namespace {
+
+constexpr double kMaxFocalPx = 1e6;
+constexpr double kMaxBaselineM = 1e3;
+
+}  // namespace
+
 void StereoCalibration::validate(const std::string& what) const
 {
   const bool finite =
       std::isfinite(focal_px) && std::isfinite(baseline_m) && std::isfinite(cx_px) && std::isfinite(cy_px);
-  if (!finite || focal_px <= 0.0 || baseline_m <= 0.0) {
+  // Bounds far beyond any camera, so that a typo (1e308) is named here rather than as a plane "at infinity" later.
+  const bool plausible = focal_px <= kMaxFocalPx && baseline_m <= kMaxBaselineM && std::abs(cx_px) <= kMaxFocalPx &&
+                         std::abs(cy_px) <= kMaxFocalPx;
+  if (!finite || focal_px <= 0.0 || baseline_m <= 0.0 || !plausible) {
     std::ostringstream msg;
     msg << what << ": invalid calibration f=" << focal_px << " B=" << baseline_m << " cx=" << cx_px << " cy=" << cy_px
-        << " (need finite values, f > 0 px, B > 0 m)";
+        << " (need finite values, 0 < f <= " << kMaxFocalPx << " px, 0 < B <= " << kMaxBaselineM
+        << " m, |cx|, |cy| <= " << kMaxFocalPx << " px)";
     throw InputError(msg.str());
   }
 }
@@ -43,7 +54,9 @@ StereoCalibration StereoCalibration::parse(const std::string& text)
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || field.find_first_not_of(" \t", used) != std::string::npos)
+    // Decimal numbers only: std::stod also reads hex ("0x10"), "inf" and "nan".
+    if (used == 0 || field.find_first_not_of(" \t", used) != std::string::npos ||
+        field.find_first_of("xXpPiInN") != std::string::npos)
       throw InputError("calibration '" + text + "': '" + field + "' is not a number (expected f,B,cx,cy)");
     values.push_back(value);
   }

@@ -250,6 +250,32 @@ TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
   EXPECT_NE(output.find("grow"), std::string::npos) << output;
 }
 
+TEST_F(Apps, NumbersAndArgumentsAreReadStrictly)
+{
+  const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity");
+  std::string output;
+  const struct
+  {
+    const char* args;
+    const char* named;
+  } bad[] = {
+      {" --seed -1", "--seed"},
+      {" --seed ' -2'", "--seed"},
+      {" stray", "'stray'"},
+      {" --disparity-scale 1e300", "--disparity-scale"},
+      {" --disparity-scale 0", "--disparity-scale"},
+      {" --calib 0x10,0.14,255.9,155.8", "0x10"},
+      {" --calib 1e308,0.14,255.9,155.8", "--calib"},
+  };
+  for (const auto& b : bad) {
+    EXPECT_EQ(detect(base + b.args, work_.file("o"), &output), 1) << b.args << ": " << output;
+    EXPECT_NE(output.find(b.named), std::string::npos) << b.args << ": " << output;
+    EXPECT_FALSE(fs::exists(work_.path() / "o")) << b.args;
+  }
+  EXPECT_EQ(planes("--disparity " + frame("disparity") + " --seed -5", work_.file("o"), &output), 1) << output;
+  EXPECT_EQ(detect(base + " --seed 7", work_.file("ok"), &output), 0) << output;
+}
+
 TEST_F(Apps, DetectRefusesBadProbabilityMaps)
 {
   const std::string base = "--image " + frame("image") + " --disparity " + frame("disparity");

@@ -1,6 +1,8 @@
 #include <cmath>
 #include <random>
 
+#include <string>
+
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
@@ -135,10 +137,24 @@ TEST(Calibration, ParsesFourNumbers)
 
 TEST(Calibration, MalformedCalibThrows)
 {
-  for (const char* bad : {"", "1,2,3", "1,2,3,4,5", "a,b,c,d", "412,0,1,1", "-412,0.1,1,1", "1,,3,4", "1,2,3,4,",
-                          "1,2,3,4x", "nan,0.1,1,1", "412;0.14;255;155"}) {
+  for (const char* bad :
+       {"", "1,2,3", "1,2,3,4,5", "a,b,c,d", "412,0,1,1", "-412,0.1,1,1", "1,,3,4", "1,2,3,4,", "1,2,3,4x",
+        "nan,0.1,1,1", "412;0.14;255;155", "0x10,0.14,255.9,155.8", "412.6,0x1p-3,255.9,155.8", "inf,0.14,255.9,155.8",
+        "1e308,0.14,255.9,155.8", "412.6,1e5,255.9,155.8", "412.6,0.14,1e9,155.8"}) {
     EXPECT_THROW(facade::StereoCalibration::parse(bad), facade::InputError) << "'" << bad << "'";
   }
+}
+
+TEST(Calibration, ValidateNamesImplausibleValues)
+{
+  try {
+    facade::StereoCalibration{1e308, 0.14, 255.9, 155.8}.validate("--calib");
+    FAIL() << "accepted f = 1e308";
+  } catch (const facade::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--calib"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("f=1e+308"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((facade::StereoCalibration{7e5, 500.0, -1000.0, 9e5}.validate()));  // odd, but a camera
 }
 
 TEST(Calibration, ScaledFrameKeepsPixelCentres)

@@ -25,7 +25,8 @@ struct StereoCalibration
   /// \brief f·B in pixel·metres: the disparity of a point at 1 m.
   double focalBaseline() const { return focal_px * baseline_m; }
 
-  /// \brief Throws facade::InputError naming \p what unless f > 0, B > 0 and all four values are finite.
+  /// \brief Throws facade::InputError naming \p what unless all four values are finite, 0 < f <= 1e6 px,
+  /// 0 < B <= 1000 m and |cx|, |cy| <= 1e6 px (bounds far beyond any camera: a typo is named here).
   void validate(const std::string& what = "calibration") const;
 
   /// \brief Parses "f,B,cx,cy" (the `--calib` flag); throws facade::InputError on anything else.
