@@ -22,7 +22,6 @@ namespace facade::synthetic::classic {
 constexpr double kSdfHitToleranceM = 1e-4;
 constexpr double kSdfLooseToleranceM = 5e-3;  // accepted when the step budget runs out on a grazing ray
 constexpr int kSdfMaxSteps = 96;
-constexpr double kNormalEpsilonM = 1e-3;
 constexpr double kMinCosIncidence = 0.15;  // footprint stretch limit on grazing surfaces
 constexpr double kAmbient = 0.45;
 constexpr double kDiffuse = 0.55;
@@ -187,18 +186,6 @@ double traceDistance(const Ray& ray, double t_near, double t_far, double t_limit
     t += d * step_scale;
   }
   return (t < t_end && d < kSdfLooseToleranceM) ? t : kInf;
-}
-
-template <typename Distance>
-Vec3 distanceGradient(const Vec3& p, const Distance& distance)
-{
-  Vec3 g;
-  for (int i = 0; i < 3; ++i) {
-    Vec3 e = Vec3::Zero();
-    e[i] = kNormalEpsilonM;
-    g[i] = distance(p + e) - distance(p - e);
-  }
-  return g.normalized();
 }
 
 /// Facade coordinates (along, up) of a point on its plane.

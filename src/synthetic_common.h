@@ -184,6 +184,22 @@ inline double filteredPulse(double x, double period, double duty, double filter_
   return (integral(x + 0.5 * filter_width) - integral(x - 0.5 * filter_width)) / filter_width;
 }
 
+// ---- signed distance fields ----------------------------------------------------------------------------------------
+// The outward unit normal of a signed distance field at p, by central differences kNormalEpsilonM apart.
+constexpr double kNormalEpsilonM = 1e-3;
+
+template <typename Distance>
+Vec3 distanceGradient(const Vec3& p, const Distance& distance)
+{
+  Vec3 g;
+  for (int i = 0; i < 3; ++i) {
+    Vec3 e = Vec3::Zero();
+    e[i] = kNormalEpsilonM;
+    g[i] = distance(p + e) - distance(p - e);
+  }
+  return g.normalized();
+}
+
 // ---- frame and per-view buffers ----------------------------------------------------------------------------------
 struct FrameGeometry
 {

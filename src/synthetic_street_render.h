@@ -11,8 +11,7 @@
 namespace facade::synthetic::street {
 
 constexpr double kShadowBiasM = 0.01;
-constexpr double kMinCosIncidence = 0.15;  // footprint stretch limit on grazing surfaces
-constexpr double kNormalEpsilonM = 1e-3;
+constexpr double kMinCosIncidence = 0.15;         // footprint stretch limit on grazing surfaces
 constexpr double kOppositeStreetRadiance = 0.25;  // what glass mirrors below the horizon, relative to the sky light
 
 // Surface ids: the simulated camera's occlusion test treats one id as one convex surface.
@@ -49,18 +48,6 @@ enum HumanPart
   kSkinPart,
   kBike
 };
-
-template <typename Distance>
-Vec3 gradient(const Vec3& p, const Distance& distance)
-{
-  Vec3 g;
-  for (int i = 0; i < 3; ++i) {
-    Vec3 e = Vec3::Zero();
-    e[i] = kNormalEpsilonM;
-    g[i] = distance(p + e) - distance(p - e);
-  }
-  return g.normalized();
-}
 
 // ---- geometry (synthetic_street_render.cpp) ------------------------------------------------------------------------
 Vec3 fromBoxLocal(double cos_yaw, double sin_yaw, const Vec3& v);

@@ -463,7 +463,7 @@ Shade shadeVehicle(const StreetScene& s, const Vehicle& v, const Vec3& p, const 
   out.class_id = v.kind == VehicleKind::Van ? kTruck : kCar;
   out.clutter = true;
   const auto distance = [&v](const Vec3& x) { return vehicleDistance(v, vehicleLocal(v, x)); };
-  const Vec3 n = gradient(p, distance);
+  const Vec3 n = distanceGradient(p, distance);
   const Vec3 q = vehicleLocal(v, p);
   VehiclePart part;
   vehicleDistance(v, q, &part);
@@ -511,7 +511,7 @@ Shade shadeHuman(const StreetScene& s, const Human& h, const Vec3& p, double dep
   Shade out;
   out.clutter = true;
   const auto distance = [&h](const Vec3& x) { return humanDistance(h, humanLocal(h, x)); };
-  const Vec3 n = gradient(p, distance);
+  const Vec3 n = distanceGradient(p, distance);
   HumanPart part;
   humanDistance(h, humanLocal(h, p), &part);
   out.class_id = part == kBike ? kBicycle : h.cyclist ? kRider : kPerson;
