@@ -278,9 +278,11 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
       const po::option_description* described = options.find_nothrow(option.string_key, false);
       if (!described || !dynamic_cast<const po::typed_value<unsigned>*>(described->semantic().get()))
         continue;
-      for (const std::string& value : option.value)
-        if (value.find_first_not_of(" \t") != std::string::npos && value[value.find_first_not_of(" \t")] == '-')
+      for (const std::string& value : option.value) {
+        const std::size_t first = value.find_first_not_of(" \t");
+        if (first != std::string::npos && value[first] == '-')
           throw UsageError("--" + option.string_key + " " + value + ": must be a non-negative integer");
+      }
     }
     po::store(parsed, vm);
     if (vm.count("help")) {

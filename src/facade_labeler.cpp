@@ -636,9 +636,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
     if (options_.refit_iterations == 0)
       break;
 
-    // Refit each plane to its labelled pixels that lie within refit_inlier_px of it: the labels say which facade a
-    // pixel belongs to, the band keeps out what smoothing attached to it (an awning, a window recess). The last
-    // refit is not followed by a labelling: the planes returned are those of the labels returned.
+    // The last refit is not followed by a labelling: the planes returned are those of the labels returned.
     std::vector<std::uint8_t> used;
     const double moved_px = refitPlanes(disparity_px, result.labels, options_.refit_inlier_px, result.planes, used);
     if (!more_rounds || (moved_px < kRefitStillPx && result.summary.converged))

@@ -237,16 +237,17 @@ std::size_t growFacades(const cv::Mat& disparity_px, const cv::Mat& probability,
       probability.size() != disparity_px.size() || facades.size() != disparity_px.size())
     throw InputError("growFacades: expected a CV_32F disparity, a CV_32F probability and CV_16U labels of one size");
   const int width = disparity_px.cols, height = disparity_px.rows;
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u)
-      if (facades.at<std::uint16_t>(v, u) > planes.size())
-        throw InputError("growFacades: label " + std::to_string(facades.at<std::uint16_t>(v, u)) + " at (" +
-                         std::to_string(u) + ", " + std::to_string(v) + ") has no plane");
   // Breadth first, one generation at a time, so that no facade outruns another by the order of the queue.
   std::vector<int> frontier, next;
-  for (int i = 0; i < width * height; ++i)
-    if (facades.at<std::uint16_t>(i / width, i % width) != 0)
-      frontier.push_back(i);
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const std::uint16_t k = facades.at<std::uint16_t>(v, u);
+      if (k > planes.size())
+        throw InputError("growFacades: label " + std::to_string(k) + " at (" + std::to_string(u) + ", " +
+                         std::to_string(v) + ") has no plane");
+      if (k != 0)
+        frontier.push_back(v * width + u);
+    }
   std::vector<int> claimed_in(static_cast<std::size_t>(width) * height, -1);  // the generation that labelled it
   std::size_t grown = 0;
   const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
