@@ -803,11 +803,6 @@ void detail::GraphCutMrfAccess::setSolver(GraphCutMrf& mrf, std::shared_ptr<MaxF
   mrf.impl_->solver = std::move(solver);
 }
 
-bool detail::GraphCutMrfAccess::hasSolver(const GraphCutMrf& mrf)
-{
-  return mrf.impl_->solver != nullptr;
-}
-
 const std::vector<int>& GraphCutMrf::labels() const
 {
   return impl_->current();

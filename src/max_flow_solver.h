@@ -39,7 +39,6 @@ struct GraphCutMrfAccess
 {
   /// Every later cut of \p mrf runs on \p solver; nullptr: on GridMaxFlow again. reset() keeps the choice.
   static void setSolver(GraphCutMrf& mrf, std::shared_ptr<MaxFlowSolver> solver);
-  static bool hasSolver(const GraphCutMrf& mrf);
 };
 
 }  // namespace facade::detail
