@@ -69,6 +69,9 @@ add_library(facade
   src/bma_model.cpp
   src/bma_model_file.cpp
   src/bma_classifier.cpp
+  src/mrf_problem.cpp
+  src/mrf_quantiser.cpp
+  src/mrf_expansion.cpp
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp

@@ -139,13 +139,13 @@ public:
   /// costs[s] for every site of \p runs: label 0's where \p plane is null, else the plane's plus
   /// per_neighbour · neighbours[s] (when neighbours is not empty); as noPlaneCost() and planeCost() give them.
   void fillCosts(const Plane* plane, const std::vector<Run>& runs, const std::vector<std::uint8_t>& neighbours,
-                 double per_neighbour, double* costs) const
+                 double per_neighbour, const GraphCutMrf::LabelCosts& costs) const
   {
     const std::size_t width = static_cast<std::size_t>(disparity_.cols);
     for (const Run& run : runs) {
       const float* d = disparity_.ptr<float>(run.v);
       const std::uint8_t* b = building_.ptr<std::uint8_t>(run.v);
-      double* c = costs + static_cast<std::size_t>(run.v) * width;
+      double* c = costs.row(run.v);
       if (plane == nullptr) {
         for (int u = run.begin; u < run.end; ++u)
           c[u] = noPlaneCostOf(d[u], b[u]);
@@ -310,9 +310,10 @@ void labelInvalidRegion(cv::Mat& labels, const std::vector<int>& region_of, int 
   const std::size_t box_sites = static_cast<std::size_t>(box_width) * box_height;
   inside.assign(box_sites, 0);
   start.assign(box_sites, -1);
-  std::vector<double*> costs(offered.size());
+  std::vector<GraphCutMrf::LabelCosts> costs;
+  costs.reserve(offered.size());
   for (int k = 0; k < local_labels; ++k)
-    costs[static_cast<std::size_t>(k)] = mrf.dataCosts(k);
+    costs.push_back(mrf.dataCosts(k));
   for (int v = region.v0; v < region.v1; ++v)
     for (int u = region.u0; u < region.u1; ++u) {
       const int s = v * width + u;
@@ -513,14 +514,14 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   const int width = probability.cols, height = probability.rows;
   const Lease<Workspace> workspace(*workspace_);
   GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
-  double* background = mrf.dataCosts(0);
-  double* building = mrf.dataCosts(1);
+  const GraphCutMrf::LabelCosts background = mrf.dataCosts(0), building = mrf.dataCosts(1);
   for (int v = 0; v < height; ++v) {
     const float* row = probability.ptr<float>(v);
+    double* background_row = background.row(v);
+    double* building_row = building.row(v);
     for (int u = 0; u < width; ++u) {
-      const std::size_t s = static_cast<std::size_t>(v) * width + u;
-      background[s] = row[u];      // x_s = -1 (b_s = 0): penalty p(s)
-      building[s] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
+      background_row[u] = row[u];      // x_s = -1 (b_s = 0): penalty p(s)
+      building_row[u] = 1.0 - row[u];  // x_s = +1 (b_s = 1): penalty 1 - p(s)
     }
   }
   // -γ_m x_s x_t is -γ_m on an uncut edge and +γ_m on a cut one: a Potts weight of 2γ_m and a constant.

@@ -51,6 +51,8 @@ if(FACADE_BUILD_TESTS)
   facade_add_test(test_pcl_baselines LABELS unit)
   # Boost.Graph's max-flow (header-only; find_package(PCL) has found Boost) is the reference solver: tests/boost_max_flow.h.
   facade_add_test(test_graph_cut_mrf LABELS unit LIBS Boost::headers)
+  # GraphCutMrf's energy, quantiser and expansion graph are private to the library: this test includes their headers.
+  facade_add_test(test_mrf_parts LABELS unit)
   facade_add_test(test_overlay LABELS unit)
   facade_add_test(test_facade_labeler LABELS unit)
   facade_add_test(test_facade_segmenter LABELS unit)

@@ -415,7 +415,11 @@ TEST(GraphCutMrf, DataCostsWrittenInPlaceEqualTheSetOnes)
   in_place.reset(p.width, p.height, p.labels);
   load(in_place, p, MaxFlow::Grid);
   for (int l = 0; l < p.labels; ++l) {
-    double* costs = in_place.dataCosts(l);
+    const GraphCutMrf::LabelCosts costs = in_place.dataCosts(l);
+    ASSERT_EQ(costs.size(), static_cast<std::size_t>(p.sites()));
+    ASSERT_EQ(costs.width(), p.width);
+    ASSERT_EQ(costs.height(), p.height);
+    ASSERT_EQ(costs.row(p.height - 1), &costs[static_cast<std::size_t>(p.width) * (p.height - 1)]);
     for (int s = 0; s < p.sites(); ++s)
       costs[s] = -1.0;  // overwritten below: what solve() reads is the last write
     for (int s = 0; s < p.sites(); ++s)

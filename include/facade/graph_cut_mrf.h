@@ -75,10 +75,29 @@ public:
   /// \brief The data costs of \p label at every site: costs[s] = D_s(label). Size W·H. Filling one label at a time
   /// needs no W·H·L array on the caller's side.
   void setDataCosts(int label, const std::vector<double>& costs);
-  /// \brief \p label's data costs in place, W·H of them (D_s(label) at [s]), to be written without a copy; valid
-  /// until reset() or the MRF's end. solve() checks them (facade::InputError for a non-finite cost on an active
-  /// site); labels() before solve() reads them as written.
-  double* dataCosts(int label);
+  /// \brief One label's data costs in the MRF's own array, to be written without a copy: D_s(label) at [s],
+  /// s = v·W + u, and row(v) the W costs of row v. Unchecked as written (the hot loops that fill it stay plain
+  /// stores); solve() checks them. Valid until reset() or the MRF's end.
+  class LabelCosts
+  {
+  public:
+    double& operator[](std::size_t site) const { return costs_[site]; }
+    double* row(int v) const { return costs_ + static_cast<std::size_t>(v) * static_cast<std::size_t>(width_); }
+    int width() const { return width_; }
+    int height() const { return height_; }
+    std::size_t size() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); }
+
+  private:
+    friend class GraphCutMrf;
+    LabelCosts(double* costs, int width, int height) : costs_(costs), width_(width), height_(height) {}
+    double* costs_;
+    int width_, height_;
+  };
+
+  /// \brief \p label's costs to write in place (facade::InputError for a label out of range). solve() checks
+  /// every cost from then on (facade::InputError for a non-finite one on an active site); labels() before solve()
+  /// reads them as written.
+  LabelCosts dataCosts(int label);
 
   /// \brief Uniform Potts weight w on every edge (the default is 0).
   void setSmoothness(double weight);
