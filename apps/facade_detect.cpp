@@ -105,7 +105,7 @@ int run(int argc, char** argv)
   facade::app::makeOutputDir(out);
 
   const auto start = std::chrono::steady_clock::now();
-  const facade::FacadeSegmenter segmenter(segmenter_options);
+  facade::FacadeSegmenter segmenter(segmenter_options);
   const facade::FacadeSegmentation result =
       classifier ? segmenter.segment(classifier->image, disparity, classifier->classifier, calibration, up)
                  : segmenter.segment(disparity, probability, calibration, up);

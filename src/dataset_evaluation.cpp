@@ -169,7 +169,7 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier* classifier
       truth.exact_ids = frame.facades;
     }
   }
-  for (const FacadeSegmenter& segmenter : workers.segmenters) {
+  for (FacadeSegmenter& segmenter : workers.segmenters) {
     MethodFrameScore method;
     start = Clock::now();
     const FacadeSegmentation result = segmenter.segment(frame.disparity_px, probability, calibration);

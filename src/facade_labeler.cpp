@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <mutex>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -13,14 +12,12 @@
 #include "facade/plane_fit.h"
 #include "facade/uvd_cloud.h"
 #include "stopwatch.h"
-#include "workspace_lease.h"
 
 namespace facade {
 
 namespace {
 
 using detail::Clock;
-using detail::Lease;
 using detail::msSince;
 
 // E_p of Eq. 19 is capped here before the exponential. Any E_p >= 1 already costs more than label 0 on a building
@@ -457,7 +454,6 @@ void FacadeLabeler::Options::validate() const
 
 struct FacadeLabeler::Workspace
 {
-  std::mutex mutex;
   std::optional<GraphCutMrf> mid, high;
   std::vector<float> valid_disparities;
   std::vector<std::uint8_t> active, background_neighbours;
@@ -470,7 +466,27 @@ struct FacadeLabeler::Workspace
 
 FacadeLabeler::FacadeLabeler() : FacadeLabeler(Options()) {}
 
-FacadeLabeler::FacadeLabeler(const Options& options) : options_(options), workspace_(std::make_shared<Workspace>()) {}
+FacadeLabeler::FacadeLabeler(const Options& options) : options_(options), workspace_(std::make_unique<Workspace>()) {}
+
+FacadeLabeler::~FacadeLabeler() = default;
+
+FacadeLabeler::FacadeLabeler(const FacadeLabeler& other) : FacadeLabeler(other.options_) {}
+
+FacadeLabeler& FacadeLabeler::operator=(const FacadeLabeler& other)
+{
+  options_ = other.options_;  // the buffers stay this one's
+  return *this;
+}
+
+FacadeLabeler::FacadeLabeler(FacadeLabeler&&) noexcept = default;
+FacadeLabeler& FacadeLabeler::operator=(FacadeLabeler&&) noexcept = default;
+
+FacadeLabeler::Workspace& FacadeLabeler::workspace()
+{
+  if (!workspace_)  // moved from
+    workspace_ = std::make_unique<Workspace>();
+  return *workspace_;
+}
 
 FacadeLabeler::Options FacadeLabeler::Options::paper()
 {
@@ -498,7 +514,7 @@ FacadeLabeler::Options FacadeLabeler::Options::defaults()
   return options;
 }
 
-BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
+BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
 {
   options_.validate();
   if (probability.empty() || probability.type() != CV_32FC1)
@@ -512,7 +528,7 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
   }
   const auto start = Clock::now();
   const int width = probability.cols, height = probability.rows;
-  const Lease<Workspace> workspace(*workspace_);
+  Workspace* const workspace = &this->workspace();
   GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
   const GraphCutMrf::LabelCosts background = mrf.dataCosts(0), building = mrf.dataCosts(1);
   for (int v = 0; v < height; ++v) {
@@ -541,7 +557,7 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability) const
 }
 
 FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::Mat& building_mask,
-                                         const std::vector<Plane>& planes) const
+                                         const std::vector<Plane>& planes)
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
@@ -559,7 +575,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   const auto start = Clock::now();
   const int width = disparity_px.cols, height = disparity_px.rows;
   const std::size_t sites = static_cast<std::size_t>(width) * height;
-  const Lease<Workspace> workspace(*workspace_);
+  Workspace* const workspace = &this->workspace();
   const double max_disparity =
       disparityQuantile(disparity_px, options_.max_disparity_quantile, workspace->valid_disparities);
   const HighLevelEnergy energy(

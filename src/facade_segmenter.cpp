@@ -190,7 +190,7 @@ std::optional<SceneGeometry> FacadeSegmenter::geometryOf(const cv::Mat& disparit
 
 FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const cv::Mat& probability,
                                             const std::optional<StereoCalibration>& calibration,
-                                            const std::optional<Eigen::Vector3d>& up) const
+                                            const std::optional<Eigen::Vector3d>& up)
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
@@ -208,7 +208,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& disparity_px, const c
 FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat& disparity_px,
                                             const BmaClassifier& classifier,
                                             const std::optional<StereoCalibration>& calibration,
-                                            const std::optional<Eigen::Vector3d>& up) const
+                                            const std::optional<Eigen::Vector3d>& up)
 {
   options_.validate();
   if (disparity_px.empty() || disparity_px.type() != CV_32FC1)
@@ -398,7 +398,7 @@ void describeFacades(const cv::Mat& disparity_px, double band_px, double depth_s
 }  // namespace
 
 FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, const cv::Mat& probability,
-                                                const std::optional<SceneGeometry>& geometry) const
+                                                const std::optional<SceneGeometry>& geometry)
 {
   if (probability.type() != CV_32FC1 || probability.size() != disparity_px.size())
     throw InputError("FacadeSegmenter: the probability map must be CV_32FC1 of the disparity map's size " +
@@ -410,7 +410,7 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   FacadeSegmentation result;
   if (geometry)
     result.ground = geometry->ground;
-  const FacadeLabeler& labeler = labeler_;
+  FacadeLabeler& labeler = labeler_;
   // The mid level first: it needs nothing from the planes, and a bad probability map fails before any work.
   const BuildingLabels building = labeler.labelBuilding(probability);
   result.building = building.mask;

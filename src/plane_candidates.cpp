@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <mutex>
 
 #include <pcl/sample_consensus/ransac.h>
 #include <Eigen/Dense>
@@ -27,7 +26,6 @@
 #include "facade/valid_point_sampler.h"
 #include "facade/window_normal_estimation.h"
 #include "stopwatch.h"
-#include "workspace_lease.h"
 
 namespace facade {
 
@@ -41,7 +39,6 @@ using detail::GateEstimate;
 using detail::kGateSigmas;
 using detail::kMinGatePx;
 using detail::Lattice;
-using detail::Lease;
 using detail::makeLattice;
 using detail::msSince;
 using detail::PassBuffers;
@@ -691,7 +688,6 @@ private:
 /// cost more in page faults than the stage's work (docs/benchmarks.md).
 struct PlaneCandidateExtractor::Workspace
 {
-  std::mutex mutex;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;  ///< extract(disparity)'s (u, v, -D) cloud
   Lattice lattice, coarse;
   PassBuffers coarse_buffers, full_buffers;
@@ -701,27 +697,49 @@ struct PlaneCandidateExtractor::Workspace
 PlaneCandidateExtractor::PlaneCandidateExtractor() : PlaneCandidateExtractor(Options()) {}
 
 PlaneCandidateExtractor::PlaneCandidateExtractor(const Options& options)
-    : options_(options), workspace_(std::make_shared<Workspace>())
+    : options_(options), workspace_(std::make_unique<Workspace>())
 {
 }
 
+PlaneCandidateExtractor::~PlaneCandidateExtractor() = default;
+
+PlaneCandidateExtractor::PlaneCandidateExtractor(const PlaneCandidateExtractor& other)
+    : PlaneCandidateExtractor(other.options_)
+{
+}
+
+PlaneCandidateExtractor& PlaneCandidateExtractor::operator=(const PlaneCandidateExtractor& other)
+{
+  options_ = other.options_;  // the buffers stay this one's
+  return *this;
+}
+
+PlaneCandidateExtractor::PlaneCandidateExtractor(PlaneCandidateExtractor&&) noexcept = default;
+PlaneCandidateExtractor& PlaneCandidateExtractor::operator=(PlaneCandidateExtractor&&) noexcept = default;
+
 PlaneCandidates PlaneCandidateExtractor::extract(const cv::Mat& disparity_px,
-                                                 const std::optional<StereoCalibration>& calibration) const
+                                                 const std::optional<StereoCalibration>& calibration)
 {
   options_.validate();
-  const Lease<Workspace> workspace(*workspace_);
-  if (!workspace->cloud)
-    workspace->cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  uvdCloudFromDisparity(disparity_px, options_.depth_scale, *workspace->cloud);
-  return extract(workspace->cloud, calibration, *workspace);
+  Workspace& workspace = this->workspace();
+  if (!workspace.cloud)
+    workspace.cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  uvdCloudFromDisparity(disparity_px, options_.depth_scale, *workspace.cloud);
+  return extract(workspace.cloud, calibration, workspace);
 }
 
 PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
-                                                 const std::optional<StereoCalibration>& calibration) const
+                                                 const std::optional<StereoCalibration>& calibration)
 {
   options_.validate();
-  const Lease<Workspace> workspace(*workspace_);
-  return extract(uvd_cloud, calibration, *workspace);
+  return extract(uvd_cloud, calibration, workspace());
+}
+
+PlaneCandidateExtractor::Workspace& PlaneCandidateExtractor::workspace()
+{
+  if (!workspace_)  // moved from
+    workspace_ = std::make_unique<Workspace>();
+  return *workspace_;
 }
 
 /// Both public overloads, on options they have validated.

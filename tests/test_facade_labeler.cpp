@@ -75,7 +75,7 @@ TEST(FacadeLabeler, MidLevelSmoothsPixelNoise)
 
 TEST(FacadeLabeler, RejectsBadProbabilityMaps)
 {
-  const FacadeLabeler labeler;
+  FacadeLabeler labeler;
   EXPECT_THROW(labeler.labelBuilding(cv::Mat()), facade::InputError);
   EXPECT_THROW(labeler.labelBuilding(cv::Mat(4, 4, CV_8UC1, cv::Scalar(100))), facade::InputError);
   cv::Mat p(4, 4, CV_32FC1, cv::Scalar(0.5));
@@ -152,7 +152,8 @@ TEST(FacadeLabeler, RefitMovesAPlaneOntoItsPixels)
 TEST(FacadeLabeler, AReusedLabelerGivesWhatNewOnesGive)
 {
   // A labeler keeps its MRFs' buffers between calls: frames of two sizes, in turn, must come out as they do from a
-  // new labeler, and so must a copy's (it shares the buffers).
+  // new labeler, and so must a copy's (which has buffers of its own) and those of a labeler another was assigned
+  // to (its options, its own used buffers).
   const TwoPlanes scene;
   const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
   cv::Mat small_disparity = scene.disparity(cv::Rect(20, 10, 60, 30)).clone();
@@ -161,12 +162,18 @@ TEST(FacadeLabeler, AReusedLabelerGivesWhatNewOnesGive)
   cv::Mat probability(scene.disparity.size(), CV_32FC1);
   cv::randu(probability, 0.0, 1.0);
   const std::vector<facade::Plane> planes = {scene.left, scene.right};
-  const FacadeLabeler reused(FacadeLabeler::Options::defaults());
-  const FacadeLabeler copy = reused;
-  for (int round = 0; round < 2; ++round) {
+  FacadeLabeler reused(FacadeLabeler::Options::defaults());
+  FacadeLabeler copy = reused;
+  FacadeLabeler assigned(FacadeLabeler::Options::paper());
+  for (int round = 0; round < 3; ++round) {
+    if (round == 2)
+      assigned = reused;  // the options of the one, the used buffers of the other
     for (const auto& [disparity, mask] : {std::pair{scene.disparity, building}, {small_disparity, small_building}}) {
       const auto expected = FacadeLabeler(FacadeLabeler::Options::defaults()).labelFacades(disparity, mask, planes);
-      const auto got = (round == 0 ? reused : copy).labelFacades(disparity, mask, planes);
+      FacadeLabeler& labeler = round == 0 ? reused : round == 1 ? copy : assigned;
+      if (round == 0)  // the paper's labelling, so that the buffers assigned over hold another labelling's state
+        assigned.labelFacades(disparity, mask, planes);
+      const auto got = labeler.labelFacades(disparity, mask, planes);
       EXPECT_EQ(cv::countNonZero(got.labels != expected.labels), 0);
       EXPECT_EQ(got.energy, expected.energy);
       EXPECT_EQ(got.pixels, expected.pixels);
@@ -435,7 +442,7 @@ TEST(FacadeLabeler, DegenerateInputsGiveValidResults)
 {
   const TwoPlanes scene;
   const cv::Mat building(scene.disparity.size(), CV_8UC1, cv::Scalar(255));
-  const FacadeLabeler labeler(FacadeLabeler::Options::defaults());
+  FacadeLabeler labeler(FacadeLabeler::Options::defaults());
   const auto none = labeler.labelFacades(scene.disparity, building, {});
   EXPECT_EQ(cv::countNonZero(none.labels), 0);
   EXPECT_TRUE(none.pixels.empty());

@@ -70,7 +70,7 @@ TEST(FacadeSegmenter, DefaultKeepsPlanesOnTheBuilding)
 
 TEST(FacadeSegmenter, DegenerateFramesGiveNoFacades)
 {
-  const FacadeSegmenter segmenter(FacadeSegmenter::Options::defaults(16.0));
+  FacadeSegmenter segmenter(FacadeSegmenter::Options::defaults(16.0));
   const cv::Mat background(scene().disparity.size(), CV_32FC1, cv::Scalar(0.0));
   const auto none = segmenter.segment(scene().disparity, background, scene().calibration);
   EXPECT_EQ(cv::countNonZero(none.building), 0);
@@ -212,7 +212,7 @@ TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
 
 TEST(FacadeSegmenter, RejectsMismatchedInputs)
 {
-  const FacadeSegmenter segmenter(FacadeSegmenter::Options::defaults(16.0));
+  FacadeSegmenter segmenter(FacadeSegmenter::Options::defaults(16.0));
   const cv::Mat probability = facade::noisyBuildingProbability(scene().building);
   EXPECT_THROW(segmenter.segment(scene().disparity, probability(cv::Rect(0, 0, 100, 100)).clone()), facade::InputError);
   cv::Mat as_bytes;

@@ -64,7 +64,7 @@ double bestAngleDeg(const facade::PlaneCandidates& found, const facade::MetricPl
 TEST(PlaneCandidateExtractor, FindsEveryPlaneOfAHandMadeScene)
 {
   const HandScene scene = makeScene(1);
-  const Extractor extractor(Extractor::Options::defaults(16.0));
+  Extractor extractor(Extractor::Options::defaults(16.0));
   const auto found = extractor.extract(scene.disparity, kCalib);
   ASSERT_GE(found.planes.size(), 3u);
   for (const auto& truth : scene.truth)
@@ -306,14 +306,14 @@ TEST(PlaneCandidateExtractor, SameSeedSameCandidates)
 TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
 {
   // An extractor keeps its full-frame buffers between calls: frames of two sizes in turn, from a disparity map or
-  // a cloud, must come out as they do from a new extractor, and so must a copy's (it shares the buffers). A frame
+  // a cloud, must come out as they do from a new extractor, and so must a copy's (which has buffers of its own). A frame
   // with no valid pixel among them finds the buffers of the frame before, of its own size, and must not use them.
   const HandScene scene = makeScene(4);
   const cv::Mat small = scene.disparity(cv::Rect(100, 50, 300, 250)).clone();
   const cv::Mat invalid(scene.disparity.size(), CV_32FC1, cv::Scalar(kNaN));
   const auto options = Extractor::Options::defaults(16.0);
-  const Extractor reused(options);
-  const Extractor copy = reused;
+  Extractor reused(options);
+  Extractor copy = reused;
   const auto same = [](const facade::PlaneCandidates& got, const facade::PlaneCandidates& expected) {
     ASSERT_EQ(got.planes.size(), expected.planes.size());
     for (std::size_t i = 0; i < got.planes.size(); ++i) {
@@ -332,23 +332,23 @@ TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
     }
 }
 
-TEST(PlaneCandidateExtractor, ConcurrentCallsOnOneExtractorAgree)
+TEST(PlaneCandidateExtractor, CopiesInTwoThreadsAgree)
 {
-  // Calls that find the shared workspace in use take buffers of their own: two threads on one extractor, on
-  // frames of two sizes, give what a new extractor gives.
+  // Each copy owns its workspace: two threads, each on its own copy of one extractor, on frames of two sizes, give
+  // what a new extractor gives.
   const HandScene scene = makeScene(5);
   const cv::Mat small = scene.disparity(cv::Rect(50, 20, 400, 280)).clone();
   const auto options = Extractor::Options::defaults(16.0);
-  const Extractor shared(options);
+  Extractor original(options);
   const auto expected_full = Extractor(options).extract(scene.disparity);
   const auto expected_small = Extractor(options).extract(small);
   std::vector<facade::PlaneCandidates> full(3), part(3);
-  std::thread other([&] {
+  std::thread other([&, copy = original]() mutable {
     for (auto& r : part)
-      r = shared.extract(small);
+      r = copy.extract(small);
   });
   for (auto& r : full)
-    r = shared.extract(scene.disparity);
+    r = original.extract(scene.disparity);
   other.join();
   for (const auto& [got, expected] : {std::pair{&full, &expected_full}, {&part, &expected_small}})
     for (const auto& r : *got) {

@@ -119,30 +119,36 @@ public:
     static Options defaults();
   };
 
+  /// A labeler owns a workspace: the buffers one call leaves to the next (the two MRFs with their graphs and data
+  /// costs, the per-call arrays). A robot labels frame after frame of one size, and fresh buffers would cost it page
+  /// faults worth a cut on every frame. The labelling calls are therefore not const: one labeler per thread. A copy
+  /// has the options and a workspace of its own (empty until its first call).
   FacadeLabeler();
   explicit FacadeLabeler(const Options& options);
+  ~FacadeLabeler();
+  FacadeLabeler(const FacadeLabeler& other);
+  FacadeLabeler& operator=(const FacadeLabeler& other);
+  FacadeLabeler(FacadeLabeler&&) noexcept;
+  FacadeLabeler& operator=(FacadeLabeler&&) noexcept;
 
   const Options& options() const { return options_; }
   void setOptions(const Options& options) { options_ = options; }
 
   /// \brief The mid-level mask from P(building), CV_32FC1 in [0, 1] (facade::InputError otherwise: wrong type,
   /// channels, NaN or values outside [0, 1]).
-  BuildingLabels labelBuilding(const cv::Mat& probability) const;
+  BuildingLabels labelBuilding(const cv::Mat& probability);
 
   /// \brief The high-level labels from a CV_32F disparity map (pixels, NaN invalid), the building mask
   /// (CV_8UC1, non-zero = building, same size) and the candidate planes. No planes, no building pixels or no valid
   /// disparity give a valid result (labels where the energy puts them; all 0 without planes).
   FacadeLabels labelFacades(const cv::Mat& disparity_px, const cv::Mat& building_mask,
-                            const std::vector<Plane>& planes) const;
+                            const std::vector<Plane>& planes);
 
 private:
-  /// The buffers one call leaves to the next (the two MRFs with their graphs and data costs, the per-call arrays): a
-  /// robot labels frame after frame of one size, and fresh buffers would cost it page faults worth a cut on every
-  /// frame. Copies of a labeler share them; a call that finds them in use (another thread's call) takes buffers of
-  /// its own, so concurrent calls are safe and give the same results.
   struct Workspace;
+  Workspace& workspace();  ///< this labeler's (a fresh one after a move)
   Options options_;
-  std::shared_ptr<Workspace> workspace_;
+  std::unique_ptr<Workspace> workspace_;
 };
 
 }  // namespace facade

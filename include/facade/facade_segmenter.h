@@ -135,6 +135,9 @@ public:
     void set(const std::string& key, const std::string& value);
   };
 
+  /// A segmenter owns its extractor and labeler and through them their workspaces, the buffers one frame leaves to
+  /// the next: segment() is therefore not const, one segmenter per thread. A copy has the options and buffers of
+  /// its own.
   FacadeSegmenter() = default;
   explicit FacadeSegmenter(const Options& options)
       : options_(options), candidates_(options.candidates), labeler_(options.labeler)
@@ -157,18 +160,18 @@ public:
   /// without candidate planes gives a valid result with no facades.
   FacadeSegmentation segment(const cv::Mat& disparity_px, const cv::Mat& probability,
                              const std::optional<StereoCalibration>& calibration = std::nullopt,
-                             const std::optional<Eigen::Vector3d>& up = std::nullopt) const;
+                             const std::optional<Eigen::Vector3d>& up = std::nullopt);
 
   /// \brief The whole chain from the left image (CV_8UC1 or CV_8UC3) and its disparity, with P(building) from the
   /// BMA+D \p classifier (§2-3; a model with geometric features needs the calibration); timing_ms starts with its
   /// "ground" and "classify" stages.
   FacadeSegmentation segment(const cv::Mat& image, const cv::Mat& disparity_px, const BmaClassifier& classifier,
                              const std::optional<StereoCalibration>& calibration = std::nullopt,
-                             const std::optional<Eigen::Vector3d>& up = std::nullopt) const;
+                             const std::optional<Eigen::Vector3d>& up = std::nullopt);
 
 private:
   FacadeSegmentation segmentWith(const cv::Mat& disparity_px, const cv::Mat& probability,
-                                 const std::optional<SceneGeometry>& geometry) const;
+                                 const std::optional<SceneGeometry>& geometry);
   std::optional<SceneGeometry> geometryOf(const cv::Mat& disparity_px,
                                           const std::optional<StereoCalibration>& calibration,
                                           const std::optional<Eigen::Vector3d>& up) const;

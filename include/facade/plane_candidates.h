@@ -143,31 +143,37 @@ public:
     static Options preset(const std::string& name, double disparity_scale);
   };
 
-  /// Copies share one workspace: the full-frame buffers extract() keeps from one call to the next, so that a
-  /// frame loop does not allocate (and fault in) them for every frame. Concurrent calls are safe: a call that finds
-  /// the workspace in use works in buffers of its own.
+  /// An extractor owns a workspace: the full-frame buffers extract() keeps from one call to the next, so that a
+  /// frame loop does not allocate (and fault in) them for every frame. extract() is therefore not const: one
+  /// extractor per thread. A copy has the options and a workspace of its own (empty until its first call).
   PlaneCandidateExtractor();
   explicit PlaneCandidateExtractor(const Options& options);
+  ~PlaneCandidateExtractor();
+  PlaneCandidateExtractor(const PlaneCandidateExtractor& other);
+  PlaneCandidateExtractor& operator=(const PlaneCandidateExtractor& other);
+  PlaneCandidateExtractor(PlaneCandidateExtractor&&) noexcept;
+  PlaneCandidateExtractor& operator=(PlaneCandidateExtractor&&) noexcept;
 
   const Options& options() const { return options_; }
   void setOptions(const Options& options) { options_ = options; }
 
   /// \brief Candidates of a CV_32F disparity map (pixels, NaN invalid). An all-invalid map gives an empty result.
   PlaneCandidates extract(const cv::Mat& disparity_px,
-                          const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+                          const std::optional<StereoCalibration>& calibration = std::nullopt);
 
   /// \brief The same on an organised (u, v, -depth_scale·D) cloud (uvdCloudFromDisparity with options().depth_scale).
   /// Throws facade::InputError for an unorganised or empty cloud.
   PlaneCandidates extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
-                          const std::optional<StereoCalibration>& calibration = std::nullopt) const;
+                          const std::optional<StereoCalibration>& calibration = std::nullopt);
 
 private:
   struct Workspace;
+  Workspace& workspace();  ///< this extractor's (a fresh one after a move)
   PlaneCandidates extract(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& uvd_cloud,
                           const std::optional<StereoCalibration>& calibration, Workspace& workspace) const;
 
   Options options_;
-  std::shared_ptr<Workspace> workspace_;
+  std::unique_ptr<Workspace> workspace_;
 };
 
 /// \brief The support of every candidate as a CV_16UC1 label map of frame_size: k = candidate id k, 0 = none.

@@ -208,7 +208,7 @@ void bmCandidates(benchmark::State& state, std::size_t size_index, const Extract
   // Each preset lifts with its own depth_scale (the cloud extract() expects), outside the timed loop as in BM_Lift.
   const Cloud::ConstPtr uvd =
       std::make_shared<Cloud>(facade::uvdCloudFromDisparity(f->scene.disparity, options.depth_scale));
-  const Extractor extractor(options);
+  Extractor extractor(options);
   facade::PlaneCandidates found;
   double sample_ms = 0.0, normals_ms = 0.0, ransac_ms = 0.0, refit_ms = 0.0;
   for (auto _ : state) {

@@ -68,7 +68,7 @@ void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv:
     state.SkipWithError(("data/" + file + " not found or unreadable").c_str());
     return;
   }
-  const facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
+  facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
   std::map<std::string, double> sum;
   std::size_t facades = 0;
   for (auto _ : state) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -80,12 +81,13 @@ facade::FacadeLabeler::Options labelerOptions(const std::string& preset)
 void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler warm_labeler(labelerOptions(preset));
+  facade::FacadeLabeler warm_labeler(labelerOptions(preset));
   facade::BuildingLabels result;
   if (!cold)
     result = warm_labeler.labelBuilding(f.probability);  // untimed: the buffers a robot's labeler holds after a frame
   for (auto _ : state) {
-    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset)) : warm_labeler;
+    std::optional<facade::FacadeLabeler> fresh;
+    facade::FacadeLabeler& labeler = cold ? fresh.emplace(labelerOptions(preset)) : warm_labeler;
     result = labeler.labelBuilding(f.probability);
     benchmark::DoNotOptimize(result.mask.data);
   }
@@ -98,12 +100,13 @@ void bmMidLevel(benchmark::State& state, std::size_t size, std::string preset, b
 void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, bool cold)
 {
   const Frame& f = frame(size);
-  const facade::FacadeLabeler warm_labeler(labelerOptions(preset));
+  facade::FacadeLabeler warm_labeler(labelerOptions(preset));
   facade::FacadeLabels result;
   if (!cold)  // untimed, as in bmMidLevel
     result = warm_labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
   for (auto _ : state) {
-    const facade::FacadeLabeler labeler = cold ? facade::FacadeLabeler(labelerOptions(preset)) : warm_labeler;
+    std::optional<facade::FacadeLabeler> fresh;
+    facade::FacadeLabeler& labeler = cold ? fresh.emplace(labelerOptions(preset)) : warm_labeler;
     result = labeler.labelFacades(f.scene.disparity, f.building.at(preset), f.planes.at(preset));
     benchmark::DoNotOptimize(result.labels.data);
   }
@@ -116,7 +119,7 @@ void bmHighLevel(benchmark::State& state, std::size_t size, std::string preset, 
 void bmEndToEnd(benchmark::State& state, std::size_t size, std::string preset)
 {
   const Frame& f = frame(size);
-  const facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::preset(preset, kDisparityScale));
+  facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::preset(preset, kDisparityScale));
   facade::FacadeSegmentation result =
       segmenter.segment(f.scene.disparity, f.probability, f.scene.calibration);  // untimed
   for (auto _ : state) {
