@@ -354,12 +354,9 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
   PlanesDocument document = planesHeader(size, encoding, depth_scale, preset, seed, calibration);
   for (const auto& candidate : candidates.planes) {
     PlaneRecord record;
+    static_cast<PlaneEstimate&>(record) = candidate;
     record.id = candidate.id;
-    record.plane = candidate.plane;
     record.inliers = static_cast<int>(candidate.support.indices.size());
-    record.metric = candidate.metric;
-    if (candidate.covariance.allFinite())
-      record.covariance = candidate.covariance;
     document.planes.push_back(record);
   }
   return document;

@@ -11,8 +11,8 @@
 #include "facade/errors.h"
 #include "facade/facade_segmenter.h"
 #include "facade/io.h"
-#include "facade/pcd_io.h"
 #include "facade/overlay.h"
+#include "facade/pcd_io.h"
 #include "facade/uvd_cloud.h"
 
 namespace po = boost::program_options;
@@ -37,13 +37,10 @@ facade::PlanesDocument planesDocument(const facade::FacadeSegmentation& result, 
   facade::PlanesDocument document = facade::app::planesHeader(size, encoding, depth_scale, preset, seed, calibration);
   for (const auto& facade : result.planes) {
     facade::PlaneRecord record;
+    static_cast<facade::PlaneEstimate&>(record) = facade;
     record.id = facade.id;
-    record.plane = facade.plane;
     record.inliers = static_cast<int>(facade.inliers);
     record.pixels = static_cast<int>(facade.indices.indices.size());
-    record.metric = facade.metric;
-    if (facade.covariance.allFinite())
-      record.covariance = facade.covariance;
     document.planes.push_back(record);
   }
   return document;
@@ -61,8 +58,8 @@ int run(int argc, char** argv)
       ("model", po::value<std::string>(), "BMA+D classifier model from facade_train (default: the shipped one)")  //
       ("preset", po::value<std::string>()->default_value("default"),
        "paper | default | a preset with fields changed, e.g. 'default{grow_facades=1}' (keys: "
-       "FacadeSegmenter::Options::set)")  //
-      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")                      //
+       "FacadeSegmenter::Options::set)")                                                      //
+      ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")  //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
   facade::app::addCalibrationOption(options);

@@ -683,10 +683,19 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
                            options_.gammaHigh(width), options_.max_cycles, workspace->region_mrf, workspace->inside,
                            workspace->start);
   }
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u)
-      if (const int l = result.labels.at<std::uint16_t>(v, u); l > 0)
-        ++result.pixels[static_cast<std::size_t>(l - 1)];
+  result.fits.assign(planes.size(), PlaneFit());
+  for (int v = 0; v < height; ++v) {
+    const std::uint16_t* label = result.labels.ptr<std::uint16_t>(v);
+    const float* d = disparity_px.ptr<float>(v);
+    for (int u = 0; u < width; ++u) {
+      if (label[u] == 0)
+        continue;
+      const auto k = static_cast<std::size_t>(label[u] - 1);
+      ++result.pixels[k];
+      if (isValidDisparity(d[u]) && result.planes[k].residualPx(u, v, d[u]) < options_.refit_inlier_px)
+        result.fits[k].add(u, v, d[u]);
+    }
+  }
   result.energy = energy.energy(result.labels, result.planes);
   result.ms = msSince(start);
   return result;

@@ -361,10 +361,8 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
 
 namespace {
 
-/// Each facade of result.facades: its pixels, the band inliers of its plane, their fit's covariance and residual,
-/// and the plane's derived forms.
-void describeFacades(const cv::Mat& disparity_px, double band_px, double depth_scale,
-                     const std::optional<StereoCalibration>& calibration, FacadeSegmentation& result)
+/// Each facade of result.facades: its pixels, the band inliers of its plane, their fit's covariance and residual.
+void describeFacades(const cv::Mat& disparity_px, double band_px, FacadeSegmentation& result)
 {
   const int width = disparity_px.cols;
   std::vector<PlaneFit> facade_fits(result.planes.size());
@@ -384,14 +382,8 @@ void describeFacades(const cv::Mat& disparity_px, double band_px, double depth_s
   for (std::size_t i = 0; i < result.planes.size(); ++i) {
     SegmentedFacade& facade = result.planes[i];
     Plane fitted;
-    facade.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
-    facade.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
     if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
       facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, band_px);
-    facade.normal_uvd = facade.plane.uvdNormal(depth_scale);
-    facade.coefficients = facade.plane.toModelCoefficients(depth_scale);
-    if (calibration)
-      facade.metric = facade.plane.metric(*calibration);
   }
 }
 
@@ -454,18 +446,12 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   std::vector<int> facade_of(candidate_planes.size() + 1, -1);  // label → index into kept
   for (std::size_t i = 0; i < kept.size(); ++i)
     facade_of[static_cast<std::size_t>(kept[i]) + 1] = static_cast<int>(i);
-  std::vector<PlaneFit> fits(kept.size());
-  for (int v = 0; v < disparity_px.rows; ++v)
-    for (int u = 0; u < width; ++u) {
-      const int i = facade_of[labels.labels.at<std::uint16_t>(v, u)];
-      const float d = disparity_px.at<float>(v, u);
-      if (i >= 0 && isValidDisparity(d) &&
-          labels.planes[static_cast<std::size_t>(kept[i])].residualPx(u, v, d) < band_px)
-        fits[static_cast<std::size_t>(i)].add(u, v, d);
-    }
+  std::vector<PlaneFit> fits;  // the labeler's, of each label's pixels in the band of its plane
   std::vector<Plane> kept_planes;
-  for (const int k : kept)
+  for (const int k : kept) {
+    fits.push_back(labels.fits[static_cast<std::size_t>(k)]);
     kept_planes.push_back(labels.planes[static_cast<std::size_t>(k)]);
+  }
   // One facade, one label: merging moves each kept facade into a group, whose plane is the fit of its union.
   std::vector<int> group_of(kept.size());
   std::iota(group_of.begin(), group_of.end(), 0);
@@ -521,7 +507,7 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     result.building = result.building.clone();  // the labeler's mask stays as it was
     result.building.setTo(255, result.facades != 0);
   }
-  describeFacades(disparity_px, band_px, options_.candidates.depth_scale, calibration, result);
+  describeFacades(disparity_px, band_px, result);
   result.probability = probability;
   result.timing_ms = {{"candidates", candidates_ms},
                       {"mid_level", building.ms},

@@ -35,7 +35,7 @@ struct GraphCutMrf::Impl
 
   detail::MrfProblem problem;
   std::vector<std::uint8_t> next_active;  // setActiveMask()'s scratch
-  detail::MrfQuantiser quantised;          // one solve's
+  detail::MrfQuantiser quantised;         // one solve's
   detail::ExpansionGraph expansion;
   detail::GridMaxFlow grid;
   std::shared_ptr<detail::MaxFlowSolver> solver;  // a test's max-flow instead of grid (max_flow_solver.h)

@@ -189,6 +189,7 @@ public:
   }
 
   bool isNull(const char* key) const { return object_.is_object() && object_.contains(key) && object_[key].is_null(); }
+  bool has(const char* key) const { return object_.is_object() && object_.contains(key); }
 
   std::string string(const char* key) const { return get(key, &Json::is_string, "a string").get<std::string>(); }
 
@@ -526,17 +527,26 @@ void writePlanesJson(const std::string& path, const PlanesDocument& document)
     plane["normal_uvd"] = numbers.vector3(record.plane.uvdNormal(document.depth_scale), prefix + "normal_uvd");
     plane["inliers"] = record.inliers;
     plane["pixels"] = record.pixels ? Json(*record.pixels) : Json(nullptr);
-    plane["normal_metric"] =
-        record.metric ? numbers.vector3(record.metric->normal, prefix + "normal_metric") : Json(nullptr);
-    plane["distance_m"] =
-        record.metric ? Json(numbers.number(record.metric->distance_m, prefix + "distance_m")) : Json(nullptr);
+    std::optional<MetricPlane> metric;
+    if (document.calibration) {
+      try {
+        metric = record.plane.metric(*document.calibration);
+      } catch (const InputError&) {
+        // a plane without a finite metric form (D ≡ 0): null, as without a calibration
+      }
+    }
+    plane["normal_metric"] = metric ? numbers.vector3(metric->normal, prefix + "normal_metric") : Json(nullptr);
+    plane["distance_m"] = metric ? Json(numbers.number(metric->distance_m, prefix + "distance_m")) : Json(nullptr);
     Json covariance = nullptr;
-    if (record.covariance) {
+    if (record.hasCovariance()) {
       covariance = Json::array();
       for (int r = 0; r < 3; ++r)
-        covariance.push_back(numbers.vector3(record.covariance->row(r).transpose(), prefix + "covariance"));
+        covariance.push_back(numbers.vector3(record.covariance.row(r).transpose(), prefix + "covariance"));
     }
     plane["covariance"] = std::move(covariance);
+    plane["residual_rms_px"] = std::isfinite(record.residual_rms_px)
+                                   ? Json(numbers.number(record.residual_rms_px, prefix + "residual_rms_px"))
+                                   : Json(nullptr);
     planes.push_back(std::move(plane));
   }
 
@@ -592,14 +602,23 @@ PlanesDocument readPlanesJson(const std::string& path)
     record.inliers = static_cast<int>(p.integer("inliers", 0, INT_MAX));
     if (!p.isNull("pixels"))
       record.pixels = static_cast<int>(p.integer("pixels", 0, INT_MAX));
+    // Derived from disparity_plane and the calibration, but part of the format: read to check them.
     const bool has_normal = !p.isNull("normal_metric");
     if (has_normal != !p.isNull("distance_m"))
       throw InputError(path + ": planes.json fields '" + p.name("normal_metric") + "' and '" + p.name("distance_m") +
                        "' must be both null or both given");
-    if (has_normal)
-      record.metric = MetricPlane{p.vector3("normal_metric"), p.number("distance_m")};
+    if (has_normal) {
+      p.vector3("normal_metric");
+      p.number("distance_m");
+    }
     if (!p.isNull("covariance"))
       record.covariance = p.matrix3("covariance");
+    if (p.has("residual_rms_px") && !p.isNull("residual_rms_px")) {  // absent from files written before it was
+      record.residual_rms_px = p.number("residual_rms_px");
+      if (!(record.residual_rms_px >= 0.0))
+        throw InputError(path + ": planes.json field '" + p.name("residual_rms_px") + "' must be >= 0 (got " +
+                         formatNumber(record.residual_rms_px) + ")");
+    }
     document.planes.push_back(std::move(record));
   }
   return document;

@@ -34,8 +34,8 @@ void ExpansionGraph::prepare(const MrfProblem& problem, Flow& flow)
   move_cost_.resize(sites);
   most_saved_.resize(sites);
   // One edge from each site to the auxiliary node of its label and one from α's.
-  const bool label_costs = std::any_of(problem.label_costs.begin(), problem.label_costs.end(),
-                                       [](double h) { return h > 0.0; });
+  const bool label_costs =
+      std::any_of(problem.label_costs.begin(), problem.label_costs.end(), [](double h) { return h > 0.0; });
   flow.setGrid(problem.width, problem.height, problem.label_count, label_costs ? 2 * sites : 0);
 }
 
@@ -71,7 +71,9 @@ template <bool kUniform>
 void ExpansionGraph::freeSites(const MrfProblem& problem, const MrfQuantiser& quantised, int alpha,
                                const std::vector<int>& from)
 {
-  const auto weightQ = [&](int s, Towards d) { return kUniform ? quantised.uniform_weight : quantised.weight(problem, s, d); };
+  const auto weightQ = [&](int s, Towards d) {
+    return kUniform ? quantised.uniform_weight : quantised.weight(problem, s, d);
+  };
   free_sites_.clear();
   for (const int s : problem.active_sites) {
     const int label = from[s];
@@ -115,9 +117,8 @@ void ExpansionGraph::freeSites(const MrfProblem& problem, const MrfQuantiser& qu
       }
     });
   }
-  free_sites_.erase(
-      std::remove_if(free_sites_.begin(), free_sites_.end(), [this](int s) { return !free_site_[s]; }),
-      free_sites_.end());
+  free_sites_.erase(std::remove_if(free_sites_.begin(), free_sites_.end(), [this](int s) { return !free_site_[s]; }),
+                    free_sites_.end());
 }
 
 /// x_s = 1 (the sink side) when site s switches to α. Sites labelled α cannot change: they are left out of the
@@ -128,7 +129,9 @@ template <class Flow, bool kUniform>
 void ExpansionGraph::build(Flow& flow, const MrfProblem& problem, const MrfQuantiser& quantised, int alpha,
                            const std::vector<int>& from)
 {
-  const auto weightQ = [&](int s, Towards d) { return kUniform ? quantised.uniform_weight : quantised.weight(problem, s, d); };
+  const auto weightQ = [&](int s, Towards d) {
+    return kUniform ? quantised.uniform_weight : quantised.weight(problem, s, d);
+  };
   const int sites = problem.sites, width = problem.width;
   const std::vector<Capacity>& label_costs = quantised.label_costs;
   label_use_.assign(static_cast<std::size_t>(problem.label_count), 0);

@@ -41,7 +41,7 @@ struct MrfQuantiser
   double scale = 1.0;
   Capacity uniform_weight = 0;
   std::vector<Capacity> horizontal, vertical, label_costs;
-  bool label_costs_on = false;    // some label cost quantises above 0
+  bool label_costs_on = false;     // some label cost quantises above 0
   std::vector<Capacity> edge_sum;  // per active site, the sum of its edges' quantised weights
 };
 

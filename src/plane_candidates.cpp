@@ -841,8 +841,6 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     // this covariance would understate its spread fourfold). Under `paper` the plane stays RANSAC's; the
     // covariance still describes a least-squares fit of its support.
     Plane support_fit;
-    candidate.covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
-    candidate.residual_rms_px = std::numeric_limits<double>::quiet_NaN();
     if (fits[k].solve(support_fit, candidate.covariance, candidate.residual_rms_px)) {
       // The support is the pixels within the threshold of the plane: a least-squares covariance of them alone
       // would describe a spread the threshold cut short (1.3× too narrow in σ for a facade at 30 m, plane_fit.h).
@@ -850,10 +848,6 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       if (options_.refit)
         candidate.plane = support_fit;
     }
-    candidate.normal_uvd = candidate.plane.uvdNormal(options_.depth_scale);
-    candidate.coefficients = candidate.plane.toModelCoefficients(options_.depth_scale);
-    if (calibration)
-      candidate.metric = candidate.plane.metric(*calibration);
     result.planes.push_back(std::move(candidate));
   }
   return result;

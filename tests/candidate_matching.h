@@ -42,11 +42,12 @@ inline int observedPixels(const SyntheticScene& scene, const SyntheticFacade& tr
 }
 
 /// The smallest metric normal angle between \p truth and any candidate (90° when there is none).
-inline double bestAngleDeg(const PlaneCandidates& found, const SyntheticFacade& truth)
+inline double bestAngleDeg(const PlaneCandidates& found, const SyntheticFacade& truth,
+                           const StereoCalibration& calibration)
 {
   double best = 90.0;
   for (const auto& c : found.planes)
-    best = std::min(best, dihedralAngleDeg(c.metric->normal, truth.metric.normal));
+    best = std::min(best, dihedralAngleDeg(c.plane.metric(calibration).normal, truth.metric.normal));
   return best;
 }
 

@@ -7,9 +7,9 @@
 #include <map>
 #include <vector>
 
+#include <opencv2/core.hpp>
 #include "facade/evaluation.h"
 #include "facade/facade_segmenter.h"
-#include <opencv2/core.hpp>
 #include "facade/synthetic_scene.h"
 
 namespace facade::test {
@@ -24,15 +24,15 @@ inline cv::Mat thresholdProbability(const cv::Mat& probability)
 struct FacadeScore
 {
   int id = 0;
-  double frame_share = 0.0;      ///< its pixels / the frame's
-  double observed_share = 0.0;   ///< its pixels with valid disparity / the frame's (the scoring rule, as in
-                                 ///< test_gold_planes: a facade the matcher cannot see has no plane to find)
-  double covered = 0.0;          ///< share of its pixels labelled with any plane
-  int labels = 0;                ///< facade labels holding >= 1 % of its pixels
-  int largest = 0;               ///< the facade label holding most of its pixels (0: none)
-  double largest_share = 0.0;    ///< share of its pixels that label holds
+  double frame_share = 0.0;         ///< its pixels / the frame's
+  double observed_share = 0.0;      ///< its pixels with valid disparity / the frame's (the scoring rule, as in
+                                    ///< test_gold_planes: a facade the matcher cannot see has no plane to find)
+  double covered = 0.0;             ///< share of its pixels labelled with any plane
+  int labels = 0;                   ///< facade labels holding >= 1 % of its pixels
+  int largest = 0;                  ///< the facade label holding most of its pixels (0: none)
+  double largest_share = 0.0;       ///< share of its pixels that label holds
   double largest_angle_deg = 90.0;  ///< metric angle between that label's plane and the exact plane
-  bool detected = false;         ///< covered >= 5 % (issue 3's rule)
+  bool detected = false;            ///< covered >= 5 % (issue 3's rule)
 };
 
 inline std::vector<FacadeScore> scoreFacades(const FacadeSegmentation& result, const SyntheticScene& scene)
@@ -64,9 +64,8 @@ inline std::vector<FacadeScore> scoreFacades(const FacadeSegmentation& result, c
     score.covered = pixels > 0 ? static_cast<double>(covered) / pixels : 0.0;
     score.largest_share = pixels > 0 ? static_cast<double>(most) / pixels : 0.0;
     if (score.largest > 0) {
-      const auto& plane = result.planes[static_cast<std::size_t>(score.largest - 1)];
-      if (plane.metric)
-        score.largest_angle_deg = dihedralAngleDeg(plane.metric->normal, truth.metric.normal);
+      const auto& plane = result.planes[static_cast<std::size_t>(score.largest - 1)].plane;
+      score.largest_angle_deg = dihedralAngleDeg(plane.metric(scene.calibration).normal, truth.metric.normal);
     }
     score.detected = score.covered >= 0.05;
     scores.push_back(score);

@@ -89,7 +89,10 @@ TEST_F(Apps, PlanesWritesEveryOutputAndIsDeterministic)
   EXPECT_EQ(document.seed, 3u);
   ASSERT_TRUE(document.calibration.has_value());
   ASSERT_FALSE(document.planes.empty());
-  EXPECT_TRUE(document.planes.front().metric.has_value());
+  EXPECT_TRUE(document.planes.front().hasCovariance());
+  EXPECT_TRUE(std::isfinite(document.planes.front().residual_rms_px));
+  // With a calibration every plane has its metric form in the file.
+  EXPECT_EQ(slurp(work_.path() / "a" / "planes.json").find("\"normal_metric\": null"), std::string::npos);
   const auto cloud = facade::readPcdXYZ(work_.file("a/cloud.pcd"));
   EXPECT_EQ(cloud.width, 500u);
   EXPECT_EQ(cloud.height, 312u);
@@ -224,8 +227,9 @@ TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
   for (const auto& plane : document.planes) {
     ASSERT_TRUE(plane.pixels.has_value());
     EXPECT_EQ(*plane.pixels, cv::countNonZero(facades == plane.id)) << "facade " << plane.id;
-    EXPECT_TRUE(plane.metric.has_value());
+    EXPECT_TRUE(plane.hasCovariance()) << "facade " << plane.id;
   }
+  EXPECT_EQ(slurp(work_.path() / "a" / "planes.json").find("\"normal_metric\": null"), std::string::npos);
   const cv::Mat building = facade::readMask(work_.file("a/building.png"));
   EXPECT_EQ(cv::countNonZero((facades > 0) & (building == 0)), 0);  // default: planes only on the building
   EXPECT_EQ(cv::imread(work_.file("a/overlay.png"), cv::IMREAD_UNCHANGED).channels(), 3);

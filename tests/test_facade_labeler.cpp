@@ -130,6 +130,25 @@ TEST(FacadeLabeler, HighLevelAssignsEachFacadeItsPlane)
     EXPECT_GT(right_label, 0.97 * scene.disparity.total());
     ASSERT_EQ(result.pixels.size(), 2u);
     EXPECT_EQ(result.pixels[0] + result.pixels[1], cv::countNonZero(result.labels));
+    // Each label's fit holds exactly its pixels within the refit band of its returned plane.
+    ASSERT_EQ(result.fits.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      facade::PlaneFit expected;
+      for (int v = 0; v < scene.disparity.rows; ++v)
+        for (int u = 0; u < scene.disparity.cols; ++u) {
+          const float d = scene.disparity.at<float>(v, u);
+          if (result.labels.at<std::uint16_t>(v, u) == k + 1 &&
+              result.planes[k].residualPx(u, v, d) < o.refit_inlier_px)
+            expected.add(u, v, d);
+        }
+      EXPECT_GT(expected.count(), 0u);
+      EXPECT_EQ(result.fits[k].count(), expected.count());
+      facade::Plane got_plane, expected_plane;
+      ASSERT_TRUE(result.fits[k].solve(got_plane));
+      ASSERT_TRUE(expected.solve(expected_plane));
+      EXPECT_EQ(got_plane.coefficients(), expected_plane.coefficients());
+      EXPECT_EQ(result.fits[k].residualSumOfSquares(), expected.residualSumOfSquares());
+    }
   }
 }
 

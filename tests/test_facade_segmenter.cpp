@@ -48,9 +48,11 @@ TEST(FacadeSegmenter, ResultIsConsistent)
       for (const auto index : f.indices.indices)
         ASSERT_EQ(result.facades.ptr<std::uint16_t>()[index], f.id);
       labelled += f.indices.indices.size();
-      ASSERT_TRUE(f.metric.has_value());
-      EXPECT_NEAR(f.normal_uvd.norm(), 1.0, 1e-9);
-      ASSERT_EQ(f.coefficients.values.size(), 4u);
+      // The fit of its band inliers measured both or neither (too few inliers, or all on one line).
+      EXPECT_EQ(f.hasCovariance(), std::isfinite(f.residual_rms_px)) << preset << " facade " << f.id;
+      if (f.inliers >= 100) {
+        EXPECT_TRUE(f.hasCovariance()) << preset << " facade " << f.id << ", " << f.inliers << " inliers";
+      }
       EXPECT_LE(f.inliers, f.indices.indices.size());
       EXPECT_GE(f.candidate_id, 1);
     }
@@ -197,7 +199,7 @@ TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
   const auto maxTilt = [&](const facade::FacadeSegmentation& r) {
     double worst = 0.0;
     for (const auto& f : r.planes)
-      worst = std::max(worst, r.ground->tiltFromVerticalDeg(f.metric->normal));
+      worst = std::max(worst, r.ground->tiltFromVerticalDeg(f.plane.metric(scene().calibration).normal));
     return worst;
   };
   EXPECT_GT(maxTilt(free), 60.0);  // the road became a facade

@@ -33,7 +33,7 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
       // has one wholly inside the matcher's left band) cannot have a candidate.
       if (facade::test::observedPixels(scene, truth) < kMinCoverage * frame)
         continue;
-      const double best_angle = facade::test::bestAngleDeg(found, truth);
+      const double best_angle = facade::test::bestAngleDeg(found, truth, scene.calibration);
       if (truth.distance_m <= kNearM) {
         ++outcome.near;
         outcome.near_within_2deg += best_angle < 2.0 ? 1 : 0;
@@ -136,8 +136,8 @@ TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
         facade::test::sigmasFromTruth(facade::test::owningCandidate(without, scene, *truth), *truth);
     const double sigmas_with =
         facade::test::sigmasFromTruth(facade::test::owningCandidate(with, scene, *truth), *truth);
-    const double angle_without = facade::test::bestAngleDeg(without, *truth),
-                 angle_with = facade::test::bestAngleDeg(with, *truth);
+    const double angle_without = facade::test::bestAngleDeg(without, *truth, scene.calibration),
+                 angle_with = facade::test::bestAngleDeg(with, *truth, scene.calibration);
     std::printf(
         "seed %u facade %d (%.1f m): %zu candidates, %.2f° and %.2f σ without resplit; %zu, %.2f° and %.2f σ with it\n",
         seed, id, truth->distance_m, without.planes.size(), angle_without, sigmas_without, with.planes.size(),

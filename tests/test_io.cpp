@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -619,10 +620,8 @@ PlanesDocument sampleDocument()
   full.plane = Plane(0.1, -1.0 / 3.0, 123456.789012345678);
   full.inliers = 1234;
   full.pixels = 56789;
-  full.metric = MetricPlane{Eigen::Vector3d(0.6, 1e-17, 0.8), 12.345678901234567};
-  Eigen::Matrix3d covariance;
-  covariance << 1e-300, 2.5e-9, -3.0, 2.5e-9, 5e-324, 0.7, -3.0, 0.7, 1.0 / 7.0;
-  full.covariance = covariance;
+  full.covariance << 1e-300, 2.5e-9, -3.0, 2.5e-9, 5e-324, 0.7, -3.0, 0.7, 1.0 / 7.0;
+  full.residual_rms_px = 0.125;
 
   PlaneRecord bare;
   bare.id = 2;
@@ -659,16 +658,39 @@ TEST(Io, PlanesJsonRoundTripIsExact)
     EXPECT_EQ(b.plane.coefficients(), a.plane.coefficients());
     EXPECT_EQ(b.inliers, a.inliers);
     EXPECT_EQ(b.pixels, a.pixels);
-    ASSERT_EQ(b.metric.has_value(), a.metric.has_value());
-    if (a.metric) {
-      EXPECT_EQ(b.metric->normal, a.metric->normal);
-      EXPECT_EQ(b.metric->distance_m, a.metric->distance_m);
+    ASSERT_EQ(b.hasCovariance(), a.hasCovariance());
+    if (a.hasCovariance()) {
+      EXPECT_EQ(b.covariance, a.covariance);
     }
-    ASSERT_EQ(b.covariance.has_value(), a.covariance.has_value());
-    if (a.covariance) {
-      EXPECT_EQ(*b.covariance, *a.covariance);
+    ASSERT_EQ(std::isnan(b.residual_rms_px), std::isnan(a.residual_rms_px));
+    if (!std::isnan(a.residual_rms_px)) {
+      EXPECT_EQ(b.residual_rms_px, a.residual_rms_px);
     }
   }
+}
+
+TEST(Io, PlanesJsonDerivesTheMetricPlaneFromThePlaneAndTheCalibration)
+{
+  TempDir dir;
+  const PlanesDocument doc = sampleDocument();
+  writePlanesJson(dir.file("planes.json"), doc);
+  const nlohmann::json file = nlohmann::json::parse(fileBytes(dir.file("planes.json")));
+  for (size_t i = 0; i < doc.planes.size(); ++i) {
+    const MetricPlane metric = doc.planes[i].plane.metric(*doc.calibration);
+    const auto& plane = file["planes"][i];
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(plane["normal_metric"][k].get<double>(), metric.normal[k]);
+      EXPECT_EQ(plane["normal_uvd"][k].get<double>(), doc.planes[i].plane.uvdNormal(doc.depth_scale)[k]);
+    }
+    EXPECT_EQ(plane["distance_m"].get<double>(), metric.distance_m);
+  }
+  // A file written before residual_rms_px was part of the format reads with it unknown.
+  std::string old = fileBytes(dir.file("planes.json"));
+  const std::string field = ",\n      \"residual_rms_px\": 0.125";
+  ASSERT_NE(old.find(field), std::string::npos) << old;
+  old.erase(old.find(field), field.size());
+  putFile(dir.file("old.json"), old);
+  EXPECT_TRUE(std::isnan(readPlanesJson(dir.file("old.json")).planes[0].residual_rms_px));
 }
 
 TEST(Io, PlanesJsonLayoutAndRepeatableBytes)
@@ -706,13 +728,15 @@ TEST(Io, PlanesJsonLayoutAndRepeatableBytes)
                           "\"pixels\"",
                           "\"normal_metric\"",
                           "\"distance_m\"",
-                          "\"covariance\""}) {
+                          "\"covariance\"",
+                          "\"residual_rms_px\""}) {
     const size_t at = text.find(key, previous);
     ASSERT_NE(at, std::string::npos) << key << " missing or out of order in\n" << text;
     previous = at;
   }
   EXPECT_NE(text.find("\"pixels\": null"), std::string::npos);
   EXPECT_NE(text.find("\"covariance\": null"), std::string::npos);
+  EXPECT_NE(text.find("\"residual_rms_px\": null"), std::string::npos);
 }
 
 TEST(Io, PlanesJsonWithoutCalibration)
@@ -721,13 +745,14 @@ TEST(Io, PlanesJsonWithoutCalibration)
   PlanesDocument doc = sampleDocument();
   doc.calibration.reset();
   doc.planes.resize(1);
-  doc.planes[0].metric.reset();
   writePlanesJson(dir.file("planes.json"), doc);
-  EXPECT_NE(fileBytes(dir.file("planes.json")).find("\"calibration\": null"), std::string::npos);
+  const std::string text = fileBytes(dir.file("planes.json"));
+  EXPECT_NE(text.find("\"calibration\": null"), std::string::npos);
+  EXPECT_NE(text.find("\"normal_metric\": null"), std::string::npos);
+  EXPECT_NE(text.find("\"distance_m\": null"), std::string::npos);
   const PlanesDocument back = readPlanesJson(dir.file("planes.json"));
   EXPECT_FALSE(back.calibration);
   ASSERT_EQ(back.planes.size(), 1u);
-  EXPECT_FALSE(back.planes[0].metric);
 }
 
 TEST(Io, WritePlanesJsonRejectsNonFiniteNumbers)
@@ -735,8 +760,8 @@ TEST(Io, WritePlanesJsonRejectsNonFiniteNumbers)
   TempDir dir;
   const std::string path = dir.file("planes.json");
   PlanesDocument doc = sampleDocument();
-  doc.planes[1].metric = MetricPlane{Eigen::Vector3d::UnitZ(), std::nan("")};
-  expectErrorNaming<InputError>([&] { writePlanesJson(path, doc); }, path, "planes[1].distance_m");
+  doc.planes[1].plane = Plane(0.0, std::nan(""), 1.0);
+  expectErrorNaming<InputError>([&] { writePlanesJson(path, doc); }, path, "planes[1].disparity_plane");
   EXPECT_TRUE(folderEntries(dir.path()).empty());
 }
 
@@ -770,7 +795,8 @@ TEST(Io, MalformedPlanesJsonIsInputError)
       {replaced("\"disparity_plane\": [\n        -2e-05,", "\"disparity_plane\": [\n"),
        "'planes[1].disparity_plane' missing or not an array of 3 numbers"},
       {replaced("\"inliers\": 1234", "\"inliers\": 12.5"), "'planes[0].inliers'"},
-      {replaced("\"distance_m\": 12.345678901234567", "\"distance_m\": null"), "'planes[0].distance_m'"},
+      {replaced("\"distance_m\": ", "\"distance_m\": null, \"was\": "), "'planes[0].distance_m'"},
+      {replaced("\"residual_rms_px\": 0.125", "\"residual_rms_px\": -1"), "'planes[0].residual_rms_px'"},
       {replaced("\"covariance\": [", "\"covariance\": [[1, 2, 3],"), "'planes[0].covariance'"},
   };
   for (size_t i = 0; i < std::size(cases); ++i) {

@@ -68,7 +68,8 @@ const Frame& loadFrame(const std::filesystem::path& dir, const std::string& name
     frame->right = readGrayImage(base + "_right_gray.png");
     frame->gt_px = readDisparity(base + "_disp_gt_u16.png", kGtEncoding);
     frame->building = readMask(base + "_building_mask.png");
-    frame->sgbm_px = StereoMatcher(StereoMatcher::Options::forCalibration(kKittiCalibration)).compute(frame->left, frame->right);
+    frame->sgbm_px =
+        StereoMatcher(StereoMatcher::Options::forCalibration(kKittiCalibration)).compute(frame->left, frame->right);
     frame->found = PlaneCandidateExtractor(PlaneCandidateExtractor::Options::defaults(16.0))
                        .extract(frame->sgbm_px, kKittiCalibration);
     slot = std::move(frame);
@@ -155,8 +156,7 @@ TEST(Kitti, StreetStereoMatchesTheLeftBandAndDropsTheSky)
     EXPECT_GT(band.coverage(), 0.70);  // 0.915 / 0.912 / 0.785 (none without band matching)
     EXPECT_LT(band.median_px, 2.0);    // 1.21 / 1.26 / 1.33 px
     const cv::Mat classes = readLabelMap((dir / name).string() + "_semantic_approx.png");
-    const cv::Mat plain =
-        StereoMatcher(StereoMatcher::Options::plainSgbm()).compute(frame.left, frame.right);
+    const cv::Mat plain = StereoMatcher(StereoMatcher::Options::plainSgbm()).compute(frame.left, frame.right);
     for (int v = 0; v < classes.rows; ++v)
       for (int u = 0; u < classes.cols; ++u)
         if (classes.at<std::uint16_t>(v, u) == 23) {  // Cityscapes sky
@@ -287,11 +287,12 @@ TEST(Kitti, CandidatesAreFiniteDisjointAndMetric)
       SCOPED_TRACE("candidate " + std::to_string(c.id));
       EXPECT_EQ(c.id, static_cast<int>(k) + 1);  // ids 1..n: the label map and the overlay colours rely on it
       EXPECT_TRUE(c.plane.coefficients().allFinite());
-      ASSERT_TRUE(c.metric.has_value());
-      EXPECT_TRUE(c.metric->normal.allFinite());
-      EXPECT_NEAR(c.metric->normal.norm(), 1.0, 1e-9);
-      EXPECT_GT(c.metric->distance_m, 0.0);
-      EXPECT_LT(c.metric->distance_m, 200.0);
+      ASSERT_NO_THROW(c.plane.metric(kKittiCalibration));
+      const facade::MetricPlane metric = c.plane.metric(kKittiCalibration);
+      EXPECT_TRUE(metric.normal.allFinite());
+      EXPECT_NEAR(metric.normal.norm(), 1.0, 1e-9);
+      EXPECT_GT(metric.distance_m, 0.0);
+      EXPECT_LT(metric.distance_m, 200.0);
       EXPECT_TRUE(std::isfinite(c.residual_rms_px));
       EXPECT_LT(c.residual_rms_px, found.threshold_px);  // 0.15-0.28 px against a 0.5 px threshold
       support_total += c.support.indices.size();
@@ -325,9 +326,10 @@ TEST(Kitti, RoadCandidatesAreTheGroundPlane)
         continue;
       const PlaneCandidate& c = planes[k];
       SCOPED_TRACE("candidate " + std::to_string(c.id));
-      EXPECT_GT(elevationDeg(c.metric->normal), 85.0);           // 87.4-89.6°
-      EXPECT_GT(c.metric->normal.y(), 0.0);                      // below the camera (y points down)
-      EXPECT_NEAR(c.metric->distance_m, kCameraHeightM, 0.25);   // 1.54-1.65 m
+      const facade::MetricPlane metric = c.plane.metric(kKittiCalibration);
+      EXPECT_GT(elevationDeg(metric.normal), 85.0);              // 87.4-89.6°
+      EXPECT_GT(metric.normal.y(), 0.0);                         // below the camera (y points down)
+      EXPECT_NEAR(metric.distance_m, kCameraHeightM, 0.25);      // 1.54-1.65 m
       EXPECT_LT(quantile(gtResiduals(frame, c).all, 0.5), 1.5);  // worst 0.53 px
     }
   }
@@ -379,7 +381,7 @@ TEST(Kitti, CandidatesFitTheGroundTruth)
         sgbm_errors.push_back(std::abs(frame.sgbm_px.at<float>(v, u) - g));
     }
     EXPECT_LT(plane_median, quantile(sgbm_errors, 0.5) + 0.5);
-    EXPECT_LT(elevationDeg(facade->metric->normal), 15.0);  // 2.9 / – / 2.6°
+    EXPECT_LT(elevationDeg(facade->plane.metric(kKittiCalibration).normal), 15.0);  // 2.9 / – / 2.6°
     EXPECT_GT(static_cast<double>(facade_r.support_on_building) / facade->support.indices.size(),
               0.5);  // 90 / – / 100 % of its support on the building mask
   }

@@ -25,8 +25,7 @@ using Capacity = GridMaxFlow::Capacity;
 
 /// Integer costs (so that the cuts are exact), a third of the sites inactive when \p masked, per-edge weights
 /// when \p per_edge, label costs when \p label_costs.
-MrfProblem randomProblem(unsigned seed, int width, int height, int labels, bool masked, bool per_edge,
-                         bool label_costs)
+MrfProblem randomProblem(unsigned seed, int width, int height, int labels, bool masked, bool per_edge, bool label_costs)
 {
   std::mt19937 rng(seed);
   const auto draw = [&](int top) { return static_cast<double>(std::uniform_int_distribution<int>(0, top)(rng)); };
@@ -78,8 +77,7 @@ TEST(MrfProblem, IndexesTheActiveSitesAndTheirActiveNeighbours)
   EXPECT_EQ(p.neighbours[2], bit(facade::detail::kToDown));
   EXPECT_EQ(p.neighbours[5], bit(facade::detail::kToUp));
   p.reset(3, 2, 2);
-  EXPECT_EQ(p.neighbours[4], bit(facade::detail::kToRight) | bit(facade::detail::kToLeft) |
-                                 bit(facade::detail::kToUp));
+  EXPECT_EQ(p.neighbours[4], bit(facade::detail::kToRight) | bit(facade::detail::kToLeft) | bit(facade::detail::kToUp));
 }
 
 TEST(MrfProblem, TermsAddUpEveryActiveCostOnce)
@@ -177,8 +175,8 @@ TEST(MrfQuantiser, ThePowerOfTwoScaleKeepsIntegersExactAndTheSumBelow2To61)
       EXPECT_EQ(q.edge_sum[s], sum);
     }
     // On when some label cost survives the quantisation (not when the data costs dwarf them: seed % 5 == 0).
-    EXPECT_EQ(q.label_costs_on, std::any_of(p.label_costs.begin(), p.label_costs.end(),
-                                            [&](double h) { return q.quantise(h) > 0; }));
+    EXPECT_EQ(q.label_costs_on,
+              std::any_of(p.label_costs.begin(), p.label_costs.end(), [&](double h) { return q.quantise(h) > 0; }));
     if (seed % 5 != 0) {
       EXPECT_EQ(q.label_costs_on,
                 std::any_of(p.label_costs.begin(), p.label_costs.end(), [](double h) { return h > 0.0; }));
@@ -218,9 +216,7 @@ TEST(PottsMove, ItsTermsAreTheEdgesEnergyAfterTheMove)
           const facade::detail::PottsMove m = facade::detail::pottsMove(ls, lt, alpha, w);
           EXPECT_GE(m.forward, 0);
           EXPECT_GE(m.backward, 0);
-          const auto truth = [&](int xs, int xt) {
-            return (xs ? alpha : ls) != (xt ? alpha : lt) ? w : Capacity{0};
-          };
+          const auto truth = [&](int xs, int xt) { return (xs ? alpha : ls) != (xt ? alpha : lt) ? w : Capacity{0}; };
           const Capacity offset = truth(0, 0) - moveEnergy(m, 0, 0);
           for (int xs = 0; xs < 2; ++xs)
             for (int xt = 0; xt < 2; ++xt)

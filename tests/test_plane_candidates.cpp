@@ -57,7 +57,7 @@ double bestAngleDeg(const facade::PlaneCandidates& found, const facade::MetricPl
 {
   double best = 180.0;
   for (const auto& c : found.planes)
-    best = std::min(best, facade::dihedralAngleDeg(c.metric->normal, truth.normal));
+    best = std::min(best, facade::dihedralAngleDeg(c.plane.metric(kCalib).normal, truth.normal));
   return best;
 }
 
@@ -84,15 +84,14 @@ TEST(PlaneCandidateExtractor, EveryFormOfACandidateAgrees)
   ASSERT_FALSE(found.planes.empty());
   for (const auto& c : found.planes) {
     EXPECT_EQ(c.id, &c - found.planes.data() + 1);
-    EXPECT_LT(facade::dihedralAngleDeg(c.normal_uvd, c.plane.uvdNormal(options.depth_scale)), 1e-9);
-    ASSERT_EQ(c.coefficients.values.size(), 4u);
-    const auto from_model =
-        facade::Plane::fromUvdCoefficients(Eigen::Vector4d(c.coefficients.values[0], c.coefficients.values[1],
-                                                           c.coefficients.values[2], c.coefficients.values[3]),
-                                           options.depth_scale);
+    const pcl::ModelCoefficients coefficients = c.plane.toModelCoefficients(options.depth_scale);
+    ASSERT_EQ(coefficients.values.size(), 4u);
+    const auto from_model = facade::Plane::fromUvdCoefficients(
+        Eigen::Vector4d(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]),
+        options.depth_scale);
     EXPECT_NEAR(from_model.disparityAt(250, 150), c.plane.disparityAt(250, 150), 1e-3);
-    ASSERT_TRUE(c.metric.has_value());
-    EXPECT_GT(c.metric->distance_m, 0.0);
+    ASSERT_NO_THROW(c.plane.metric(kCalib));
+    EXPECT_GT(c.plane.metric(kCalib).distance_m, 0.0);
     EXPECT_TRUE(c.covariance.allFinite());
     EXPECT_GT(c.covariance.determinant(), 0.0);
     // With the refit the plane is the least-squares fit of the support less the pixels of its crossing strips, the
@@ -169,7 +168,7 @@ TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
     if (found.planes.empty())
       return 1.0;
     const auto& best = found.planes.front();
-    EXPECT_LT(facade::dihedralAngleDeg(best.metric->normal, wall.metric(kCalib).normal), 1.0);
+    EXPECT_LT(facade::dihedralAngleDeg(best.plane.metric(kCalib).normal, wall.metric(kCalib).normal), 1.0);
     std::size_t clutter = 0;
     for (const auto i : best.support.indices)
       clutter += is_clutter.ptr<std::uint8_t>()[i];
@@ -272,7 +271,8 @@ TEST(PlaneCandidateExtractor, SplitSeparatesTwoFarWallsSharingACandidate)
       }
       ASSERT_NE(owner, nullptr);
       const auto& truth = wall == 2 ? scene.left : scene.right;
-      EXPECT_LT(facade::dihedralAngleDeg(owner->metric->normal, truth.normal), 5.0) << "wall " << int(wall);
+      EXPECT_LT(facade::dihedralAngleDeg(owner->plane.metric(kCalib).normal, truth.normal), 5.0)
+          << "wall " << int(wall);
     }
   }
   EXPECT_LT(sum_with / (2 * kSeeds), 2.0);
@@ -306,8 +306,8 @@ TEST(PlaneCandidateExtractor, SameSeedSameCandidates)
 TEST(PlaneCandidateExtractor, AReusedExtractorGivesWhatNewOnesGive)
 {
   // An extractor keeps its full-frame buffers between calls: frames of two sizes in turn, from a disparity map or
-  // a cloud, must come out as they do from a new extractor, and so must a copy's (which has buffers of its own). A frame
-  // with no valid pixel among them finds the buffers of the frame before, of its own size, and must not use them.
+  // a cloud, must come out as they do from a new extractor, and so must a copy's (which has buffers of its own). A
+  // frame with no valid pixel among them finds the buffers of the frame before, of its own size, and must not use them.
   const HandScene scene = makeScene(4);
   const cv::Mat small = scene.disparity(cv::Rect(100, 50, 300, 250)).clone();
   const cv::Mat invalid(scene.disparity.size(), CV_32FC1, cv::Scalar(kNaN));

@@ -10,6 +10,7 @@
 
 #include "facade/graph_cut_mrf.h"
 #include "facade/plane.h"
+#include "facade/plane_fit.h"
 
 namespace facade {
 
@@ -25,9 +26,12 @@ struct BuildingLabels
 /// \brief The high-level result: a plane label per pixel, and the planes the labels refer to.
 struct FacadeLabels
 {
-  cv::Mat labels;                ///< CV_16UC1, 0 = no plane, k = planes[k - 1]
-  std::vector<Plane> planes;     ///< the candidate planes (refitted to their labelled pixels when Options ask)
-  std::vector<int> pixels;       ///< pixels labelled k, at index k - 1
+  cv::Mat labels;             ///< CV_16UC1, 0 = no plane, k = planes[k - 1]
+  std::vector<Plane> planes;  ///< the candidate planes (refitted to their labelled pixels when Options ask)
+  std::vector<int> pixels;    ///< pixels labelled k, at index k - 1
+  /// The least-squares sums of label k's pixels with a valid disparity within Options::refit_inlier_px of
+  /// planes[k - 1], at index k - 1: what a caller fits, merges or scores the facades with, without another pass
+  std::vector<PlaneFit> fits;
   double energy = 0.0;           ///< E of Eq. 20 for the final labels and planes (δ(y_s ≠ y_t) as Potts)
   GraphCutMrf::Summary summary;  ///< of the last labelling
   int labellings = 0;            ///< high-level solves

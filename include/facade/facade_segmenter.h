@@ -23,19 +23,14 @@
 
 namespace facade {
 
-/// \brief One segmented facade: the pixels labelled with one plane, and that plane.
-struct SegmentedFacade
+/// \brief One segmented facade: the pixels labelled with one plane, and that plane's estimate (PlaneEstimate: the
+/// covariance and RMS residual of the least-squares fit on `inliers`).
+struct SegmentedFacade : PlaneEstimate
 {
-  int id = 0;                           ///< 1..n, the value in FacadeSegmentation::facades
-  int candidate_id = 0;                 ///< the PlaneCandidate it started from
-  Plane plane;                          ///< D = a'u + b'v + c' (pixels)
-  Eigen::Vector3d normal_uvd;           ///< unit normal in (u, v, -depth_scale·D), n_d > 0
-  std::optional<MetricPlane> metric;    ///< when calibrated
-  Eigen::Matrix3d covariance;           ///< of (a', b', c'), least squares on `inliers` (NaN: too few)
-  double residual_rms_px = 0.0;         ///< RMS disparity residual of that fit (NaN: too few)
-  pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ] as PCL stores the (u, v, -D) plane
-  pcl::PointIndices indices;            ///< labelled pixels, lattice indices v·W + u, sorted
-  std::size_t inliers = 0;  ///< labelled pixels with valid disparity within the labeler's refit band of the plane
+  int id = 0;                 ///< 1..n, the value in FacadeSegmentation::facades
+  int candidate_id = 0;       ///< the PlaneCandidate it started from
+  pcl::PointIndices indices;  ///< labelled pixels, lattice indices v·W + u, sorted
+  std::size_t inliers = 0;    ///< labelled pixels with valid disparity within the labeler's refit band of the plane
 };
 
 /// \brief One facade, one label: which facades one plane fits. Greedily, the pair whose union one plane fits with the

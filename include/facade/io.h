@@ -80,15 +80,14 @@ void writeAtomically(const std::string& path, const std::function<void(const std
 /// \brief Writes \p content to \p path through a temporary file and a rename.
 void writeTextFile(const std::string& path, const std::string& content);
 
-/// \brief One plane of planes.json (docs/design.md, "Files").
-struct PlaneRecord
+/// \brief One plane of planes.json (docs/design.md, "Files"): its estimate (disparity_plane, covariance and
+/// residual_rms_px, null in the file where not measured) and what the file derives from it, computed on writing
+/// from the plane and the document's depth_scale and calibration (normal_uvd; normal_metric and distance_m).
+struct PlaneRecord : PlaneEstimate
 {
   int id = 0;
-  Plane plane;  ///< disparity_plane and, through depth_scale, normal_uvd
-  int inliers = 0;
-  std::optional<int> pixels;                  ///< pixels labelled with this plane (facade_detect only)
-  std::optional<MetricPlane> metric;          ///< normal_metric and distance_m, when calibrated
-  std::optional<Eigen::Matrix3d> covariance;  ///< of (a', b', c')
+  int inliers = 0;            ///< pixels of the plane's fit (facade_planes: its support)
+  std::optional<int> pixels;  ///< pixels labelled with this plane (facade_detect only)
 };
 
 /// \brief The whole planes.json document.

@@ -9,6 +9,8 @@
 /// - metric plane (needs calibration): unit normal n and distance d > 0 with `n·X = d`, n pointing from the camera
 ///   towards the plane.
 
+#include <limits>
+
 #include <pcl/ModelCoefficients.h>
 #include <Eigen/Core>
 
@@ -66,6 +68,21 @@ public:
 
 private:
   Eigen::Vector3d coefficients_ = Eigen::Vector3d::Zero();
+};
+
+/// \brief A plane with what its least-squares fit measured: the one record of a fitted plane that candidates
+/// (PlaneCandidate), facades (SegmentedFacade) and planes.json (PlaneRecord) share. It stores only what a fit gives;
+/// the derived forms are computed from `plane` when asked, so none can go stale: `plane.uvdNormal(depth_scale)`,
+/// `plane.toModelCoefficients(depth_scale)` (PCL's [n_u, n_v, n_d, θ]), `plane.metric(calibration)`.
+struct PlaneEstimate
+{
+  Plane plane;  ///< D = a'u + b'v + c' (pixels)
+  /// Covariance of (a', b', c') from the fit (NaN: not measured, or too few pixels)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double residual_rms_px = std::numeric_limits<double>::quiet_NaN();  ///< RMS residual of that fit (NaN: as above)
+
+  /// \brief Whether the fit measured a covariance (every entry finite).
+  bool hasCovariance() const { return covariance.allFinite(); }
 };
 
 /// \brief The dihedral angle acos(|n1·n2| / (|n1||n2|)) between two plane normals, in degrees (0..90).

@@ -20,20 +20,15 @@
 
 namespace facade {
 
-/// \brief One candidate plane, in every form of docs/frames.md.
-struct PlaneCandidate
+/// \brief One candidate plane: its estimate (PlaneEstimate: the plane, and the covariance and RMS residual of the
+/// least-squares fit on `support` less `fit_left_out`; under `paper`, which does not refit, the RANSAC plane with
+/// the fit's measures on its support) and the pixels behind it.
+struct PlaneCandidate : PlaneEstimate
 {
-  int id = 0;                         ///< 1..n in extraction order (RANSAC's best supported first)
-  Plane plane;                        ///< D = a'u + b'v + c' (pixels)
-  Eigen::Vector3d normal_uvd;         ///< unit normal in the (u, v, -depth_scale·D) frame, n_d > 0
-  std::optional<MetricPlane> metric;  ///< n·X = d in the left camera frame, when calibrated
-  /// Covariance of (a', b', c') from the least-squares fit on `support` less `fit_left_out`
-  Eigen::Matrix3d covariance;
-  double residual_rms_px = 0.0;         ///< RMS residual of that fit (NaN: fewer than 4 pixels)
-  pcl::ModelCoefficients coefficients;  ///< [n_u, n_v, n_d, θ], the uvd plane as PCL stores it
-  pcl::PointIndices sample_inliers;     ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
-  pcl::PointIndices support;            ///< lattice pixels the plane explains (see PlaneCandidateExtractor),
-                                        ///< disjoint between candidates, sorted
+  int id = 0;                        ///< 1..n in extraction order (RANSAC's best supported first)
+  pcl::PointIndices sample_inliers;  ///< RANSAC consensus set: lattice indices (v·W + u) of sampled points
+  pcl::PointIndices support;         ///< lattice pixels the plane explains (see PlaneCandidateExtractor),
+                                     ///< disjoint between candidates, sorted
   /// Pixels of `support` in its crossing strips, left out of the fit (see PlaneCandidateExtractor), sorted; empty
   /// under `paper`
   pcl::PointIndices fit_left_out;

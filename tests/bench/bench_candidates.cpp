@@ -224,7 +224,7 @@ void bmCandidates(benchmark::State& state, std::size_t size_index, const Extract
   state.counters["refit_ms"] = perIteration(refit_ms);
   std::vector<Eigen::Vector3d> normals;
   for (const auto& candidate : found.planes)
-    normals.push_back(candidate.metric->normal);
+    normals.push_back(candidate.plane.metric(f->scene.calibration).normal);
   reportAccuracy(state, *f, normals);
 }
 

@@ -62,8 +62,10 @@ int main(int argc, char** argv)
     so.seed = seed;
     cache.push_back(facade::SyntheticSceneGenerator(so).generate());
   }
-  std::printf("Seeds %u-%u (%d noisy scenes, 500×312). Facades whose valid-disparity pixels cover >= 2 %% of the frame; near = within 15 m.\n\n",
-              first, first + scenes - 1, scenes);
+  std::printf(
+      "Seeds %u-%u (%d noisy scenes, 500×312). Facades whose valid-disparity pixels cover >= 2 %% of the frame; near = "
+      "within 15 m.\n\n",
+      first, first + scenes - 1, scenes);
   std::printf(
       "| setting | near within 2° | near median / 90th pct angle | near within 3σ | far within 3σ | far within 2° | "
       "candidates per frame | ms per frame |\n|---|---|---|---|---|---|---|---|\n");
@@ -80,7 +82,7 @@ int main(int argc, char** argv)
       for (const auto& truth : scene.facades) {
         if (facade::test::observedPixels(scene, truth) < 0.02 * static_cast<double>(scene.disparity.total()))
           continue;
-        const double best = facade::test::bestAngleDeg(found, truth);
+        const double best = facade::test::bestAngleDeg(found, truth, scene.calibration);
         const bool within_3sigma =
             facade::test::sigmasFromTruth(facade::test::owningCandidate(found, scene, truth), truth) <= 3.0;
         if (truth.distance_m <= 15.0) {

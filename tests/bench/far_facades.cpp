@@ -114,7 +114,7 @@ int main(int argc, char** argv)
       clean_within += clean_sigma <= 3.0;
       oracle_within += oracle_sigma <= 3.0;
       std::printf("%d | %.2f | %.2f |", owner->id, sigma,
-                  facade::dihedralAngleDeg(owner->metric->normal, truth.metric.normal));
+                  facade::dihedralAngleDeg(owner->plane.metric(scene.calibration).normal, truth.metric.normal));
       for (const auto& [id, count] : by_surface)
         std::printf(" %s%d: %d", id == 0 ? "other " : "facade ", id, count);
       std::printf(" | %d / %d / %d | %.2f | %.2f |\n", own, other, none, clean_sigma, oracle_sigma);

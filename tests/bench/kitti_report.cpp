@@ -158,7 +158,8 @@ int run(int argc, char** argv)
       const std::size_t gt_count = residuals.size();
       const double median = quantile(residuals, 0.5), p90 = quantile(residuals, 0.9);
       const double building_median = quantile(building_residuals, 0.5);
-      const auto& n = c.metric->normal;
+      const facade::MetricPlane metric = c.plane.metric(kKittiCalibration);
+      const Eigen::Vector3d& n = metric.normal;
       const cv::Scalar bgr = facade::labelColour(c.id);
       char colour[8];
       std::snprintf(colour, sizeof colour, "#%02x%02x%02x", static_cast<unsigned>(std::lround(bgr[2])) & 0xffu,
@@ -167,8 +168,8 @@ int run(int argc, char** argv)
       std::cout << "| " << c.id << " | `" << colour << "` | " << c.support.indices.size() << " | " << gt_count << " | "
                 << fixed(median, 2) << " | " << fixed(p90, 2) << " | " << fixed(building_median, 2) << " ("
                 << building_residuals.size() << ") | " << fixed(c.residual_rms_px, 3) << " | (" << fixed(n.x(), 3)
-                << ", " << fixed(n.y(), 3) << ", " << fixed(n.z(), 3) << ") | " << fixed(c.metric->distance_m, 2)
-                << " | " << fixed(std::asin(std::min(1.0, std::abs(n.y()))) * 180.0 / M_PI, 1) << " | "
+                << ", " << fixed(n.y(), 3) << ", " << fixed(n.z(), 3) << ") | " << fixed(metric.distance_m, 2) << " | "
+                << fixed(std::asin(std::min(1.0, std::abs(n.y()))) * 180.0 / M_PI, 1) << " | "
                 << fixed(100.0 * on_building / std::max<std::size_t>(1, c.support.indices.size()), 1) << " % |\n";
     }
     std::cout << "\n![" << frame << " candidates](" << (link_dir / image_name).string() << ")\n";
