@@ -58,6 +58,7 @@ add_library(facade
   src/sac_model_normal_weighted_plane.cpp
   src/candidate_support.cpp
   src/candidate_kernels.cpp
+  src/candidate_geometry.cpp
   src/candidate_ransac.cpp
   src/plane_candidates.cpp
   src/cpu_dispatch.cpp

@@ -11,6 +11,7 @@
 #include <immintrin.h>
 #endif
 
+#include "candidate_geometry.h"
 #include "candidate_support.h"
 
 namespace facade::detail {
@@ -109,5 +110,37 @@ FACADE_TARGET_AVX2 int firstAcceptingAvx2(const RowPlanes& planes, int x0, int w
   return x;
 }
 #endif
+
+std::vector<int> sharedEdges(const std::vector<int>& owner, int width, int height, std::size_t n)
+{
+#if defined(__SSE2__)
+  std::vector<int> shared(n * n, 0);
+  const auto edge = [&](int a, int b) {
+    if (a >= 0 && b >= 0 && b != a)
+      ++shared[static_cast<std::size_t>(std::min(a, b)) * n + static_cast<std::size_t>(std::max(a, b))];
+  };
+  for (int y = 0; y < height; ++y) {
+    const int* row = owner.data() + static_cast<std::size_t>(y) * width;
+    const int* next = y + 1 < height ? row + width : nullptr;
+    int x = 0;
+    // Four points at a time, skipped when each has the owner of its right and lower neighbours (a support's
+    // inside, or points of no candidate): only boundaries count.
+    for (; next && x + 5 <= width; x += 4) {
+      const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+      const __m128i same =
+          _mm_and_si128(_mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x + 1))),
+                        _mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(next + x))));
+      if (_mm_movemask_ps(_mm_castsi128_ps(same)) == 0xF)
+        continue;
+      for (int i = x; i < x + 4; ++i)
+        edge(row[i], row[i + 1]), edge(row[i], next[i]);
+    }
+    countRowEdges(row, next, x, width, shared, n);
+  }
+  return shared;
+#else
+  return sharedEdgesScalar(owner, width, height, n);
+#endif
+}
 
 }  // namespace facade::detail

@@ -1,7 +1,7 @@
 #pragma once
 // The SIMD kernels of the support pass (private to libfacade; candidate_support.h): owner assignment for groups of
 // columns with SSE2 and AVX2 (the AVX2 one chosen at run time, cpu_dispatch.h). GateEstimate::add's SSE2 kernel is
-// in candidate_kernels.cpp too.
+// in candidate_kernels.cpp too, and sharedEdges' SSE2 kernel (candidate_geometry.h).
 
 #include <cmath>
 #include <vector>

@@ -9,16 +9,10 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
-#endif
 
+#include "candidate_geometry.h"
 #include "candidate_ransac.h"
 #include "candidate_support.h"
-#include "cpu_dispatch.h"
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
 #include "facade/sac_model_normal_weighted_plane.h"
@@ -33,6 +27,7 @@ namespace {
 
 using detail::appendRun;
 using detail::assignOwners;
+using detail::bestStraightCut;
 using detail::Clock;
 using detail::fitSupport;
 using detail::GateEstimate;
@@ -40,10 +35,17 @@ using detail::kGateSigmas;
 using detail::kMinGatePx;
 using detail::Lattice;
 using detail::makeLattice;
+using detail::mergeStatistic;
 using detail::msSince;
+using detail::pairStrip;
 using detail::PassBuffers;
+using detail::PlanePair;
 using detail::RansacRound;
 using detail::ransacRound;
+using detail::RowSpan;
+using detail::sharedEdges;
+using detail::StraightCut;
+using detail::twoPlaneStatistic;
 using detail::unsupportedPixels;
 
 // Two candidates are one plane when the F statistic of fitting their union with one plane stays below kMergeF (the
@@ -267,7 +269,7 @@ public:
           columns[x].add(v, d[x]);
       }
     }
-    std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), suffix;
+    std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), rows;
     std::vector<std::size_t> split_from;
     std::vector<double> split_gate;
     for (std::size_t k = 0; k < n && static_cast<int>(planes.size()) < options_.max_planes; ++k) {
@@ -284,36 +286,17 @@ public:
         columns[x] = PlaneFit();
         columns[x].addColumn(stride * x, column_sums[s * width + x]);
       }
-      const PlaneFit* rows = row_fits.data() + s * height;
-      // The best cut leaves the least residual sum of squares in its two parts (the largest F).
-      double best_rss = std::numeric_limits<double>::infinity();
-      PlaneFit first, second;
-      bool cut_columns = true;
-      int cut = 0;  // the first part is lines [0, cut]
-      for (const bool by_columns : {true, false}) {
-        const PlaneFit* lines = by_columns ? columns.data() : rows;
-        const int count = by_columns ? width : height;
-        suffix.assign(static_cast<std::size_t>(count) + 1, PlaneFit());
-        for (int c = count; c-- > 0;) {
-          suffix[c] = suffix[c + 1];
-          suffix[c].merge(lines[c]);
-        }
-        PlaneFit prefix;
-        for (int c = 0; c + 1 < count; ++c) {
-          prefix.merge(lines[c]);
-          if (lines[c].count() == 0 || prefix.count() < min_size || suffix[c + 1].count() < min_size)
-            continue;
-          const double parts = prefix.residualSumOfSquares() + suffix[c + 1].residualSumOfSquares();
-          if (parts < best_rss) {
-            best_rss = parts, first = prefix, second = suffix[c + 1];
-            cut_columns = by_columns, cut = c;
-          }
-        }
-      }
+      rows.assign(row_fits.begin() + static_cast<std::ptrdiff_t>(s * height),
+                  row_fits.begin() + static_cast<std::ptrdiff_t>((s + 1) * height));
+      const StraightCut best = bestStraightCut(columns, rows, min_size);
+      const PlaneFit& first = best.first;
+      const PlaneFit& second = best.second;
+      const bool cut_columns = best.by_columns;
+      const int cut = best.cut;
       const double tolerance = std::max(kGateSigmas * rms / options_.smoothing_px, kMinGatePx);
       Plane first_plane, second_plane;
-      if (first.count() < min_size || second.count() < min_size || !first.solve(first_plane) ||
-          !second.solve(second_plane) || !(twoPlaneStatistic(last_fits_[k], first, second) >= kSplitF))
+      if (!best.found() || !first.solve(first_plane) || !second.solve(second_plane) ||
+          !(twoPlaneStatistic(last_fits_[k], first, second) >= kSplitF))
         continue;
       // The second part's pixels change owner, so that the merge sees the split candidates as they are.
       const int second_index = static_cast<int>(planes.size());
@@ -374,38 +357,7 @@ public:
       return false;
     // Shared lattice edges between the supports of each pair of candidates.
     const std::size_t n = planes.size();
-    std::vector<int> shared(n * n, 0);
-    const std::vector<int>& owner = buffersFor(coarse).owner;
-    const int width = coarse.disparity.cols, height = coarse.disparity.rows;
-    const auto edge = [&](int a, int b) {
-      if (a >= 0 && b >= 0 && b != a)
-        ++shared[static_cast<std::size_t>(std::min(a, b)) * n + std::max(a, b)];
-    };
-    for (int y = 0; y < height; ++y) {
-      const int* row = owner.data() + static_cast<std::size_t>(y) * width;
-      const int* next = y + 1 < height ? row + width : nullptr;
-      int x = 0;
-#if defined(__SSE2__)
-      // Four pixels at a time, skipped when each has the owner of its right and lower neighbours (a support's
-      // inside, or pixels of no candidate): only boundaries count.
-      for (; next && x + 5 <= width; x += 4) {
-        const __m128i here = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
-        const __m128i same =
-            _mm_and_si128(_mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x + 1))),
-                          _mm_cmpeq_epi32(here, _mm_loadu_si128(reinterpret_cast<const __m128i*>(next + x))));
-        if (_mm_movemask_ps(_mm_castsi128_ps(same)) == 0xF)
-          continue;
-        for (int i = x; i < x + 4; ++i)
-          edge(row[i], row[i + 1]), edge(row[i], next[i]);
-      }
-#endif
-      for (; x < width; ++x) {
-        if (x + 1 < width)
-          edge(row[x], row[x + 1]);
-        if (next)
-          edge(row[x], next[x]);
-      }
-    }
+    std::vector<int> shared = sharedEdges(buffersFor(coarse).owner, coarse.disparity.cols, coarse.disparity.rows, n);
     std::vector<PlaneFit> fits = last_fits_;
     std::vector<bool> alive(n, true);
     sibling_.resize(n, -1);
@@ -527,19 +479,11 @@ public:
       std::size_t other;
       int lo, hi;
     };
-    // Per pair, the difference of the two planes along a row, 1 / its slope (0: parallel along rows) and the width.
-    struct Pair
-    {
-      double b, c, inverse_slope, width;
-    };
-    std::vector<Pair> pairs(n * n);
+    // Per pair, how the two planes differ along a row, and the strip's half-width.
+    std::vector<PlanePair> pairs(n * n);
     for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t k = 0; k < n; ++k) {
-        const double slope = (planes[j].a() - planes[k].a()) * stride;
-        const double width = gate_[j] + std::min(gate_[j], gate_[k]);
-        pairs[j * n + k] = {(planes[j].b() - planes[k].b()) * stride, planes[j].c() - planes[k].c(),
-                            std::abs(slope) * cols > 1e-9 * width ? 1.0 / slope : 0.0, width};
-      }
+      for (std::size_t k = 0; k < n; ++k)
+        pairs[j * n + k] = PlanePair(planes[j], planes[k], stride, cols, gate_[j] + std::min(gate_[j], gate_[k]));
     std::vector<Strip> strips;
     strips.reserve(rows * n);  // a few strips per row and candidate at most, in practice
     std::vector<std::size_t> strip_begin(rows * n, 0), strip_end(rows * n, 0);
@@ -550,25 +494,11 @@ public:
       found[y * n + j] = 1;
       strip_begin[y * n + j] = strips.size();
       for (std::size_t k = 0; k < n; ++k) {
-        const Pair& pair = pairs[j * n + k];
         if (k == j)
           continue;
-        const double offset = pair.b * static_cast<double>(y) + pair.c;
-        if (pair.inverse_slope == 0.0) {  // parallel along the row: all of it or nothing
-          if (std::abs(offset) < pair.width)
-            strips.push_back({k, 0, cols});
-          continue;
-        }
-        double from = (-pair.width - offset) * pair.inverse_slope, to = (pair.width - offset) * pair.inverse_slope;
-        if (from > to)
-          std::swap(from, to);
-        if (to <= 0.0 || from >= cols - 1)  // the strip from < x < to holds no lattice point of the row
-          continue;
-        const int lo = from < 0.0 ? 0 : static_cast<int>(from) + 1;
-        const int whole = static_cast<int>(std::min(to, static_cast<double>(cols)));
-        const int hi = whole < to ? whole + 1 : whole;
-        if (lo < hi)
-          strips.push_back({k, lo, std::min(hi, cols)});
+        const RowSpan span = pairStrip(pairs[j * n + k], static_cast<double>(y), cols);
+        if (span.lo < span.hi)
+          strips.push_back({k, span.lo, span.hi});
       }
       strip_end[y * n + j] = strips.size();
     };
@@ -641,26 +571,6 @@ private:
   std::vector<double> gate_;
   std::vector<std::size_t> order_;
   std::vector<int> sibling_;  ///< the other half of each split candidate, -1: none
-
-  /// The F statistic of fitting \p whole's pixels, the union of \p first's and \p second's, with two planes
-  /// instead of one: (ΔRSS / 3) / (RSS / (n - 6)). NaN when either part or the whole cannot be fitted.
-  static double twoPlaneStatistic(const PlaneFit& whole, const PlaneFit& first, const PlaneFit& second)
-  {
-    const double rss_together = whole.residualSumOfSquares();
-    const double rss_apart = first.residualSumOfSquares() + second.residualSumOfSquares();
-    const double dof = static_cast<double>(whole.count()) - 6.0;
-    if (!std::isfinite(rss_together) || !std::isfinite(rss_apart) || dof <= 0.0 || rss_apart <= 0.0)
-      return std::numeric_limits<double>::quiet_NaN();
-    return ((rss_together - rss_apart) / 3.0) / (rss_apart / dof);
-  }
-
-  /// twoPlaneStatistic of \p a's and \p b's union (NaN, never merged, when it cannot be computed).
-  static double mergeStatistic(const PlaneFit& a, const PlaneFit& b)
-  {
-    PlaneFit both = a;
-    both.merge(b);
-    return twoPlaneStatistic(both, a, b);
-  }
 
   /// Whether a pass of this frame on \p coarse left its fits of \p planes and its owners in the buffers
   /// (the buffers outlive the frame; last_fits_ does not).
