@@ -59,6 +59,8 @@ add_library(facade
   src/candidate_support.cpp
   src/candidate_kernels.cpp
   src/candidate_geometry.cpp
+  src/candidate_set.cpp
+  src/candidate_refit.cpp
   src/candidate_ransac.cpp
   src/plane_candidates.cpp
   src/cpu_dispatch.cpp

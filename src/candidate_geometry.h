@@ -1,5 +1,5 @@
 #pragma once
-// The pure pieces of the candidates' split, merge and final fit (private to libfacade; plane_candidates.cpp runs
+// The pure pieces of the candidates' split, merge and final fit (private to libfacade; candidate_refit.cpp runs
 // them): the F statistic of two planes against one, the best straight cut of a candidate's pixels, the lattice
 // edges two supports share, and the strip of a row where two planes come within a width of each other. Each is a
 // function of its arguments alone, tested on its own (test_candidate_geometry.cpp).

@@ -2,7 +2,7 @@
 // The support pass of PlaneCandidateExtractor (private to libfacade): the lattice the refit sees, the local-mean
 // gate, which candidate owns each pixel, each candidate's main regions and the least-squares fit of its support,
 // with the per-pixel buffers kept between passes. The SIMD kernels of owner assignment and of the gate are in
-// candidate_kernels.cpp; the refit's schedule (split, merge, final fit) in plane_candidates.cpp.
+// candidate_kernels.cpp; the refit's passes and schedule (split, merge, final fit) in candidate_refit.h.
 
 #include <cstddef>
 #include <cstdint>

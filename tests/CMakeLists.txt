@@ -37,8 +37,10 @@ if(FACADE_BUILD_TESTS)
   facade_add_test(test_window_normal_estimation LABELS unit)
   facade_add_test(test_sac_model_normal_weighted_plane LABELS unit)
   facade_add_test(test_plane_candidates LABELS unit)
-  # The split / merge / strip geometry of the candidates is private to the library: this test includes its header.
+  # The candidates' split / merge / strip geometry and their records are private to the library: these tests include
+  # their headers.
   facade_add_test(test_candidate_geometry LABELS unit)
+  facade_add_test(test_candidate_set LABELS unit)
   facade_add_test(test_aggregation LABELS unit)
   facade_add_test(test_bma_features LABELS unit)
   facade_add_test(test_bma_classifier LABELS unit LIBS opencv_ml opencv_imgproc)
