@@ -32,7 +32,7 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   sampler.setInputCloud(cloud);
   if (pixels)
     sampler.setIndices(pixels);
-  sampler.setSample(options.sample_count);
+  sampler.setSample(options.sampling.sample_count);
   sampler.setSeed(seed);
   sampler.filter(round.samples);
   round.sample_ms = msSince(start);
@@ -43,8 +43,8 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
     WindowNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
     estimator.setInputCloud(cloud);
     estimator.setIndices(std::make_shared<pcl::Indices>(round.samples));
-    estimator.setWindowSize(options.window_px);
-    estimator.setMinNeighbours(options.min_neighbours);
+    estimator.setWindowSize(options.sampling.window_px);
+    estimator.setMinNeighbours(options.sampling.min_neighbours);
     estimator.compute(normals);
   }
   // RANSAC runs on the compact sub-cloud of samples with a finite normal; lattice_index maps it back.
@@ -62,7 +62,7 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   round.normals_ms = msSince(start);
 
   start = Clock::now();
-  if (round.usable < options.min_inliers) {
+  if (round.usable < options.ransac.min_inliers) {
     round.stop = CandidateStop::TooFewSamples;
     return round;
   }
@@ -70,16 +70,16 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
   const auto model = std::make_shared<Model>(sub_cloud);
   model->setInputNormals(sub_normals);
   model->setDepthScale(options.depth_scale);
-  model->setNormalDistanceWeight(options.normal_weight);
+  model->setNormalDistanceWeight(options.ransac.normal_weight);
   model->setSeed(seed);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.thresholdPx());
-  ransac.setMaxIterations(options.max_iterations);
-  ransac.setProbability(options.confidence);
+  ransac.setMaxIterations(options.ransac.max_iterations);
+  ransac.setProbability(options.ransac.confidence);
 
   pcl::Indices remaining(round.usable);
   for (std::size_t i = 0; i < remaining.size(); ++i)
     remaining[i] = static_cast<pcl::index_t>(i);
-  const auto target = static_cast<std::size_t>(std::ceil(options.clustered_fraction * round.usable));
+  const auto target = static_cast<std::size_t>(std::ceil(options.ransac.clustered_fraction * round.usable));
   for (;;) {
     if (round.clustered >= target) {
       round.stop = CandidateStop::Clustered;
@@ -90,13 +90,13 @@ RansacRound ransacRound(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, c
       break;
     }
     pcl::Indices inliers;
-    if (remaining.size() >= options.min_inliers) {
+    if (remaining.size() >= options.ransac.min_inliers) {
       model->setIndices(remaining);
       model->prepareScoring();
       if (ransac.computeModel())
         ransac.getInliers(inliers);
     }
-    if (inliers.size() < options.min_inliers) {
+    if (inliers.size() < options.ransac.min_inliers) {
       round.stop = CandidateStop::NoConsensus;
       break;
     }

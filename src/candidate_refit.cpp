@@ -68,8 +68,8 @@ void Refitter::settle(CandidateSet& set, const std::optional<StereoCalibration>&
   // With resplit, a candidate that grew over two facades during those passes (a facade and the far one beside it,
   // joined at their corner) is split once more, its halves settled by passes and merged back where they are one.
   // Without a calibration every candidate is tested: verticality needs the camera's intrinsics.
-  const bool gated = calibration && options_.resplit_max_tilt_deg < 90.0;
-  if (options_.resplit && splitCompound(set, gated ? calibration : std::nullopt)) {
+  const bool gated = calibration && options_.split.resplit_max_tilt_deg < 90.0;
+  if (options_.split.resplit && splitCompound(set, gated ? calibration : std::nullopt)) {
     passes(set);
     if (mergeCoplanar(set))
       passes(set);
@@ -92,7 +92,7 @@ std::vector<PlaneFit> Refitter::finalFits(const CandidateSet& set, std::vector<p
 
 void Refitter::passes(CandidateSet& set)
 {
-  const int count = options_.refit ? options_.refit_iterations : 0;
+  const int count = options_.refit.enabled ? options_.refit.iterations : 0;
   for (int pass = 0; pass < count; ++pass) {
     const std::vector<PlaneFit> fits = fitSupport(coarse_, set.planes(), threshold_, set.gates(), set.order(),
                                                   set.siblings(), coarse_buffers_, nullptr, &gates_);
@@ -131,7 +131,7 @@ bool Refitter::afterPass(const CandidateSet& set) const
 /// clutter candidates are not.
 bool Refitter::splitCompound(CandidateSet& set, const std::optional<StereoCalibration>& vertical_in)
 {
-  if (!options_.refit || !options_.split || coarse_.local_mean.empty() || !afterPass(set))
+  if (!options_.refit.enabled || !options_.split.enabled || coarse_.local_mean.empty() || !afterPass(set))
     return false;
   const Lattice& coarse = coarse_;
   const Lattice& lattice = lattice_;
@@ -149,7 +149,7 @@ bool Refitter::splitCompound(CandidateSet& set, const std::optional<StereoCalibr
   std::vector<int> slot(n, -1);
   int slots = 0;
   // |n_y| of the unit metric normal is the sine of the plane's tilt from vertical.
-  const double max_vertical = std::sin(options_.resplit_max_tilt_deg * M_PI / 180.0);
+  const double max_vertical = std::sin(options_.split.resplit_max_tilt_deg * M_PI / 180.0);
   for (std::size_t k = 0; k < n; ++k)
     if (set[k].fit.count() >= 2 * minPartSize(k) &&
         (!vertical_in || std::abs(set[k].plane.metric(*vertical_in).normal.y()) <= max_vertical))
@@ -176,7 +176,7 @@ bool Refitter::splitCompound(CandidateSet& set, const std::optional<StereoCalibr
   }
   std::vector<PlaneFit> columns(static_cast<std::size_t>(width)), rows;
   bool split_any = false;
-  for (std::size_t k = 0; k < n && static_cast<int>(set.size()) < options_.max_planes; ++k) {
+  for (std::size_t k = 0; k < n && static_cast<int>(set.size()) < options_.ransac.max_planes; ++k) {
     if (slot[k] < 0)
       continue;
     Plane whole;
@@ -216,7 +216,7 @@ bool Refitter::splitCompound(CandidateSet& set, const std::optional<StereoCalibr
       (std::abs(mean - first_plane.disparityAt(u, v)) <= std::abs(mean - second_plane.disparityAt(u, v)) ? keep : moved)
           .push_back(i);
     }
-    const double gate = std::max(kGateSigmas * rms / options_.smoothing_px, kMinGatePx);
+    const double gate = std::max(kGateSigmas * rms / options_.refit.smoothing_px, kMinGatePx);
     set.split(k, first_plane, cut.first, std::move(keep), second_plane, cut.second, std::move(moved), gate);
     split_any = true;
   }
@@ -282,7 +282,7 @@ std::vector<PlaneFit> Refitter::fitOutsideStrips(const CandidateSet& set, std::v
   left_out.assign(set.size(), pcl::Indices());
   const std::size_t n = set.size();
   const auto rows = static_cast<std::size_t>(lattice.disparity.rows);
-  if (!options_.refit || lattice.local_mean.empty() || n < 2 || full.size() != n ||
+  if (!options_.refit.enabled || lattice.local_mean.empty() || n < 2 || full.size() != n ||
       buffers.row_begin.size() != rows + 1)
     return full;
   const double stride = lattice.stride;

@@ -48,12 +48,12 @@ public:
   std::vector<PlaneFit> finalFits(const CandidateSet& set, std::vector<pcl::Indices>& support,
                                   std::vector<pcl::Indices>& left_out);
 
-  /// options.refit_iterations passes from the current gates and priority: each fits every plane to the pixels it
+  /// options.refit.iterations passes from the current gates and priority: each fits every plane to the pixels it
   /// explains, then follows its gate and the priority. Leaves each candidate's fit current.
   void passes(CandidateSet& set);
 
   /// Splits candidates whose support is two planes (docs/plane_candidates.md, "Split"), after a pass. With
-  /// \p vertical_in, only those whose metric plane is within options.resplit_max_tilt_deg of vertical. Returns
+  /// \p vertical_in, only those whose metric plane is within options.split.resplit_max_tilt_deg of vertical. Returns
   /// whether any split; the split halves' fits are current, so a merge may follow before the passes.
   bool splitCompound(CandidateSet& set, const std::optional<StereoCalibration>& vertical_in = std::nullopt);
 

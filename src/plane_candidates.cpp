@@ -61,48 +61,48 @@ std::string toString(CandidateStop stop)
 void PlaneCandidateExtractor::Options::validate() const
 {
   const auto fail = [](const std::string& what) { throw InputError("PlaneCandidateExtractor options: " + what); };
-  if (sample_count < 3)
-    fail("sample_count must be >= 3");
-  if (window_px < 3 || window_px % 2 == 0)
-    fail("window_px must be odd and >= 3");
-  if (min_neighbours < 3)
-    fail("min_neighbours must be >= 3");
+  if (sampling.sample_count < 3)
+    fail("sampling.sample_count must be >= 3");
+  if (sampling.window_px < 3 || sampling.window_px % 2 == 0)
+    fail("sampling.window_px must be odd and >= 3");
+  if (sampling.min_neighbours < 3)
+    fail("sampling.min_neighbours must be >= 3");
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     fail("depth_scale must be finite and > 0");
-  if (!(normal_weight >= 0.0 && normal_weight <= 1.0))
-    fail("normal_weight must be in [0, 1]");
+  if (!(ransac.normal_weight >= 0.0 && ransac.normal_weight <= 1.0))
+    fail("ransac.normal_weight must be in [0, 1]");
   if (!(thresholdPx() > 0.0) || !std::isfinite(thresholdPx()))
     fail("sigma_px · threshold_sigmas must be finite and > 0");
-  if (!(clustered_fraction > 0.0 && clustered_fraction <= 1.0))
-    fail("clustered_fraction must be in (0, 1]");
-  if (max_iterations < 1)
-    fail("max_iterations must be >= 1");
-  if (!(confidence > 0.0 && confidence < 1.0))
-    fail("confidence must be in (0, 1)");
-  if (min_inliers < 3)
-    fail("min_inliers must be >= 3");
-  if (rounds < 1)
-    fail("rounds must be >= 1");
-  if (max_planes < 1)
-    fail("max_planes must be >= 1");
-  if (refit_iterations < 1)
-    fail("refit_iterations must be >= 1");
-  if (!(min_unsupported_share >= 0.0 && min_unsupported_share <= 1.0))
-    fail("min_unsupported_share must be in [0, 1]");
-  if (!(min_support_share >= 0.0 && min_support_share <= 1.0))
-    fail("min_support_share must be in [0, 1]");
-  if (!(resplit_max_tilt_deg >= 0.0 && resplit_max_tilt_deg <= 90.0))
-    fail("resplit_max_tilt_deg must be in [0, 90]");
+  if (!(ransac.clustered_fraction > 0.0 && ransac.clustered_fraction <= 1.0))
+    fail("ransac.clustered_fraction must be in (0, 1]");
+  if (ransac.max_iterations < 1)
+    fail("ransac.max_iterations must be >= 1");
+  if (!(ransac.confidence > 0.0 && ransac.confidence < 1.0))
+    fail("ransac.confidence must be in (0, 1)");
+  if (ransac.min_inliers < 3)
+    fail("ransac.min_inliers must be >= 3");
+  if (sampling.rounds < 1)
+    fail("sampling.rounds must be >= 1");
+  if (ransac.max_planes < 1)
+    fail("ransac.max_planes must be >= 1");
+  if (refit.iterations < 1)
+    fail("refit.iterations must be >= 1");
+  if (!(sampling.min_unsupported_share >= 0.0 && sampling.min_unsupported_share <= 1.0))
+    fail("sampling.min_unsupported_share must be in [0, 1]");
+  if (!(refit.min_support_share >= 0.0 && refit.min_support_share <= 1.0))
+    fail("refit.min_support_share must be in [0, 1]");
+  if (!(split.resplit_max_tilt_deg >= 0.0 && split.resplit_max_tilt_deg <= 90.0))
+    fail("split.resplit_max_tilt_deg must be in [0, 90]");
 }
 
 std::size_t PlaneCandidateExtractor::Options::minSupportPx(std::size_t frame_pixels) const
 {
-  return static_cast<std::size_t>(std::llround(min_support_share * static_cast<double>(frame_pixels)));
+  return static_cast<std::size_t>(std::llround(refit.min_support_share * static_cast<double>(frame_pixels)));
 }
 
 std::size_t PlaneCandidateExtractor::Options::minUnsupportedPx(std::size_t frame_pixels) const
 {
-  return static_cast<std::size_t>(std::llround(min_unsupported_share * static_cast<double>(frame_pixels)));
+  return static_cast<std::size_t>(std::llround(sampling.min_unsupported_share * static_cast<double>(frame_pixels)));
 }
 
 PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::paper(double disparity_scale)
@@ -110,14 +110,14 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::paper(double 
   if (!(disparity_scale > 0.0))
     throw InputError("disparity_scale must be > 0");
   Options options;
-  options.sample_count = 2000;
-  options.window_px = 5;
+  options.sampling.sample_count = 2000;
+  options.sampling.window_px = 5;
   options.depth_scale = 1.0;
-  options.normal_weight = 1.0;
+  options.ransac.normal_weight = 1.0;
   options.sigma_px = 5.0 / disparity_scale;
   options.threshold_sigmas = 1.0;
-  options.clustered_fraction = 0.8;
-  options.refit = false;
+  options.ransac.clustered_fraction = 0.8;
+  options.refit.enabled = false;
   return options;
 }
 
@@ -128,13 +128,13 @@ PlaneCandidateExtractor::Options PlaneCandidateExtractor::Options::defaults(doub
   options.depth_scale = 100.0;  // normals that tell facades apart (docs/normal_weight.md)
   options.sigma_px = 0.2;       // a disparity noise model in pixels, not the camera's raw units
   options.threshold_sigmas = 2.5;
-  options.clustered_fraction = 0.97;  // the paper's 80 % leaves small facades unsampled
-  options.max_planes = 20;
-  options.refit = true;
-  options.rounds = 2;
-  options.split = true;    // far facades at similar disparity share one candidate otherwise
-  options.resplit = true;  // and a candidate can grow over two facades after the split step
-  options.min_support_share = 300.0 / (500.0 * 312.0);  // 0.19 %: 300 px at 500×312
+  options.ransac.clustered_fraction = 0.97;  // the paper's 80 % leaves small facades unsampled
+  options.ransac.max_planes = 20;
+  options.refit.enabled = true;
+  options.sampling.rounds = 2;
+  options.split.enabled = true;  // far facades at similar disparity share one candidate otherwise
+  options.split.resplit = true;  // and a candidate can grow over two facades after the split step
+  options.refit.min_support_share = 300.0 / (500.0 * 312.0);  // 0.19 %: 300 px at 500×312
   return options;
 }
 
@@ -221,7 +221,8 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   result.frame_size = cv::Size(static_cast<int>(uvd_cloud->width), static_cast<int>(uvd_cloud->height));
 
   auto start = Clock::now();
-  makeLattice(*uvd_cloud, options_.depth_scale, options_.refit ? options_.smoothing_px : 0, workspace.lattice);
+  makeLattice(*uvd_cloud, options_.depth_scale, options_.refit.enabled ? options_.refit.smoothing_px : 0,
+              workspace.lattice);
   workspace.lattice.subsample(kCoarseStride, workspace.coarse);
   const Lattice& lattice = workspace.lattice;
   const Lattice& coarse = workspace.coarse;
@@ -231,7 +232,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
   std::vector<pcl::Indices> support;
   Refitter refitter(options_, coarse, lattice, workspace.coarse_buffers, workspace.full_buffers);
   pcl::IndicesPtr pixels;  // null: every pixel
-  for (int round = 0; round < options_.rounds; ++round) {
+  for (int round = 0; round < options_.sampling.rounds; ++round) {
     // Later rounds look again at what no candidate explains: a facade whose samples RANSAC had merged with clutter
     // into a poor candidate, which the refit then shed.
     // The coarse lattice is enough to find them; it holds a quarter of the pixels, hence the factor.
@@ -241,7 +242,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       if (pixels->size() * kCoarseStride * kCoarseStride < options_.minUnsupportedPx(uvd_cloud->size()))
         break;
     }
-    const int room = options_.max_planes - static_cast<int>(set.size());
+    const int room = options_.ransac.max_planes - static_cast<int>(set.size());
     RansacRound found = ransacRound(uvd_cloud, pixels, options_, options_.seed + static_cast<unsigned>(round), room);
     // Each round's samples come sorted (ValidPointSampler), so the union stays sorted by merging.
     const auto merged = static_cast<std::ptrdiff_t>(result.samples.size());
@@ -259,7 +260,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
     start = Clock::now();
     refitter.refit(set);
     result.refit_ms += msSince(start);
-    if (static_cast<int>(set.size()) >= options_.max_planes)
+    if (static_cast<int>(set.size()) >= options_.ransac.max_planes)
       break;
   }
   start = Clock::now();
@@ -289,7 +290,7 @@ PlaneCandidates PlaneCandidateExtractor::extract(const pcl::PointCloud<pcl::Poin
       // The support is the pixels within the threshold of the plane: a least-squares covariance of them alone
       // would describe a spread the threshold cut short (1.3× too narrow in σ for a facade at 30 m, plane_fit.h).
       candidate.covariance *= bandLimitedCovarianceFactor(candidate.residual_rms_px, options_.thresholdPx());
-      if (options_.refit)
+      if (options_.refit.enabled)
         candidate.plane = support_fit;
     }
     result.planes.push_back(std::move(candidate));

@@ -41,6 +41,7 @@ if(FACADE_BUILD_TESTS)
   # their headers.
   facade_add_test(test_candidate_geometry LABELS unit)
   facade_add_test(test_candidate_set LABELS unit)
+  facade_add_test(test_candidate_refit LABELS unit)
   facade_add_test(test_aggregation LABELS unit)
   facade_add_test(test_bma_features LABELS unit)
   facade_add_test(test_bma_classifier LABELS unit LIBS opencv_ml opencv_imgproc)

@@ -70,8 +70,9 @@ TEST(GoldPlanes, DefaultPresetRecoversTheExactPlanes)
 // Seed 312 (of the larger held-out set 301-400) has a facade at 25.8 m whose candidate was 3.5σ off its exact plane
 // while it kept the full threshold as its gate: a merge with a candidate of a few dozen pixels had given the union
 // the small one's gate, and the next pass let other candidates, by priority, take in-band pixels of the facade.
-// The union now keeps the gate of its larger part (measured: 2.2σ, a support of 5997 px against 5109).
-TEST(GoldPlanes, AMergeKeepsTheGateOfItsLargerPart)
+// The union now keeps the gate of its larger part (measured: 2.2σ, a support of 5997 px against 5109). The rule
+// itself is test_candidate_set's (CandidateSet.AppendSplitMergeCompactKeepTheIndices); this keeps the accuracy.
+TEST(GoldPlanes, AFarFacadeStaysWithin3SigmaAfterAMerge)
 {
   const auto scene = facade::test::noisyScene(312);
   const auto found = facade::test::defaultCandidates(scene, 312);
@@ -87,7 +88,6 @@ TEST(GoldPlanes, AMergeKeepsTheGateOfItsLargerPart)
   std::printf("facade %d (%.1f m): owner %d, %zu px of it in the support, %.2f σ\n", truth.id, truth.distance_m,
               owner->id, on_facade, sigmas);
   EXPECT_LE(sigmas, 3.0);
-  EXPECT_GT(on_facade, 5500u);
 }
 
 // Where another candidate's plane comes close to a facade's, which of the two takes a pixel depends on the pixel's
@@ -128,9 +128,9 @@ TEST(GoldPlanes, AResplitSeparatesACandidateThatGrewOverTwoFacades)
     ASSERT_NE(truth, nullptr);
     auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
     options.seed = seed;
-    ASSERT_TRUE(options.resplit);
+    ASSERT_TRUE(options.split.resplit);
     const auto with = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
-    options.resplit = false;
+    options.split.resplit = false;
     const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
     const double sigmas_without =
         facade::test::sigmasFromTruth(facade::test::owningCandidate(without, scene, *truth), *truth);
@@ -165,22 +165,22 @@ bool samePlanes(const facade::PlaneCandidates& a, const facade::PlaneCandidates&
 // The second test is for near-vertical candidates only. On the benchmark frame (seed 14, extractor seed 1) a
 // tilted candidate with F = 59.5 at its best cut, 30° from vertical, would be split, at 24 % more instructions:
 // `default` leaves it alone and gives the candidates it gives without resplit. Without a calibration, which
-// verticality needs, every candidate is tested.
+// verticality needs, every candidate is tested. That the vertical test alone keeps a tilted compound candidate
+// whole is test_candidate_refit's (Refitter.TheVerticalTestLeavesATiltedPairAlone).
 TEST(GoldPlanes, TheResplitLeavesTiltedCandidatesAlone)
 {
   const auto scene = facade::test::noisyScene(14);
   auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
   const auto gated = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
   const auto uncalibrated = facade::PlaneCandidateExtractor(options).extract(scene.disparity);
-  options.resplit = false;
+  options.split.resplit = false;
   const auto without = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
-  options.resplit = true;
-  options.resplit_max_tilt_deg = 90.0;
+  options.split.resplit = true;
+  options.split.resplit_max_tilt_deg = 90.0;
   const auto every = facade::PlaneCandidateExtractor(options).extract(scene.disparity, scene.calibration);
   std::printf("seed 14: %zu candidates without resplit, %zu with it, %zu testing every candidate, %zu uncalibrated\n",
               without.planes.size(), gated.planes.size(), every.planes.size(), uncalibrated.planes.size());
   EXPECT_TRUE(samePlanes(gated, without));
-  EXPECT_FALSE(samePlanes(every, without));
   EXPECT_TRUE(samePlanes(uncalibrated, every));
 }
 

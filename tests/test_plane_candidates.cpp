@@ -177,7 +177,7 @@ TEST(PlaneCandidateExtractor, RefitKeepsClutterOutOfTheSupport)
   auto options = Extractor::Options::defaults(16.0);
   const double gated = clutterShare(options);
   EXPECT_LT(gated, 0.02);
-  options.smoothing_px = 0;  // the raw-residual band alone keeps much of the clutter
+  options.refit.smoothing_px = 0;  // the raw-residual band alone keeps much of the clutter
   const double ungated = clutterShare(options);
   std::printf("clutter share of the wall's support: %.4f with the local-mean gate and regions, %.4f without the gate\n",
               gated, ungated);
@@ -234,9 +234,9 @@ std::pair<facade::PlaneCandidates, facade::PlaneCandidates> withoutAndWithSplit(
 {
   auto options = Extractor::Options::defaults(16.0);
   options.seed = seed;
-  options.split = false;
+  options.split.enabled = false;
   auto without = Extractor(options).extract(scene.disparity, kCalib);
-  options.split = true;
+  options.split.enabled = true;
   return {std::move(without), Extractor(options).extract(scene.disparity, kCalib)};
 }
 
@@ -362,10 +362,10 @@ TEST(PlaneCandidateExtractor, PaperPresetKeepsTheRansacModel)
 {
   const HandScene scene = makeScene(4);
   const auto paper = Extractor::Options::paper(16.0);
-  EXPECT_FALSE(paper.refit);
+  EXPECT_FALSE(paper.refit.enabled);
   EXPECT_DOUBLE_EQ(paper.thresholdPx(), 5.0 / 16.0);
-  EXPECT_EQ(paper.sample_count, 2000u);
-  EXPECT_DOUBLE_EQ(paper.clustered_fraction, 0.8);
+  EXPECT_EQ(paper.sampling.sample_count, 2000u);
+  EXPECT_DOUBLE_EQ(paper.ransac.clustered_fraction, 0.8);
   const auto found = Extractor(paper).extract(scene.disparity, kCalib);
   ASSERT_FALSE(found.planes.empty());
   // The unrefitted plane is RANSAC's minimal-sample model: it passes within the threshold of three sampled points.
@@ -384,14 +384,14 @@ TEST(PlaneCandidateExtractor, StopRules)
 {
   const HandScene scene = makeScene(5);
   auto options = Extractor::Options::defaults(16.0);
-  options.max_planes = 1;
+  options.ransac.max_planes = 1;
   auto found = Extractor(options).extract(scene.disparity);
   EXPECT_EQ(found.planes.size(), 1u);
   EXPECT_EQ(found.stop, facade::CandidateStop::MaxPlanes);
 
   options = Extractor::Options::defaults(16.0);
-  options.clustered_fraction = 1.0;  // the last samples are noise: the loop ends without consensus
-  options.min_inliers = 200;
+  options.ransac.clustered_fraction = 1.0;  // the last samples are noise: the loop ends without consensus
+  options.ransac.min_inliers = 200;
   found = Extractor(options).extract(scene.disparity);
   EXPECT_EQ(found.stop, facade::CandidateStop::NoConsensus);
   EXPECT_GE(found.planes.size(), 2u);
@@ -428,22 +428,22 @@ TEST(PlaneCandidateExtractor, BadInputThrows)
   EXPECT_THROW(Extractor().extract(unorganised), facade::InputError);
   EXPECT_THROW(Extractor().extract(cv::Mat(10, 10, CV_32FC1, 1.0f), facade::StereoCalibration{}), facade::InputError);
   auto options = Extractor::Options::defaults(16.0);
-  options.normal_weight = 2.0;
+  options.ransac.normal_weight = 2.0;
   EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
   options = Extractor::Options::defaults(16.0);
-  options.window_px = 4;
+  options.sampling.window_px = 4;
   EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
   for (const double share : {-0.01, 1.5}) {
     options = Extractor::Options::defaults(16.0);
-    options.min_support_share = share;
+    options.refit.min_support_share = share;
     EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
     options = Extractor::Options::defaults(16.0);
-    options.min_unsupported_share = share;
+    options.sampling.min_unsupported_share = share;
     EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
   }
   for (const double tilt : {-1.0, 91.0, std::nan("")}) {
     options = Extractor::Options::defaults(16.0);
-    options.resplit_max_tilt_deg = tilt;
+    options.split.resplit_max_tilt_deg = tilt;
     EXPECT_THROW(Extractor(options).extract(cv::Mat(10, 10, CV_32FC1, 1.0f)), facade::InputError);
   }
 }
@@ -460,13 +460,13 @@ TEST(PlaneCandidateExtractor, MinimumSupportIsAShareOfTheFrame)
   // (the drop comes after every refit pass).
   const HandScene scene = makeScene(6);
   auto options = defaults;
-  options.min_support_share = 0.0;
+  options.refit.min_support_share = 0.0;
   const auto all = Extractor(options).extract(scene.disparity);
   ASSERT_GE(all.planes.size(), 2u);
   const auto smallest = std::min_element(all.planes.begin(), all.planes.end(), [](const auto& a, const auto& b) {
     return a.support.indices.size() < b.support.indices.size();
   });
-  options.min_support_share =
+  options.refit.min_support_share =
       (static_cast<double>(smallest->support.indices.size()) + 0.9) / static_cast<double>(scene.disparity.total());
   const auto fewer = Extractor(options).extract(scene.disparity);
   ASSERT_EQ(fewer.planes.size(), all.planes.size() - 1);

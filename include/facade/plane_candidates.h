@@ -59,21 +59,22 @@ struct PlaneCandidates
 
 /// \brief Iterated RANSAC plane extraction on a disparity map (§4.2).
 ///
-/// Sample `sample_count` valid pixels, estimate their 5×5 PCA normals (WindowNormalEstimation), drop the samples whose
-/// normal is NaN, then repeat: RANSAC with SampleConsensusModelNormalWeightedPlane (Eq. 17) on the remaining samples,
-/// take the consensus set as a candidate and remove it, until `clustered_fraction` of the usable samples is
-/// clustered, no consensus set of `min_inliers` is found, or `max_planes` is reached. With `refit`, each candidate is
-/// then refitted by least squares on its support: the valid pixels within the inlier threshold of it whose local-mean
-/// disparity (`smoothing_px` window) lies within the candidate's own robust gate, one candidate per pixel by
-/// priority (extraction order, then tightest gate first), in the 4-connected regions holding at least half its
-/// largest region. Later `rounds` sample again among the pixels no candidate supports. With `split`, a candidate
-/// whose support two planes explain far better than one (two far facades at similar disparity) becomes two; then
-/// candidates that one plane explains as well as two are merged (`resplit` tests the near-vertical candidates once
-/// more after the passes that follow). The final plane of each candidate is the
-/// least-squares fit of its full-resolution support, the fit its covariance describes, less the strips where another
-/// candidate's plane comes within gate + min(gate, other gate) of its own: there the pixels' noise decides which of
-/// the two takes them, and what one keeps would tilt its fit (unless such a strip holds half its support: two
-/// candidates along one surface). Without `refit` the plane is RANSAC's minimal-sample model.
+/// Sample `sampling.sample_count` valid pixels, estimate their 5×5 PCA normals (WindowNormalEstimation), drop the
+/// samples whose normal is NaN, then repeat: RANSAC with SampleConsensusModelNormalWeightedPlane (Eq. 17) on the
+/// remaining samples, take the consensus set as a candidate and remove it, until `ransac.clustered_fraction` of the
+/// usable samples is clustered, no consensus set of `ransac.min_inliers` is found, or `ransac.max_planes` is reached.
+/// With `refit.enabled`, each candidate is then refitted by least squares on its support: the valid pixels within the
+/// inlier threshold of it whose local-mean disparity (`refit.smoothing_px` window) lies within the candidate's own
+/// robust gate, one candidate per pixel by priority (extraction order, then tightest gate first), in the
+/// 4-connected regions holding at least half its largest region. Later `sampling.rounds` sample again among the
+/// pixels no candidate supports. With `split.enabled`, a candidate whose support two planes explain far better than
+/// one (two far facades at similar disparity) becomes two; then candidates that one plane explains as well as two
+/// are merged (`split.resplit` tests the near-vertical candidates once more after the passes that follow). The
+/// final plane of each candidate is the least-squares fit of its full-resolution support, the fit its covariance
+/// describes, less the strips where another candidate's plane comes within gate + min(gate, other gate) of its own:
+/// there the pixels' noise decides which of the two takes them, and what one keeps would tilt its fit (unless such
+/// a strip holds half its support: two candidates along one surface). Without the refit the plane is RANSAC's
+/// minimal-sample model.
 /// docs/plane_candidates.md gives the reasons and the measurements.
 ///
 /// \code
@@ -86,45 +87,66 @@ class PlaneCandidateExtractor
 public:
   struct Options
   {
-    std::size_t sample_count = 2000;  ///< points sampled from the valid pixels (paper: 2000)
-    int window_px = 5;                ///< normal window (paper: 5×5, Eq. 15)
-    int min_neighbours = 5;           ///< finite points in the window for a normal
-    double depth_scale = 1.0;         ///< k of the (u, v, -k·D) cloud: shapes normals and the Eq. 17 weight
-    double normal_weight = 1.0;       ///< w of E = (1 + w(1 - |cos|))·E_m; 1 = Eq. 17, 0 = plain residual
-    double sigma_px = 5.0 / 16.0;     ///< inlier noise σ in pixels of disparity (paper: σ_η = 5 raw units)
-    double threshold_sigmas = 1.0;    ///< inlier threshold = threshold_sigmas · sigma_px
-    double clustered_fraction = 0.8;  ///< stop once this fraction of usable samples is clustered (paper: 80 %)
-    int max_iterations = 2000;        ///< RANSAC iteration budget per plane
-    double confidence = 0.99;         ///< RANSAC's probability of drawing one all-inlier sample
-    std::size_t min_inliers = 20;     ///< a consensus set smaller than this means "no consensus"
-    int max_planes = 12;
-    bool refit = true;  ///< least-squares refit on all lattice pixels within the threshold
-    int refit_iterations = 3;
-    int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
-    bool split = false;    ///< with refit and smoothing: split a candidate whose support is two planes (F-test)
-    /// With split: once the passes after the split and the merges are done, test the candidates for two planes
-    /// again, then settle the halves with refit_iterations passes and merge back halves that are one plane. A
-    /// candidate can grow over two facades in those passes; this catches it (docs/plane_candidates.md). On in
-    /// `default`.
-    bool resplit = false;
-    /// With resplit and a calibration, only candidates whose metric plane is within this angle of vertical in the
-    /// camera frame (a level camera, as on the paper's robot) are tested again: facades are vertical, and so is a
-    /// plane through two of them, while the ground and the tilted clutter candidates that a second test would split
-    /// for nothing (at 24 % more instructions on the benchmark frame) are not. 90 tests every candidate, as does a
-    /// call without a calibration: the disparity plane alone does not say how a plane stands in the world.
-    double resplit_max_tilt_deg = 15.0;
-    int rounds = 1;  ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
-    /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
-    double min_unsupported_share = 2000.0 / (500.0 * 312.0);
-    /// Candidates whose final support holds less than this share of the frame's pixels are dropped (ids stay 1..n).
-    /// Shares rather than pixel counts, so that a frame of another resolution keeps the same candidates.
-    double min_support_share = 0.0;
+    /// Which points RANSAC sees, and their normals.
+    struct Sampling
+    {
+      std::size_t sample_count = 2000;  ///< points sampled from the valid pixels (paper: 2000)
+      int window_px = 5;                ///< normal window (paper: 5×5, Eq. 15)
+      int min_neighbours = 5;           ///< finite points in the window for a normal
+      int rounds = 1;                   ///< sample-and-RANSAC rounds; later ones on pixels no candidate supports
+      /// A later round needs at least this share of the frame's pixels valid and unsupported (2000 px at 500×312).
+      double min_unsupported_share = 2000.0 / (500.0 * 312.0);
+    };
+    /// Iterated RANSAC with Eq. 17's model.
+    struct Ransac
+    {
+      double normal_weight = 1.0;       ///< w of E = (1 + w(1 - |cos|))·E_m; 1 = Eq. 17, 0 = plain residual
+      double clustered_fraction = 0.8;  ///< stop once this fraction of usable samples is clustered (paper: 80 %)
+      int max_iterations = 2000;        ///< RANSAC iteration budget per plane
+      double confidence = 0.99;         ///< RANSAC's probability of drawing one all-inlier sample
+      std::size_t min_inliers = 20;     ///< a consensus set smaller than this means "no consensus"
+      int max_planes = 12;
+    };
+    /// The least-squares refit of each candidate on the pixels it explains.
+    struct Refit
+    {
+      bool enabled = true;   ///< least-squares refit on all lattice pixels within the threshold
+      int iterations = 3;    ///< support passes per refit
+      int smoothing_px = 5;  ///< refit support gate on the local mean disparity over this window; < 3: off
+      /// Candidates whose final support holds less than this share of the frame's pixels are dropped (ids stay
+      /// 1..n). Shares rather than pixel counts, so that a frame of another resolution keeps the same candidates.
+      double min_support_share = 0.0;
+    };
+    /// The split of candidates that are two planes (with the refit and smoothing).
+    struct Split
+    {
+      bool enabled = false;  ///< split a candidate whose support is two planes (F-test)
+      /// Once the passes after the split and the merges are done, test the candidates for two planes again, then
+      /// settle the halves with the refit's passes and merge back halves that are one plane. A candidate can grow
+      /// over two facades in those passes; this catches it (docs/plane_candidates.md). On in `default`.
+      bool resplit = false;
+      /// With resplit and a calibration, only candidates whose metric plane is within this angle of vertical in
+      /// the camera frame (a level camera, as on the paper's robot) are tested again: facades are vertical, and so
+      /// is a plane through two of them, while the ground and the tilted clutter candidates that a second test
+      /// would split for nothing (at 24 % more instructions on the benchmark frame) are not. 90 tests every
+      /// candidate, as does a call without a calibration: the disparity plane alone does not say how a plane
+      /// stands in the world.
+      double resplit_max_tilt_deg = 15.0;
+    };
+
+    Sampling sampling;
+    Ransac ransac;
+    Refit refit;
+    Split split;
+    double depth_scale = 1.0;       ///< k of the (u, v, -k·D) cloud: shapes normals and the Eq. 17 weight
+    double sigma_px = 5.0 / 16.0;   ///< inlier noise σ in pixels of disparity (paper: σ_η = 5 raw units)
+    double threshold_sigmas = 1.0;  ///< inlier threshold = threshold_sigmas · sigma_px
     unsigned seed = 1;
 
     double thresholdPx() const { return threshold_sigmas * sigma_px; }
-    /// \brief min_support_share of a frame of \p frame_pixels, in pixels (rounded).
+    /// \brief refit.min_support_share of a frame of \p frame_pixels, in pixels (rounded).
     std::size_t minSupportPx(std::size_t frame_pixels) const;
-    /// \brief min_unsupported_share of a frame of \p frame_pixels, in pixels (rounded).
+    /// \brief sampling.min_unsupported_share of a frame of \p frame_pixels, in pixels (rounded).
     std::size_t minUnsupportedPx(std::size_t frame_pixels) const;
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;

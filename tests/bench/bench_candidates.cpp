@@ -90,7 +90,7 @@ const Frame& frame(std::size_t size_index)
   f.metric = std::make_shared<Cloud>(facade::metricCloudFromDisparity(f.scene.disparity, f.scene.calibration));
   facade::ValidPointSampler<pcl::PointXYZ> sampler;
   sampler.setInputCloud(f.uvd);
-  sampler.setSample(extraction.sample_count);
+  sampler.setSample(extraction.sampling.sample_count);
   sampler.setSeed(extraction.seed);
   sampler.filter(f.samples);
   for (const auto& truth : f.scene.facades)
@@ -171,7 +171,7 @@ void bmSample(benchmark::State& state, std::size_t size_index)
   const Extractor::Options options = defaultOptions();
   facade::ValidPointSampler<pcl::PointXYZ> sampler;
   sampler.setInputCloud(f->uvd);
-  sampler.setSample(options.sample_count);
+  sampler.setSample(options.sampling.sample_count);
   sampler.setSeed(options.seed);
   pcl::Indices samples;
   for (auto _ : state) {
@@ -190,8 +190,8 @@ void bmNormals(benchmark::State& state, std::size_t size_index)
   facade::WindowNormalEstimation<pcl::PointXYZ, pcl::Normal> estimator;
   estimator.setInputCloud(f->uvd);
   estimator.setIndices(std::make_shared<pcl::Indices>(f->samples));
-  estimator.setWindowSize(options.window_px);
-  estimator.setMinNeighbours(options.min_neighbours);
+  estimator.setWindowSize(options.sampling.window_px);
+  estimator.setMinNeighbours(options.sampling.min_neighbours);
   Normals normals;
   for (auto _ : state) {
     estimator.compute(normals);

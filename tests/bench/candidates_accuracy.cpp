@@ -48,13 +48,14 @@ int main(int argc, char** argv)
       variant("default, depth_scale 1", [](Options& o) { o.depth_scale = 1.0; }),
       variant("default, threshold σ_η = 5 raw (0.31 px)",
               [](Options& o) { o.sigma_px = 5.0 / 16.0, o.threshold_sigmas = 1.0; }),
-      variant("default, 80 % clustered, 12 planes", [](Options& o) { o.clustered_fraction = 0.8, o.max_planes = 12; }),
-      variant("default, no local-mean gate", [](Options& o) { o.smoothing_px = 0; }),
-      variant("default, one round", [](Options& o) { o.rounds = 1; }),
-      variant("default, no split", [](Options& o) { o.split = false; }),
-      variant("default, no resplit", [](Options& o) { o.resplit = false; }),
-      variant("default, resplit of every candidate", [](Options& o) { o.resplit_max_tilt_deg = 90.0; }),
-      variant("default, no refit", [](Options& o) { o.refit = false; }),
+      variant("default, 80 % clustered, 12 planes",
+              [](Options& o) { o.ransac.clustered_fraction = 0.8, o.ransac.max_planes = 12; }),
+      variant("default, no local-mean gate", [](Options& o) { o.refit.smoothing_px = 0; }),
+      variant("default, one round", [](Options& o) { o.sampling.rounds = 1; }),
+      variant("default, no split", [](Options& o) { o.split.enabled = false; }),
+      variant("default, no resplit", [](Options& o) { o.split.resplit = false; }),
+      variant("default, resplit of every candidate", [](Options& o) { o.split.resplit_max_tilt_deg = 90.0; }),
+      variant("default, no refit", [](Options& o) { o.refit.enabled = false; }),
   };
   std::vector<facade::SyntheticScene> cache;
   for (unsigned seed = first; seed < first + static_cast<unsigned>(scenes); ++seed) {

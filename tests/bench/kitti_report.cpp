@@ -96,10 +96,10 @@ int run(int argc, char** argv)
   const auto options = facade::PlaneCandidateExtractor::Options::defaults(16.0);
   std::cout << "Stereo: `facade::StereoMatcher` defaults. Candidates: `PlaneCandidateExtractor::Options::defaults(16)` "
                "(seed "
-            << options.seed << ", " << options.sample_count << " samples per round, " << options.rounds
-            << " round(s), depth_scale " << options.depth_scale << ", inlier threshold "
-            << fixed(options.thresholdPx(), 2) << " px, max_planes " << options.max_planes << ", min_support_share "
-            << fixed(100.0 * options.min_support_share, 3)
+            << options.seed << ", " << options.sampling.sample_count << " samples per round, "
+            << options.sampling.rounds << " round(s), depth_scale " << options.depth_scale << ", inlier threshold "
+            << fixed(options.thresholdPx(), 2) << " px, max_planes " << options.ransac.max_planes
+            << ", min_support_share " << fixed(100.0 * options.refit.min_support_share, 3)
             << " % of the frame). Calibration f = " << kKittiCalibration.focal_px
             << " px, B = " << kKittiCalibration.baseline_m << " m, cx = " << kKittiCalibration.cx_px
             << ", cy = " << kKittiCalibration.cy_px << ".\n";
