@@ -10,6 +10,7 @@
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
+#include "facade/uvd_cloud.h"
 
 namespace po = boost::program_options;
 
@@ -296,6 +297,28 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
   return true;
 }
 
+void requireUsableDisparity(const cv::Mat& disparity_px, const std::string& source)
+{
+  bool any_valid = false;
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* row = disparity_px.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u) {
+      if (!isValidDisparity(row[u]))
+        continue;
+      any_valid = true;
+      if (row[u] >= static_cast<float>(disparity_px.cols)) {
+        std::ostringstream what;
+        what << source << ": disparity " << row[u] << " px at (" << u << ", " << v
+             << ") is not less than the image width, " << disparity_px.cols
+             << " px: not a disparity map of this frame, or a wrong --disparity-scale";
+        throw InputError(what.str());
+      }
+    }
+  }
+  if (!any_valid)
+    throw InputError(source + ": no valid disparity (every pixel is the invalid value or <= 0)");
+}
+
 cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& encoding,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image)
 {
@@ -309,6 +332,7 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   if (has_disparity) {
     const std::string path = vm["disparity"].as<std::string>();
     cv::Mat disparity = readDisparity(path, encoding);
+    requireUsableDisparity(disparity, path);
     if (const std::optional<StereoRig> rig = stereoRig(vm))
       rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);
     if (has_image) {
@@ -329,6 +353,8 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   cv::Mat disparity = matcher.compute(pair.left, pair.right);
   if (timing)
     timing->emplace_back("stereo", msSince(start));
+  requireUsableDisparity(disparity, vm["image"].as<std::string>() + " and " + vm["right"].as<std::string>() +
+                                        " (the disparity the matcher found)");
   return disparity;
 }
 

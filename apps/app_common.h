@@ -87,6 +87,11 @@ bool parse(int argc, char** argv, const boost::program_options::options_descript
 cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
 
+/// Throws InputError naming \p source when \p disparity_px (CV_32F, NaN invalid) holds no valid disparity, or a
+/// disparity not less than the frame's width (no rectified pair of that width has it: a wrong --disparity-scale,
+/// or not this frame's disparity map).
+void requireUsableDisparity(const cv::Mat& disparity_px, const std::string& source);
+
 /// A planes.json document with its header fields set and no planes.
 PlanesDocument planesHeader(const cv::Size& size, const DisparityEncoding& encoding, double depth_scale,
                             const std::string& preset, unsigned seed,

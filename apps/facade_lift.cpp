@@ -29,8 +29,9 @@ int liftDisparity(const po::variables_map& vm)
   if (!(std::isfinite(depth_scale) && depth_scale > 0.0))
     throw facade::app::UsageError("--depth-scale must be a finite number > 0");
   const std::optional<facade::StereoCalibration> calibration = facade::app::calibration(vm);
-  const cv::Mat disparity_px =
-      facade::readDisparity(vm["disparity"].as<std::string>(), facade::app::disparityEncoding(vm));
+  const std::string disparity_path = vm["disparity"].as<std::string>();
+  const cv::Mat disparity_px = facade::readDisparity(disparity_path, facade::app::disparityEncoding(vm));
+  facade::app::requireUsableDisparity(disparity_px, disparity_path);
 
   const std::filesystem::path out = vm["out"].as<std::string>();
   facade::app::makeOutputDir(out.string());

@@ -165,7 +165,7 @@ DatasetFrame Dataset::readFrame(std::size_t index, bool color) const
   const DatasetFrameFiles& files = frames[index];
   DatasetFrame frame;
   frame.name = files.name;
-  frame.image = color ? readColorImage(files.image) : readGrayImage(files.image);
+  frame.image = color ? readColorImage(files.image, GrayImage::kReject) : readGrayImage(files.image);
   const std::string against = "image " + files.image;
   if (appearance_only) {
     frame.disparity_px = cv::Mat(frame.image.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));

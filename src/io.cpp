@@ -328,9 +328,11 @@ void writeJson(const std::string& path, const Json& document)
 namespace {
 
 /// An 8-bit image of \p channels (1 or 3) from any 8- or 16-bit image with 1, 3 or 4 channels.
-cv::Mat readEightBit(const std::string& path, int channels)
+cv::Mat readEightBit(const std::string& path, int channels, GrayImage gray = GrayImage::kReplicate)
 {
   cv::Mat image = readImage(path, kGrayKind);
+  if (channels == 3 && image.channels() == 1 && gray == GrayImage::kReject)
+    throw InputError(path + ": a gray image where a colour one is needed (a colour model's features read colour)");
   // cvtColor codes by [channels in file][channels wanted / 2]: 1 → {none, gray to BGR}, 3 → {BGR to gray, none}, ...
   static const int kCodes[5][2] = {{-1, -1},
                                    {-1, cv::COLOR_GRAY2BGR},
@@ -352,9 +354,9 @@ cv::Mat readGrayImage(const std::string& path)
   return readEightBit(path, 1);
 }
 
-cv::Mat readColorImage(const std::string& path)
+cv::Mat readColorImage(const std::string& path, GrayImage gray)
 {
-  return readEightBit(path, 3);
+  return readEightBit(path, 3, gray);
 }
 
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding)

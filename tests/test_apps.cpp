@@ -203,13 +203,34 @@ TEST_F(Apps, ARightImageOfAnotherTypeOrAZeroUpIsAClearError)
   EXPECT_FALSE(fs::exists(work_.path() / "w.yml"));
 }
 
-TEST_F(Apps, AllInvalidDisparityGivesAValidEmptyResult)
+TEST_F(Apps, ADisparityMapWithNothingUsableIsAnInputError)
 {
-  const std::string invalid = work_.file("invalid.png");
+  // All invalid (0 everywhere), or 65535 / 16 = 4096 px everywhere, wider than the 500 px frame: exit 2 naming the
+  // file and the problem, and no output. (The library gives an empty result for an all-invalid map:
+  // test_plane_candidates.)
+  const std::string invalid = work_.file("invalid.png"), wide = work_.file("wide.png");
   cv::imwrite(invalid, cv::Mat(312, 500, CV_16UC1, cv::Scalar(0)));
-  std::string output;
-  ASSERT_EQ(planes("--disparity " + invalid, work_.file("e"), &output), 0) << output;
-  EXPECT_TRUE(facade::readPlanesJson(work_.file("e/planes.json")).planes.empty());
+  cv::Mat too_far(312, 500, CV_16UC1, cv::Scalar(16 * 20));
+  too_far.at<std::uint16_t>(100, 40) = 65535;
+  cv::imwrite(wide, too_far);
+  const std::string image = " --image " + frame("image");
+  for (const auto& [file, says] : {std::pair{invalid, std::string("no valid disparity")},
+                                   {wide, "not less than the image width, 500 px"}}) {
+    std::string output;
+    EXPECT_EQ(planes("--disparity " + file, work_.file("p"), &output), 2) << output;
+    EXPECT_NE(output.find(file + ": "), std::string::npos) << output;
+    EXPECT_NE(output.find(says), std::string::npos) << output;
+    EXPECT_EQ(detect("--disparity " + file + image + " --probability " + frame("probability"), work_.file("d"),
+                     &output),
+              2)
+        << output;
+    EXPECT_NE(output.find(says), std::string::npos) << output;
+    EXPECT_EQ(runCommand(appPath("facade_lift") + " --disparity " + file + " --out " + work_.file("l"), &output), 2)
+        << output;
+    EXPECT_NE(output.find(says), std::string::npos) << output;
+  }
+  for (const char* out : {"p", "d", "l"})
+    EXPECT_FALSE(fs::exists(work_.path() / out)) << out;
 }
 
 TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
@@ -340,9 +361,22 @@ TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
   EXPECT_EQ(slurp(work_.path() / "d" / "probability.png"), slurp(work_.path() / "c" / "probability.png"));
   EXPECT_NE(slurp(work_.path() / "d" / "timing.json").find("\"classify\""), std::string::npos);
 
-  // A model with colour features (trained here on gray frames read as three equal channels) reads the image in
-  // colour; a gray image cannot give it colour: refused, naming the model and the image.
-  ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " +
+  // Colour features from gray frames: refused, naming the image, and no model written.
+  EXPECT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " +
+                           work_.file("colour.yml") + " --color --weak-count 3 --samples-per-frame 200",
+                       &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("synth_0007_image.png: a gray image where a colour one is needed"), std::string::npos)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "colour.yml"));
+  // A model with colour features (trained on a colour frame) reads the image in colour; a gray image cannot give it
+  // colour: refused, naming the model and the image.
+  ASSERT_EQ(runCommand(appPath("facade_synth") + " --out " + work_.file("colour-set") + " --count 1 --seed 7 --color",
+                       &output),
+            0)
+      << output;
+  ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + work_.file("colour-set") + " --out " +
                            work_.file("colour.yml") + " --color --weak-count 3 --samples-per-frame 200",
                        &output),
             0)

@@ -30,7 +30,9 @@ protected:
     cv::Mat image(120, 160, CV_8UC1);
     cv::randu(image, 0, 255);
     writePng(file("a_image.png"), image);
-    writePng(file("b_image.png"), image);
+    cv::Mat colour;
+    cv::merge(std::vector<cv::Mat>{image, image, image}, colour);
+    writePng(file("b_image.png"), colour);
     writePng(file("b_right.png"), image);
     writeDisparity(file("a_disparity.png"), cv::Mat(120, 160, CV_32FC1, cv::Scalar(7.5f)));
     writePng(file("a_building.png"), cv::Mat(120, 160, CV_8UC1, cv::Scalar(255)));
@@ -68,6 +70,14 @@ TEST_F(DatasetFolder, LoadsAndReadsFrames)
   EXPECT_EQ(a.facades.type(), CV_16UC1);
   const DatasetFrame b = d.readFrame(1, /*color=*/true);  // disparity by SGBM from the pair
   EXPECT_EQ(b.image.type(), CV_8UC3);
+  EXPECT_EQ(d.readFrame(1).image.type(), CV_8UC1);  // a colour file read gray
+  // A gray file read for colour features has no colour to give: an error naming it.
+  try {
+    d.readFrame(0, /*color=*/true);
+    ADD_FAILURE() << "a gray image read in colour";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file("a_image.png") + ": a gray image"), std::string::npos) << e.what();
+  }
   EXPECT_EQ(b.disparity_px.size(), cv::Size(160, 120));
   EXPECT_TRUE(b.building.empty());
   EXPECT_THROW(d.requireBuildingLabels(), InputError);

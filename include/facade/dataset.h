@@ -72,8 +72,8 @@ public:
   /// NAME_image.png or disparity (neither NAME_disparity.png nor NAME_right.png).
   static Dataset load(const std::string& folder);
 
-  /// \brief Reads frame \p index (the image in colour when \p color, for colour features; a gray image then has
-  /// three equal channels); facade::InputError naming the file whose size differs from the image's, or a
+  /// \brief Reads frame \p index (the image in colour when \p color, for colour features: a gray image file is then
+  /// facade::InputError naming it); facade::InputError naming the file whose size differs from the image's, or a
   /// NAME_truth.json that is malformed or has no plane for a facade id of NAME_facades.png. Without
   /// NAME_disparity.png the disparity is StereoMatcher's on the pair (StereoMatcher::Options::forCalibration when
   /// the dataset is calibrated), end to end as on a robot.

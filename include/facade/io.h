@@ -32,9 +32,16 @@ struct DisparityEncoding
 /// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC1 gray (16-bit is scaled by 1/257).
 cv::Mat readGrayImage(const std::string& path);
 
-/// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC3 BGR (gray is replicated, alpha
-/// dropped, 16-bit scaled by 1/257): the input of colour features.
-cv::Mat readColorImage(const std::string& path);
+/// \brief What readColorImage does with a gray file.
+enum class GrayImage
+{
+  kReplicate,  ///< its one channel three times
+  kReject      ///< facade::InputError naming the file: colour was asked for and the file has none
+};
+
+/// \brief Reads an 8- or 16-bit image, 1, 3 or 4 channels, and returns it as CV_8UC3 BGR (gray as \p gray says,
+/// alpha dropped, 16-bit scaled by 1/257): the input of colour features.
+cv::Mat readColorImage(const std::string& path, GrayImage gray = GrayImage::kReplicate);
 
 /// \brief Reads a 1-channel 8- or 16-bit PNG/PGM disparity map; returns CV_32F pixels with NaN where invalid.
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding = {});
