@@ -185,6 +185,7 @@ LoadedPair loadStereoPair(const po::variables_map& vm, std::vector<std::pair<std
   const std::string right_path = vm["right"].as<std::string>();
   LoadedPair pair;
   pair.left = readGrayImage(left_path);
+  requireFrameSize(pair.left.size(), left_path);
   pair.right = readGrayImage(right_path);
   requireSize(pair.right, pair.left.size(), right_path, "left image " + left_path);
   const std::string left_kind = imageKind(left_path);
@@ -297,6 +298,14 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
   return true;
 }
 
+void requireFrameSize(const cv::Size& size, const std::string& path)
+{
+  if (size.width < kMinFrameSide || size.height < kMinFrameSide)
+    throw InputError(path + ": the frame is " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                     " px, too small: at least " + std::to_string(kMinFrameSide) + "x" + std::to_string(kMinFrameSide) +
+                     " (the window of the normals and of the matcher)");
+}
+
 void requireUsableDisparity(const cv::Mat& disparity_px, const std::string& source)
 {
   bool any_valid = false;
@@ -332,6 +341,7 @@ cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& enco
   if (has_disparity) {
     const std::string path = vm["disparity"].as<std::string>();
     cv::Mat disparity = readDisparity(path, encoding);
+    requireFrameSize(disparity.size(), path);
     requireUsableDisparity(disparity, path);
     if (const std::optional<StereoRig> rig = stereoRig(vm))
       rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);

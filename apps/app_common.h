@@ -87,6 +87,11 @@ bool parse(int argc, char** argv, const boost::program_options::options_descript
 cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
 
+/// The smallest frame the apps take, in pixels per side: the 5×5 window of the normals and of the matcher.
+constexpr int kMinFrameSide = 5;
+/// Throws InputError naming \p path when a frame of \p size is smaller than kMinFrameSide in width or height.
+void requireFrameSize(const cv::Size& size, const std::string& path);
+
 /// Throws InputError naming \p source when \p disparity_px (CV_32F, NaN invalid) holds no valid disparity, or a
 /// disparity not less than the frame's width (no rectified pair of that width has it: a wrong --disparity-scale,
 /// or not this frame's disparity map).

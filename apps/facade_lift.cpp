@@ -31,6 +31,7 @@ int liftDisparity(const po::variables_map& vm)
   const std::optional<facade::StereoCalibration> calibration = facade::app::calibration(vm);
   const std::string disparity_path = vm["disparity"].as<std::string>();
   const cv::Mat disparity_px = facade::readDisparity(disparity_path, facade::app::disparityEncoding(vm));
+  facade::app::requireFrameSize(disparity_px.size(), disparity_path);
   facade::app::requireUsableDisparity(disparity_px, disparity_path);
 
   const std::filesystem::path out = vm["out"].as<std::string>();

@@ -20,6 +20,14 @@ void requireDisparityMap(const cv::Mat& disparity_px, const char* caller)
     throw InputError(std::string(caller) + ": disparity must be a non-empty CV_32FC1 map in pixels");
 }
 
+/// PCL calls a cloud of height 1 unorganised: a one-row map has no organised cloud.
+void requireTwoRows(const cv::Mat& disparity_px, const char* caller)
+{
+  if (disparity_px.rows < 2)
+    throw InputError(std::string(caller) + ": the disparity map is " + std::to_string(disparity_px.cols) +
+                     "x1; an organised cloud needs at least 2 rows");
+}
+
 void requireOrganised(const pcl::PointCloud<pcl::PointXYZ>& cloud, const char* caller)
 {
   if (!cloud.isOrganized() || cloud.empty())
@@ -46,6 +54,7 @@ pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px
 void uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale, pcl::PointCloud<pcl::PointXYZ>& cloud)
 {
   requireDisparityMap(disparity_px, "uvdCloudFromDisparity");
+  requireTwoRows(disparity_px, "uvdCloudFromDisparity");
   if (!(depth_scale > 0.0) || !std::isfinite(depth_scale))
     throw InputError("uvdCloudFromDisparity: depth_scale must be finite and > 0");
   cloud.resize(static_cast<pcl::uindex_t>(disparity_px.cols), static_cast<pcl::uindex_t>(disparity_px.rows));
@@ -108,6 +117,7 @@ pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity
                                                         const StereoCalibration& calibration)
 {
   requireDisparityMap(disparity_px, "metricCloudFromDisparity");
+  requireTwoRows(disparity_px, "metricCloudFromDisparity");
   calibration.validate("metricCloudFromDisparity");
   pcl::PointCloud<pcl::PointXYZ> cloud = organisedLike(disparity_px);
   const double fb = calibration.focalBaseline();

@@ -214,15 +214,14 @@ TEST_F(Apps, ADisparityMapWithNothingUsableIsAnInputError)
   too_far.at<std::uint16_t>(100, 40) = 65535;
   cv::imwrite(wide, too_far);
   const std::string image = " --image " + frame("image");
-  for (const auto& [file, says] : {std::pair{invalid, std::string("no valid disparity")},
-                                   {wide, "not less than the image width, 500 px"}}) {
+  for (const auto& [file, says] :
+       {std::pair{invalid, std::string("no valid disparity")}, {wide, "not less than the image width, 500 px"}}) {
     std::string output;
     EXPECT_EQ(planes("--disparity " + file, work_.file("p"), &output), 2) << output;
     EXPECT_NE(output.find(file + ": "), std::string::npos) << output;
     EXPECT_NE(output.find(says), std::string::npos) << output;
-    EXPECT_EQ(detect("--disparity " + file + image + " --probability " + frame("probability"), work_.file("d"),
-                     &output),
-              2)
+    EXPECT_EQ(
+        detect("--disparity " + file + image + " --probability " + frame("probability"), work_.file("d"), &output), 2)
         << output;
     EXPECT_NE(output.find(says), std::string::npos) << output;
     EXPECT_EQ(runCommand(appPath("facade_lift") + " --disparity " + file + " --out " + work_.file("l"), &output), 2)
@@ -230,6 +229,35 @@ TEST_F(Apps, ADisparityMapWithNothingUsableIsAnInputError)
     EXPECT_NE(output.find(says), std::string::npos) << output;
   }
   for (const char* out : {"p", "d", "l"})
+    EXPECT_FALSE(fs::exists(work_.path() / out)) << out;
+}
+
+TEST_F(Apps, AFrameTooSmallIsAnInputErrorNamingTheMinimum)
+{
+  // A row, a pixel, 4×4: exit 2 naming the file, its size and the minimum, where PCL's "2D indexing" error was.
+  for (const cv::Size size : {cv::Size(500, 1), cv::Size(1, 1), cv::Size(4, 4), cv::Size(1, 312)}) {
+    const std::string name = std::to_string(size.width) + "x" + std::to_string(size.height);
+    const std::string disparity = work_.file("d" + name + ".png"), image = work_.file("i" + name + ".png");
+    cv::imwrite(disparity, cv::Mat(size, CV_16UC1, cv::Scalar(16)));
+    cv::imwrite(image, cv::Mat(size, CV_8UC1, cv::Scalar(90)));
+    std::string output;
+    const std::string says = name + " px, too small: at least 5x5";
+    EXPECT_EQ(planes("--disparity " + disparity, work_.file("p"), &output), 2) << output;
+    EXPECT_NE(output.find(disparity + ": the frame is " + says), std::string::npos) << output;
+    EXPECT_EQ(detect("--image " + image + " --right " + image, work_.file("d"), &output), 2) << output;
+    EXPECT_NE(output.find(image + ": the frame is " + says), std::string::npos) << output;
+    EXPECT_EQ(runCommand(appPath("facade_lift") + " --disparity " + disparity + " --out " + work_.file("l"), &output),
+              2)
+        << output;
+    EXPECT_NE(output.find(says), std::string::npos) << output;
+    EXPECT_EQ(runCommand(appPath("facade_stereo") + " --image " + image + " --right " + image + " --out " +
+                             work_.file("s.png"),
+                         &output),
+              2)
+        << output;
+    EXPECT_NE(output.find(says), std::string::npos) << output;
+  }
+  for (const char* out : {"p", "d", "l", "s.png"})
     EXPECT_FALSE(fs::exists(work_.path() / out)) << out;
 }
 

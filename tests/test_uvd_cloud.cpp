@@ -134,6 +134,10 @@ TEST(UvdCloud, BadInputThrows)
   EXPECT_THROW(facade::disparityFromMetricCloud(unorganised, kCalib), facade::InputError);
   EXPECT_THROW(facade::metricCloudFromDisparity(cv::Mat(3, 3, CV_32FC1, cv::Scalar(1)), {0, 0.1, 0, 0}),
                facade::InputError);
+  // One row has no organised cloud (PCL calls height 1 unorganised); one column has.
+  EXPECT_THROW(facade::uvdCloudFromDisparity(cv::Mat(1, 500, CV_32FC1, cv::Scalar(1))), facade::InputError);
+  EXPECT_THROW(facade::metricCloudFromDisparity(cv::Mat(1, 500, CV_32FC1, cv::Scalar(1)), kCalib), facade::InputError);
+  EXPECT_EQ(facade::uvdCloudFromDisparity(cv::Mat(312, 1, CV_32FC1, cv::Scalar(1))).height, 312u);
 }
 
 TEST(UvdCloud, CountsValidDisparities)

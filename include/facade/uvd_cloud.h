@@ -20,7 +20,8 @@ inline bool isValidDisparity(float disparity_px)
 
 /// \brief Lifts CV_32F disparity (pixels, NaN or <= 0 invalid) to an organised cloud, width = W, height = H,
 /// point (u, v) = (u, v, -depth_scale·D), NaN where invalid, is_dense = false.
-/// Throws facade::InputError for an empty or non-CV_32FC1 map or depth_scale <= 0.
+/// Throws facade::InputError for an empty or non-CV_32FC1 map, a map of one row (PCL calls a cloud of height 1
+/// unorganised) or depth_scale <= 0.
 pcl::PointCloud<pcl::PointXYZ> uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale = 1.0);
 /// \brief The same into \p cloud, which keeps its memory when it already holds W·H points (a frame loop's).
 void uvdCloudFromDisparity(const cv::Mat& disparity_px, double depth_scale, pcl::PointCloud<pcl::PointXYZ>& cloud);
@@ -32,7 +33,8 @@ cv::Mat disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, doubl
 void disparityFromUvdCloud(const pcl::PointCloud<pcl::PointXYZ>& cloud, double depth_scale, cv::Mat& disparity_px);
 
 /// \brief Back-projects disparity to an organised metric cloud in the left camera frame (x right, y down,
-/// z forward, metres): Z = fB/D, X = (u - cx) Z / f, Y = (v - cy) Z / f; NaN where invalid.
+/// z forward, metres): Z = fB/D, X = (u - cx) Z / f, Y = (v - cy) Z / f; NaN where invalid. A one-row map is
+/// facade::InputError, as for uvdCloudFromDisparity.
 pcl::PointCloud<pcl::PointXYZ> metricCloudFromDisparity(const cv::Mat& disparity_px,
                                                         const StereoCalibration& calibration);
 
