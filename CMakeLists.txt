@@ -50,6 +50,7 @@ add_library(facade
   src/plane_fit.cpp
   src/ground_plane.cpp
   src/io.cpp
+  src/image_header.cpp
   src/stereo.cpp
   src/stereo_rectification.cpp
   src/uvd_cloud.cpp

@@ -266,9 +266,15 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   return options;
 }
 
-bool parse(int argc, char** argv, const po::options_description& options, const std::string& usage,
+bool parse(int argc, char** argv, const po::options_description& app_options, const std::string& usage,
            po::variables_map& vm)
 {
+  // Every app reads images through io.h's readers, which refuse one larger than this from its header.
+  po::options_description limits("limits");
+  limits.add_options()("max-pixels", po::value<std::size_t>()->default_value(kDefaultMaxImagePixels),
+                       "largest image read, in pixels (width x height), checked from the file's header; 0: none");
+  po::options_description options;
+  options.add(app_options).add(limits);
   try {
     const po::parsed_options parsed = po::command_line_parser(argc, argv).options(options).run();
     // No positional arguments: a stray word is a mistake, never silently ignored.
@@ -278,7 +284,9 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
     // Unsigned options read "-1" as 4294967295: refuse a sign on them.
     for (const po::option& option : parsed.options) {
       const po::option_description* described = options.find_nothrow(option.string_key, false);
-      if (!described || !dynamic_cast<const po::typed_value<unsigned>*>(described->semantic().get()))
+      const po::value_semantic* semantic = described ? described->semantic().get() : nullptr;
+      if (!dynamic_cast<const po::typed_value<unsigned>*>(semantic) &&
+          !dynamic_cast<const po::typed_value<std::size_t>*>(semantic))
         continue;
       for (const std::string& value : option.value) {
         const std::size_t first = value.find_first_not_of(" \t");
@@ -295,6 +303,7 @@ bool parse(int argc, char** argv, const po::options_description& options, const 
   } catch (const po::error& e) {
     throw UsageError(e.what());
   }
+  setMaxImagePixels(vm["max-pixels"].as<std::size_t>());
   return true;
 }
 

@@ -1,6 +1,7 @@
 #include "facade/io.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "facade/errors.h"
+#include "image_header.h"
 
 namespace facade {
 namespace {
@@ -65,9 +67,23 @@ bool isCompletePng(const std::string& bytes)
   return false;
 }
 
+std::atomic<std::size_t> max_image_pixels{kDefaultMaxImagePixels};
+
+void requireWithinLimit(const std::string& path, const cv::Size& size, const char* when)
+{
+  const std::size_t limit = max_image_pixels.load();
+  const auto pixels = static_cast<std::uint64_t>(size.width) * static_cast<std::uint64_t>(size.height);
+  if (limit != 0 && pixels > limit)
+    throw InputError(path + ": the image is " + std::to_string(size.width) + "x" + std::to_string(size.height) + " (" +
+                     std::to_string(pixels) + " px" + when + "), more than the limit of " + std::to_string(limit) +
+                     " px (--max-pixels)");
+}
+
 cv::Mat decodeImage(const std::string& path)
 {
   std::string bytes = readFile(path);
+  if (const std::optional<cv::Size> size = detail::imageSizeFromHeader(bytes))
+    requireWithinLimit(path, *size, ", from its header");
   cv::Mat image;
   if (!bytes.empty() && bytes.size() <= INT_MAX && isCompletePng(bytes)) {
     try {
@@ -78,6 +94,7 @@ cv::Mat decodeImage(const std::string& path)
   }
   if (image.empty())
     throw IoError(path + ": cannot decode image (truncated or not a PNG/PGM/... image)");
+  requireWithinLimit(path, image.size(), "");
   return image;
 }
 
@@ -348,6 +365,29 @@ cv::Mat readEightBit(const std::string& path, int channels, GrayImage gray = Gra
 }
 
 }  // namespace
+
+std::size_t maxImagePixels()
+{
+  return max_image_pixels.load();
+}
+
+void setMaxImagePixels(std::size_t pixels)
+{
+  max_image_pixels.store(pixels);
+}
+
+std::optional<cv::Size> readImageSize(const std::string& path)
+{
+  requireRegularFile(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw IoError(path + ": cannot open file: " + std::strerror(errno));
+  // Enough for every header read here but a JPEG's behind a large EXIF block.
+  std::string head(1 << 16, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return detail::imageSizeFromHeader(head);
+}
 
 cv::Mat readGrayImage(const std::string& path)
 {

@@ -2,6 +2,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <pcl/common/io.h>
@@ -36,6 +38,47 @@ void writePcdCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud
   });
 }
 
+/// The header's WIDTH, HEIGHT and POINTS, read by hand before PCL reads anything: PCL allocates what they claim
+/// (or fails with no word on why), so a header claiming more points than the readers' limit (io.h's
+/// maxImagePixels) or sizes that disagree is an InputError naming them. A header without them is left to PCL.
+void checkPcdSize(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  unsigned long long width = 0, height = 0, points = 0;
+  bool has_width = false, has_height = false, has_points = false;
+  for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
+    std::istringstream fields(line);
+    std::string key;
+    fields >> key;
+    if (key == "DATA")
+      break;
+    unsigned long long* value = key == "WIDTH"    ? &width
+                                : key == "HEIGHT" ? &height
+                                : key == "POINTS" ? &points
+                                                  : nullptr;
+    if (!value)
+      continue;
+    std::string number;
+    fields >> number;
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos || number.size() > 19)
+      throw InputError(path + ": PCD header field " + key + " is '" + number + "', not a point count");
+    *value = std::stoull(number);
+    (key == "WIDTH" ? has_width : key == "HEIGHT" ? has_height : has_points) = true;
+  }
+  if (!has_width || !has_height)
+    return;
+  const long double claimed = static_cast<long double>(width) * static_cast<long double>(height);
+  const std::size_t limit = maxImagePixels();
+  if (limit != 0 && claimed > static_cast<long double>(limit))
+    throw InputError(path + ": the PCD header claims WIDTH " + std::to_string(width) + " x HEIGHT " +
+                     std::to_string(height) + " points, more than the limit of " + std::to_string(limit) +
+                     " (--max-pixels)");
+  if (has_points && claimed != static_cast<long double>(points))
+    throw InputError(path + ": the PCD header's WIDTH x HEIGHT, " + std::to_string(width) + " x " +
+                     std::to_string(height) + ", is not its POINTS, " + std::to_string(points));
+}
+
 }  // namespace
 
 void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
@@ -51,6 +94,7 @@ void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& clo
 pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
 {
   requireRegularFile(path);
+  checkPcdSize(path);
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 blob;
   // PCL's full read crashes on a header without a DATA line (any text file), so the header is checked first.

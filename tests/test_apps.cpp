@@ -261,6 +261,37 @@ TEST_F(Apps, AFrameTooSmallIsAnInputErrorNamingTheMinimum)
     EXPECT_FALSE(fs::exists(work_.path() / out)) << out;
 }
 
+TEST_F(Apps, AnImageOverThePixelLimitIsRefusedBeforeDecoding)
+{
+  // A PNG header claiming 8000×6000 (and no pixels): exit 2 naming the size and the limit, at once; the limit is
+  // --max-pixels, which refuses the real frame too when set below its 156000 px.
+  std::string png = slurp(frame("disparity"));
+  for (int i = 0; i < 4; ++i) {
+    png[16 + i] = static_cast<char>((8000u >> (24 - 8 * i)) & 0xFFu);
+    png[20 + i] = static_cast<char>((6000u >> (24 - 8 * i)) & 0xFFu);
+  }
+  const std::string huge = work_.file("huge.png");
+  std::ofstream(huge, std::ios::binary) << png;
+  std::string output;
+  EXPECT_EQ(planes("--disparity " + huge, work_.file("p"), &output), 2) << output;
+  EXPECT_NE(output.find(huge + ": the image is 8000x6000 (48000000 px, from its header), more than the limit of "
+                               "16000000 px (--max-pixels)"),
+            std::string::npos)
+      << output;
+  EXPECT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                       frame("probability") + " --max-pixels 100000",
+                   work_.file("d"), &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("500x312 (156000 px, from its header), more than the limit of 100000 px"), std::string::npos)
+      << output;
+  EXPECT_EQ(planes("--disparity " + frame("disparity") + " --max-pixels -5", work_.file("p"), &output), 1) << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "p"));
+  EXPECT_FALSE(fs::exists(work_.path() / "d"));
+  EXPECT_EQ(planes("--disparity " + frame("disparity") + " --max-pixels 156000", work_.file("p"), &output), 0)
+      << output;
+}
+
 TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
 {
   const std::string args = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +

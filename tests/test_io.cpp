@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>
@@ -395,6 +397,66 @@ TEST(Io, TruncatedPgmIsIoError)
   expectErrorNaming<IoError>([&] { readDisparity(path); }, path, "cannot decode");
 }
 
+TEST(Io, ImageSizeFromTheHeaderAlone)
+{
+  TempDir dir;
+  // Each format OpenCV writes here: the header's size is the image's.
+  const cv::Mat gray(37, 53, CV_8UC1, cv::Scalar(9)), colour(37, 53, CV_8UC3, cv::Scalar(1, 2, 3));
+  for (const char* name : {"a.png", "a.pgm", "a.ppm", "a.jpg", "a.bmp", "b.png"}) {
+    const bool in_colour = std::string(name) == "a.ppm" || std::string(name) == "b.png";
+    ASSERT_TRUE(cv::imwrite(dir.file(name), in_colour ? colour : gray)) << name;
+    const std::optional<cv::Size> size = readImageSize(dir.file(name));
+    ASSERT_TRUE(size.has_value()) << name;
+    EXPECT_EQ(*size, cv::Size(53, 37)) << name;
+  }
+  ASSERT_TRUE(cv::imwrite(dir.file("sixteen.pgm"), cv::Mat(5, 7, CV_16UC1, cv::Scalar(300))));
+  EXPECT_EQ(readImageSize(dir.file("sixteen.pgm")), cv::Size(7, 5));
+  putFile(dir.file("comment.pgm"), "P5\n# made by hand\n  640 # width\n480\n255\n");
+  EXPECT_EQ(readImageSize(dir.file("comment.pgm")), cv::Size(640, 480));
+  // Another format, or a header cut short: unknown, not an error.
+  putFile(dir.file("text.png"), "not an image\n");
+  EXPECT_FALSE(readImageSize(dir.file("text.png")).has_value());
+  putFile(dir.file("cut.png"), fileBytes(dir.file("a.png")).substr(0, 20));
+  EXPECT_FALSE(readImageSize(dir.file("cut.png")).has_value());
+  EXPECT_THROW(readImageSize(dir.file("absent.png")), IoError);
+}
+
+TEST(Io, AnImageOverThePixelLimitIsRefusedFromItsHeader)
+{
+  TempDir dir;
+  // A PNG whose header claims 8000×6000 and that holds no pixel data: refused as too large before any decoding.
+  std::string png = fileBytes([&] {
+    cv::imwrite(dir.file("small.png"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)));
+    return dir.file("small.png");
+  }());
+  const auto put32 = [&](std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i)
+      png[at + static_cast<std::size_t>(i)] = static_cast<char>((v >> (24 - 8 * i)) & 0xFFu);
+  };
+  put32(16, 8000);
+  put32(20, 6000);
+  putFile(dir.file("huge.png"), png);
+  putFile(dir.file("huge.pgm"), "P5\n8000 6000\n255\n");
+  ASSERT_EQ(maxImagePixels(), kDefaultMaxImagePixels);
+  for (const char* name : {"huge.png", "huge.pgm"}) {
+    expectErrorNaming<InputError>([&] { readGrayImage(dir.file(name)); }, dir.file(name),
+                                  "8000x6000 (48000000 px, from its header), more than the limit of 16000000 px");
+    expectErrorNaming<InputError>([&] { readDisparity(dir.file(name)); }, dir.file(name), "more than the limit");
+  }
+  // The limit is the process's: a lower one refuses a real image, after decoding too; 0 lifts it.
+  setMaxImagePixels(10);
+  expectErrorNaming<InputError>([&] { readGrayImage(dir.file("small.png")); }, dir.file("small.png"),
+                                "4x4 (16 px, from its header), more than the limit of 10 px");
+  // A format whose header is not read here (TIFF): checked once decoded.
+  ASSERT_TRUE(cv::imwrite(dir.file("small.tiff"), cv::Mat(4, 4, CV_8UC1, cv::Scalar(0))));
+  EXPECT_FALSE(readImageSize(dir.file("small.tiff")).has_value());
+  expectErrorNaming<InputError>([&] { readGrayImage(dir.file("small.tiff")); }, dir.file("small.tiff"),
+                                "4x4 (16 px), more than the limit of 10 px");
+  setMaxImagePixels(0);
+  EXPECT_EQ(readGrayImage(dir.file("small.png")).size(), cv::Size(4, 4));
+  setMaxImagePixels(kDefaultMaxImagePixels);
+}
+
 TEST(Io, NonImageAndEmptyFileAreIoError)
 {
   TempDir dir;
@@ -602,6 +664,32 @@ TEST(Io, TruncatedOrGarbagePcdIsIoError)
   const std::string garbage = dir.file("garbage.pcd");
   putFile(garbage, "this is not a point cloud\n");
   expectErrorNaming<IoError>([&] { readPcdXYZ(garbage); }, garbage);
+}
+
+TEST(Io, APcdHeaderClaimingTooManyPointsIsAnInputError)
+{
+  // A header claiming 2e9 × 2e9 points (PCL said only "no complete header"), or sizes that disagree: named.
+  TempDir dir;
+  writePcd(dir.file("full.pcd"), pcl::PointCloud<pcl::PointXYZ>(100, 10));
+  const std::string bytes = fileBytes(dir.file("full.pcd"));
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = bytes;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  std::string huge = edited("WIDTH 100\nHEIGHT 10\n", "WIDTH 2000000000\nHEIGHT 2000000000\n");
+  huge.replace(huge.find("POINTS 1000"), 11, "POINTS 4000000000000000000");
+  putFile(dir.file("huge.pcd"), huge);
+  expectErrorNaming<InputError>([&] { readPcdXYZ(dir.file("huge.pcd")); }, dir.file("huge.pcd"),
+                                "claims WIDTH 2000000000 x HEIGHT 2000000000 points, more than the limit of 16000000");
+  putFile(dir.file("disagree.pcd"), edited("POINTS 1000", "POINTS 999"));
+  expectErrorNaming<InputError>([&] { readPcdXYZ(dir.file("disagree.pcd")); }, dir.file("disagree.pcd"),
+                                "WIDTH x HEIGHT, 100 x 10, is not its POINTS, 999");
+  putFile(dir.file("word.pcd"), edited("WIDTH 100", "WIDTH many"));
+  expectErrorNaming<InputError>([&] { readPcdXYZ(dir.file("word.pcd")); }, dir.file("word.pcd"),
+                                "WIDTH is 'many', not a point count");
+  EXPECT_EQ(readPcdXYZ(dir.file("full.pcd")).size(), 1000u);
 }
 
 PlanesDocument sampleDocument()

@@ -8,6 +8,7 @@
 /// with the path. Every writer writes to a temporary name beside the target and renames it, so a failed write never
 /// leaves a partial file under the target name.
 
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -20,6 +21,18 @@
 #include "facade/plane.h"
 
 namespace facade {
+
+/// \brief The readers' limit on the size of an image, in pixels (width × height), so that a huge or lying file fails
+/// with a clear error instead of exhausting memory: a larger image is facade::InputError naming its size and the
+/// limit, found from the file's header before decoding (PNG, PBM / PGM / PPM, JPEG, BMP; other formats once
+/// decoded). One setting for the process (the apps' --max-pixels); 0 means no limit of ours (OpenCV's own stays).
+constexpr std::size_t kDefaultMaxImagePixels = 16'000'000;
+std::size_t maxImagePixels();
+void setMaxImagePixels(std::size_t pixels);
+
+/// \brief W×H of an image file from its header alone, without decoding it (PNG, PBM / PGM / PPM, JPEG, BMP);
+/// nullopt for another format or a header cut short. facade::IoError when the file cannot be read.
+std::optional<cv::Size> readImageSize(const std::string& path);
 
 /// \brief How raw disparity values in a file map to pixels: `D = raw / disparity_scale`, `raw == invalid_value`
 /// (and any D <= 0) is invalid.
