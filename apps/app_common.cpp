@@ -1,9 +1,14 @@
 #include "app_common.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <pcl/console/print.h>
 #include <opencv2/imgcodecs.hpp>
@@ -266,8 +271,59 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   return options;
 }
 
+namespace {
+
+/// Whether a file can be created in \p folder: a probe file made and removed (as root, permission bits say
+/// nothing, and a read-only or virtual file system only answers an attempt).
+bool canCreateIn(const std::filesystem::path& folder, std::string& why)
+{
+  std::string probe = (folder / ".facade-write-test-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    why = std::strerror(errno);
+    return false;
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return true;
+}
+
+void requireWritableOutput(const std::string& out, OutputKind kind)
+{
+  namespace fs = std::filesystem;
+  const char* what = kind == OutputKind::kFile ? "file" : "folder";
+  if (out.empty())
+    throw UsageError(std::string("--out is empty: give the output ") + what);
+  std::error_code ec;
+  const fs::path path(out);
+  fs::path folder;
+  if (kind == OutputKind::kFile) {
+    if (fs::is_directory(path, ec))
+      throw IoError(out + ": is a folder; --out names the file to write");
+    folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+    if (!fs::is_directory(folder, ec))
+      throw IoError(out + ": cannot write: the folder " + folder.string() + " does not exist");
+  } else {
+    if (fs::exists(path, ec) && !fs::is_directory(path, ec))
+      throw IoError(out + ": exists and is not a folder");
+    // The nearest folder that exists is where the output's folders get created.
+    folder = path;
+    while (!folder.empty() && !fs::exists(folder, ec))
+      folder = folder.parent_path();
+    if (folder.empty())
+      folder = ".";
+    if (!fs::is_directory(folder, ec))
+      throw IoError(out + ": cannot create the folder: " + folder.string() + " is not a folder");
+  }
+  std::string why;
+  if (!canCreateIn(folder, why))
+    throw IoError(out + ": cannot write into " + folder.string() + ": " + why);
+}
+
+}  // namespace
+
 bool parse(int argc, char** argv, const po::options_description& app_options, const std::string& usage,
-           po::variables_map& vm)
+           po::variables_map& vm, OutputKind out)
 {
   // Every app reads images through io.h's readers, which refuse one larger than this from its header.
   po::options_description limits("limits");
@@ -304,6 +360,8 @@ bool parse(int argc, char** argv, const po::options_description& app_options, co
     throw UsageError(e.what());
   }
   setMaxImagePixels(vm["max-pixels"].as<std::size_t>());
+  if (vm.count("out"))
+    requireWritableOutput(vm["out"].as<std::string>(), out);
   return true;
 }
 

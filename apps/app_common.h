@@ -75,10 +75,20 @@ void addTrainingOptions(boost::program_options::options_description& options);
 /// UsageError naming it.
 BmaClassifier::Options trainingOptions(const boost::program_options::variables_map& vm);
 
+/// What an app's --out names.
+enum class OutputKind
+{
+  kFolder,  ///< a folder, created when missing
+  kFile     ///< one file, in a folder that exists
+};
+
 /// Parses argv against \p options. Prints \p usage and the options for --help (returns false: exit 0).
-/// Throws UsageError for unknown flags, missing required ones or bad values.
+/// Throws UsageError for unknown flags, missing required ones or bad values. Then checks --out, when the app has it,
+/// before any input is read: empty is a UsageError; a place the app could not write (a file where a folder is
+/// needed, a missing or unwritable parent) an IoError naming it, so that no run does its work only to fail at the
+/// end.
 bool parse(int argc, char** argv, const boost::program_options::options_description& options, const std::string& usage,
-           boost::program_options::variables_map& vm);
+           boost::program_options::variables_map& vm, OutputKind out = OutputKind::kFolder);
 
 /// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on the pair of loadStereoPair() (its time
 /// is appended to \p timing as "stereo"). A --image given with --disparity must match its size, and a disparity map

@@ -38,7 +38,7 @@ int main(int argc, char** argv)
                             "calib_cam_to_cam.txt, OpenCV YAML/XML: see docs/calibration.md); the disparity is\n"
                             "then that of the rectified left image (--rectified-left writes it, in colour for a\n"
                             "colour pair).",
-                            vm))
+                            vm, facade::app::OutputKind::kFile))
       return facade::app::kOk;
     const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
 

@@ -65,7 +65,7 @@ int run(int argc, char** argv)
       ("threads", po::value<int>()->default_value(0), "OpenCV threads for training (0: OpenCV's choice)");
   facade::app::addTrainingOptions(options);
   po::variables_map vm;
-  if (!facade::app::parse(argc, argv, options, kUsage, vm))
+  if (!facade::app::parse(argc, argv, options, kUsage, vm, facade::app::OutputKind::kFile))
     return facade::app::kOk;
 
   facade::BmaClassifier::Options train_options = facade::app::trainingOptions(vm);

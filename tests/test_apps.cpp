@@ -292,6 +292,37 @@ TEST_F(Apps, AnImageOverThePixelLimitIsRefusedBeforeDecoding)
       << output;
 }
 
+TEST_F(Apps, AnOutputThatCannotBeWrittenIsRefusedBeforeAnyWork)
+{
+  std::string output;
+  EXPECT_EQ(planes("--disparity " + frame("disparity"), "\"\"", &output), 1) << output;
+  EXPECT_NE(output.find("--out is empty"), std::string::npos) << output;
+  // /proc takes no new file, even from root; a regular file cannot hold a folder; a folder is no model file.
+  const std::string train = appPath("facade_train") + " --dataset " + data_->file("set") + " --weak-count 3 --out ";
+  EXPECT_EQ(runCommand(train + "/proc/model.yml", &output), 2) << output;
+  EXPECT_NE(output.find("/proc/model.yml: cannot write into /proc"), std::string::npos) << output;
+  EXPECT_EQ(output.find("model image"), std::string::npos) << "trained before refusing: " << output;
+  EXPECT_EQ(runCommand(train + work_.file("missing/model.yml"), &output), 2) << output;
+  EXPECT_NE(output.find("does not exist"), std::string::npos) << output;
+  EXPECT_EQ(runCommand(train + work_.path().string(), &output), 2) << output;
+  EXPECT_NE(output.find("is a folder"), std::string::npos) << output;
+  const std::string file = work_.file("a-file");
+  std::ofstream(file) << "x";
+  EXPECT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity"), file + "/out", &output), 2)
+      << output;
+  EXPECT_NE(output.find(file + "/out: cannot create the folder: " + file + " is not a folder"), std::string::npos)
+      << output;
+  EXPECT_EQ(runCommand(appPath("facade_stereo") + " --image " + frame("image") + " --right " + frame("right") +
+                           " --out /proc/d.png",
+                       &output),
+            2)
+      << output;
+  EXPECT_NE(output.find("cannot write into /proc"), std::string::npos) << output;
+  // The probe leaves nothing behind.
+  for (const auto& entry : fs::directory_iterator(work_.path()))
+    EXPECT_EQ(entry.path().filename().string().find(".facade-write-test"), std::string::npos) << entry.path();
+}
+
 TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
 {
   const std::string args = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
