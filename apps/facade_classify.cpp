@@ -10,6 +10,7 @@
 #include "facade/errors.h"
 #include "facade/ground_plane.h"
 #include "facade/io.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -40,6 +41,10 @@ int run(int argc, char** argv)
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
+  // Begun before any input is read: a folder that cannot take the set is refused at once, and whatever fails later
+  // leaves the previous set as it was.
+  const std::string out = vm["out"].as<std::string>();
+  facade::app::OutputSet outputs(out);
 
   const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
   std::vector<std::pair<std::string, double>> timing;
@@ -48,8 +53,6 @@ int run(int argc, char** argv)
   const facade::app::LoadedClassifier loaded = facade::app::loadClassifier(vm, image, timing);
   const facade::BmaClassifier& classifier = loaded.classifier;
   image = loaded.image;
-  const std::string out = vm["out"].as<std::string>();
-  facade::app::makeOutputDir(out);
 
   // A model with geometric features needs the camera and the ground.
   const auto calibration = facade::app::calibration(vm);
@@ -72,16 +75,17 @@ int run(int argc, char** argv)
   timing.emplace_back("features", t.features_ms);
   timing.emplace_back("prediction", t.prediction_ms);
   timing.emplace_back("classify", t.total_ms);
-  facade::writeProbabilityMap(out + "/probability.png", probability);
+  facade::writeProbabilityMap(outputs.path("probability.png"), probability);
   if (vm.count("levels")) {
     cv::Mat working_image, working_disparity;
     facade::BmaClassifier::toWorkingResolution(classifier.options().working_width_px, image, disparity, working_image,
                                                working_disparity);
     const facade::BmaFrame frame = classifier.features().prepare(working_image, working_disparity);
-    facade::writeLevelImages(frame.intensityHierarchy(), out + "/intensity");
-    facade::writeLevelImages(frame.disparityHierarchy(), out + "/disparity");
+    facade::writeLevelImages(frame.intensityHierarchy(), outputs.path("intensity"));
+    facade::writeLevelImages(frame.disparityHierarchy(), outputs.path("disparity"));
   }
-  facade::writeTimingJson(out + "/timing.json", timing);
+  facade::writeTimingJson(outputs.path("timing.json"), timing);
+  outputs.commit();
   std::cerr << "facade_classify: " << image.cols << "x" << image.rows << " classified in "
             << static_cast<int>(t.total_ms + 0.5) << " ms → " << out << "/probability.png\n";
   return facade::app::kOk;

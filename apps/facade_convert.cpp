@@ -39,11 +39,11 @@ constexpr const char* kUsage =
 int run(int argc, char** argv)
 {
   po::options_description options("options");
-  options.add_options()                                                          //
-      ("help,h", "print this help")                                              //
-      ("kitti", po::value<std::string>()->required(), "folder of KITTI frames")  //
-      ("out", po::value<std::string>()->required(), "dataset folder to write")                                   //
-      ("only", po::value<std::string>(), "comma-separated frame names to take (default: all)")                   //
+  options.add_options()                                                                         //
+      ("help,h", "print this help")                                                             //
+      ("kitti", po::value<std::string>()->required(), "folder of KITTI frames")                 //
+      ("out", po::value<std::string>()->required(), "dataset folder to write")                  //
+      ("only", po::value<std::string>(), "comma-separated frame names to take (default: all)")  //
       ("exclude", po::value<std::string>(), "comma-separated frame names to leave out (e.g. a validation slice)");
   facade::app::addCalibrationOption(options);
   po::variables_map vm;

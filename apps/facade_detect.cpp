@@ -14,6 +14,7 @@
 #include "facade/overlay.h"
 #include "facade/pcd_io.h"
 #include "facade/uvd_cloud.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -67,6 +68,10 @@ int run(int argc, char** argv)
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
+  // Begun before any input is read: a folder that cannot take the set is refused at once, and whatever fails later
+  // leaves the previous set as it was.
+  const std::string out = vm["out"].as<std::string>();
+  facade::app::OutputSet outputs(out);
 
   if (vm.count("probability") && vm.count("model"))
     throw facade::app::UsageError("give at most one of --probability and --model");
@@ -98,8 +103,6 @@ int run(int argc, char** argv)
   } else {
     classifier = facade::app::loadClassifier(vm, image, timing);
   }
-  const std::string out = vm["out"].as<std::string>();
-  facade::app::makeOutputDir(out);
 
   const auto start = std::chrono::steady_clock::now();
   facade::FacadeSegmenter segmenter(segmenter_options);
@@ -109,19 +112,20 @@ int run(int argc, char** argv)
   timing.insert(timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // all but "total"
 
   const double depth_scale = segmenter_options.candidates.depth_scale;
-  facade::writePng(out + "/building.png", result.building);
-  facade::writePng(out + "/facades.png", result.facades);
-  facade::writeProbabilityMap(out + "/probability.png", result.probability);
-  facade::writePlanesJson(out + "/planes.json",
+  facade::writePng(outputs.path("building.png"), result.building);
+  facade::writePng(outputs.path("facades.png"), result.facades);
+  facade::writeProbabilityMap(outputs.path("probability.png"), result.probability);
+  facade::writePlanesJson(outputs.path("planes.json"),
                           planesDocument(result, disparity.size(), encoding, depth_scale, preset, seed, calibration));
-  facade::writePng(out + "/overlay.png", facade::renderLabelOverlay(image, result.facades));
-  facade::writePcd(out + "/cloud.pcd",
+  facade::writePng(outputs.path("overlay.png"), facade::renderLabelOverlay(image, result.facades));
+  facade::writePcd(outputs.path("cloud.pcd"),
                    facade::labelledCloud(facade::uvdCloudFromDisparity(disparity, depth_scale), result.facades));
   if (calibration)
-    facade::writePcd(out + "/cloud_metric.pcd",
+    facade::writePcd(outputs.path("cloud_metric.pcd"),
                      facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), result.facades));
   timing.emplace_back("total", facade::app::msSince(start));
-  facade::writeTimingJson(out + "/timing.json", timing);
+  facade::writeTimingJson(outputs.path("timing.json"), timing);
+  outputs.commit();
 
   int building_px = cv::countNonZero(result.building);
   std::cerr << "facade_detect: " << result.planes.size() << " facade(s) from " << result.candidates.planes.size()

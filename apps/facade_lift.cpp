@@ -1,7 +1,9 @@
 // facade_lift: disparity PNG → organised (u, v, -depth_scale·D) PCD (and metric PCD), or organised metric PCD →
 // disparity PNG.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -11,6 +13,7 @@
 #include "facade/errors.h"
 #include "facade/pcd_io.h"
 #include "facade/uvd_cloud.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -35,16 +38,15 @@ int liftDisparity(const po::variables_map& vm)
   facade::app::requireUsableDisparity(disparity_px, disparity_path);
 
   const std::filesystem::path out = vm["out"].as<std::string>();
-  facade::app::makeOutputDir(out.string());
-  const std::string cloud_path = (out / "cloud.pcd").string();
-  facade::writePcd(cloud_path, facade::uvdCloudFromDisparity(disparity_px, depth_scale));
-  std::cout << "facade_lift: wrote " << cloud_path << " (" << disparity_px.cols << "x" << disparity_px.rows << ", "
-            << facade::countValidDisparities(disparity_px) << " valid points)\n";
-  if (calibration) {
-    const std::string metric_path = (out / "cloud_metric.pcd").string();
-    facade::writePcd(metric_path, facade::metricCloudFromDisparity(disparity_px, *calibration));
-    std::cout << "facade_lift: wrote " << metric_path << "\n";
-  }
+  facade::app::OutputSet outputs(out.string());
+  facade::writePcd(outputs.path("cloud.pcd"), facade::uvdCloudFromDisparity(disparity_px, depth_scale));
+  if (calibration)
+    facade::writePcd(outputs.path("cloud_metric.pcd"), facade::metricCloudFromDisparity(disparity_px, *calibration));
+  outputs.commit();
+  std::cout << "facade_lift: wrote " << (out / "cloud.pcd").string() << " (" << disparity_px.cols << "x"
+            << disparity_px.rows << ", " << facade::countValidDisparities(disparity_px) << " valid points)\n";
+  if (calibration)
+    std::cout << "facade_lift: wrote " << (out / "cloud_metric.pcd").string() << "\n";
   return facade::app::kOk;
 }
 
@@ -87,8 +89,13 @@ int main(int argc, char** argv)
     facade::app::addDisparityEncodingOptions(options);
     facade::app::addCalibrationOption(options);
 
+    // --out is a folder from a disparity map and a file from a cloud.
+    const bool from_cloud = std::any_of(argv + 1, argv + argc, [](const char* arg) {
+      return std::strcmp(arg, "--cloud") == 0 || std::strncmp(arg, "--cloud=", 8) == 0;
+    });
     po::variables_map vm;
-    if (!facade::app::parse(argc, argv, options, kUsage, vm))
+    if (!facade::app::parse(argc, argv, options, kUsage, vm,
+                            from_cloud ? facade::app::OutputKind::kFile : facade::app::OutputKind::kFolder))
       return facade::app::kOk;
     if (vm.count("disparity") == vm.count("cloud"))
       throw facade::app::UsageError("give exactly one of --disparity and --cloud");

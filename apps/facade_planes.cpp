@@ -7,10 +7,11 @@
 #include "app_common.h"
 #include "facade/errors.h"
 #include "facade/io.h"
-#include "facade/pcd_io.h"
 #include "facade/overlay.h"
+#include "facade/pcd_io.h"
 #include "facade/plane_candidates.h"
 #include "facade/uvd_cloud.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -39,6 +40,10 @@ int run(int argc, char** argv)
   po::variables_map vm;
   if (!facade::app::parse(argc, argv, options, kUsage, vm))
     return facade::app::kOk;
+  // Begun before any input is read: a folder that cannot take the set is refused at once, and whatever fails later
+  // leaves the previous set as it was.
+  const std::string out = vm["out"].as<std::string>();
+  facade::app::OutputSet outputs(out);
 
   const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
   const auto calibration = facade::app::calibration(vm);
@@ -55,8 +60,6 @@ int run(int argc, char** argv)
   std::vector<std::pair<std::string, double>> timing;
   cv::Mat image;  // the left image, with --image
   const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
-  const std::string out = vm["out"].as<std::string>();
-  facade::app::makeOutputDir(out);
 
   const auto start = std::chrono::steady_clock::now();
   const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
@@ -70,16 +73,17 @@ int run(int argc, char** argv)
 
   facade::PlanesDocument document = facade::app::planesDocument(
       candidates, disparity.size(), encoding, extractor_options.depth_scale, preset, seed, calibration);
-  facade::writePlanesJson(out + "/planes.json", document);
+  facade::writePlanesJson(outputs.path("planes.json"), document);
   const cv::Mat labels = facade::supportLabels(candidates);
-  facade::writePcd(out + "/cloud.pcd", facade::labelledCloud(*cloud, labels));
+  facade::writePcd(outputs.path("cloud.pcd"), facade::labelledCloud(*cloud, labels));
   if (calibration)
-    facade::writePcd(out + "/cloud_metric.pcd",
+    facade::writePcd(outputs.path("cloud_metric.pcd"),
                      facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), labels));
   if (!image.empty())
-    facade::writePng(out + "/overlay.png", facade::renderLabelOverlay(image, labels));
+    facade::writePng(outputs.path("overlay.png"), facade::renderLabelOverlay(image, labels));
   timing.emplace_back("total", facade::app::msSince(start));
-  facade::writeTimingJson(out + "/timing.json", timing);
+  facade::writeTimingJson(outputs.path("timing.json"), timing);
+  outputs.commit();
 
   std::cerr << "facade_planes: " << candidates.planes.size()
             << " candidate plane(s), stop: " << facade::toString(candidates.stop) << ", "

@@ -323,6 +323,70 @@ TEST_F(Apps, AnOutputThatCannotBeWrittenIsRefusedBeforeAnyWork)
     EXPECT_EQ(entry.path().filename().string().find(".facade-write-test"), std::string::npos) << entry.path();
 }
 
+TEST_F(Apps, AnOutputFolderIsWrittenAsASet)
+{
+  std::string output;
+  const std::string inputs =
+      "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " + frame("probability");
+  const fs::path set = work_.path() / "set";
+  const auto names = [&] {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::directory_iterator(set))
+      found.push_back(entry.path().filename().string());
+    std::sort(found.begin(), found.end());
+    return found;
+  };
+  const auto noTemporaryFolders = [&] {
+    for (const auto& entry : fs::directory_iterator(work_.path()))
+      EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  };
+  // A calibrated run writes cloud_metric.pcd; a rerun without the calibration leaves none behind, and the manifest
+  // names exactly what is there.
+  ASSERT_EQ(detect(inputs + " --calib " + kCalib, set.string(), &output), 0) << output;
+  EXPECT_TRUE(fs::exists(set / "cloud_metric.pcd"));
+  ASSERT_EQ(detect(inputs, set.string(), &output), 0) << output;
+  EXPECT_FALSE(fs::exists(set / "cloud_metric.pcd"));
+  const std::vector<std::string> detect_set = {"building.png", "cloud.pcd",   "facades.png",     "outputs.json",
+                                               "overlay.png",  "planes.json", "probability.png", "timing.json"};
+  EXPECT_EQ(names(), detect_set);
+  const std::string manifest = slurp(set / "outputs.json");
+  EXPECT_NE(manifest.find("\"facade-outputs/1\""), std::string::npos) << manifest;
+  for (const std::string& name : detect_set)
+    if (name != "outputs.json") {
+      EXPECT_NE(manifest.find("\"" + name + "\""), std::string::npos) << name;
+    }
+  // facade_planes into that folder: its own set replaces facade_detect's, nothing of the other stays.
+  ASSERT_EQ(planes("--disparity " + frame("disparity"), set.string(), &output), 0) << output;
+  EXPECT_EQ(names(), (std::vector<std::string>{"cloud.pcd", "outputs.json", "planes.json", "timing.json"}));
+  noTemporaryFolders();
+
+  // A folder holding anything else (a user's file, a folder where planes.json goes) is refused, untouched: exit 1.
+  const std::string before = slurp(set / "planes.json");
+  std::ofstream(set / "notes.txt") << "mine";
+  EXPECT_EQ(detect(inputs, set.string(), &output), 1) << output;
+  EXPECT_NE(output.find("holds notes.txt, which no facade run wrote there"), std::string::npos) << output;
+  EXPECT_EQ(slurp(set / "notes.txt"), "mine");
+  EXPECT_EQ(slurp(set / "planes.json"), before);
+  const fs::path theirs = work_.path() / "theirs";
+  fs::create_directories(theirs / "planes.json");
+  EXPECT_EQ(detect(inputs, theirs.string(), &output), 1) << output;
+  EXPECT_NE(output.find("(no outputs.json)"), std::string::npos) << output;
+  EXPECT_TRUE(fs::is_directory(theirs / "planes.json"));
+  noTemporaryFolders();
+
+  // A run that fails after the set was begun (an unreadable model) leaves the previous set as it was.
+  fs::remove(set / "notes.txt");
+  const std::string bad_model = work_.file("bad.yml");
+  std::ofstream(bad_model) << "not a model";
+  EXPECT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --model " + bad_model,
+                   set.string(), &output),
+            2)
+      << output;
+  EXPECT_EQ(names(), (std::vector<std::string>{"cloud.pcd", "outputs.json", "planes.json", "timing.json"}));
+  EXPECT_EQ(slurp(set / "planes.json"), before);
+  noTemporaryFolders();
+}
+
 TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
 {
   const std::string args = "--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
