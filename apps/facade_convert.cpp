@@ -8,6 +8,7 @@
 
 #include "app_common.h"
 #include "facade/dataset.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -56,7 +57,9 @@ int run(int argc, char** argv)
     conversion.calibration = *calibration;
   conversion.only = splitNames(vm, "only");
   conversion.exclude = splitNames(vm, "exclude");
-  const auto frames = facade::convertKitti(vm["kitti"].as<std::string>(), out, conversion);
+  facade::app::OutputSet outputs(out);
+  const auto frames = facade::convertKitti(vm["kitti"].as<std::string>(), outputs.staging(), conversion);
+  outputs.commit();
   std::cerr << "facade_convert: " << frames.size() << " KITTI frame(s) → " << out << "/dataset.json\n";
   return facade::app::kOk;
 }

@@ -11,6 +11,7 @@
 #include "app_common.h"
 #include "facade/dataset.h"
 #include "facade/synthetic_scene.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 using Json = nlohmann::ordered_json;
@@ -174,7 +175,7 @@ int main(int argc, char** argv)
       throw facade::app::UsageError("--width and --height must be in 16.." + std::to_string(kMaxFramePx));
     const unsigned first_seed = vm["seed"].as<unsigned>();
     const std::string out = vm["out"].as<std::string>();
-    facade::app::makeOutputDir(out);
+    facade::app::OutputSet outputs(out);
 
     const facade::DisparityEncoding encoding{kDatasetDisparityScale, kDatasetInvalidValue};
     std::vector<std::string> frames;
@@ -185,7 +186,7 @@ int main(int argc, char** argv)
       const facade::SyntheticScene scene = facade::SyntheticSceneGenerator(scene_options).generate();
       calibration = scene.calibration;
       const std::string name = frameName(seed);
-      const std::string prefix = out + "/" + name;
+      const std::string prefix = outputs.path(name);
       facade::writePng(prefix + "_image.png", scene_options.color ? scene.left_color : scene.left);
       facade::writePng(prefix + "_right.png", scene_options.color ? scene.right_color : scene.right);
       facade::writeDisparity(prefix + "_disparity.png", scene.disparity, encoding);
@@ -204,8 +205,9 @@ int main(int argc, char** argv)
                    name.c_str(), scene.facades.size(), invalidPercent(scene.disparity));
     }
 
-    // Written last: a folder whose run failed half-way has no dataset.json and is not mistaken for a dataset.
-    facade::writeDatasetJson(out, encoding, calibration, frames);
+    // dataset.json last, then the whole set in place: a run that fails half-way leaves nothing.
+    facade::writeDatasetJson(outputs.staging(), encoding, calibration, frames);
+    outputs.commit();
     std::cout << "facade_synth: wrote " << count << " frames to " << out << "\n";
     return facade::app::kOk;
   });

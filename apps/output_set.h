@@ -19,6 +19,8 @@ public:
 
   /// Where to write output \p name (a file name, no folders) for this run.
   std::string path(const std::string& name) const;
+  /// The temporary folder itself, for writers that take a folder (a dataset's).
+  const std::string& staging() const { return temp_; }
   /// The final folder, for messages.
   const std::string& folder() const { return folder_; }
 

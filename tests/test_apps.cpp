@@ -74,6 +74,14 @@ TEST_F(Apps, SynthWritesTheDatasetFolder)
   EXPECT_NE(slurp(data_->path() / "set" / "dataset.json").find("\"facade-dataset/1\""), std::string::npos);
   std::string output;
   EXPECT_EQ(runCommand(appPath("facade_synth") + " --out " + work_.file("x") + " --count 0", &output), 1) << output;
+  // The dataset folder is written as a set: two frames, then one frame into the same folder leaves one frame.
+  const std::string synth = appPath("facade_synth") + " --out " + work_.file("two") + " --width 64 --height 48";
+  ASSERT_EQ(runCommand(synth + " --count 2 --seed 3", &output), 0) << output;
+  EXPECT_TRUE(fs::exists(work_.path() / "two" / "synth_0004_image.png"));
+  ASSERT_EQ(runCommand(synth + " --count 1 --seed 3", &output), 0) << output;
+  EXPECT_TRUE(fs::exists(work_.path() / "two" / "synth_0003_image.png"));
+  EXPECT_FALSE(fs::exists(work_.path() / "two" / "synth_0004_image.png"));
+  EXPECT_TRUE(fs::exists(work_.path() / "two" / "outputs.json"));
 }
 
 TEST_F(Apps, PlanesWritesEveryOutputAndIsDeterministic)
