@@ -171,6 +171,7 @@ int run(int argc, char** argv)
     throw facade::app::UsageError("--extra-training trains the folds' classifiers; --model uses a trained one");
 
   const std::string out = vm["out"].as<std::string>();
+  facade::requireReportFolder(out);  // now, not after the evaluation
   const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());
   ProgressLine line;
   const facade::EvaluationProgress progress = [&](const std::string& stage, int done, int total) {

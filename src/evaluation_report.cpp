@@ -689,20 +689,21 @@ std::string framesCsv(const DatasetEvaluation& e)
   return csv.str();
 }
 
+void requireReportFolder(const std::string& folder)
+{
+  const fs::path target(folder);
+  std::error_code ec;
+  if (!fs::exists(target, ec))
+    return;
+  if (!fs::is_directory(target, ec) || !(fs::is_empty(target, ec) || fs::exists(target / "metrics.json", ec)))
+    throw IoError(folder + ": exists and is not a facade_eval report folder (no metrics.json); choose another --out");
+}
+
 std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluation, const std::string& folder,
                                                const EvaluationReportOptions& options)
 {
   const fs::path target(folder);
-  const auto replaceable = [&] {
-    std::error_code ec;
-    if (!fs::exists(target, ec))
-      return true;
-    if (!fs::is_directory(target, ec))
-      return false;
-    return fs::is_empty(target, ec) || fs::exists(target / "metrics.json", ec);
-  };
-  if (!replaceable())
-    throw IoError(folder + ": exists and is not a facade_eval report folder (no metrics.json); choose another --out");
+  requireReportFolder(folder);
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   fs::create_directories(parent, ec);
@@ -730,8 +731,7 @@ std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluati
                            "): see gnuplot.log in " + folder);
       }
     }
-    if (!replaceable())
-      throw IoError(folder + ": appeared while the report was written and is not a report folder");
+    requireReportFolder(folder);  // again: it may have appeared while the report was written
     fs::remove_all(target, ec);
     fs::rename(temp, target, ec);
     if (ec)

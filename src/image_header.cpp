@@ -40,12 +40,14 @@ std::optional<cv::Size> png(const std::string& bytes)
   return clamped(bigEndian(bytes, 16, 4), bigEndian(bytes, 20, 4));
 }
 
-std::optional<cv::Size> pnm(const std::string& bytes)
+/// The first \p count decimal tokens after "Pn" (whitespace and # comments between them), and where the last one
+/// ends; false when one is missing.
+bool pnmTokens(const std::string& bytes, std::uint64_t* values, int count, std::size_t& end)
 {
-  // "P1".."P6", then width and height as decimal tokens, whitespace and # comments between them.
   std::size_t at = 2;
-  std::uint64_t values[2] = {0, 0};
-  for (std::uint64_t& value : values) {
+  for (int i = 0; i < count; ++i) {
+    std::uint64_t& value = values[i];
+    value = 0;
     for (;;) {
       while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at])))
         ++at;
@@ -57,11 +59,28 @@ std::optional<cv::Size> pnm(const std::string& bytes)
       break;
     }
     if (at >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[at])))
-      return std::nullopt;
+      return false;
     for (; at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])); ++at)
       value = std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(bytes[at] - '0'), UINT32_MAX);
   }
+  end = at;
+  return true;
+}
+
+std::optional<cv::Size> pnm(const std::string& bytes)
+{
+  // "P1".."P6", then width and height.
+  std::uint64_t values[2];
+  std::size_t end = 0;
+  if (!pnmTokens(bytes, values, 2, end))
+    return std::nullopt;
   return clamped(values[0], values[1]);
+}
+
+bool isPnm(const std::string& bytes)
+{
+  return bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6' &&
+         std::isspace(static_cast<unsigned char>(bytes[2]));
 }
 
 std::optional<cv::Size> jpeg(const std::string& bytes)
@@ -113,14 +132,31 @@ std::optional<cv::Size> imageSizeFromHeader(const std::string& bytes)
 {
   if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0)
     return png(bytes);
-  if (bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6' &&
-      std::isspace(static_cast<unsigned char>(bytes[2])))
+  if (isPnm(bytes))
     return pnm(bytes);
   if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8)
     return jpeg(bytes);
   if (bytes.size() >= 2 && bytes[0] == 'B' && bytes[1] == 'M')
     return bmp(bytes);
   return std::nullopt;
+}
+
+bool isTruncatedPnm(const std::string& bytes)
+{
+  if (!isPnm(bytes) || bytes[1] < '4')
+    return false;
+  // P4: width, height, then one whitespace byte and rows of ceil(width / 8) bytes; P5 / P6 add maxval, and two
+  // bytes a sample above 255.
+  const bool bitmap = bytes[1] == '4';
+  std::uint64_t values[3] = {0, 0, 0};
+  std::size_t end = 0;
+  if (!pnmTokens(bytes, values, bitmap ? 2 : 3, end))
+    return false;  // a malformed header: OpenCV's to refuse
+  const std::uint64_t width = values[0], height = values[1];
+  const std::uint64_t channels = bytes[1] == '6' ? 3 : 1, sample = !bitmap && values[2] > 255 ? 2 : 1;
+  const std::uint64_t payload = bitmap ? (width + 7) / 8 * height : width * height * channels * sample;
+  const std::uint64_t after_header = bytes.size() > end ? bytes.size() - end - 1 : 0;
+  return after_header < payload;
 }
 
 }  // namespace facade::detail

@@ -85,7 +85,7 @@ cv::Mat decodeImage(const std::string& path)
   if (const std::optional<cv::Size> size = detail::imageSizeFromHeader(bytes))
     requireWithinLimit(path, *size, ", from its header");
   cv::Mat image;
-  if (!bytes.empty() && bytes.size() <= INT_MAX && isCompletePng(bytes)) {
+  if (!bytes.empty() && bytes.size() <= INT_MAX && isCompletePng(bytes) && !detail::isTruncatedPnm(bytes)) {
     try {
       image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception&) {

@@ -631,6 +631,13 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
   facade::writePng((broken / "synth_0033_building.png").string(), cv::Mat(100, 100, CV_8UC1, cv::Scalar(255)));
   refused(broken.string(), "--folds 3", "synth_0033_building.png");
   EXPECT_EQ(runCommand(eval + " --folds 3 --model x.yml --out " + work_.file("x"), &output), 1) << output;
+  // An --out that holds something else than a report is refused before the evaluation, and left as it was.
+  fs::create_directories(work_.path() / "mine");
+  std::ofstream(work_.path() / "mine" / "notes.txt") << "mine";
+  EXPECT_EQ(runCommand(eval + " --folds 3 --out " + work_.file("mine"), &output), 2) << output;
+  EXPECT_NE(output.find("is not a facade_eval report folder"), std::string::npos) << output;
+  EXPECT_EQ(output.find("frames 1/3"), std::string::npos) << "evaluated before refusing: " << output;
+  EXPECT_EQ(slurp(work_.path() / "mine" / "notes.txt"), "mine");
 }
 
 TEST_F(Apps, StereoAndLiftRoundTrip)

@@ -394,7 +394,15 @@ TEST(Io, TruncatedPgmIsIoError)
   const std::string bytes = fileBytes(dir.file("full.pgm"));
   const std::string path = dir.file("half.pgm");
   putFile(path, bytes.substr(0, bytes.size() / 2));
+  // Refused before OpenCV's decoder, which would print its own complaint on stderr first.
+  testing::internal::CaptureStderr();
   expectErrorNaming<IoError>([&] { readDisparity(path); }, path, "cannot decode");
+  ASSERT_TRUE(cv::imwrite(dir.file("full.ppm"), cv::Mat(40, 40, CV_8UC3, cv::Scalar(1, 2, 3))));
+  const std::string colour = fileBytes(dir.file("full.ppm"));
+  putFile(dir.file("short.ppm"), colour.substr(0, colour.size() - 1));
+  expectErrorNaming<IoError>([&] { readColorImage(dir.file("short.ppm")); }, dir.file("short.ppm"), "cannot decode");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(readColorImage(dir.file("full.ppm")).size(), cv::Size(40, 40));
 }
 
 TEST(Io, ImageSizeFromTheHeaderAlone)

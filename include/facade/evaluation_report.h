@@ -17,6 +17,10 @@ struct EvaluationReportOptions
   std::string gnuplot = "gnuplot";  ///< the program, looked up on PATH and run without a shell (fork and exec)
 };
 
+/// \brief facade::IoError unless \p folder can take a report: absent, empty, or an earlier report (it holds
+/// metrics.json). writeEvaluationReport checks it too; a caller checks first so as to refuse before the evaluation.
+void requireReportFolder(const std::string& folder);
+
 /// \brief Writes the report into \p folder: everything goes into a temporary sibling folder first, which then
 /// replaces \p folder, so a failure leaves no half-written report. An existing \p folder is replaced only when it is
 /// empty or an earlier report (it holds metrics.json); otherwise facade::IoError. Returns warnings (for example
