@@ -288,6 +288,8 @@ bool canCreateIn(const std::filesystem::path& folder, std::string& why)
   return true;
 }
 
+}  // namespace
+
 void requireWritableOutput(const std::string& out, OutputKind kind)
 {
   namespace fs = std::filesystem;
@@ -319,8 +321,6 @@ void requireWritableOutput(const std::string& out, OutputKind kind)
   if (!canCreateIn(folder, why))
     throw IoError(out + ": cannot write into " + folder.string() + ": " + why);
 }
-
-}  // namespace
 
 bool parse(int argc, char** argv, const po::options_description& app_options, const std::string& usage,
            po::variables_map& vm, OutputKind out)
@@ -360,7 +360,7 @@ bool parse(int argc, char** argv, const po::options_description& app_options, co
     throw UsageError(e.what());
   }
   setMaxImagePixels(vm["max-pixels"].as<std::size_t>());
-  if (vm.count("out"))
+  if (vm.count("out") && out != OutputKind::kByMode)
     requireWritableOutput(vm["out"].as<std::string>(), out);
   return true;
 }
@@ -468,14 +468,6 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
 double msSince(std::chrono::steady_clock::time_point start)
 {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-void makeOutputDir(const std::string& dir)
-{
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw IoError(dir + ": cannot create output folder" + (ec ? ": " + ec.message() : std::string()));
 }
 
 std::string modelPath(const po::variables_map& vm, bool colour_input)

@@ -79,8 +79,13 @@ BmaClassifier::Options trainingOptions(const boost::program_options::variables_m
 enum class OutputKind
 {
   kFolder,  ///< a folder, created when missing
-  kFile     ///< one file, in a folder that exists
+  kFile,    ///< one file, in a folder that exists
+  kByMode   ///< one or the other by the flags given: the app calls requireWritableOutput() itself after parse()
 };
+
+/// The check parse() makes of --out: empty is a UsageError; a place the app could not write (a file where a folder
+/// is needed, a missing or unwritable parent) an IoError naming it.
+void requireWritableOutput(const std::string& out, OutputKind kind);
 
 /// Parses argv against \p options. Prints \p usage and the options for --help (returns false: exit 0).
 /// Throws UsageError for unknown flags, missing required ones or bad values. Then checks --out, when the app has it,
@@ -146,9 +151,6 @@ LoadedClassifier loadClassifier(const boost::program_options::variables_map& vm,
 
 /// Milliseconds since \p start.
 double msSince(std::chrono::steady_clock::time_point start);
-
-/// Creates the output folder (and parents); IoError when it cannot.
-void makeOutputDir(const std::string& dir);
 
 /// Runs \p body, mapping exceptions to one line on stderr ("<app>: error: ...") and the exit codes above.
 int run(const std::string& app_name, const std::function<int()>& body);

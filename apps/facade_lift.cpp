@@ -89,16 +89,15 @@ int main(int argc, char** argv)
     facade::app::addDisparityEncodingOptions(options);
     facade::app::addCalibrationOption(options);
 
-    // --out is a folder from a disparity map and a file from a cloud.
-    const bool from_cloud = std::any_of(argv + 1, argv + argc, [](const char* arg) {
-      return std::strcmp(arg, "--cloud") == 0 || std::strncmp(arg, "--cloud=", 8) == 0;
-    });
     po::variables_map vm;
-    if (!facade::app::parse(argc, argv, options, kUsage, vm,
-                            from_cloud ? facade::app::OutputKind::kFile : facade::app::OutputKind::kFolder))
+    if (!facade::app::parse(argc, argv, options, kUsage, vm, facade::app::OutputKind::kByMode))
       return facade::app::kOk;
     if (vm.count("disparity") == vm.count("cloud"))
       throw facade::app::UsageError("give exactly one of --disparity and --cloud");
+    // --out is a folder from a disparity map and a file from a cloud.
+    facade::app::requireWritableOutput(vm["out"].as<std::string>(), vm.count("cloud")
+                                                                        ? facade::app::OutputKind::kFile
+                                                                        : facade::app::OutputKind::kFolder);
     return vm.count("disparity") ? liftDisparity(vm) : disparityFromCloud(vm);
   });
 }

@@ -52,15 +52,11 @@ StraightCut bestStraightCut(const std::vector<PlaneFit>& columns, const std::vec
 
 void countRowEdges(const int* row, const int* next, int x, int width, std::vector<int>& shared, std::size_t n)
 {
-  const auto edge = [&](int a, int b) {
-    if (a >= 0 && b >= 0 && b != a)
-      ++shared[static_cast<std::size_t>(std::min(a, b)) * n + static_cast<std::size_t>(std::max(a, b))];
-  };
   for (; x < width; ++x) {
     if (x + 1 < width)
-      edge(row[x], row[x + 1]);
+      countEdge(shared, n, row[x], row[x + 1]);
     if (next)
-      edge(row[x], next[x]);
+      countEdge(shared, n, row[x], next[x]);
   }
 }
 

@@ -4,6 +4,7 @@
 // edges two supports share, and the strip of a row where two planes come within a width of each other. Each is a
 // function of its arguments alone, tested on its own (test_candidate_geometry.cpp).
 
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -46,6 +47,13 @@ StraightCut bestStraightCut(const std::vector<PlaneFit>& columns, const std::vec
 std::vector<int> sharedEdges(const std::vector<int>& owner, int width, int height, std::size_t n);
 /// The same without SSE2: the reference the kernel is tested against.
 std::vector<int> sharedEdgesScalar(const std::vector<int>& owner, int width, int height, std::size_t n);
+/// Counts the edge between a point of candidate \p a and one of \p b in \p shared (n·n, at min·n + max); nothing
+/// when either is -1 (no candidate) or both are one candidate.
+inline void countEdge(std::vector<int>& shared, std::size_t n, int a, int b)
+{
+  if (a >= 0 && b >= 0 && b != a)
+    ++shared[static_cast<std::size_t>(std::min(a, b)) * n + static_cast<std::size_t>(std::max(a, b))];
+}
 /// Adds to \p shared the edges of the points [x, width) of \p row: to the right, and down to \p next (null on the
 /// last row).
 void countRowEdges(const int* row, const int* next, int x, int width, std::vector<int>& shared, std::size_t n);

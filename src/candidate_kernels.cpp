@@ -115,10 +115,6 @@ std::vector<int> sharedEdges(const std::vector<int>& owner, int width, int heigh
 {
 #if defined(__SSE2__)
   std::vector<int> shared(n * n, 0);
-  const auto edge = [&](int a, int b) {
-    if (a >= 0 && b >= 0 && b != a)
-      ++shared[static_cast<std::size_t>(std::min(a, b)) * n + static_cast<std::size_t>(std::max(a, b))];
-  };
   for (int y = 0; y < height; ++y) {
     const int* row = owner.data() + static_cast<std::size_t>(y) * width;
     const int* next = y + 1 < height ? row + width : nullptr;
@@ -133,7 +129,7 @@ std::vector<int> sharedEdges(const std::vector<int>& owner, int width, int heigh
       if (_mm_movemask_ps(_mm_castsi128_ps(same)) == 0xF)
         continue;
       for (int i = x; i < x + 4; ++i)
-        edge(row[i], row[i + 1]), edge(row[i], next[i]);
+        countEdge(shared, n, row[i], row[i + 1]), countEdge(shared, n, row[i], next[i]);
     }
     countRowEdges(row, next, x, width, shared, n);
   }

@@ -661,6 +661,12 @@ TEST_F(Apps, StereoAndLiftRoundTrip)
             0)
       << output;
   EXPECT_EQ(slurp(work_.file("back.png")), slurp(frame("disparity")));
+  // --out is a file from a cloud: a rerun replaces it, and a folder is refused as one.
+  const std::string from_cloud =
+      appPath("facade_lift") + " --cloud " + work_.file("lift/cloud_metric.pcd") + " --calib " + kCalib + " --out ";
+  EXPECT_EQ(runCommand(from_cloud + work_.file("back.png"), &output), 0) << output;
+  EXPECT_EQ(runCommand(from_cloud + work_.file("lift"), &output), 2) << output;
+  EXPECT_NE(output.find("is a folder; --out names the file to write"), std::string::npos) << output;
   // An unorganised cloud is refused.
   pcl::PointCloud<pcl::PointXYZ> unorganised;
   unorganised.push_back({1, 2, 3});
