@@ -40,9 +40,9 @@ endif()
 set(FACADE_WARNINGS -Wall -Wextra)
 
 # Three libraries. facade (facade::facade): what a robot links — lifting, normals, the SAC model, candidate planes,
-# the classifier, the MRF, the segmenter, stereo and calibration, image / disparity / planes.json I/O.
+# the classifier, the MRF, the segmenter, stereo and calibration, image / disparity / planes.json / dataset folder I/O.
 # facade_pcd (facade::pcd): PCD files, apart because pcl_io loads VTK. facade_evaluation (facade::evaluation):
-# dataset folders, the evaluation and its report, the synthetic renderer and the PCL baselines.
+# the evaluation and its report, the synthetic renderer and the PCL baselines.
 add_library(facade
   src/errors.cpp
   src/calibration.cpp
@@ -51,6 +51,7 @@ add_library(facade
   src/ground_plane.cpp
   src/io.cpp
   src/image_header.cpp
+  src/dataset.cpp
   src/stereo.cpp
   src/stereo_rectification.cpp
   src/uvd_cloud.cpp
@@ -80,6 +81,8 @@ add_library(facade
   src/overlay.cpp
   src/facade_labeler.cpp
   src/facade_segmenter.cpp
+  src/facade_tracker.cpp
+  src/facade_sequence.cpp
 )
 add_library(facade::facade ALIAS facade)
 target_include_directories(facade PUBLIC
@@ -108,7 +111,6 @@ set_target_properties(facade_pcd PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
   EXPORT_NAME pcd)
 
 add_library(facade_evaluation
-  src/dataset.cpp
   src/evaluation.cpp
   src/dataset_evaluation.cpp
   src/evaluation_report.cpp

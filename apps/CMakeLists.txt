@@ -1,7 +1,7 @@
 # One command per file; shared flag parsing and exit-code handling live in app_common.
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
-add_library(facade_app_common STATIC app_common.cpp output_set.cpp)
+add_library(facade_app_common STATIC app_common.cpp output_set.cpp frame_list.cpp sequence.cpp)
 target_link_libraries(facade_app_common PUBLIC facade Boost::program_options PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(facade_app_common PRIVATE ${FACADE_WARNINGS})
 # The shipped classifier models (gray and colour): the installed copies first, then those in this source tree.

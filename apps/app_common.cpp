@@ -76,18 +76,22 @@ std::vector<double> numberList(const std::string& option, const std::string& tex
   return values;
 }
 
+Eigen::Vector3d upDirection(const std::string& option, const std::string& text)
+{
+  const std::vector<double> values = numberList(option, text);
+  if (values.size() != 3)
+    throw UsageError(option + " '" + text + "': expected three finite numbers x,y,z");
+  const Eigen::Vector3d value(values[0], values[1], values[2]);
+  if (!(value.norm() > 0.0))
+    throw UsageError(option + " '" + text + "': the up direction has zero length");
+  return value.normalized();
+}
+
 std::optional<Eigen::Vector3d> up(const po::variables_map& vm)
 {
   if (!vm.count("up"))
     return std::nullopt;
-  const std::string text = vm["up"].as<std::string>();
-  const std::vector<double> values = numberList("--up", text);
-  if (values.size() != 3)
-    throw UsageError("--up '" + text + "': expected three finite numbers x,y,z");
-  const Eigen::Vector3d value(values[0], values[1], values[2]);
-  if (!(value.norm() > 0.0))
-    throw UsageError("--up '" + text + "': the up direction has zero length");
-  return value.normalized();
+  return upDirection("--up", vm["up"].as<std::string>());
 }
 
 void addCalibrationOption(po::options_description& options)
@@ -184,10 +188,41 @@ std::optional<StereoCalibration> calibration(const po::variables_map& vm)
   return rig->calibration;
 }
 
-LoadedPair loadStereoPair(const po::variables_map& vm, std::vector<std::pair<std::string, double>>* timing)
+FrameFiles frameFiles(const po::variables_map& vm)
 {
-  const std::string left_path = vm["image"].as<std::string>();
-  const std::string right_path = vm["right"].as<std::string>();
+  FrameFiles files;
+  const auto text = [&](const char* flag) { return vm.count(flag) ? vm[flag].as<std::string>() : std::string(); };
+  files.image = text("image");
+  files.disparity = text("disparity");
+  files.right = text("right");
+  files.probability = text("probability");
+  files.up = up(vm);
+  return files;
+}
+
+std::optional<StereoCalibration> FrameSettings::calibration() const
+{
+  if (!rig)
+    return std::nullopt;
+  return rig->calibration;
+}
+
+FrameSettings frameSettings(const po::variables_map& vm)
+{
+  FrameSettings settings;
+  settings.encoding = disparityEncoding(vm);
+  settings.rig = stereoRig(vm);
+  settings.pair_input = pairInput(vm);
+  if (vm.count("model"))
+    settings.model = vm["model"].as<std::string>();
+  return settings;
+}
+
+LoadedPair loadStereoPair(const FrameFiles& files, const FrameSettings& settings,
+                          std::vector<std::pair<std::string, double>>* timing)
+{
+  const std::string& left_path = files.image;
+  const std::string& right_path = files.right;
   LoadedPair pair;
   pair.left = readGrayImage(left_path);
   requireFrameSize(pair.left.size(), left_path);
@@ -199,8 +234,8 @@ LoadedPair loadStereoPair(const po::variables_map& vm, std::vector<std::pair<std
     throw InputError(right_path + ": " + right_kind + " image but the left image " + left_path + " is " + left_kind +
                      " (the two images of a pair come from cameras of one kind)");
   pair.colour = left_kind.find("colour") != std::string::npos;
-  const std::optional<StereoRig> rig = stereoRig(vm);
-  if (!rig || !rig->needsRectification(pair.left.size(), "the image " + left_path, pairInput(vm)))
+  const std::optional<StereoRig>& rig = settings.rig;
+  if (!rig || !rig->needsRectification(pair.left.size(), "the image " + left_path, settings.pair_input))
     return pair;
   const auto start = std::chrono::steady_clock::now();
   pair.rectifier.emplace(*rig);
@@ -212,15 +247,14 @@ LoadedPair loadStereoPair(const po::variables_map& vm, std::vector<std::pair<std
   return pair;
 }
 
-cv::Mat leftColorImage(const po::variables_map& vm)
+cv::Mat leftColorImage(const FrameFiles& files, const FrameSettings& settings)
 {
-  const std::string path = vm["image"].as<std::string>();
-  cv::Mat colour = readColorImage(path);
-  if (!vm.count("right"))
+  cv::Mat colour = readColorImage(files.image);
+  if (files.right.empty())
     return colour;
   // The maps are computed again here; only a colour model on a pair that needs rectifying pays for it.
-  const std::optional<StereoRig> rig = stereoRig(vm);
-  if (rig && rig->needsRectification(colour.size(), "the image " + path, pairInput(vm)))
+  const std::optional<StereoRig>& rig = settings.rig;
+  if (rig && rig->needsRectification(colour.size(), "the image " + files.image, settings.pair_input))
     colour = StereoRectifier(*rig).rectifyLeft(colour);
   return colour;
 }
@@ -395,43 +429,43 @@ void requireUsableDisparity(const cv::Mat& disparity_px, const std::string& sour
     throw InputError(source + ": no valid disparity (every pixel is the invalid value or <= 0)");
 }
 
-cv::Mat loadDisparity(const po::variables_map& vm, const DisparityEncoding& encoding,
+void requireDisparitySource(const FrameFiles& files)
+{
+  if (files.disparity.empty() == files.right.empty())
+    throw UsageError("give either --disparity or --image with --right");
+  if (!files.right.empty() && files.image.empty())
+    throw UsageError("--right needs --image (the left image)");
+}
+
+cv::Mat loadDisparity(const FrameFiles& files, const FrameSettings& settings,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image)
 {
-  const bool has_disparity = vm.count("disparity") > 0;
-  const bool has_right = vm.count("right") > 0;
-  const bool has_image = vm.count("image") > 0;
-  if (has_disparity == has_right)
-    throw UsageError("give either --disparity or --image with --right");
-  if (has_right && !has_image)
-    throw UsageError("--right needs --image (the left image)");
-  if (has_disparity) {
-    const std::string path = vm["disparity"].as<std::string>();
-    cv::Mat disparity = readDisparity(path, encoding);
+  requireDisparitySource(files);
+  if (!files.disparity.empty()) {
+    const std::string& path = files.disparity;
+    cv::Mat disparity = readDisparity(path, settings.encoding);
     requireFrameSize(disparity.size(), path);
     requireUsableDisparity(disparity, path);
-    if (const std::optional<StereoRig> rig = stereoRig(vm))
-      rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);
-    if (has_image) {
-      const std::string image_path = vm["image"].as<std::string>();
-      const cv::Mat left = readGrayImage(image_path);
-      requireSize(left, disparity.size(), image_path, "disparity map " + path);
+    if (settings.rig)
+      settings.rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);
+    if (!files.image.empty()) {
+      const cv::Mat left = readGrayImage(files.image);
+      requireSize(left, disparity.size(), files.image, "disparity map " + path);
       if (left_image)
         *left_image = left;
     }
     return disparity;
   }
-  const LoadedPair pair = loadStereoPair(vm, timing);
+  const LoadedPair pair = loadStereoPair(files, settings, timing);
   if (left_image)
     *left_image = pair.left;
   const auto start = std::chrono::steady_clock::now();
-  const auto camera = calibration(vm);
+  const auto camera = settings.calibration();
   const StereoMatcher matcher(camera ? StereoMatcher::Options::forCalibration(*camera) : StereoMatcher::Options());
   cv::Mat disparity = matcher.compute(pair.left, pair.right);
   if (timing)
     timing->emplace_back("stereo", msSince(start));
-  requireUsableDisparity(disparity, vm["image"].as<std::string>() + " and " + vm["right"].as<std::string>() +
-                                        " (the disparity the matcher found)");
+  requireUsableDisparity(disparity, files.image + " and " + files.right + " (the disparity the matcher found)");
   return disparity;
 }
 
@@ -470,10 +504,10 @@ double msSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string modelPath(const po::variables_map& vm, bool colour_input)
+std::string modelPath(const FrameSettings& settings, bool colour_input)
 {
-  if (vm.count("model"))
-    return vm["model"].as<std::string>();
+  if (!settings.model.empty())
+    return settings.model;
   const std::string name = colour_input ? "bma_default_color.yml" : "bma_default.yml";
   for (const std::string folder : {FACADE_INSTALLED_MODEL_DIR, FACADE_SOURCE_MODEL_DIR})
     if (std::filesystem::is_regular_file(folder + "/" + name))
@@ -482,28 +516,43 @@ std::string modelPath(const po::variables_map& vm, bool colour_input)
                 " nor " + FACADE_SOURCE_MODEL_DIR);
 }
 
-bool colourImage(const po::variables_map& vm)
+bool colourImage(const std::string& image_path)
 {
-  return vm.count("image") && imageKind(vm["image"].as<std::string>()).find("colour") != std::string::npos;
+  return !image_path.empty() && imageKind(image_path).find("colour") != std::string::npos;
 }
 
-LoadedClassifier loadClassifier(const po::variables_map& vm, const cv::Mat& gray,
-                                std::vector<std::pair<std::string, double>>& timing)
+FrameClassifier Classifiers::forFrame(const FrameFiles& files, const cv::Mat& gray,
+                                      std::vector<std::pair<std::string, double>>& timing)
 {
-  const auto start = std::chrono::steady_clock::now();
-  const bool colour_input = colourImage(vm);
-  const std::string path = modelPath(vm, colour_input);
-  LoadedClassifier loaded{BmaClassifier::load(path), gray};
-  timing.emplace_back("load_model", msSince(start));
+  const bool colour_input = colourImage(files.image);
+  FrameClassifier frame;
+  frame.path = modelPath(settings_, colour_input);
+  auto found = loaded_.find(frame.path);
+  if (found == loaded_.end()) {
+    const auto start = std::chrono::steady_clock::now();
+    found = loaded_.emplace(frame.path, BmaClassifier::load(frame.path)).first;
+    timing.emplace_back("load_model", msSince(start));
+  }
+  frame.classifier = &found->second;
+  frame.image = gray;
   // A colour image given to a gray model is classified on its gray conversion; a gray image cannot give a colour
   // model the colour it was trained on.
-  if (loaded.classifier.needsColor()) {
+  if (frame.classifier->needsColor()) {
     if (!colour_input)
-      throw InputError(path + ": a colour model (Lab colour features), but the image " + vm["image"].as<std::string>() +
+      throw InputError(frame.path + ": a colour model (Lab colour features), but the image " + files.image +
                        " is gray; give a colour image, or a gray model (data/bma_default.yml)");
-    loaded.image = leftColorImage(vm);
+    frame.image = leftColorImage(files, settings_);
   }
-  return loaded;
+  return frame;
+}
+
+ErrorReport describeError(const std::exception& e)
+{
+  if (dynamic_cast<const UsageError*>(&e))
+    return {kUsage, "usage error", std::string(e.what()) + " (see --help)"};
+  if (dynamic_cast<const InputError*>(&e) || dynamic_cast<const IoError*>(&e))
+    return {kInput, "input error", e.what()};
+  return {kProcessing, "processing error", e.what()};
 }
 
 int run(const std::string& app_name, const std::function<int()>& body)
@@ -512,18 +561,10 @@ int run(const std::string& app_name, const std::function<int()>& body)
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {
     return body();
-  } catch (const UsageError& e) {
-    std::cerr << app_name << ": usage error: " << e.what() << " (see --help)\n";
-    return kUsage;
-  } catch (const InputError& e) {
-    std::cerr << app_name << ": input error: " << e.what() << "\n";
-    return kInput;
-  } catch (const IoError& e) {
-    std::cerr << app_name << ": input error: " << e.what() << "\n";
-    return kInput;
   } catch (const std::exception& e) {
-    std::cerr << app_name << ": processing error: " << e.what() << "\n";
-    return kProcessing;
+    const ErrorReport report = describeError(e);
+    std::cerr << app_name << ": " << report.kind << ": " << report.message << "\n";
+    return report.code;
   }
 }
 

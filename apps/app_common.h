@@ -3,8 +3,10 @@
 
 #include <chrono>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <boost/program_options.hpp>
@@ -53,6 +55,30 @@ std::optional<StereoRig> stereoRig(const boost::program_options::variables_map& 
 /// The rectified calibration of --calib, if given (see stereoRig()).
 std::optional<StereoCalibration> calibration(const boost::program_options::variables_map& vm);
 
+/// One frame's input files: the single-frame flags, or one line of a --frames list. A path is empty when not given.
+struct FrameFiles
+{
+  std::string image;
+  std::string disparity;
+  std::string right;
+  std::string probability;
+  std::optional<Eigen::Vector3d> up;  ///< normalised
+};
+/// --image, --disparity, --right, --probability (each when the app has it) and --up of \p vm.
+FrameFiles frameFiles(const boost::program_options::variables_map& vm);
+
+/// What every frame of a run shares: the disparity encoding, the camera and how a pair is taken, the model asked for.
+struct FrameSettings
+{
+  DisparityEncoding encoding;
+  std::optional<StereoRig> rig;             ///< --calib
+  PairInput pair_input = PairInput::kAuto;  ///< --rectify
+  std::string model;                        ///< --model; empty: the shipped model for the image's channels
+  std::optional<StereoCalibration> calibration() const;
+};
+/// --disparity-scale, --invalid, --calib, --rectify, --kitti-left and --model (each when the app has it) of \p vm.
+FrameSettings frameSettings(const boost::program_options::variables_map& vm);
+
 /// The pair of --image and --right as the matcher takes it: 8-bit gray, of one size, rectified when --calib's file
 /// says so (StereoRig::needsRectification with --rectify).
 struct LoadedPair
@@ -65,7 +91,7 @@ struct LoadedPair
 /// Reads --image and --right; a right image of another size, bit depth or colour kind than the left, or a pair of
 /// another size than --calib's file is for, is an InputError naming the files. The rectification time is appended
 /// to \p timing as "rectify".
-LoadedPair loadStereoPair(const boost::program_options::variables_map& vm,
+LoadedPair loadStereoPair(const FrameFiles& files, const FrameSettings& settings,
                           std::vector<std::pair<std::string, double>>* timing = nullptr);
 
 /// Adds the classifier's training flags, shared by facade_train and facade_eval: --weak-count, --max-depth,
@@ -95,11 +121,15 @@ void requireWritableOutput(const std::string& out, OutputKind kind);
 bool parse(int argc, char** argv, const boost::program_options::options_description& options, const std::string& usage,
            boost::program_options::variables_map& vm, OutputKind out = OutputKind::kFolder);
 
-/// The frame's disparity: --disparity read with \p encoding, or StereoSGBM on the pair of loadStereoPair() (its time
-/// is appended to \p timing as "stereo"). A --image given with --disparity must match its size, and a disparity map
-/// the rectified size of --calib's file; neither is rectified. The left image read on the way (rectified with the
-/// pair) goes to \p left_image when asked (empty without --image).
-cv::Mat loadDisparity(const boost::program_options::variables_map& vm, const DisparityEncoding& encoding,
+/// Throws UsageError unless \p files give a disparity map or a right image (not both), and a right image comes with
+/// the left one.
+void requireDisparitySource(const FrameFiles& files);
+
+/// The frame's disparity: the disparity file read with the settings' encoding, or StereoSGBM on the pair of
+/// loadStereoPair() (its time is appended to \p timing as "stereo"). An image given with a disparity map must match
+/// its size, and a disparity map the rectified size of --calib's file; neither is rectified. The left image read on
+/// the way (rectified with the pair) goes to \p left_image when asked (empty without an image).
+cv::Mat loadDisparity(const FrameFiles& files, const FrameSettings& settings,
                       std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
 
 /// The smallest frame the apps take, in pixels per side: the 5×5 window of the normals and of the matcher.
@@ -125,34 +155,60 @@ PlanesDocument planesDocument(const PlaneCandidates& candidates, const cv::Size&
 /// --model if given, else the shipped model for the input's channels: data/bma_default.yml (gray) or
 /// data/bma_default_color.yml (colour), the installed copy first, then the source tree's this build came from.
 /// IoError naming both places when neither exists.
-std::string modelPath(const boost::program_options::variables_map& vm, bool colour_input);
+std::string modelPath(const FrameSettings& settings, bool colour_input);
 
-/// Whether --image is a colour (3- or 4-channel) image file.
-bool colourImage(const boost::program_options::variables_map& vm);
+/// Whether \p image_path (empty: no image) is a colour (3- or 4-channel) image file.
+bool colourImage(const std::string& image_path);
 
 /// Adds --up x,y,z.
 void addUpOption(boost::program_options::options_description& options);
 /// The parsed, normalised --up, if given; three finite numbers of non-zero length, else a UsageError.
 std::optional<Eigen::Vector3d> up(const boost::program_options::variables_map& vm);
+/// \p text as an up direction x,y,z (normalised), a UsageError naming \p option otherwise.
+Eigen::Vector3d upDirection(const std::string& option, const std::string& text);
 
-/// The classifier of --model (or the shipped one) and the image it classifies: \p gray, or --image read in colour
-/// (and rectified like the pair, see leftColorImage()) when the model has colour features. Its load time is appended
-/// to \p timing as "load_model".
-struct LoadedClassifier
+/// The image in colour (8-bit BGR), rectified when it comes with a right image and --calib's file rectifies the pair.
+cv::Mat leftColorImage(const FrameFiles& files, const FrameSettings& settings);
+
+/// A frame's classifier and the image it classifies.
+struct FrameClassifier
 {
-  BmaClassifier classifier;
-  cv::Mat image;
+  const BmaClassifier* classifier = nullptr;
+  std::string path;  ///< the model file
+  cv::Mat image;     ///< the gray image, or the colour one when the model has colour features
 };
-/// --image in colour (8-bit BGR), rectified when it comes with --right and --calib's file rectifies the pair.
-cv::Mat leftColorImage(const boost::program_options::variables_map& vm);
 
-LoadedClassifier loadClassifier(const boost::program_options::variables_map& vm, const cv::Mat& gray,
-                                std::vector<std::pair<std::string, double>>& timing);
+/// The classifiers of a run: --model, else the shipped model for each frame's channels, each file loaded once.
+class Classifiers
+{
+public:
+  explicit Classifiers(FrameSettings settings) : settings_(std::move(settings)) {}
+  /// The classifier for the frame of \p files and the image it classifies: \p gray, or the image read in colour
+  /// (and rectified like the pair, see leftColorImage()) when the model has colour features; a gray image for a
+  /// colour model is an InputError naming both. A model's load time is appended to \p timing as "load_model" on
+  /// the frame that loads it.
+  FrameClassifier forFrame(const FrameFiles& files, const cv::Mat& gray,
+                           std::vector<std::pair<std::string, double>>& timing);
+
+private:
+  FrameSettings settings_;
+  std::map<std::string, BmaClassifier> loaded_;
+};
 
 /// Milliseconds since \p start.
 double msSince(std::chrono::steady_clock::time_point start);
 
-/// Runs \p body, mapping exceptions to one line on stderr ("<app>: error: ...") and the exit codes above.
+/// An exception as the apps report it: the exit code, the kind ("usage error", "input error", "processing error")
+/// and the message.
+struct ErrorReport
+{
+  int code = kProcessing;
+  std::string kind;
+  std::string message;
+};
+ErrorReport describeError(const std::exception& e);
+
+/// Runs \p body, mapping exceptions to one line on stderr ("<app>: <kind>: ...") and the exit codes above.
 int run(const std::string& app_name, const std::function<int()>& body);
 
 }  // namespace facade::app

@@ -46,27 +46,39 @@ int run(int argc, char** argv)
   const std::string out = vm["out"].as<std::string>();
   facade::app::OutputSet outputs(out);
 
-  const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
-  std::vector<std::pair<std::string, double>> timing;
+  const facade::app::FrameFiles files = facade::app::frameFiles(vm);
+  const facade::app::FrameSettings settings = facade::app::frameSettings(vm);
+  const auto calibration = settings.calibration();
+  const auto& up = files.up;
+  if (up && !calibration)
+    throw facade::app::UsageError("--up needs --calib: the up direction is metric");
+  // timing.json: "read" (the input files), "rectify" / "stereo" (from a pair), "load_model", the classifier's
+  // stages, "write" (the outputs), "total" (processing: inputs in memory to results in memory).
+  std::vector<std::pair<std::string, double>> loading;  // rectify, stereo, load_model
+  const auto read_start = std::chrono::steady_clock::now();
   cv::Mat image;
-  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
-  const facade::app::LoadedClassifier loaded = facade::app::loadClassifier(vm, image, timing);
-  const facade::BmaClassifier& classifier = loaded.classifier;
+  const cv::Mat disparity = facade::app::loadDisparity(files, settings, &loading, &image);
+  facade::app::Classifiers classifiers(settings);
+  const facade::app::FrameClassifier loaded = classifiers.forFrame(files, image, loading);
+  double loading_ms = 0.0, processing_ms = 0.0;
+  for (const auto& [stage, ms] : loading) {
+    loading_ms += ms;
+    processing_ms += stage == "load_model" ? 0.0 : ms;
+  }
+  std::vector<std::pair<std::string, double>> timing = {{"read", facade::app::msSince(read_start) - loading_ms}};
+  timing.insert(timing.end(), loading.begin(), loading.end());
+  const facade::BmaClassifier& classifier = *loaded.classifier;
   image = loaded.image;
 
   // A model with geometric features needs the camera and the ground.
-  const auto calibration = facade::app::calibration(vm);
-  const auto up = facade::app::up(vm);
-  if (up && !calibration)
-    throw facade::app::UsageError("--up needs --calib: the up direction is metric");
   if (classifier.needsGeometry() && !calibration)
-    throw facade::InputError(facade::app::modelPath(vm, loaded.image.channels() == 3) +
-                             ": the model has geometric features (height, tilt) and needs --calib");
+    throw facade::InputError(loaded.path + ": the model has geometric features (height, tilt) and needs --calib");
   std::optional<facade::SceneGeometry> geometry;
   if (calibration) {
     const auto start = std::chrono::steady_clock::now();
     geometry = facade::estimateSceneGeometry(disparity, *calibration, up);
     timing.emplace_back("ground", facade::app::msSince(start));
+    processing_ms += timing.back().second;
   }
   facade::BmaTimings t;
   const cv::Mat probability = classifier.predict(image, disparity, geometry, &t);
@@ -75,6 +87,8 @@ int run(int argc, char** argv)
   timing.emplace_back("features", t.features_ms);
   timing.emplace_back("prediction", t.prediction_ms);
   timing.emplace_back("classify", t.total_ms);
+  processing_ms += t.total_ms;
+  const auto write_start = std::chrono::steady_clock::now();
   facade::writeProbabilityMap(outputs.path("probability.png"), probability);
   if (vm.count("levels")) {
     cv::Mat working_image, working_disparity;
@@ -84,6 +98,8 @@ int run(int argc, char** argv)
     facade::writeLevelImages(frame.intensityHierarchy(), outputs.path("intensity"));
     facade::writeLevelImages(frame.disparityHierarchy(), outputs.path("disparity"));
   }
+  timing.emplace_back("write", facade::app::msSince(write_start));
+  timing.emplace_back("total", processing_ms);
   facade::writeTimingJson(outputs.path("timing.json"), timing);
   outputs.commit();
   std::cerr << "facade_classify: " << image.cols << "x" << image.rows << " classified in "

@@ -45,8 +45,9 @@ int run(int argc, char** argv)
   const std::string out = vm["out"].as<std::string>();
   facade::app::OutputSet outputs(out);
 
-  const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
-  const auto calibration = facade::app::calibration(vm);
+  const facade::app::FrameSettings settings = facade::app::frameSettings(vm);
+  const facade::DisparityEncoding& encoding = settings.encoding;
+  const auto calibration = settings.calibration();
   const std::string preset = vm["preset"].as<std::string>();
   const unsigned seed = vm["seed"].as<unsigned>();
   facade::PlaneCandidateExtractor::Options extractor_options;
@@ -57,9 +58,17 @@ int run(int argc, char** argv)
   }
   extractor_options.seed = seed;
 
-  std::vector<std::pair<std::string, double>> timing;
+  // timing.json: "read" (the input files), "rectify" / "stereo" (from a pair), the extraction's stages, "write"
+  // (the outputs), "total" (processing: inputs in memory to results in memory).
+  std::vector<std::pair<std::string, double>> loading;  // rectify, stereo
+  const auto read_start = std::chrono::steady_clock::now();
   cv::Mat image;  // the left image, with --image
-  const cv::Mat disparity = facade::app::loadDisparity(vm, encoding, &timing, &image);
+  const cv::Mat disparity = facade::app::loadDisparity(facade::app::frameFiles(vm), settings, &loading, &image);
+  double loading_ms = 0.0;
+  for (const auto& stage : loading)
+    loading_ms += stage.second;
+  std::vector<std::pair<std::string, double>> timing = {{"read", facade::app::msSince(read_start) - loading_ms}};
+  timing.insert(timing.end(), loading.begin(), loading.end());
 
   const auto start = std::chrono::steady_clock::now();
   const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
@@ -70,6 +79,9 @@ int run(int argc, char** argv)
   timing.emplace_back("normals", candidates.normals_ms);
   timing.emplace_back("ransac", candidates.ransac_ms);
   timing.emplace_back("refit", candidates.refit_ms);
+  const double processing_ms = facade::app::msSince(start) + loading_ms;
+
+  const auto write_start = std::chrono::steady_clock::now();
 
   facade::PlanesDocument document = facade::app::planesDocument(
       candidates, disparity.size(), encoding, extractor_options.depth_scale, preset, seed, calibration);
@@ -81,7 +93,8 @@ int run(int argc, char** argv)
                      facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), labels));
   if (!image.empty())
     facade::writePng(outputs.path("overlay.png"), facade::renderLabelOverlay(image, labels));
-  timing.emplace_back("total", facade::app::msSince(start));
+  timing.emplace_back("write", facade::app::msSince(write_start));
+  timing.emplace_back("total", processing_ms);
   facade::writeTimingJson(outputs.path("timing.json"), timing);
   outputs.commit();
 

@@ -40,12 +40,12 @@ int main(int argc, char** argv)
                             "colour pair).",
                             vm, facade::app::OutputKind::kFile))
       return facade::app::kOk;
-    const facade::DisparityEncoding encoding = facade::app::disparityEncoding(vm);
-
-    const facade::app::LoadedPair pair = facade::app::loadStereoPair(vm);
+    const facade::app::FrameSettings settings = facade::app::frameSettings(vm);
+    const facade::DisparityEncoding& encoding = settings.encoding;
+    const facade::app::LoadedPair pair = facade::app::loadStereoPair(facade::app::frameFiles(vm), settings);
 
     // With a calibration the search range follows the camera (StereoMatcher::Options::forCalibration).
-    const auto camera = facade::app::calibration(vm);
+    const auto camera = settings.calibration();
     facade::StereoMatcher::Options matcher_options =
         camera ? facade::StereoMatcher::Options::forCalibration(*camera) : facade::StereoMatcher::Options();
     if (!vm["num-disparities"].defaulted() || !camera)

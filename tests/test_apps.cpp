@@ -6,8 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -892,3 +896,118 @@ TEST_F(Apps, PairsOfMixedKindsAreRefused)
 }
 
 }  // namespace
+
+namespace {
+
+// The files of two output folders that must be equal, timing.json aside.
+void expectSameOutputs(const fs::path& a, const fs::path& b)
+{
+  std::vector<std::string> names_a, names_b;
+  for (const auto& entry : fs::directory_iterator(a))
+    names_a.push_back(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(b))
+    names_b.push_back(entry.path().filename().string());
+  std::sort(names_a.begin(), names_a.end());
+  std::sort(names_b.begin(), names_b.end());
+  ASSERT_EQ(names_a, names_b) << a << " and " << b;
+  for (const std::string& name : names_a)
+    if (name != "timing.json") {
+      EXPECT_EQ(slurp(a / name), slurp(b / name)) << name << " of " << a << " and " << b;
+    }
+}
+
+}  // namespace
+
+TEST_F(Apps, DetectRunsASequenceAsItRunsEachFrame)
+{
+  const std::string files =
+      "image=" + frame("image") + " disparity=" + frame("disparity") + " probability=" + frame("probability");
+  std::string output;
+  ASSERT_EQ(detect("--image " + frame("image") + " --disparity " + frame("disparity") + " --probability " +
+                       frame("probability") + " --calib " + kCalib,
+                   work_.file("single"), &output),
+            0)
+      << output;
+  // A list file: comments, a blank line, two frames, one that fails (its disparity file is missing), paths
+  // relative to the list's folder.
+  {
+    std::ofstream list(work_.file("frames.txt"));
+    list << "# three frames\n\na " << files << "\nbroken image=" << frame("image") << " disparity=missing.png\nb "
+         << files << "\n";
+  }
+  ASSERT_EQ(detect("--frames " + work_.file("frames.txt") + " --calib " + kCalib, work_.file("seq"), &output), 2)
+      << output;
+  EXPECT_NE(output.find("frame 2/3 broken: failed"), std::string::npos) << output;
+  EXPECT_NE(output.find(work_.file("missing.png")), std::string::npos) << output;
+  expectSameOutputs(work_.path() / "single", work_.path() / "seq" / "a");
+  expectSameOutputs(work_.path() / "single", work_.path() / "seq" / "b");
+  EXPECT_FALSE(fs::exists(work_.path() / "seq" / "broken"));
+  const auto summary = nlohmann::json::parse(slurp(work_.path() / "seq" / "summary.json"));
+  EXPECT_EQ(summary["format"], "facade-summary/1");
+  EXPECT_EQ(summary["frames_ok"], 2);
+  EXPECT_EQ(summary["frames_failed"], 1);
+  ASSERT_EQ(summary["frames"].size(), 3u);
+  EXPECT_EQ(summary["frames"][0]["name"], "a");
+  EXPECT_EQ(summary["frames"][1]["status"], "failed");
+  EXPECT_EQ(summary["frames"][1]["exit_code"], 2);
+  EXPECT_EQ(summary["frames"][1]["origin"], work_.file("frames.txt") + ":4");
+  for (const char* stage : {"read", "classify", "candidates", "track", "write", "total"})
+    if (std::string(stage) != "classify") {  // P(building) given: no classifier
+      EXPECT_TRUE(summary["frames"][2]["stages_ms"].contains(stage)) << stage;
+    }
+  // The same scene twice: the same facades, the same ids.
+  EXPECT_FALSE(summary["frames"][0]["facade_ids"].empty());
+  EXPECT_EQ(summary["frames"][0]["facade_ids"], summary["frames"][2]["facade_ids"]);
+  EXPECT_TRUE(summary["median_ms_after_first"]["total"].is_number());
+
+  // A dataset folder brings its encoding and calibration; a rerun replaces the sets and the summary.
+  for (int run = 0; run < 2; ++run) {
+    ASSERT_EQ(detect("--frames " + data_->file("set"), work_.file("folder"), &output), 0) << output;
+    EXPECT_TRUE(fs::exists(work_.path() / "folder" / "synth_0007" / "cloud_metric.pcd"));
+    EXPECT_EQ(nlohmann::json::parse(slurp(work_.path() / "folder" / "summary.json"))["frames_ok"], 1);
+  }
+  // Standard input, line by line: a line that cannot be read fails alone.
+  ASSERT_EQ(runCommand("printf 'x " + files + "\\nnot-a-key-value line\\n' | " + appPath("facade_detect") +
+                           " --frames - --calib " + kCalib + " --out " + work_.file("live"),
+                       &output),
+            2)
+      << output;
+  expectSameOutputs(work_.path() / "single", work_.path() / "live" / "x");
+  EXPECT_NE(output.find("standard input:2"), std::string::npos) << output;
+}
+
+TEST_F(Apps, ASequenceRefusesBadListsBeforeAnyFrame)
+{
+  const std::string files = "image=" + frame("image") + " disparity=" + frame("disparity");
+  const auto writeList = [&](const std::string& text) {
+    std::ofstream(work_.file("list.txt")) << text;
+    return "--frames " + work_.file("list.txt");
+  };
+  std::string output;
+  // A frame's own flags belong in the list.
+  EXPECT_EQ(detect(writeList("a " + files + "\n") + " --image " + frame("image"), work_.file("o"), &output), 1)
+      << output;
+  EXPECT_NE(output.find("--image is a frame's"), std::string::npos) << output;
+  // Each malformed list: exit 2 naming the file and line, nothing written.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"a " + files + "\na " + files + "\n", "list.txt:2: frame name a already used"},
+      {"../up " + files + "\n", "frame name '../up'"},
+      {".hidden " + files + "\n", "frame name '.hidden'"},
+      {"a " + files + " colour=x.png\n", "unknown key 'colour'"},
+      {"a " + files + " image=other.png\n", "image given twice"},
+      {"a image=" + frame("image") + "\n", "needs image=PATH with disparity=PATH or right=PATH"},
+      {"a " + files + " up=0,0,0\n", "zero length"},
+      {"# nothing\n", "no frames"},
+  };
+  for (const auto& [text, message] : bad) {
+    EXPECT_EQ(detect(writeList(text), work_.file("o"), &output), 2) << text << output;
+    EXPECT_NE(output.find(message), std::string::npos) << text << output;
+    EXPECT_FALSE(fs::exists(work_.path() / "o")) << text;
+  }
+  // A summary.json no facade run wrote is left alone.
+  fs::create_directories(work_.path() / "mine");
+  std::ofstream(work_.file("mine/summary.json")) << "{\"mine\": true}\n";
+  EXPECT_EQ(detect(writeList("a " + files + "\n"), work_.file("mine"), &output), 1) << output;
+  EXPECT_EQ(slurp(work_.path() / "mine" / "summary.json"), "{\"mine\": true}\n");
+  EXPECT_FALSE(fs::exists(work_.path() / "mine" / "a"));
+}

@@ -73,7 +73,8 @@ struct FacadeSegmentation
 /// (the caller's, or a BmaClassifier's on the left image).
 ///
 /// Keep one segmenter for a stream of frames: the first frame allocates the MRFs' graphs, the frames after it reuse
-/// them (docs/benchmarks.md has both costs). Concurrent calls on one segmenter are safe (FacadeLabeler says how).
+/// them (docs/benchmarks.md has both costs); FacadeSequence adds facade ids that last from frame to frame. One
+/// segmenter per thread.
 ///
 /// \code
 /// facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
