@@ -16,6 +16,7 @@
 #include "facade/dataset_evaluation.h"
 #include "facade/errors.h"
 #include "facade/evaluation_report.h"
+#include "output_set.h"
 
 namespace po = boost::program_options;
 
@@ -170,8 +171,10 @@ int run(int argc, char** argv)
   if (vm.count("model") && vm.count("extra-training"))
     throw facade::app::UsageError("--extra-training trains the folds' classifiers; --model uses a trained one");
 
+  // The report is an output set, begun now: a folder that cannot take it is refused before the evaluation, and a
+  // run that fails leaves the previous report as it was.
   const std::string out = vm["out"].as<std::string>();
-  facade::requireReportFolder(out);  // now, not after the evaluation
+  facade::app::OutputSet outputs(out);
   const facade::Dataset dataset = facade::Dataset::load(vm["dataset"].as<std::string>());
   ProgressLine line;
   const facade::EvaluationProgress progress = [&](const std::string& stage, int done, int total) {
@@ -191,8 +194,14 @@ int run(int argc, char** argv)
   }
   facade::EvaluationReportOptions report;
   report.plots = vm.count("no-plots") == 0;
-  for (const std::string& warning : facade::writeEvaluationReport(evaluation, out, report))
+  const std::vector<std::string> warnings = facade::writeEvaluationReport(evaluation, outputs.staging(), report);
+  outputs.commit();
+  for (std::string warning : warnings) {
+    // The warnings name the folder the report was written in: the temporary one, now --out.
+    for (std::size_t at; (at = warning.find(outputs.staging())) != std::string::npos;)
+      warning.replace(at, outputs.staging().size(), out);
     std::cerr << "facade_eval: warning: " << warning << "\n";
+  }
 
   std::cerr << "facade_eval: " << evaluation.frames.size() << " frames in " << duration(evaluation.wall_ms / 1000.0)
             << " → " << out << "/report.md\n";

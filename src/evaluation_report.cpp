@@ -689,56 +689,34 @@ std::string framesCsv(const DatasetEvaluation& e)
   return csv.str();
 }
 
-void requireReportFolder(const std::string& folder)
-{
-  const fs::path target(folder);
-  std::error_code ec;
-  if (!fs::exists(target, ec))
-    return;
-  if (!fs::is_directory(target, ec) || !(fs::is_empty(target, ec) || fs::exists(target / "metrics.json", ec)))
-    throw IoError(folder + ": exists and is not a facade_eval report folder (no metrics.json); choose another --out");
-}
-
 std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluation, const std::string& folder,
                                                const EvaluationReportOptions& options)
 {
   const fs::path target(folder);
-  requireReportFolder(folder);
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
-  fs::create_directories(parent, ec);
-  const fs::path temp = parent / (target.filename().string() + ".partial-" + std::to_string(::getpid()));
-  fs::remove_all(temp, ec);
-  if (!fs::create_directory(temp, ec))
-    throw IoError(temp.string() + ": cannot create the report folder: " + ec.message());
+  if (fs::exists(target, ec) && !(fs::is_directory(target, ec) && fs::is_empty(target, ec)))
+    throw IoError(folder + ": exists and is not an empty folder; the report goes into a new or empty one");
+  fs::create_directories(target, ec);
+  if (!fs::is_directory(target, ec))
+    throw IoError(folder + ": cannot create the report folder" + (ec ? ": " + ec.message() : std::string()));
   std::vector<std::string> warnings;
-  try {
-    writeTextFile((temp / "report.md").string(), reportMarkdown(evaluation));
-    writeTextFile((temp / "metrics.json").string(), metricsJson(evaluation));
-    writeTextFile((temp / "frames.csv").string(), framesCsv(evaluation));
-    if (writePlotFiles(evaluation, temp) && options.plots) {
-      const int code = runInFolder(options.gnuplot, "plots.gp", fs::absolute(temp), fs::absolute(temp / "gnuplot.log"));
-      if (code == 0) {
-        fs::remove(temp / "gnuplot.log", ec);
-      } else if (code == 127) {
-        warnings.push_back(options.gnuplot +
-                           " not found: the plots were not drawn (install gnuplot-nox, then run "
-                           "gnuplot plots.gp in " +
-                           folder + ")");
-        fs::remove(temp / "gnuplot.log", ec);
-      } else {
-        warnings.push_back(options.gnuplot + " failed on plots.gp (exit " + std::to_string(code) +
-                           "): see gnuplot.log in " + folder);
-      }
+  writeTextFile((target / "report.md").string(), reportMarkdown(evaluation));
+  writeTextFile((target / "metrics.json").string(), metricsJson(evaluation));
+  writeTextFile((target / "frames.csv").string(), framesCsv(evaluation));
+  if (writePlotFiles(evaluation, target) && options.plots) {
+    const int code =
+        runInFolder(options.gnuplot, "plots.gp", fs::absolute(target), fs::absolute(target / "gnuplot.log"));
+    if (code == 0) {
+      fs::remove(target / "gnuplot.log", ec);
+    } else if (code == 127) {
+      warnings.push_back(options.gnuplot +
+                         " not found: the plots were not drawn (install gnuplot-nox, then run gnuplot plots.gp in " +
+                         folder + ")");
+      fs::remove(target / "gnuplot.log", ec);
+    } else {
+      warnings.push_back(options.gnuplot + " failed on plots.gp (exit " + std::to_string(code) +
+                         "): see gnuplot.log in " + folder);
     }
-    requireReportFolder(folder);  // again: it may have appeared while the report was written
-    fs::remove_all(target, ec);
-    fs::rename(temp, target, ec);
-    if (ec)
-      throw IoError(folder + ": cannot move the report into place: " + ec.message());
-  } catch (...) {
-    fs::remove_all(temp, ec);
-    throw;
   }
   return warnings;
 }

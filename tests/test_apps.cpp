@@ -609,6 +609,15 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
             0)
       << output;
   EXPECT_NE(slurp(work_.path() / "report_model" / "report.md").find("bma_default.yml"), std::string::npos);
+  // The report is an output set: a rerun replaces it whole (no plots this time, so no PNG stays behind).
+  ASSERT_EQ(runCommand(appPath("facade_eval") + " --dataset " + set + " --model " + std::string(FACADE_SOURCE_DIR) +
+                           "/data/bma_default.yml --no-baselines --no-plots --out " + work_.file("report"),
+                       &output),
+            0)
+      << output;
+  EXPECT_FALSE(fs::exists(work_.path() / "report" / "roc.png"));
+  EXPECT_TRUE(fs::exists(work_.path() / "report" / "outputs.json"));
+  EXPECT_NE(slurp(work_.path() / "report" / "report.md").find("bma_default.yml"), std::string::npos);
 
   // Bad datasets: exit 2, the problem named, no report folder.
   const auto refused = [&](const std::string& dataset, const std::string& args, const std::string& named) {
@@ -638,8 +647,8 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
   // An --out that holds something else than a report is refused before the evaluation, and left as it was.
   fs::create_directories(work_.path() / "mine");
   std::ofstream(work_.path() / "mine" / "notes.txt") << "mine";
-  EXPECT_EQ(runCommand(eval + " --folds 3 --out " + work_.file("mine"), &output), 2) << output;
-  EXPECT_NE(output.find("is not a facade_eval report folder"), std::string::npos) << output;
+  EXPECT_EQ(runCommand(eval + " --folds 3 --out " + work_.file("mine"), &output), 1) << output;
+  EXPECT_NE(output.find("holds notes.txt, which no facade run wrote there"), std::string::npos) << output;
   EXPECT_EQ(output.find("frames 1/3"), std::string::npos) << "evaluated before refusing: " << output;
   EXPECT_EQ(slurp(work_.path() / "mine" / "notes.txt"), "mine");
 }

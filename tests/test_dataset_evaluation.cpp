@@ -194,7 +194,7 @@ TEST_F(DatasetEvaluationTest, ParallelJobsGiveTheSameScores)
   EXPECT_EQ(serial.totals[0].mask->tp, evaluation_->totals[evaluation_->methodIndex("default")].mask->tp);
 }
 
-TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndReplacesOnlyAReport)
+TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndGoesOnlyIntoAnEmptyFolder)
 {
   const fs::path out = dir_->path() / "report";
   const std::vector<std::string> warnings = writeEvaluationReport(*evaluation_, out.string());
@@ -222,16 +222,19 @@ TEST_F(DatasetEvaluationTest, ReportFolderHasEveryFileAndReplacesOnlyAReport)
     ++rows;
   EXPECT_EQ(rows, 1 + 4 * 4);
 
-  // Written again over the earlier report; but never over a folder that is not one, which stays as it was.
-  EXPECT_NO_THROW(writeEvaluationReport(*evaluation_, out.string(), {false, "gnuplot"}));
-  EXPECT_FALSE(fs::exists(out / "roc.png"));  // replaced as a whole: no plots this time
+  // Only into a new or empty folder: one that holds anything, an earlier report too, is refused and stays as it was
+  // (facade_eval replaces a report as an output set).
+  EXPECT_THROW(writeEvaluationReport(*evaluation_, out.string(), {false, "gnuplot"}), IoError);
+  EXPECT_TRUE(fs::exists(out / "report.md"));
   const fs::path other = dir_->path() / "notes";
   fs::create_directories(other);
   writeTextFile((other / "mine.txt").string(), "keep");
   EXPECT_THROW(writeEvaluationReport(*evaluation_, other.string()), IoError);
   EXPECT_EQ(slurp(other / "mine.txt"), "keep");
-  for (const auto& entry : fs::directory_iterator(dir_->path()))
-    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos) << entry.path();
+  const fs::path empty = dir_->path() / "empty";
+  fs::create_directories(empty);
+  EXPECT_NO_THROW(writeEvaluationReport(*evaluation_, empty.string(), {false, "gnuplot"}));
+  EXPECT_TRUE(fs::exists(empty / "metrics.json"));
 
   // Without gnuplot the report is whole and says how to draw the plots.
   const std::vector<std::string> missing =

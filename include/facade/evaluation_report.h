@@ -17,14 +17,11 @@ struct EvaluationReportOptions
   std::string gnuplot = "gnuplot";  ///< the program, looked up on PATH and run without a shell (fork and exec)
 };
 
-/// \brief facade::IoError unless \p folder can take a report: absent, empty, or an earlier report (it holds
-/// metrics.json). writeEvaluationReport checks it too; a caller checks first so as to refuse before the evaluation.
-void requireReportFolder(const std::string& folder);
-
-/// \brief Writes the report into \p folder: everything goes into a temporary sibling folder first, which then
-/// replaces \p folder, so a failure leaves no half-written report. An existing \p folder is replaced only when it is
-/// empty or an earlier report (it holds metrics.json); otherwise facade::IoError. Returns warnings (for example
-/// "gnuplot not found: the plots were not drawn"); facade::IoError when a file cannot be written.
+/// \brief Writes the report into \p folder (created when missing; it must be absent or empty, else
+/// facade::IoError): report.md, metrics.json, frames.csv, the plot data, plots.gp and, when gnuplot runs, the PNGs.
+/// Returns warnings (for example "gnuplot not found: the plots were not drawn"); facade::IoError when a file cannot
+/// be written, leaving what was written so far. facade_eval writes it into a temporary folder that then takes the
+/// place of --out as a whole (docs/design.md, "Output folders as sets").
 std::vector<std::string> writeEvaluationReport(const DatasetEvaluation& evaluation, const std::string& folder,
                                                const EvaluationReportOptions& options = {});
 
