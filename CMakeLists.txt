@@ -17,6 +17,7 @@ option(FACADE_BUILD_TESTS "Build the gtest suite" ON)
 option(FACADE_BUILD_BENCHMARKS "Build the Google Benchmark targets (never run by ctest)" ON)
 option(BUILD_SHARED_LIBS "Build libfacade as a shared library (keeps PCL io / VTK out of every link)" ON)
 option(FACADE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FACADE_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (Clang; implies FACADE_SANITIZE)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -27,6 +28,15 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(Threads REQUIRED)
+
+if(FACADE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FACADE_BUILD_FUZZERS needs Clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  set(FACADE_SANITIZE ON)
+  # Coverage for libFuzzer's guidance in everything built here; the fuzz targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 if(FACADE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -46,6 +56,7 @@ set(FACADE_WARNINGS -Wall -Wextra)
 add_library(facade
   src/errors.cpp
   src/calibration.cpp
+  src/yaml_lint.cpp
   src/plane.cpp
   src/plane_fit.cpp
   src/ground_plane.cpp
@@ -139,6 +150,9 @@ endif()
 if(FACADE_BUILD_TESTS OR FACADE_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FACADE_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- install + package config: find_package(facade) then link facade::facade ----

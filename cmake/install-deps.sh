@@ -8,6 +8,7 @@ packages=(
   libboost-program-options-dev libboost-graph-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  clang
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -11,6 +11,7 @@
 #include "bma_model.h"
 #include "facade/errors.h"
 #include "facade/io.h"
+#include "yaml_lint.h"
 
 namespace facade {
 
@@ -168,6 +169,7 @@ BmaClassifier BmaClassifier::load(const std::string& path)
   const std::string text = content.str();
   if (text.rfind("%YAML", 0) != 0)
     throw InputError(path + ": not a facade BMA model (expected a YAML file written by facade_train)");
+  detail::requireFileStorageYaml(text, path);  // before OpenCV's parser, which some malformed YAML hangs
   try {
     cv::FileStorage fs(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     if (!fs.isOpened())
@@ -267,6 +269,10 @@ BmaClassifier BmaClassifier::load(const std::string& path)
     throw InputError(path + ": corrupt model file (" + e.msg + ")");
   } catch (const std::out_of_range&) {
     throw InputError(path + ": corrupt model file (a split refers to a column that does not exist)");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // OpenCV's YAML parser throws std::length_error on some malformed input
+    throw InputError(path + ": corrupt model file (" + e.what() + ")");
   }
 }
 

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 
 #include "facade/errors.h"
+#include "yaml_lint.h"
 
 namespace facade {
 
@@ -331,13 +332,19 @@ class OpenCvFile
 public:
   OpenCvFile(const std::string& path, const std::string& text) : path_(path)
   {
+    if (text.rfind("%YAML", 0) == 0)
+      detail::requireFileStorageYaml(text, path);  // before OpenCV's parser, which some malformed YAML hangs
     try {
       storage_.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } catch (const cv::Exception& e) {
       throw InputError(path + ": not a valid OpenCV FileStorage file: " + e.err);
+    } catch (const std::exception& e) {  // OpenCV's parsers throw std::length_error on some malformed input
+      throw InputError(path + ": not a valid OpenCV FileStorage file: " + e.what());
     }
     if (!storage_.isOpened())
       throw InputError(path + ": not a valid OpenCV FileStorage file");
+    if (!storage_.root().isMap())
+      throw InputError(path + ": not a calibration file (its top level is not a map of named entries)");
   }
 
   /// The node of the first of \p names present; none when absent; an error when two aliases are both given.
@@ -408,11 +415,13 @@ public:
   }
 
 private:
-  void flatten(const cv::FileNode& node, const std::string& name, std::vector<double>& values) const
+  void flatten(const cv::FileNode& node, const std::string& name, std::vector<double>& values, int depth = 0) const
   {
+    if (depth > 4)
+      throw InputError(path_ + ": " + name + " nests lists deeper than a matrix's");
     for (const cv::FileNode& item : node) {
       if (item.isSeq())
-        flatten(item, name, values);
+        flatten(item, name, values, depth + 1);
       else
         values.push_back(scalar(item, name));
     }

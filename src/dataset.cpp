@@ -45,7 +45,7 @@ Json readJsonObject(const std::string& path, const std::string& hint)
   Json root;
   try {
     root = Json::parse(text.str());
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double's range
     throw InputError(path + ": not valid JSON: " + e.what());
   }
   if (!root.is_object())

@@ -307,7 +307,7 @@ Json parseJsonFile(const std::string& path)
   const std::string text = readFile(path);
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // a syntax error, or a number beyond a double's range
     throw InputError(path + ": not valid JSON: " + e.what());
   }
 }

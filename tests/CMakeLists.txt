@@ -59,6 +59,11 @@ if(FACADE_BUILD_TESTS)
   # GraphCutMrf's energy, quantiser and expansion graph are private to the library: this test includes their headers.
   facade_add_test(test_mrf_parts LABELS unit)
   facade_add_test(test_facade_tracker LABELS unit)
+  # The fuzz seeds and the inputs the fuzzers once crashed on, through the fuzz targets' bodies (tests/fuzz).
+  facade_add_test(test_fuzz_inputs LABELS unit SOURCES fuzz/fuzz_targets.cpp)
+  if(TARGET test_fuzz_inputs)
+    target_include_directories(test_fuzz_inputs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
   facade_add_test(test_overlay LABELS unit)
   facade_add_test(test_facade_labeler LABELS unit)
   facade_add_test(test_facade_segmenter LABELS unit)
