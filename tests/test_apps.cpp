@@ -937,16 +937,19 @@ TEST_F(Apps, DetectRunsASequenceAsItRunsEachFrame)
                    work_.file("single"), &output),
             0)
       << output;
-  // A list file: comments, a blank line, two frames, one that fails (its disparity file is missing), paths
-  // relative to the list's folder.
+  // A list file: comments, a blank line, two frames, two that fail (a disparity file missing, a disparity map with
+  // no valid pixel), paths relative to the list's folder.
+  facade::writePng(work_.file("zero.png"), cv::Mat(312, 500, CV_16UC1, cv::Scalar(0)));
   {
     std::ofstream list(work_.file("frames.txt"));
-    list << "# three frames\n\na " << files << "\nbroken image=" << frame("image") << " disparity=missing.png\nb "
-         << files << "\n";
+    list << "# four frames\n\na " << files << "\nbroken image=" << frame("image") << " disparity=missing.png\nb "
+         << files << "\nempty image=" << frame("image") << " disparity=zero.png\n";
   }
   ASSERT_EQ(detect("--frames " + work_.file("frames.txt") + " --calib " + kCalib, work_.file("seq"), &output), 2)
       << output;
-  EXPECT_NE(output.find("frame 2/3 broken: failed"), std::string::npos) << output;
+  EXPECT_NE(output.find("frame 2/4 broken: failed"), std::string::npos) << output;
+  EXPECT_NE(output.find("frame 4/4 empty: failed"), std::string::npos) << output;
+  EXPECT_NE(output.find("no valid disparity"), std::string::npos) << output;
   EXPECT_NE(output.find(work_.file("missing.png")), std::string::npos) << output;
   expectSameOutputs(work_.path() / "single", work_.path() / "seq" / "a");
   expectSameOutputs(work_.path() / "single", work_.path() / "seq" / "b");
@@ -954,8 +957,8 @@ TEST_F(Apps, DetectRunsASequenceAsItRunsEachFrame)
   const auto summary = nlohmann::json::parse(slurp(work_.path() / "seq" / "summary.json"));
   EXPECT_EQ(summary["format"], "facade-summary/1");
   EXPECT_EQ(summary["frames_ok"], 2);
-  EXPECT_EQ(summary["frames_failed"], 1);
-  ASSERT_EQ(summary["frames"].size(), 3u);
+  EXPECT_EQ(summary["frames_failed"], 2);
+  ASSERT_EQ(summary["frames"].size(), 4u);
   EXPECT_EQ(summary["frames"][0]["name"], "a");
   EXPECT_EQ(summary["frames"][1]["status"], "failed");
   EXPECT_EQ(summary["frames"][1]["exit_code"], 2);
