@@ -40,8 +40,10 @@ std::optional<cv::Size> png(const std::string& bytes)
   return clamped(bigEndian(bytes, 16, 4), bigEndian(bytes, 20, 4));
 }
 
-/// The first \p count decimal tokens after "Pn" (whitespace and # comments between them), and where the last one
-/// ends; false when one is missing.
+/// The first \p count decimal tokens after "Pn" (whitespace and # comments between them), read as OpenCV's PxM
+/// decoder reads them: a number ends at its first non-digit byte, which is consumed whatever it is (so
+/// "699h998997" is 699 and 998997); \p end is where the bytes after the last one start. False when one is missing
+/// (OpenCV refuses such a header too).
 bool pnmTokens(const std::string& bytes, std::uint64_t* values, int count, std::size_t& end)
 {
   std::size_t at = 2;
@@ -52,7 +54,7 @@ bool pnmTokens(const std::string& bytes, std::uint64_t* values, int count, std::
       while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at])))
         ++at;
       if (at < bytes.size() && bytes[at] == '#') {
-        while (at < bytes.size() && bytes[at] != '\n')
+        while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r')
           ++at;
         continue;
       }
@@ -62,6 +64,8 @@ bool pnmTokens(const std::string& bytes, std::uint64_t* values, int count, std::
       return false;
     for (; at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])); ++at)
       value = std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(bytes[at] - '0'), UINT32_MAX);
+    if (at < bytes.size())
+      ++at;  // the byte that ended the number
   }
   end = at;
   return true;
@@ -145,8 +149,8 @@ bool isTruncatedPnm(const std::string& bytes)
 {
   if (!isPnm(bytes) || bytes[1] < '4')
     return false;
-  // P4: width, height, then one whitespace byte and rows of ceil(width / 8) bytes; P5 / P6 add maxval, and two
-  // bytes a sample above 255.
+  // P4: width, height, then (after the byte that ends the height) rows of ceil(width / 8) bytes; P5 / P6 add
+  // maxval, and two bytes a sample above 255.
   const bool bitmap = bytes[1] == '4';
   std::uint64_t values[3] = {0, 0, 0};
   std::size_t end = 0;
@@ -155,7 +159,7 @@ bool isTruncatedPnm(const std::string& bytes)
   const std::uint64_t width = values[0], height = values[1];
   const std::uint64_t channels = bytes[1] == '6' ? 3 : 1, sample = !bitmap && values[2] > 255 ? 2 : 1;
   const std::uint64_t payload = bitmap ? (width + 7) / 8 * height : width * height * channels * sample;
-  const std::uint64_t after_header = bytes.size() > end ? bytes.size() - end - 1 : 0;
+  const std::uint64_t after_header = bytes.size() > end ? bytes.size() - end : 0;
   return after_header < payload;
 }
 
