@@ -504,6 +504,20 @@ double msSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+InputTiming inputTiming(double wall_ms, const std::vector<std::pair<std::string, double>>& loaders)
+{
+  InputTiming timing;
+  double loaders_ms = 0.0;
+  for (const auto& [stage, ms] : loaders) {
+    loaders_ms += ms;
+    if (stage != "load_model")
+      timing.processing_ms += ms;
+  }
+  timing.stages.emplace_back("read", wall_ms - loaders_ms);
+  timing.stages.insert(timing.stages.end(), loaders.begin(), loaders.end());
+  return timing;
+}
+
 std::string modelPath(const FrameSettings& settings, bool colour_input)
 {
   if (!settings.model.empty())

@@ -198,6 +198,16 @@ private:
 /// Milliseconds since \p start.
 double msSince(std::chrono::steady_clock::time_point start);
 
+/// timing.json's first stages for a frame's inputs: "read" (reading and decoding the files: \p wall_ms, the time
+/// the loaders took, less the stages they timed themselves), then those stages (\p loaders: "rectify", "stereo",
+/// "load_model"). \p processing_ms is what of them is processing (all but "load_model"), the start of "total".
+struct InputTiming
+{
+  std::vector<std::pair<std::string, double>> stages;
+  double processing_ms = 0.0;
+};
+InputTiming inputTiming(double wall_ms, const std::vector<std::pair<std::string, double>>& loaders);
+
 /// An exception as the apps report it: the exit code, the kind ("usage error", "input error", "processing error")
 /// and the message.
 struct ErrorReport

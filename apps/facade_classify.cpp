@@ -60,13 +60,9 @@ int run(int argc, char** argv)
   const cv::Mat disparity = facade::app::loadDisparity(files, settings, &loading, &image);
   facade::app::Classifiers classifiers(settings);
   const facade::app::FrameClassifier loaded = classifiers.forFrame(files, image, loading);
-  double loading_ms = 0.0, processing_ms = 0.0;
-  for (const auto& [stage, ms] : loading) {
-    loading_ms += ms;
-    processing_ms += stage == "load_model" ? 0.0 : ms;
-  }
-  std::vector<std::pair<std::string, double>> timing = {{"read", facade::app::msSince(read_start) - loading_ms}};
-  timing.insert(timing.end(), loading.begin(), loading.end());
+  const facade::app::InputTiming input = facade::app::inputTiming(facade::app::msSince(read_start), loading);
+  std::vector<std::pair<std::string, double>> timing = input.stages;
+  double processing_ms = input.processing_ms;
   const facade::BmaClassifier& classifier = *loaded.classifier;
   image = loaded.image;
 

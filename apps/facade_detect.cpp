@@ -74,14 +74,6 @@ struct FrameOutcome
   std::vector<int> facade_ids;  ///< the track of each facade (facade k: facade_ids[k - 1])
 };
 
-double sumOf(const std::vector<std::pair<std::string, double>>& timing, std::size_t from)
-{
-  double sum = 0.0;
-  for (std::size_t i = from; i < timing.size(); ++i)
-    sum += timing[i].second;
-  return sum;
-}
-
 /// Reads the frame of \p files, segments it and writes every output into \p outputs (not committed). timing.json:
 /// "read" (decoding the input files), "rectify" / "stereo" (from a pair), "load_model" (when a model file is read),
 /// the segmenter's stages, "write" (the outputs), "total" (processing: rectification, stereo and segmentation,
@@ -108,9 +100,8 @@ FrameOutcome detectFrame(const facade::app::FrameFiles& files, const Job& job, f
   } else {
     classifier = classifiers.forFrame(files, image, loading);
   }
-  const double read_ms = facade::app::msSince(read_start) - sumOf(loading, 0);
-  outcome.timing.emplace_back("read", read_ms);
-  outcome.timing.insert(outcome.timing.end(), loading.begin(), loading.end());
+  const facade::app::InputTiming input = facade::app::inputTiming(facade::app::msSince(read_start), loading);
+  outcome.timing = input.stages;
 
   const facade::FacadeSequence::Frame frame =
       classifier ? sequence.process(classifier->image, disparity, *classifier->classifier, calibration, files.up)
@@ -118,10 +109,7 @@ FrameOutcome detectFrame(const facade::app::FrameFiles& files, const Job& job, f
   const facade::FacadeSegmentation& result = frame.segmentation;
   outcome.facade_ids = frame.facade_ids;
   outcome.timing.insert(outcome.timing.end(), result.timing_ms.begin(), result.timing_ms.end() - 1);  // not "total"
-  double processing_ms = result.timing_ms.back().second;
-  for (const auto& [stage, ms] : loading)
-    if (stage != "load_model")
-      processing_ms += ms;
+  const double processing_ms = input.processing_ms + result.timing_ms.back().second;
 
   const auto write_start = std::chrono::steady_clock::now();
   facade::writePng(outputs.path("building.png"), result.building);

@@ -64,11 +64,8 @@ int run(int argc, char** argv)
   const auto read_start = std::chrono::steady_clock::now();
   cv::Mat image;  // the left image, with --image
   const cv::Mat disparity = facade::app::loadDisparity(facade::app::frameFiles(vm), settings, &loading, &image);
-  double loading_ms = 0.0;
-  for (const auto& stage : loading)
-    loading_ms += stage.second;
-  std::vector<std::pair<std::string, double>> timing = {{"read", facade::app::msSince(read_start) - loading_ms}};
-  timing.insert(timing.end(), loading.begin(), loading.end());
+  const facade::app::InputTiming input = facade::app::inputTiming(facade::app::msSince(read_start), loading);
+  std::vector<std::pair<std::string, double>> timing = input.stages;
 
   const auto start = std::chrono::steady_clock::now();
   const auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>(
@@ -79,7 +76,7 @@ int run(int argc, char** argv)
   timing.emplace_back("normals", candidates.normals_ms);
   timing.emplace_back("ransac", candidates.ransac_ms);
   timing.emplace_back("refit", candidates.refit_ms);
-  const double processing_ms = facade::app::msSince(start) + loading_ms;
+  const double processing_ms = input.processing_ms + facade::app::msSince(start);
 
   const auto write_start = std::chrono::steady_clock::now();
 

@@ -243,22 +243,7 @@ pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
   }
   if (!read)
     throw IoError(path + ": cannot read PCD (truncated or corrupt)");
-  // PCL can return a blob whose data is shorter than its header's layout (a COUNT of 0 beside a field's SIZE):
-  // pcl::fromPCLPointCloud2 would then read past it.
-  const std::uint64_t row_bytes = static_cast<std::uint64_t>(blob.width) * blob.point_step;
-  bool consistent =
-      blob.row_step >= row_bytes && blob.data.size() >= static_cast<std::uint64_t>(blob.row_step) * blob.height;
-  for (const pcl::PCLPointField& field : blob.fields)
-    consistent = consistent && static_cast<std::uint64_t>(field.offset) +
-                                       static_cast<std::uint64_t>(pcl::getFieldSize(field.datatype)) * field.count <=
-                                   blob.point_step;
-  if (!consistent)
-    throw InputError(path + ": the PCD header's fields, WIDTH and HEIGHT do not match its data (" +
-                     std::to_string(blob.data.size()) + " bytes for " + std::to_string(blob.width) + " x " +
-                     std::to_string(blob.height) + " points of " + std::to_string(blob.point_step) + " bytes)");
-  // fromPCLPointCloud2 takes &data[0] even when there is no data (undefined behaviour on an empty vector).
-  if (blob.data.empty())
-    return cloud;
+  // The header check fixed the layout PCL sized the data by (fields, point_step, WIDTH x HEIGHT > 0).
   pcl::fromPCLPointCloud2(blob, cloud);
   return cloud;
 }
