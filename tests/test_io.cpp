@@ -672,6 +672,15 @@ TEST(Io, TruncatedOrGarbagePcdIsIoError)
   const std::string garbage = dir.file("garbage.pcd");
   putFile(garbage, "this is not a point cloud\n");
   expectErrorNaming<IoError>([&] { readPcdXYZ(garbage); }, garbage);
+  // An ASCII body with fewer points than its header says (none at all, too).
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 2\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA ascii\n";
+  for (const std::string& body : {std::string("1 2 3\n"), std::string()}) {
+    const std::string short_ascii = dir.file("short.pcd");
+    putFile(short_ascii, header + body);
+    expectErrorNaming<IoError>([&] { readPcdXYZ(short_ascii); }, short_ascii, "truncated or corrupt");
+  }
 }
 
 TEST(Io, APcdHeaderClaimingTooManyPointsIsAnInputError)
