@@ -34,6 +34,8 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: merge_max_turn_deg must be in [0, 90]");
   if (!(merge_max_extra_rms >= 0.0) || !std::isfinite(merge_max_extra_rms))
     throw InputError("FacadeSegmenter::Options: merge_max_extra_rms must be finite and >= 0");
+  if (!(merge_block_px >= 1 && merge_block_px <= 256))
+    throw InputError("FacadeSegmenter::Options: merge_block_px must be in [1, 256]");
   if (!(grow_band_px > 0.0) || !std::isfinite(grow_band_px))
     throw InputError("FacadeSegmenter::Options: grow_band_px must be finite and > 0");
   if (!(grow_min_probability >= 0.0 && grow_min_probability <= 1.0))
@@ -57,8 +59,9 @@ FacadeSegmenter::Options FacadeSegmenter::Options::defaults(double disparity_sca
   options.max_facade_tilt_deg = 25.0;
   options.merge_coplanar = true;
   options.merge_max_angle_deg = 60.0;
-  options.merge_max_turn_deg = 10.0;
-  options.merge_max_extra_rms = 1.5;
+  options.merge_max_turn_deg = 15.0;
+  options.merge_max_extra_rms = 10.0;
+  options.merge_block_px = 16;
   return options;
 }
 
@@ -119,6 +122,8 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     merge_max_turn_deg = strictNumber(key, value);
   else if (key == "merge_max_extra_rms")
     merge_max_extra_rms = strictNumber(key, value);
+  else if (key == "merge_block_px")
+    merge_block_px = strictInt(key, value);
   else if (key == "min_facade_px")
     min_facade_px = static_cast<std::size_t>(std::max(0, strictInt(key, value)));
   else if (key == "grow_facades")
@@ -297,6 +302,11 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
   for (std::size_t k = 0; k < n; ++k)
     fits[k].solve(plane[k]);  // left as given when the fit is degenerate
   std::vector<bool> alive(n, true);
+  // The noise a merge is judged against: the pieces' own residuals, summed over a group's pieces. A group's grown
+  // fit holds the structure it absorbed, and judged against it each merge made the next one easier.
+  std::vector<double> own_rss(n);
+  for (std::size_t k = 0; k < n; ++k)
+    own_rss[k] = fits[k].residualSumOfSquares();
   const auto rmsOf = [](const PlaneFit& fit) {
     const double rss = fit.residualSumOfSquares();
     return fit.count() > 3 && std::isfinite(rss) ? std::sqrt(rss / static_cast<double>(fit.count())) : -1.0;
@@ -323,16 +333,16 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
         both.merge(fits[j]);
         const double rms = rmsOf(both);
         // What one plane costs over two: the RMS the union's fit adds to the pieces' residuals, against their own.
-        const double rss_i = fits[i].residualSumOfSquares(), rss_j = fits[j].residualSumOfSquares();
+        const double rss_i = own_rss[i], rss_j = own_rss[j];
         const double n_both = static_cast<double>(both.count());
         const double extra = std::sqrt(std::max(0.0, both.residualSumOfSquares() - rss_i - rss_j) / n_both);
         const double pooled = std::sqrt((rss_i + rss_j) / n_both);
         // The union's plane must stay that of the larger piece: two parallel walls side by side, one behind the
         // other, are fitted by one tilted plane with little extra residual.
         Plane union_plane;
+        const std::size_t larger = fits[i].count() >= fits[j].count() ? i : j;
         const bool ok = extra <= max_extra_rms_ratio * pooled && both.solve(union_plane) &&
-                        dihedralAngleDeg(normalOf(union_plane),
-                                         normalOf(plane[fits[i].count() >= fits[j].count() ? i : j])) <= max_turn_deg;
+                        dihedralAngleDeg(normalOf(union_plane), normalOf(plane[larger])) <= max_turn_deg;
         if (rms >= 0.0 && ok && rms < best_rms) {
           best_rms = rms;
           best_i = i;
@@ -343,6 +353,7 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
       break;
     fits[best_i].merge(fits[best_j]);
     fits[best_i].solve(plane[best_i]);
+    own_rss[best_i] += own_rss[best_j];
     alive[best_j] = false;
     for (int& g : group)
       if (g == static_cast<int>(best_j))
@@ -360,6 +371,47 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
 }
 
 namespace {
+
+/// The fits of each kept facade's band inliers (labels.labels value k + 1 is kept facade facade_of[k + 1], -1 when
+/// not kept), by the means of their pixels in each block of block_px × block_px, each weighted by its pixels. Noise
+/// that is independent from pixel to pixel averages out of those fits' residuals; noise correlated over a block
+/// (SGBM's local biases) stays in them, as does a second plane's structure.
+std::vector<PlaneFit> blockMeanFits(const cv::Mat& disparity_px, const FacadeLabels& labels,
+                                    const std::vector<int>& facade_of, std::size_t facades, double band_px,
+                                    int block_px)
+{
+  struct Sums
+  {
+    std::size_t n = 0;
+    double su = 0, sv = 0, sd = 0;
+  };
+  std::vector<PlaneFit> fits(facades);
+  std::vector<Sums> sums(facades);
+  std::vector<int> touched;
+  for (int v0 = 0; v0 < disparity_px.rows; v0 += block_px)
+    for (int u0 = 0; u0 < disparity_px.cols; u0 += block_px) {
+      touched.clear();
+      for (int v = v0; v < std::min(v0 + block_px, disparity_px.rows); ++v)
+        for (int u = u0; u < std::min(u0 + block_px, disparity_px.cols); ++u) {
+          const std::uint16_t label = labels.labels.at<std::uint16_t>(v, u);
+          const int i = facade_of[label];
+          const float d = disparity_px.at<float>(v, u);
+          if (i < 0 || !isValidDisparity(d) || !(labels.planes[label - 1U].residualPx(u, v, d) < band_px))
+            continue;
+          Sums& s = sums[static_cast<std::size_t>(i)];
+          if (s.n == 0)
+            touched.push_back(i);
+          ++s.n, s.su += u, s.sv += v, s.sd += d;
+        }
+      for (const int i : touched) {
+        Sums& s = sums[static_cast<std::size_t>(i)];
+        const double n = static_cast<double>(s.n);
+        fits[static_cast<std::size_t>(i)].addMean(s.su / n, s.sv / n, s.sd / n, s.n);
+        s = Sums();
+      }
+    }
+  return fits;
+}
 
 /// Each facade of result.facades: its pixels, the band inliers of its plane, their fit's covariance and residual.
 void describeFacades(const cv::Mat& disparity_px, double band_px, FacadeSegmentation& result)
@@ -455,6 +507,8 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   // One facade, one label: merging moves each kept facade into a group, whose plane is the fit of its union.
   std::vector<int> group_of(kept.size());
   std::iota(group_of.begin(), group_of.end(), 0);
+  if (options_.merge_coplanar && kept.size() > 1 && options_.merge_block_px > 1)
+    fits = blockMeanFits(disparity_px, labels, facade_of, kept.size(), band_px, options_.merge_block_px);
   if (options_.merge_coplanar && kept.size() > 1)
     group_of =
         groupCoplanarFacades(fits, kept_planes, calibration, options_.candidates.depth_scale,

@@ -132,6 +132,62 @@ TEST(GroupCoplanarFacades, MergesThePiecesOfOnePlaneOnly)
   EXPECT_THROW(facade::groupCoplanarFacades(again, {a}, std::nullopt, 100.0, 60.0, 6.0, 1.5), facade::InputError);
 }
 
+TEST(GroupCoplanarFacades, AGroupIsJudgedByItsPiecesOwnNoise)
+{
+  // Three pieces side by side on one slope, ±0.2 px of checkerboard noise, the second 0.2 px and the third 0.8 px off
+  // the first's plane. The first two merge (one plane costs little over their noise); the third, judged against the
+  // pieces' own noise, stays apart, where judged against the grown fit of the first two (whose residual holds their
+  // 0.2 px step) it merged too.
+  const auto piece = [](double c, int u0, int u1) {
+    facade::PlaneFit fit;
+    for (int v = 50; v < 150; ++v)
+      for (int u = u0; u < u1; ++u)
+        fit.add(u, v, 0.02 * u + c + (((u + v) & 1) != 0 ? 0.2 : -0.2));
+    return fit;
+  };
+  std::vector<facade::PlaneFit> fits{piece(20.0, 0, 60), piece(20.2, 60, 120), piece(19.2, 120, 180)};
+  const std::vector<facade::Plane> planes(3, facade::Plane(0.02, 0.0, 20.0));
+  EXPECT_EQ(facade::groupCoplanarFacades(fits, planes, std::nullopt, 100.0, 90.0, 90.0, 1.5),
+            (std::vector<int>{0, 0, 1}));
+  EXPECT_EQ(fits[0].count(), 2u * 60u * 100u);
+}
+
+TEST(FacadeSegmenter, TheMergeTestAveragesPixelNoiseOverBlocks)
+{
+  // Two walls 12 m away meeting at 45° in the middle of a 500 × 312 frame, every pixel building, Gaussian noise of
+  // 0.3 px independent from pixel to pixel. On the pixels, one plane over both costs less RMS than the noise (the
+  // walls' planes are 1-2 px of disparity apart at the frame's edges): merged at merge_max_extra_rms 10. On 16-px
+  // block means the noise is 16 times smaller and the crease stands out: two facades.
+  const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
+  const auto wall = [&](double yaw_deg) {
+    const double yaw = yaw_deg * M_PI / 180.0;
+    return facade::Plane::fromMetric({Eigen::Vector3d(std::sin(yaw), 0.0, std::cos(yaw)), 12.0}, calibration);
+  };
+  const facade::Plane left = wall(20.0), turned = wall(65.0);
+  const facade::Plane right(turned.a(), turned.b(),
+                            turned.c() + left.disparityAt(250, 150) - turned.disparityAt(250, 150));
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  cv::Mat disparity(312, 500, CV_32FC1), probability(312, 500, CV_32FC1, cv::Scalar(1.0f));
+  for (int v = 0; v < disparity.rows; ++v)
+    for (int u = 0; u < disparity.cols; ++u)
+      disparity.at<float>(v, u) = static_cast<float>((u < 250 ? left : right).disparityAt(u, v) + noise(rng));
+  FacadeSegmenter::Options options = FacadeSegmenter::Options::defaults(16.0);
+  ASSERT_EQ(options.merge_block_px, 16);
+  const auto blocks = FacadeSegmenter(options).segment(disparity, probability, calibration);
+  ASSERT_EQ(blocks.planes.size(), 2u);
+  for (const facade::SegmentedFacade& facade : blocks.planes) {
+    double mean_u = 0.0;
+    for (const int i : facade.indices.indices)
+      mean_u += i % 500;
+    mean_u /= static_cast<double>(facade.indices.indices.size());
+    const facade::Plane& truth = mean_u < 250.0 ? left : right;
+    EXPECT_LT(facade::dihedralAngleDeg(facade.plane.metric(calibration).normal, truth.metric(calibration).normal), 2.0);
+  }
+  options.merge_block_px = 1;
+  EXPECT_EQ(FacadeSegmenter(options).segment(disparity, probability, calibration).planes.size(), 1u);
+}
+
 TEST(FacadeSegmenter, FacadesGrowOntoThePixelsTheirPlanesExplain)
 {
   // Two walls side by side (columns 0-19 and 20-39, the second 4 px of disparity nearer), a car 3 px in front of the

@@ -245,4 +245,43 @@ TEST(PlaneFit, MergeIsTheFitOfTheUnion)
   expectSameFit(left, all);
 }
 
+TEST(PlaneFit, BlockMeansAverageIndependentNoiseOut)
+{
+  // A point standing for n pixels is n pixels at it.
+  facade::PlaneFit weighted, repeated;
+  const double points[5][4] = {
+      {3, 4, 10.5, 7}, {40, 6, 11.0, 1}, {12, 30, 9.75, 16}, {33, 27, 10.2, 3}, {20, 15, 10, 2}};
+  for (const auto& p : points) {
+    weighted.addMean(p[0], p[1], p[2], static_cast<std::size_t>(p[3]));
+    for (int k = 0; k < static_cast<int>(p[3]); ++k)
+      repeated.add(p[0], p[1], p[2]);
+  }
+  expectSameFit(weighted, repeated);
+  // Pixel noise independent from pixel to pixel: the fit of 8 × 8 block means finds the plane, and its residual per
+  // pixel is the noise over the block's 8 pixels of side, not the noise.
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.4);
+  const facade::Plane truth(0.02, -0.01, 20.0);
+  facade::PlaneFit pixels, blocks;
+  for (int v0 = 0; v0 < 160; v0 += 8)
+    for (int u0 = 0; u0 < 240; u0 += 8) {
+      double su = 0, sv = 0, sd = 0;
+      for (int v = v0; v < v0 + 8; ++v)
+        for (int u = u0; u < u0 + 8; ++u) {
+          const double d = truth.disparityAt(u, v) + noise(rng);
+          pixels.add(u, v, d);
+          su += u, sv += v, sd += d;
+        }
+      blocks.addMean(su / 64.0, sv / 64.0, sd / 64.0, 64);
+    }
+  EXPECT_EQ(blocks.count(), pixels.count());
+  facade::Plane plane;
+  ASSERT_TRUE(blocks.solve(plane));
+  EXPECT_NEAR(plane.a(), truth.a(), 1e-3);
+  EXPECT_NEAR(plane.b(), truth.b(), 1e-3);
+  const double n = static_cast<double>(pixels.count());
+  EXPECT_NEAR(std::sqrt(pixels.residualSumOfSquares() / n), 0.4, 0.02);
+  EXPECT_NEAR(std::sqrt(blocks.residualSumOfSquares() / n), 0.4 / 8.0, 0.005);
+}
+
 }  // namespace

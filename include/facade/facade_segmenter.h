@@ -39,10 +39,13 @@ struct SegmentedFacade : PlaneEstimate
 /// unreliable: this only keeps walls at a corner apart); the union's plane within \p max_turn_deg of the larger
 /// piece's (two parallel walls side by side, one behind the other, are fitted by one plane turned away from both,
 /// with little extra residual); and the RMS that one plane adds over two, sqrt((RSS_union − RSS_a − RSS_b) / n), at
-/// most \p max_extra_rms times the two fits' own pooled RMS sqrt((RSS_a + RSS_b) / n) — a merge may cost what the
+/// most \p max_extra_rms times the two's own pooled RMS sqrt((RSS_a + RSS_b) / n) — a merge may cost what the
 /// disparity's own noise costs (SGBM's local biases between pieces of one wall), not what a plane several noise
-/// widths off costs. \p fits (the facades' pixels) are merged in place: a group's sums end up in its first facade's
-/// fit. Returns the group of each facade, 0..g-1 in the order of the groups' first facades.
+/// widths off costs. A group's own RSS is the sum of its original facades' (the residual a grown group's fit has
+/// holds the structure it absorbed: judged against it, merges cascade, e.g. three walls of a corner into one).
+/// \p fits (of the facades' pixels, or of their block means: FacadeSegmenter::Options::merge_block_px) are merged
+/// in place: a group's sums end up in its first facade's fit. Returns the group of each facade, 0..g-1 in the order
+/// of the groups' first facades.
 std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::vector<Plane>& planes,
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
                                       double max_angle_deg, double max_turn_deg, double max_extra_rms);
@@ -94,12 +97,16 @@ public:
     /// facade whose refitted plane is tilted more gets none. 90: off (paper).
     double max_facade_tilt_deg = 90.0;
     /// One facade, one label: facades that one plane fits within the disparity's noise (groupCoplanarFacades with
-    /// these three bounds) become one, its plane refitted to the union's pixels in the band of that plane. Off in
-    /// paper.
+    /// these three bounds, on the facades' block means) become one, its plane refitted to the union's pixels in the
+    /// band of that plane. Off in paper.
     bool merge_coplanar = false;
     double merge_max_angle_deg = 60.0;  ///< between the two pieces' planes
-    double merge_max_turn_deg = 10.0;   ///< between the union's plane and the larger piece's
-    double merge_max_extra_rms = 1.5;   ///< RMS added by one plane over two, in units of the pieces' own RMS
+    double merge_max_turn_deg = 15.0;   ///< between the union's plane and the larger piece's
+    double merge_max_extra_rms = 10.0;  ///< RMS added by one plane over two, in units of the pieces' own RMS
+    /// The merge is tested on the means of each facade's band inliers over blocks of this many pixels a side
+    /// (weighted by their pixels; 1: on the pixels). Independent pixel noise averages out of the pieces' own RMS,
+    /// the noise correlated over a block (SGBM's local biases) does not: one bound then serves both.
+    int merge_block_px = 16;
     /// Facades grown (growFacades) onto the neighbouring pixels their final planes explain within grow_band_px whose
     /// P(building) is at least grow_min_probability; those pixels join the building mask. The classifier misses
     /// parts of real walls (shadows, windows, unusual textures) that the disparity shows lie on a facade's plane.
@@ -123,11 +130,11 @@ public:
     static Options fromSpec(const std::string& spec, double disparity_scale);
     /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
     /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
-    /// min_facade_px, grow_facades, grow_band_px, grow_min_probability, and labeler.gamma_mid, labeler.gamma_high,
-    /// labeler.smoothness_reference_width_px, labeler.max_disparity_quantile, labeler.enclosed_holes_only,
-    /// labeler.hole_border_share, labeler.plane_residual_scale_px, labeler.fill_invalid_regions,
-    /// labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost. Throws facade::InputError for
-    /// another key or a value that is not one.
+    /// merge_block_px, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and labeler.gamma_mid,
+    /// labeler.gamma_high, labeler.smoothness_reference_width_px, labeler.max_disparity_quantile,
+    /// labeler.enclosed_holes_only, labeler.hole_border_share, labeler.plane_residual_scale_px,
+    /// labeler.fill_invalid_regions, labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost.
+    /// Throws facade::InputError for another key or a value that is not one.
     void set(const std::string& key, const std::string& value);
   };
 

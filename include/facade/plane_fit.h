@@ -43,6 +43,17 @@ public:
     suu_ += u * u, suv_ += u * v, svv_ += v * v;
     sud_ += u * d, svd_ += v * d, sdd_ += d * d;
   }
+  /// \brief \p pixels pixels all at (u, v, d): a block of pixels by its mean, the fit then that of the blocks'
+  /// means weighted by their pixels (noise that is independent from pixel to pixel averages out of the residual;
+  /// noise correlated over the block does not).
+  void addMean(double u, double v, double d, std::size_t pixels)
+  {
+    const double w = static_cast<double>(pixels);
+    n_ += pixels;
+    su_ += w * u, sv_ += w * v, sd_ += w * d;
+    suu_ += w * u * u, suv_ += w * u * v, svv_ += w * v * v;
+    sud_ += w * u * d, svd_ += w * v * d, sdd_ += w * d * d;
+  }
   /// \brief The pixels u = step·x, x in [x0, x1), of row v, with disparities d[0 .. x1 - x0). The sums over u
   /// follow in closed form; only those with d run over the pixels.
   void addRun(int x0, int x1, double step, double v, const float* d);
