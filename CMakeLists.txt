@@ -28,6 +28,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 if(FACADE_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -62,6 +63,8 @@ add_library(facade
   src/ground_plane.cpp
   src/io.cpp
   src/image_header.cpp
+  src/image_codec.cpp
+  src/pcd_writer.cpp
   src/dataset.cpp
   src/stereo.cpp
   src/stereo_rectification.cpp
@@ -111,8 +114,16 @@ target_compile_definitions(facade PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(facade
   PUBLIC ${PCL_COMMON_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
          ${PCL_FILTERS_LIBRARIES} Eigen3::Eigen opencv_core
-  PRIVATE Threads::Threads opencv_imgproc opencv_imgcodecs opencv_calib3d opencv_ml nlohmann_json::nlohmann_json)
+  PRIVATE Threads::Threads opencv_imgproc opencv_calib3d opencv_ml PNG::PNG ${CMAKE_DL_LIBS}
+          nlohmann_json::nlohmann_json)
 set_target_properties(facade PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 POSITION_INDEPENDENT_CODE ON)
+# OpenCV's imgcodecs (~140 shared libraries: GDAL, GDCM, ...) only for the image formats libpng and the PNM reader
+# do not cover, loaded by libfacade on first use from beside itself (src/image_codec.cpp).
+add_library(facade_imgcodecs MODULE src/imgcodecs_plugin.cpp)
+target_compile_options(facade_imgcodecs PRIVATE ${FACADE_WARNINGS})
+target_link_libraries(facade_imgcodecs PRIVATE opencv_core opencv_imgcodecs)
+set_target_properties(facade_imgcodecs PROPERTIES LIBRARY_OUTPUT_DIRECTORY $<TARGET_FILE_DIR:facade>)
+add_dependencies(facade facade_imgcodecs)
 
 add_library(facade_pcd src/pcd_io.cpp)
 add_library(facade::pcd ALIAS facade_pcd)
@@ -138,8 +149,8 @@ add_library(facade::evaluation ALIAS facade_evaluation)
 target_compile_options(facade_evaluation PRIVATE ${FACADE_WARNINGS})
 target_link_libraries(facade_evaluation
   PUBLIC facade
-  PRIVATE ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} Threads::Threads opencv_imgproc opencv_imgcodecs
-          opencv_calib3d nlohmann_json::nlohmann_json)
+  PRIVATE ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} Threads::Threads opencv_imgproc opencv_calib3d
+          nlohmann_json::nlohmann_json)
 set_target_properties(facade_evaluation PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
   POSITION_INDEPENDENT_CODE ON EXPORT_NAME evaluation)
 
@@ -156,6 +167,7 @@ if(FACADE_BUILD_FUZZERS)
 endif()
 
 # ---- install + package config: find_package(facade) then link facade::facade ----
+install(TARGETS facade_imgcodecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS facade facade_pcd facade_evaluation EXPORT facadeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

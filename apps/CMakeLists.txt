@@ -10,7 +10,7 @@ target_compile_definitions(facade_app_common PRIVATE
   FACADE_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data")
 
 set(FACADE_APPS facade_detect facade_planes facade_lift facade_stereo facade_synth facade_train facade_classify facade_convert facade_eval)
-set(FACADE_PCD_APPS facade_detect facade_planes facade_lift)
+set(FACADE_PCD_APPS facade_lift)  # reads PCD files (pcl_io); writing them is in the core
 set(FACADE_EVALUATION_APPS facade_synth facade_train facade_convert facade_eval)
 foreach(app IN LISTS FACADE_APPS)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cpp)
@@ -19,7 +19,7 @@ foreach(app IN LISTS FACADE_APPS)
     continue()
   endif()
   add_executable(${app} ${app}.cpp)
-  target_link_libraries(${app} PRIVATE facade_app_common nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs)
+  target_link_libraries(${app} PRIVATE facade_app_common nlohmann_json::nlohmann_json opencv_imgproc)
   # What a robot runs links the core library (and PCD writing); training, conversion and evaluation the rest.
   if(app IN_LIST FACADE_PCD_APPS)
     target_link_libraries(${app} PRIVATE facade_pcd)

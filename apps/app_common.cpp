@@ -11,7 +11,6 @@
 #include <unistd.h>
 
 #include <pcl/console/print.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include "facade/errors.h"
 #include "facade/stereo.h"
@@ -141,7 +140,7 @@ PairInput pairInput(const po::variables_map& vm)
 std::string imageKind(const std::string& path)
 {
   // Decoded again, unchanged, only once readGrayImage has validated the file (complete, 8/16-bit, 1/3/4 channels).
-  const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+  const cv::Mat image = readStoredImage(path);
   return std::string(image.depth() == CV_16U ? "16-bit " : "8-bit ") + (image.channels() == 1 ? "gray" : "colour");
 }
 

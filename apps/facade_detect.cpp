@@ -13,7 +13,7 @@
 #include "facade/facade_sequence.h"
 #include "facade/io.h"
 #include "facade/overlay.h"
-#include "facade/pcd_io.h"
+#include "facade/pcd_writer.h"
 #include "facade/uvd_cloud.h"
 #include "frame_list.h"
 #include "output_set.h"

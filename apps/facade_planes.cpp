@@ -8,7 +8,7 @@
 #include "facade/errors.h"
 #include "facade/io.h"
 #include "facade/overlay.h"
-#include "facade/pcd_io.h"
+#include "facade/pcd_writer.h"
 #include "facade/plane_candidates.h"
 #include "facade/uvd_cloud.h"
 #include "output_set.h"

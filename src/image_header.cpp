@@ -81,12 +81,6 @@ std::optional<cv::Size> pnm(const std::string& bytes)
   return clamped(values[0], values[1]);
 }
 
-bool isPnm(const std::string& bytes)
-{
-  return bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6' &&
-         std::isspace(static_cast<unsigned char>(bytes[2]));
-}
-
 std::optional<cv::Size> jpeg(const std::string& bytes)
 {
   // Markers after SOI: FF xx, most with a big-endian length; a start-of-frame (C0-CF but C4, C8, CC) holds
@@ -145,22 +139,10 @@ std::optional<cv::Size> imageSizeFromHeader(const std::string& bytes)
   return std::nullopt;
 }
 
-bool isTruncatedPnm(const std::string& bytes)
+bool isPnm(const std::string& bytes)
 {
-  if (!isPnm(bytes) || bytes[1] < '4')
-    return false;
-  // P4: width, height, then (after the byte that ends the height) rows of ceil(width / 8) bytes; P5 / P6 add
-  // maxval, and two bytes a sample above 255.
-  const bool bitmap = bytes[1] == '4';
-  std::uint64_t values[3] = {0, 0, 0};
-  std::size_t end = 0;
-  if (!pnmTokens(bytes, values, bitmap ? 2 : 3, end))
-    return false;  // a malformed header: OpenCV's to refuse
-  const std::uint64_t width = values[0], height = values[1];
-  const std::uint64_t channels = bytes[1] == '6' ? 3 : 1, sample = !bitmap && values[2] > 255 ? 2 : 1;
-  const std::uint64_t payload = bitmap ? (width + 7) / 8 * height : width * height * channels * sample;
-  const std::uint64_t after_header = bytes.size() > end ? bytes.size() - end : 0;
-  return after_header < payload;
+  return bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6' &&
+         std::isspace(static_cast<unsigned char>(bytes[2]));
 }
 
 }  // namespace facade::detail

@@ -13,8 +13,7 @@ namespace facade::detail {
 /// Sizes that do not fit an int are clamped to INT_MAX (still over any limit).
 std::optional<cv::Size> imageSizeFromHeader(const std::string& bytes);
 
-/// Whether \p bytes are a binary PBM / PGM / PPM (P4-P6) whose pixel data is shorter than its header says: OpenCV's
-/// decoder reports that on stderr before it fails, so the readers refuse it first.
-bool isTruncatedPnm(const std::string& bytes);
+/// Whether \p bytes start as a PBM / PGM / PPM file: "P1".."P6" and a whitespace byte.
+bool isPnm(const std::string& bytes);
 
 }  // namespace facade::detail

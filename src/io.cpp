@@ -17,10 +17,10 @@
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "facade/errors.h"
+#include "image_codec.h"
 #include "image_header.h"
 
 namespace facade {
@@ -47,26 +47,6 @@ std::string readFile(const std::string& path)
   return bytes;
 }
 
-// OpenCV's PNG decoder can hand back a partly decoded image (and libpng prints to stderr) when the file is cut
-// short, so a PNG is only decoded when its chunk sequence is complete up to IEND.
-bool isCompletePng(const std::string& bytes)
-{
-  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
-  if (bytes.compare(0, 8, kSignature, 8) != 0)
-    return true;
-  size_t pos = 8;
-  while (bytes.size() - pos >= 12) {
-    const auto* p = reinterpret_cast<const unsigned char*>(bytes.data() + pos);
-    const uint64_t length = (uint64_t{p[0]} << 24) | (uint64_t{p[1]} << 16) | (uint64_t{p[2]} << 8) | p[3];
-    if (length > bytes.size() - pos - 12)
-      return false;
-    if (std::memcmp(p + 4, "IEND", 4) == 0)
-      return true;
-    pos += 12 + length;
-  }
-  return false;
-}
-
 std::atomic<std::size_t> max_image_pixels{kDefaultMaxImagePixels};
 
 void requireWithinLimit(const std::string& path, const cv::Size& size, const char* when)
@@ -85,15 +65,19 @@ cv::Mat decodeImage(const std::string& path)
   if (const std::optional<cv::Size> size = detail::imageSizeFromHeader(bytes))
     requireWithinLimit(path, *size, ", from its header");
   cv::Mat image;
-  if (!bytes.empty() && bytes.size() <= INT_MAX && isCompletePng(bytes) && !detail::isTruncatedPnm(bytes)) {
-    try {
-      image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, bytes.data()), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      image.release();
-    }
+  std::string reason;
+  try {
+    if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0)
+      image = detail::decodePng(bytes);
+    else if (detail::isPnm(bytes))
+      image = detail::decodePnm(bytes);
+    else if (!bytes.empty())
+      image = detail::decodeWithImgcodecs(bytes);
+  } catch (const std::runtime_error& e) {
+    reason = e.what();
   }
   if (image.empty())
-    throw IoError(path + ": cannot decode image (truncated or not a PNG/PGM/... image)");
+    throw IoError(path + ": cannot decode image (" + (reason.empty() ? "not a PNG/PGM/... image" : reason) + ")");
   requireWithinLimit(path, image.size(), "");
   return image;
 }
@@ -184,11 +168,10 @@ void writeBytes(const std::string& path, const void* data, size_t size)
 
 void writeEncodedPng(const std::string& path, const cv::Mat& image)
 {
-  std::vector<uchar> png;
+  std::vector<unsigned char> png;
   try {
-    if (!cv::imencode(".png", image, png))
-      throw IoError(path + ": cannot encode PNG");
-  } catch (const cv::Exception& e) {
+    png = detail::encodePng(image);
+  } catch (const std::runtime_error& e) {
     throw IoError(path + ": cannot encode PNG: " + e.what());
   }
   writeBytes(path, png.data(), png.size());
@@ -387,6 +370,11 @@ std::optional<cv::Size> readImageSize(const std::string& path)
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
   return detail::imageSizeFromHeader(head);
+}
+
+cv::Mat readStoredImage(const std::string& path)
+{
+  return decodeImage(path);
 }
 
 cv::Mat readGrayImage(const std::string& path)

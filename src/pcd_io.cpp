@@ -34,16 +34,6 @@ bool pclSucceeded(const Read& read)
   }
 }
 
-template <typename PointT>
-void writePcdCloud(const std::string& path, const pcl::PointCloud<PointT>& cloud)
-{
-  writeAtomically(path, [&](const std::string& temp) {
-    errno = 0;
-    if (!pclSucceeded([&] { return pcl::io::savePCDFileBinary(temp, cloud); }))
-      throw std::runtime_error(errno != 0 ? std::strerror(errno) : "PCL could not write the PCD file");
-  });
-}
-
 /// The largest point a PCD may declare, in bytes (its fields' SIZE x COUNT summed): 256 floats, far beyond what any
 /// cloud read here holds, and a bound on what PCL allocates per point.
 constexpr unsigned long long kMaxPcdPointBytes = 1024;
@@ -185,16 +175,6 @@ PcdLayout checkPcdHeader(const std::string& path)
 }
 
 }  // namespace
-
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
-{
-  writePcdCloud(path, cloud);
-}
-
-void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud)
-{
-  writePcdCloud(path, cloud);
-}
 
 pcl::PointCloud<pcl::PointXYZ> readPcdXYZ(const std::string& path)
 {

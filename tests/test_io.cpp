@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <pcl/io/pcd_io.h>
 
 #include "facade/errors.h"
 #include "test_support.h"
@@ -465,6 +466,23 @@ TEST(Io, AnImageOverThePixelLimitIsRefusedFromItsHeader)
   setMaxImagePixels(kDefaultMaxImagePixels);
 }
 
+TEST(Io, StoredImagesReadAsOpenCvReadsThem)
+{
+  // PNG and PNM by libfacade's own codec, JPEG, BMP and TIFF by imgcodecs in its plugin: each as cv::imread gives it.
+  TempDir dir;
+  cv::Mat colour(23, 31, CV_8UC3), sixteen(23, 31, CV_16UC1);
+  cv::randu(colour, 0, 256);
+  cv::randu(sixteen, 0, 65536);
+  for (const char* name : {"c.png", "c.ppm", "c.jpg", "c.bmp", "c.tiff", "s.png", "s.pgm", "s.tiff"}) {
+    const bool is_colour = name[0] == 'c';
+    ASSERT_TRUE(cv::imwrite(dir.file(name), is_colour ? colour : sixteen)) << name;
+    const cv::Mat ours = readStoredImage(dir.file(name)), opencv = cv::imread(dir.file(name), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(ours.type(), opencv.type()) << name;
+    EXPECT_EQ(cv::norm(ours, opencv, cv::NORM_INF), 0.0) << name;
+  }
+  EXPECT_EQ(cv::norm(readStoredImage(dir.file("c.png")), colour, cv::NORM_INF), 0.0);
+}
+
 TEST(Io, NonImageAndEmptyFileAreIoError)
 {
   TempDir dir;
@@ -616,6 +634,34 @@ TEST(Io, OrganisedPcdRoundTrip)
     EXPECT_EQ(back[i].y, cloud[i].y);
     EXPECT_EQ(back[i].z, cloud[i].z);
   }
+}
+
+TEST(Io, PcdWriterWritesWhatPclWrites)
+{
+  // The core's writer (pcd_writer.h) against pcl::io::savePCDFileBinary, byte for byte: organised with a NaN point,
+  // unorganised, a sensor pose, and the empty cloud's header.
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZL> labelled(5, 3);
+  for (std::size_t i = 0; i < labelled.size(); ++i) {
+    labelled[i].x = 0.5f * static_cast<float>(i), labelled[i].y = -1.0f / (1.0f + static_cast<float>(i));
+    labelled[i].z = 1e-3f * static_cast<float>(i), labelled[i].label = static_cast<std::uint32_t>(i * 7);
+  }
+  labelled.at(1, 2).x = labelled.at(1, 2).y = labelled.at(1, 2).z = kNan;
+  labelled.is_dense = false;
+  labelled.sensor_origin_ = Eigen::Vector4f(1.5f, -2.0f, 0.25f, 0.0f);
+  labelled.sensor_orientation_ = Eigen::Quaternionf(0.9f, 0.1f, -0.3f, 0.2f).normalized();
+  pcl::PointCloud<pcl::PointXYZ> flat;
+  for (int i = 0; i < 9; ++i)
+    flat.push_back(pcl::PointXYZ(static_cast<float>(i), 2.0f * static_cast<float>(i), -3.5f));
+  writePcd(dir.file("ours_l.pcd"), labelled);
+  writePcd(dir.file("ours_f.pcd"), flat);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(dir.file("pcl_l.pcd"), labelled), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(dir.file("pcl_f.pcd"), flat), 0);
+  EXPECT_EQ(fileBytes(dir.file("ours_l.pcd")), fileBytes(dir.file("pcl_l.pcd")));
+  EXPECT_EQ(fileBytes(dir.file("ours_f.pcd")), fileBytes(dir.file("pcl_f.pcd")));
+  writePcd(dir.file("ours_e.pcd"), pcl::PointCloud<pcl::PointXYZ>());
+  pcl::io::savePCDFileBinary(dir.file("pcl_e.pcd"), pcl::PointCloud<pcl::PointXYZ>());  // PCL: the header, -1
+  EXPECT_EQ(fileBytes(dir.file("ours_e.pcd")), fileBytes(dir.file("pcl_e.pcd")));
 }
 
 TEST(Io, LabelledPcdReadsAsXyz)

@@ -34,6 +34,12 @@ void setMaxImagePixels(std::size_t pixels);
 /// nullopt for another format or a header cut short. facade::IoError when the file cannot be read.
 std::optional<cv::Size> readImageSize(const std::string& path);
 
+/// \brief An image file decoded as stored: 8- or 16-bit, 1, 3 (BGR) or 4 (BGRA) channels, as
+/// cv::imread(path, cv::IMREAD_UNCHANGED) gives it. PNG through libpng and PBM / PGM / PPM through a reader of ours;
+/// other formats (JPEG, BMP, TIFF, ...) through OpenCV's imgcodecs, loaded on first use (libfacade_imgcodecs.so).
+/// facade::IoError when the file cannot be read or decoded, facade::InputError beyond maxImagePixels().
+cv::Mat readStoredImage(const std::string& path);
+
 /// \brief How raw disparity values in a file map to pixels: `D = raw / disparity_scale`, `raw == invalid_value`
 /// (and any D <= 0) is invalid.
 struct DisparityEncoding
