@@ -168,16 +168,7 @@ public:
   /// first non-digit byte, which is consumed.
   std::uint64_t number(const char* what)
   {
-    for (;;) {
-      while (at_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[at_])))
-        ++at_;
-      if (at_ < bytes_.size() && bytes_[at_] == '#') {
-        while (at_ < bytes_.size() && bytes_[at_] != '\n' && bytes_[at_] != '\r')
-          ++at_;
-        continue;
-      }
-      break;
-    }
+    skipSpaceAndComments();
     if (at_ >= bytes_.size() || !std::isdigit(static_cast<unsigned char>(bytes_[at_])))
       throw std::runtime_error(std::string("no ") + what + " where one was expected");
     std::uint64_t value = 0;
@@ -191,21 +182,13 @@ public:
   /// One ASCII PBM sample: a single 0 or 1, whitespace and comments between them.
   int bit()
   {
-    for (;;) {
-      while (at_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[at_])))
-        ++at_;
-      if (at_ < bytes_.size() && bytes_[at_] == '#') {
-        while (at_ < bytes_.size() && bytes_[at_] != '\n' && bytes_[at_] != '\r')
-          ++at_;
-        continue;
-      }
-      break;
-    }
+    skipSpaceAndComments();
     if (at_ >= bytes_.size() || (bytes_[at_] != '0' && bytes_[at_] != '1'))
       throw std::runtime_error("the bitmap's pixels are cut short or not 0 / 1");
     return bytes_[at_++] - '0';
   }
 
+  /// \p count bytes of binary pixel data, from where the header ended.
   const unsigned char* take(std::size_t count)
   {
     if (count > bytes_.size() - at_)
@@ -216,6 +199,18 @@ public:
   }
 
 private:
+  void skipSpaceAndComments()
+  {
+    for (;;) {
+      while (at_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[at_])))
+        ++at_;
+      if (at_ >= bytes_.size() || bytes_[at_] != '#')
+        return;
+      while (at_ < bytes_.size() && bytes_[at_] != '\n' && bytes_[at_] != '\r')
+        ++at_;
+    }
+  }
+
   const std::string& bytes_;
   std::size_t at_ = 2;  // after "Pn"
 };
@@ -235,8 +230,7 @@ Imdecode loadImgcodecsPlugin()
   const std::string path = directory + "libfacade_imgcodecs.so";
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle)
-    throw std::runtime_error(std::string("formats other than PNG and PBM / PGM / PPM need ") + path + ": " +
-                             dlerror());
+    throw std::runtime_error(std::string("formats other than PNG and PBM / PGM / PPM need ") + path + ": " + dlerror());
   void* symbol = dlsym(handle, "facade_imgcodecs_decode");
   if (!symbol)
     throw std::runtime_error(path + " has no facade_imgcodecs_decode");
@@ -287,8 +281,7 @@ cv::Mat decodePnm(const std::string& bytes)
   const std::uint64_t width = reader.number("width"), height = reader.number("height");
   const std::uint64_t maxval = bitmap ? 1 : reader.number("maxval");
   if (width == 0 || height == 0 || width > INT_MAX || height > INT_MAX)
-    throw std::runtime_error("the image size " + std::to_string(width) + "x" + std::to_string(height) +
-                             " is not one");
+    throw std::runtime_error("the image size " + std::to_string(width) + "x" + std::to_string(height) + " is not one");
   if (maxval == 0 || maxval > 65535)
     throw std::runtime_error("maxval " + std::to_string(maxval) + " is not in 1..65535");
   const int channels = colour ? 3 : 1;
@@ -313,8 +306,7 @@ cv::Mat decodePnm(const std::string& bytes)
         value = std::min(reader.number("sample"), maxval);
         if (!sixteen)
           value = value * 255 / maxval;
-      }
-      else
+      } else
         value = sixteen ? (std::uint64_t{raw[2 * s]} << 8) | raw[2 * s + 1] : raw[s];
       // PPM is RGB; the Mat is BGR.
       const std::size_t at = colour ? s - s % 3 + (2 - s % 3) : s;

@@ -14,8 +14,8 @@ extern "C" __attribute__((visibility("default"))) void facade_imgcodecs_decode(c
   if (size == 0 || size > INT_MAX)
     return;
   try {
-    *image = cv::imdecode(cv::Mat(1, static_cast<int>(size), CV_8U, const_cast<unsigned char*>(data)),
-                          cv::IMREAD_UNCHANGED);
+    *image =
+        cv::imdecode(cv::Mat(1, static_cast<int>(size), CV_8U, const_cast<unsigned char*>(data)), cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     image->release();
   }

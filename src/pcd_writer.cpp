@@ -19,12 +19,11 @@ std::string pcdHeader(const pcl::PointCloud<PointT>& cloud, const char* fields, 
                       const char* counts)
 {
   std::ostringstream out;
-  out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " << fields << "\nSIZE " << sizes
-      << "\nTYPE " << types << "\nCOUNT " << counts << "\nWIDTH " << cloud.width << "\nHEIGHT " << cloud.height
-      << "\nVIEWPOINT " << cloud.sensor_origin_[0] << " " << cloud.sensor_origin_[1] << " " << cloud.sensor_origin_[2]
-      << " " << cloud.sensor_orientation_.w() << " " << cloud.sensor_orientation_.x() << " "
-      << cloud.sensor_orientation_.y() << " " << cloud.sensor_orientation_.z() << "\nPOINTS " << cloud.size()
-      << "\nDATA binary\n";
+  out << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS " << fields << "\nSIZE " << sizes << "\nTYPE "
+      << types << "\nCOUNT " << counts << "\nWIDTH " << cloud.width << "\nHEIGHT " << cloud.height << "\nVIEWPOINT "
+      << cloud.sensor_origin_[0] << " " << cloud.sensor_origin_[1] << " " << cloud.sensor_origin_[2] << " "
+      << cloud.sensor_orientation_.w() << " " << cloud.sensor_orientation_.x() << " " << cloud.sensor_orientation_.y()
+      << " " << cloud.sensor_orientation_.z() << "\nPOINTS " << cloud.size() << "\nDATA binary\n";
   return out.str();
 }
 

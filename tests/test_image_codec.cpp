@@ -11,9 +11,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <png.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <png.h>
 
 #include "../src/image_codec.h"
 
@@ -152,8 +152,8 @@ TEST(ImageCodec, ReadsPnmAsOpenCvDoes)
     for (const int binary : {1, 0}) {
       std::vector<unsigned char> encoded;
       const cv::Mat image = randomImage(13, 21, type, static_cast<unsigned>(type + binary));
-      ASSERT_TRUE(cv::imencode(CV_MAT_CN(type) == 1 ? ".pgm" : ".ppm", image, encoded,
-                               {cv::IMWRITE_PXM_BINARY, binary}));
+      ASSERT_TRUE(
+          cv::imencode(CV_MAT_CN(type) == 1 ? ".pgm" : ".ppm", image, encoded, {cv::IMWRITE_PXM_BINARY, binary}));
       files.push_back(bytesOf(encoded));
     }
   for (const int binary : {1, 0}) {
@@ -172,9 +172,9 @@ TEST(ImageCodec, ReadsPnmAsOpenCvDoes)
     SCOPED_TRACE("file " + std::to_string(i));
     expectSameMat(facade::detail::decodePnm(files[i]), opencvDecode(files[i]));
   }
-  for (const std::string& bad : {std::string("P5 4 4 255\nabc"), std::string("P5 4 4 70000\n"),
-                                 std::string("P2 2 1 9 1"), std::string("P6 0 3 255\n"), std::string("P5 4"),
-                                 std::string("P1 3 1 0 1 2")})
+  for (const std::string& bad :
+       {std::string("P5 4 4 255\nabc"), std::string("P5 4 4 70000\n"), std::string("P2 2 1 9 1"),
+        std::string("P6 0 3 255\n"), std::string("P5 4"), std::string("P1 3 1 0 1 2")})
     EXPECT_THROW(facade::detail::decodePnm(bad), std::runtime_error) << bad;
 }
 

@@ -11,10 +11,10 @@
 
 #include <unistd.h>
 
+#include <pcl/io/pcd_io.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <pcl/io/pcd_io.h>
 
 #include "facade/errors.h"
 #include "test_support.h"
