@@ -21,6 +21,12 @@ facade_add_benchmark(bench_mrf LIBS opencv_core Boost::headers)
 # The MRF stages and the whole segmenter, per preset.
 facade_add_benchmark(bench_segmentation LIBS opencv_core)
 
+# pcl_baseline_run: PCL's plane pipelines as a whole process on files, beside the apps' whole-process times.
+add_executable(pcl_baseline_run pcl_baseline_run.cpp)
+target_link_libraries(pcl_baseline_run PRIVATE facade facade_evaluation)
+target_compile_options(pcl_baseline_run PRIVATE ${FACADE_WARNINGS})
+set_target_properties(pcl_baseline_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+
 # kitti_report: candidate planes of the KITTI 2015 frames against their ground truth (docs/kitti.md).
 add_executable(kitti_report kitti_report.cpp)
 target_link_libraries(kitti_report PRIVATE facade facade_evaluation)
