@@ -19,7 +19,8 @@ namespace {
 constexpr const char* kUsage =
     "facade_classify: P(building) per pixel of a stereo frame by the BMA+D classifier (§2-3).\n"
     "usage: facade_classify --image L.png (--disparity D.png | --right R.png) [--disparity-scale S] [--invalid V]\n"
-    "                       [--calib f,B,cx,cy | FILE [--up x,y,z]] [--model M.yml] [--levels] --out DIR\n"
+    "                       [--calib f,B,cx,cy | FILE [--up x,y,z]] [--model M.yml] [--classify-level K] [--levels]\n"
+    "                       --out DIR\n"
     "writes DIR/probability.png (8-bit, p = v/255) and DIR/timing.json; with --levels also the aggregate levels of\n"
     "both hierarchies, at the classifier's working width, as DIR/intensity_levelK.png and DIR/disparity_levelK.png\n"
     "(random gray per aggregate, like the paper's Fig. 3). Without --model, the shipped model is used.";
@@ -33,7 +34,9 @@ int run(int argc, char** argv)
       ("disparity", po::value<std::string>(), "disparity map (8/16-bit PNG or PGM)")                    //
       ("right", po::value<std::string>(), "right image, rectified with the left")                       //
       ("model", po::value<std::string>(), "model file from facade_train (default: the shipped model)")  //
-      ("levels", "also write the aggregate levels as images")                                           //
+      ("classify-level", po::value<int>()->default_value(0),
+       "score once per aggregate of this intensity level, at its member nearest the centroid (0: every pixel)")  //
+      ("levels", "also write the aggregate levels as images")                                                    //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);
   facade::app::addCalibrationOption(options);
@@ -77,7 +80,10 @@ int run(int argc, char** argv)
     processing_ms += timing.back().second;
   }
   facade::BmaTimings t;
-  const cv::Mat probability = classifier.predict(image, disparity, geometry, &t);
+  const int classify_level = vm["classify-level"].as<int>();
+  if (classify_level < 0)
+    throw facade::app::UsageError("--classify-level must be 0 or more (got " + std::to_string(classify_level) + ")");
+  const cv::Mat probability = classifier.predict(image, disparity, geometry, &t, classify_level);
   timing.emplace_back("resize", t.resize_ms);
   timing.emplace_back("coarsening", t.coarsening_ms);
   timing.emplace_back("features", t.features_ms);

@@ -128,6 +128,9 @@ int run(int argc, char** argv)
       ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")      //
       ("extra-training", po::value<std::vector<std::string>>()->composing(),
        "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
+      ("classify-level", po::value<int>()->default_value(0),
+       "score P(building) once per aggregate of this intensity level, at its member nearest the centroid (0: every "
+       "pixel; the segmenter's classify_level)")  //
       ("frame-weight", po::value<double>()->default_value(1.0),
        "with --extra-training: each training frame of DIR draws this many times the samples of an extra frame")  //
       ("presets", po::value<std::string>()->default_value("paper,default"),
@@ -151,6 +154,7 @@ int run(int argc, char** argv)
   eval.folds = vm["folds"].as<int>();
   eval.presets = splitList(vm["presets"].as<std::string>());
   eval.frame_weight = vm["frame-weight"].as<double>();
+  eval.classify_level = vm["classify-level"].as<int>();
   eval.baselines = vm.count("no-baselines") == 0;
   eval.facade.min_coverage = vm["min-coverage"].as<double>();
   eval.facade.depth_scale = vm["uvd-depth-scale"].as<double>();

@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <utility>
@@ -397,9 +398,42 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
   return scores;
 }
 
-cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px,
-                               const std::optional<SceneGeometry>& geometry, BmaTimings* timings) const
+namespace {
+
+/// Level \p level (1-based) of \p hierarchy, or its top level when the coarsening stopped below it (a small or flat
+/// image).
+const AggregateLevel& levelOrTop(const AggregateHierarchy& hierarchy, int level)
 {
+  return hierarchy.levels[static_cast<std::size_t>(std::min(level, hierarchy.levelCount()) - 1)];
+}
+
+/// For each aggregate of \p level, its member pixel nearest its centroid (the first in row-major order on a tie).
+std::vector<int> nearestToCentroids(const AggregateLevel& level, int width)
+{
+  std::vector<int> nearest(static_cast<std::size_t>(level.size()), -1);
+  std::vector<double> best(nearest.size(), std::numeric_limits<double>::infinity());
+  const int* node = level.node_of_pixel.ptr<int>();
+  const int n = static_cast<int>(level.node_of_pixel.total());
+  for (int p = 0; p < n; ++p) {
+    const auto a = static_cast<std::size_t>(node[p]);
+    const double dx = p % width - level.x[a], dy = p / width - level.y[a], d2 = dx * dx + dy * dy;
+    if (d2 < best[a]) {
+      best[a] = d2;
+      nearest[a] = p;
+    }
+  }
+  return nearest;
+}
+
+}  // namespace
+
+cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px,
+                               const std::optional<SceneGeometry>& geometry, BmaTimings* timings,
+                               int representative_level) const
+{
+  if (representative_level < 0)
+    throw InputError("BmaClassifier::predict: representative_level must be >= 0 (got " +
+                     std::to_string(representative_level) + ")");
   const Clock::time_point start = Clock::now();
   BmaTimings local;
   BmaTimings& t = timings ? *timings : local;
@@ -415,14 +449,32 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
 
   std::vector<int> pixels[2];
   const std::uint8_t* valid = frame.validDisparity().ptr<std::uint8_t>();
-  for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
-    pixels[valid[p] ? 1 : 0].push_back(p);
-  cv::Mat scores(working_image.size(), CV_32FC1);
+  // With a representative level, only the member of each aggregate nearest its centroid is scored.
+  const AggregateLevel* rep = nullptr;
+  std::vector<int> representative;
+  if (representative_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
+    rep = &levelOrTop(frame.intensityHierarchy(), representative_level);
+    representative = nearestToCentroids(*rep, working_image.cols);
+    for (const int p : representative)
+      pixels[valid[p] ? 1 : 0].push_back(p);
+    std::sort(pixels[0].begin(), pixels[0].end());
+    std::sort(pixels[1].begin(), pixels[1].end());
+  } else {
+    for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
+      pixels[valid[p] ? 1 : 0].push_back(p);
+  }
+  cv::Mat scores(working_image.size(), CV_32FC1, cv::Scalar(0));
   if (impl_->twoModels() && impl_->options.stack_image_score) {
     // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity.
-    std::vector<int> every(working_image.total());
-    for (std::size_t p = 0; p < every.size(); ++p)
-      every[p] = static_cast<int>(p);
+    std::vector<int> every;
+    if (rep) {
+      every = representative;
+      std::sort(every.begin(), every.end());  // the features are looked up in pixel order
+    } else {
+      every.resize(working_image.total());
+      for (std::size_t p = 0; p < every.size(); ++p)
+        every[p] = static_cast<int>(p);
+    }
     cv::Mat image_scores(working_image.size(), CV_32FC1);
     impl_->scorePixels(frame, impl_->models[0], every, image_scores, &t);
     image_scores.copyTo(scores);
@@ -435,12 +487,15 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
     impl_->scorePixels(frame, impl_->models[0], pixels[0], scores, &t);
   }
 
-  if (impl_->options.score_aggregate_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
+  if (rep) {
+    // Each pixel takes its aggregate's representative's F (a representative is its own aggregate's member).
+    const int* node = rep->node_of_pixel.ptr<int>();
+    float* f = scores.ptr<float>();
+    for (int p = 0; p < static_cast<int>(scores.total()); ++p)
+      f[p] = f[representative[static_cast<std::size_t>(node[p])]];
+  } else if (impl_->options.score_aggregate_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
     // The mean F over each aggregate of the chosen level.
-    // A frame whose coarsening stopped early (a small or flat image) uses its top level.
-    const AggregateHierarchy& hierarchy = frame.intensityHierarchy();
-    const AggregateLevel& level = hierarchy.levels[static_cast<std::size_t>(
-        std::min(impl_->options.score_aggregate_level, hierarchy.levelCount()) - 1)];
+    const AggregateLevel& level = levelOrTop(frame.intensityHierarchy(), impl_->options.score_aggregate_level);
     std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
     const int* node = level.node_of_pixel.ptr<int>();
     float* f = scores.ptr<float>();

@@ -144,7 +144,8 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier* classifier
   Clock::time_point start = Clock::now();
   cv::Mat probability;
   if (classifier) {
-    probability = classifier->predict(frame.image, frame.disparity_px, geometryOf(frame, calibration));
+    probability = classifier->predict(frame.image, frame.disparity_px, geometryOf(frame, calibration), nullptr,
+                                      options.classify_level);
   } else {
     frame.building.convertTo(probability, CV_32F, 1.0 / 255.0);  // the truth, as P(building)
   }
@@ -312,6 +313,8 @@ void DatasetEvaluationOptions::validate() const
     throw InputError("DatasetEvaluationOptions: folds must be at least 2");
   if (!(frame_weight > 0.0) || !std::isfinite(frame_weight))
     throw InputError("DatasetEvaluationOptions: frame_weight must be finite and positive");
+  if (!(classify_level >= 0 && classify_level <= 16))
+    throw InputError("DatasetEvaluationOptions: classify_level must be in [0, 16]");
   training.validate();
   for (const std::string& preset : presets)
     FacadeSegmenter::Options::fromSpec(preset, 16.0);  // throws naming what is wrong

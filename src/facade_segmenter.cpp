@@ -36,6 +36,8 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: merge_max_extra_rms must be finite and >= 0");
   if (!(merge_block_px >= 1 && merge_block_px <= 256))
     throw InputError("FacadeSegmenter::Options: merge_block_px must be in [1, 256]");
+  if (!(classify_level >= 0 && classify_level <= 16))
+    throw InputError("FacadeSegmenter::Options: classify_level must be in [0, 16]");
   if (!(grow_band_px > 0.0) || !std::isfinite(grow_band_px))
     throw InputError("FacadeSegmenter::Options: grow_band_px must be finite and > 0");
   if (!(grow_min_probability >= 0.0 && grow_min_probability <= 1.0))
@@ -124,6 +126,8 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     merge_max_extra_rms = strictNumber(key, value);
   else if (key == "merge_block_px")
     merge_block_px = strictInt(key, value);
+  else if (key == "classify_level")
+    classify_level = strictInt(key, value);
   else if (key == "min_facade_px")
     min_facade_px = static_cast<std::size_t>(std::max(0, strictInt(key, value)));
   else if (key == "grow_facades")
@@ -227,7 +231,7 @@ FacadeSegmentation FacadeSegmenter::segment(const cv::Mat& image, const cv::Mat&
   const std::optional<SceneGeometry> geometry = geometryOf(disparity_px, calibration, up);
   const double ground_ms = msSince(start);
   auto stage = Clock::now();
-  const cv::Mat probability = classifier.predict(image, disparity_px, geometry);
+  const cv::Mat probability = classifier.predict(image, disparity_px, geometry, nullptr, options_.classify_level);
   const double classify_ms = msSince(stage);
   FacadeSegmentation result = segmentWith(disparity_px, probability, geometry);
   result.timing_ms.insert(result.timing_ms.begin(), {{"ground", ground_ms}, {"classify", classify_ms}});

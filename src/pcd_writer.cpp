@@ -34,7 +34,8 @@ void writeFile(const std::string& path, const std::string& header, const std::ve
     if (!file)
       throw std::runtime_error(std::strerror(errno));
     bool written = std::fwrite(header.data(), 1, header.size(), file) == header.size();
-    written = written && std::fwrite(body.data(), 1, body.size(), file) == body.size();
+    // An empty cloud has no body (and an empty vector's data() may be null, which fwrite must not get).
+    written = written && (body.empty() || std::fwrite(body.data(), 1, body.size(), file) == body.size());
     const int write_errno = errno;
     if (std::fclose(file) != 0 || !written)
       throw std::runtime_error(std::strerror(written ? errno : write_errno));

@@ -347,6 +347,45 @@ TEST(BmaClassifier, ScoreAggregateLevelMakesPConstantOverEachAggregate)
   EXPECT_THROW(options.validate(), InputError);
 }
 
+TEST(BmaClassifier, RepresentativeScoringTakesEachAggregatesCentralPixel)
+{
+  // The stacked BMA+D of the shipped recipe's shape, scored once per level-2 intensity aggregate: P is constant over
+  // each aggregate and equals, at the aggregate's member nearest its centroid, the P of scoring every pixel.
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.image_model_on_all_pixels = true;  // these small frames have no building pixel without a disparity
+  options.stack_image_score = true;
+  const std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12)),
+                                             trainingFrame(smallScene(13))};
+  const BmaClassifier classifier = BmaClassifier::train(frames, options);
+  const SyntheticScene scene = smallScene(22);
+  const cv::Mat every = classifier.predict(scene.left, scene.disparity);  // at the working width: no resize
+  const cv::Mat central = classifier.predict(scene.left, scene.disparity, std::nullopt, nullptr, 2);
+  const BmaFrame frame = classifier.features().prepare(scene.left, scene.disparity);
+  const AggregateLevel& level = frame.intensityHierarchy().levels[1];
+  std::vector<double> best(static_cast<std::size_t>(level.size()), 1e300);
+  std::vector<cv::Point> nearest(best.size());
+  std::vector<float> value(best.size(), -1.0f);
+  int differing = 0;
+  for (int v = 0; v < central.rows; ++v)
+    for (int u = 0; u < central.cols; ++u) {
+      const auto a = static_cast<std::size_t>(level.node_of_pixel.at<int>(v, u));
+      const double d2 = (u - level.x[a]) * (u - level.x[a]) + (v - level.y[a]) * (v - level.y[a]);
+      if (d2 < best[a])
+        best[a] = d2, nearest[a] = cv::Point(u, v);
+      if (value[a] < 0.0f)
+        value[a] = central.at<float>(v, u);
+      differing += value[a] != central.at<float>(v, u);
+    }
+  EXPECT_EQ(differing, 0);
+  for (std::size_t a = 0; a < nearest.size(); ++a)
+    ASSERT_EQ(central.at<float>(nearest[a]), every.at<float>(nearest[a])) << "aggregate " << a;
+  EXPECT_GT(cv::mean(central, scene.building)[0], cv::mean(central, scene.building == 0)[0] + 0.3);
+  EXPECT_EQ(cv::norm(classifier.predict(scene.left, scene.disparity, std::nullopt, nullptr, 0), every, cv::NORM_INF),
+            0.0);
+  EXPECT_THROW(classifier.predict(scene.left, scene.disparity, std::nullopt, nullptr, -1), InputError);
+}
+
 TEST(BmaClassifier, BalancedSamplingTakesHalfOfEachClass)
 {
   BmaClassifier::Options options = smallOptions();

@@ -298,11 +298,16 @@ TEST(FacadeSegmenter, SpecChangesNamedFieldsOfAPreset)
   EXPECT_EQ(grown.grow_band_px, 0.75);
   EXPECT_EQ(grown.grow_min_probability, 0.3);
   EXPECT_EQ(grown.labeler.refit_inlier_px, 1.0);
+  const Options fast = Options::fromSpec("default{classify_level=2;merge_block_px=8}", 16.0);
+  EXPECT_EQ(fast.classify_level, 2);
+  EXPECT_EQ(fast.merge_block_px, 8);
+  EXPECT_EQ(plain.classify_level, 0);
   for (const char* bad :
        {"fast", "default{", "default{merge_coplanar}", "default{nothing=1}", "default{labeler.gamma_mid=0x10}",
         "default{labeler.gamma_mid=2px}", "default{labeler.refit_iterations=1.5}", "default{merge_coplanar=yes}",
         "default{labeler.gamma_mid=-1}", "default{labeler.gamma_mid=1e999}", "default{grow_band_px=0}",
-        "default{grow_min_probability=1.5}", "default{labeler.refit_inlier_px=-1}"})
+        "default{grow_min_probability=1.5}", "default{labeler.refit_inlier_px=-1}", "default{classify_level=-1}",
+        "default{merge_block_px=0}"})
     EXPECT_THROW(Options::fromSpec(bad, 16.0), facade::InputError) << bad;
 }
 

@@ -147,8 +147,13 @@ public:
   /// \brief P(building) per pixel, CV_32FC1 of the image's size. \p image: CV_8UC1 or CV_8UC3; \p disparity_px:
   /// CV_32FC1 of the same size, NaN or <= 0 invalid; \p geometry: the camera (at the image's resolution) and the
   /// ground, which a model with geometric features needs (needsGeometry(); facade::InputError without it).
+  /// \p representative_level k > 0 scores each aggregate of level k of the intensity hierarchy once, at its member
+  /// pixel nearest its centroid, and gives that F to all its pixels (a level-2 aggregate holds ~13 pixels: the
+  /// features' values and the models' sums are that many times fewer; their tables and the coarsening are not);
+  /// 0 scores every pixel. It replaces the model's own score_aggregate_level averaging when given.
   cv::Mat predict(const cv::Mat& image, const cv::Mat& disparity_px,
-                  const std::optional<SceneGeometry>& geometry = std::nullopt, BmaTimings* timings = nullptr) const;
+                  const std::optional<SceneGeometry>& geometry = std::nullopt, BmaTimings* timings = nullptr,
+                  int representative_level = 0) const;
 
   /// \brief The boosted score F per pixel of one model (before P = 1 / (1 + e^(-2F))), at the working resolution.
   /// \p disparity_model: true for the image + disparity model; every pixel is scored by it.

@@ -32,6 +32,9 @@ struct DatasetEvaluationOptions
   /// Each training frame of the evaluated dataset draws this many times the samples an extra-training frame draws
   /// (BmaTrainingFrame::sample_weight): a few real stereo frames beside many synthetic ones.
   double frame_weight = 1.0;
+  /// P(building) scored once per aggregate of this intensity level (BmaClassifier::predict's representative_level,
+  /// FacadeSegmenter::Options::classify_level); 0: every pixel. One P per frame serves every preset.
+  int classify_level = 0;
   /// Dataset folders whose frames every fold's classifier trains on besides the other folds' frames (real images
   /// without disparity, synthetic scenes): they are never tested on.
   std::vector<std::string> extra_training;

@@ -92,6 +92,10 @@ public:
     PlaneCandidateExtractor::Options candidates;
     FacadeLabeler::Options labeler;
     std::size_t min_facade_px = 0;  ///< facades with fewer labelled pixels become label 0
+    /// segment() with a classifier: P(building) scored once per aggregate of this level of the intensity
+    /// hierarchy, at its member nearest the centroid (BmaClassifier::predict's representative_level; 0: every
+    /// pixel). Level 2 halves the classification's time (docs/bma.md, "Speed"); unused when P is given.
+    int classify_level = 0;
     /// The verticality prior (the paper's future work): with a calibration, candidate planes tilted more than this
     /// from vertical (the up direction: given, else the fitted ground's) are not offered as facade labels, and a
     /// facade whose refitted plane is tilted more gets none. 90: off (paper).
@@ -130,8 +134,8 @@ public:
     static Options fromSpec(const std::string& spec, double disparity_scale);
     /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
     /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
-    /// merge_block_px, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and labeler.gamma_mid,
-    /// labeler.gamma_high, labeler.smoothness_reference_width_px, labeler.max_disparity_quantile,
+    /// merge_block_px, classify_level, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and
+    /// labeler.gamma_mid, labeler.gamma_high, labeler.smoothness_reference_width_px, labeler.max_disparity_quantile,
     /// labeler.enclosed_holes_only, labeler.hole_border_share, labeler.plane_residual_scale_px,
     /// labeler.fill_invalid_regions, labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost.
     /// Throws facade::InputError for another key or a value that is not one.

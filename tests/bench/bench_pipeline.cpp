@@ -4,8 +4,11 @@
 /// apart, docs/stereo.md). Two 500×312 frames: the classic synthetic frame of the other benchmarks (seed 14) with the
 /// gray model data/bma_default.yml, and a street scene (facade_synth --layout street, seed 5001, rendered at
 /// 500×312) with the colour model data/bma_default_color.yml and with the gray model on its gray conversion.
-/// Counters: each stage's mean ms (ground, classify, candidates, mid_level, high_level, facades). Results:
-/// docs/benchmarks.md ("End to end").
+/// The classic frame also under `paper`, both frames with P scored once per level-2 aggregate (classify_level 2),
+/// and PCL's two plane pipelines of pcl_baselines.h on its metric cloud in the
+/// same run (the metric lift timed with them: they take the disparity as the segmenter does).
+/// Counters: each stage's mean ms (ground, classify, candidates, mid_level, high_level, facades; the PCL rows'
+/// normals and segmentation). Results: docs/benchmarks.md ("End to end"), tables by tests/bench/summarise.py.
 
 #include <map>
 #include <memory>
@@ -17,6 +20,7 @@
 
 #include "facade/bma_classifier.h"
 #include "facade/facade_segmenter.h"
+#include "facade/pcl_baselines.h"
 #include "facade/synthetic_scene.h"
 
 namespace {
@@ -60,7 +64,8 @@ const facade::SyntheticScene& streetScene()
   return scene;
 }
 
-void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv::Mat& image, const std::string& file)
+void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv::Mat& image, const std::string& file,
+         const std::string& preset = "default", int classify_level = 0)
 {
   cv::setNumThreads(1);
   const facade::BmaClassifier* classifier = model(file);
@@ -68,7 +73,9 @@ void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv:
     state.SkipWithError(("data/" + file + " not found or unreadable").c_str());
     return;
   }
-  facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::defaults(16.0));
+  facade::FacadeSegmenter::Options options = facade::FacadeSegmenter::Options::preset(preset, 16.0);
+  options.classify_level = classify_level;
+  facade::FacadeSegmenter segmenter(options);
   std::map<std::string, double> sum;
   std::size_t facades = 0;
   for (auto _ : state) {
@@ -99,9 +106,58 @@ void BM_StreetGray(benchmark::State& state)
   run(state, streetScene(), streetScene().left, "bma_default.yml");
 }
 
+void BM_ClassicGrayPaper(benchmark::State& state)
+{
+  run(state, classicScene(), classicScene().left, "bma_default.yml", "paper");
+}
+
+void BM_ClassicGrayClassifyLevel2(benchmark::State& state)
+{
+  run(state, classicScene(), classicScene().left, "bma_default.yml", "default", 2);
+}
+
+void BM_StreetColourClassifyLevel2(benchmark::State& state)
+{
+  run(state, streetScene(), streetScene().left_color, "bma_default_color.yml", "default", 2);
+}
+
+void runBaseline(benchmark::State& state, const facade::PclPlaneBaseline::Options& options)
+{
+  const facade::SyntheticScene& scene = classicScene();
+  const facade::PclPlaneBaseline baseline(options);
+  double normals = 0.0, segmentation = 0.0;
+  std::size_t planes = 0;
+  for (auto _ : state) {
+    const facade::BaselineSegmentation result = baseline.segment(scene.disparity, scene.calibration);
+    normals += result.normals_ms;
+    segmentation += result.segmentation_ms;
+    planes = result.planes.size();
+    benchmark::DoNotOptimize(result.labels.data);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["normals_ms"] = normals / n;
+  state.counters["segmentation_ms"] = segmentation / n;
+  state.counters["planes"] = static_cast<double>(planes);
+}
+
+void BM_PclOrganised(benchmark::State& state)
+{
+  runBaseline(state, facade::PclPlaneBaseline::Options::organized());
+}
+
+void BM_PclSacNormals(benchmark::State& state)
+{
+  runBaseline(state, facade::PclPlaneBaseline::Options::sacNormals());
+}
+
 BENCHMARK(BM_ClassicGray)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_ClassicGrayPaper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_ClassicGrayClassifyLevel2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PclOrganised)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_PclSacNormals)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_StreetColour)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_StreetGray)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_StreetColourClassifyLevel2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 
