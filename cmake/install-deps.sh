@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
-  libpcl-dev libopencv-dev libeigen3-dev libflann-dev
+  libpcl-dev libopencv-dev libeigen3-dev libflann-dev libpng-dev zlib1g-dev
   libboost-program-options-dev libboost-graph-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
