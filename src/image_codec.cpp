@@ -1,7 +1,6 @@
 #include "image_codec.h"
 
 #include <algorithm>
-#include <cctype>
 #include <climits>
 #include <csetjmp>
 #include <cstdint>
@@ -12,6 +11,8 @@
 #include <dlfcn.h>
 #include <png.h>
 #include <zlib.h>
+
+#include "image_header.h"
 
 namespace facade::detail {
 
@@ -164,25 +165,19 @@ class PnmReader
 public:
   explicit PnmReader(const std::string& bytes) : bytes_(bytes) {}
 
-  /// The next decimal number, after whitespace and # comments, as OpenCV's PxM decoder reads one: it ends at its
-  /// first non-digit byte, which is consumed.
+  /// The next decimal number (image_header.h's readPnmNumber).
   std::uint64_t number(const char* what)
   {
-    skipSpaceAndComments();
-    if (at_ >= bytes_.size() || !std::isdigit(static_cast<unsigned char>(bytes_[at_])))
-      throw std::runtime_error(std::string("no ") + what + " where one was expected");
     std::uint64_t value = 0;
-    for (; at_ < bytes_.size() && std::isdigit(static_cast<unsigned char>(bytes_[at_])); ++at_)
-      value = std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(bytes_[at_] - '0'), UINT32_MAX);
-    if (at_ < bytes_.size())
-      ++at_;
+    if (!readPnmNumber(bytes_, at_, value))
+      throw std::runtime_error(std::string("no ") + what + " where one was expected");
     return value;
   }
 
   /// One ASCII PBM sample: a single 0 or 1, whitespace and comments between them.
   int bit()
   {
-    skipSpaceAndComments();
+    skipPnmSpace(bytes_, at_);
     if (at_ >= bytes_.size() || (bytes_[at_] != '0' && bytes_[at_] != '1'))
       throw std::runtime_error("the bitmap's pixels are cut short or not 0 / 1");
     return bytes_[at_++] - '0';
@@ -199,18 +194,6 @@ public:
   }
 
 private:
-  void skipSpaceAndComments()
-  {
-    for (;;) {
-      while (at_ < bytes_.size() && std::isspace(static_cast<unsigned char>(bytes_[at_])))
-        ++at_;
-      if (at_ >= bytes_.size() || bytes_[at_] != '#')
-        return;
-      while (at_ < bytes_.size() && bytes_[at_] != '\n' && bytes_[at_] != '\r')
-        ++at_;
-    }
-  }
-
   const std::string& bytes_;
   std::size_t at_ = 2;  // after "Pn"
 };
@@ -273,7 +256,7 @@ cv::Mat decodePng(const std::string& bytes)
 
 cv::Mat decodePnm(const std::string& bytes)
 {
-  if (bytes.size() < 3 || bytes[0] != 'P' || bytes[1] < '1' || bytes[1] > '6')
+  if (!isPnm(bytes))
     throw std::runtime_error("not a PBM / PGM / PPM file");
   const int kind = bytes[1] - '0';
   const bool bitmap = kind == 1 || kind == 4, ascii = kind <= 3, colour = kind == 3 || kind == 6;

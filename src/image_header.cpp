@@ -40,45 +40,14 @@ std::optional<cv::Size> png(const std::string& bytes)
   return clamped(bigEndian(bytes, 16, 4), bigEndian(bytes, 20, 4));
 }
 
-/// The first \p count decimal tokens after "Pn" (whitespace and # comments between them), read as OpenCV's PxM
-/// decoder reads them: a number ends at its first non-digit byte, which is consumed whatever it is (so
-/// "699h998997" is 699 and 998997); \p end is where the bytes after the last one start. False when one is missing
-/// (OpenCV refuses such a header too).
-bool pnmTokens(const std::string& bytes, std::uint64_t* values, int count, std::size_t& end)
-{
-  std::size_t at = 2;
-  for (int i = 0; i < count; ++i) {
-    std::uint64_t& value = values[i];
-    value = 0;
-    for (;;) {
-      while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at])))
-        ++at;
-      if (at < bytes.size() && bytes[at] == '#') {
-        while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r')
-          ++at;
-        continue;
-      }
-      break;
-    }
-    if (at >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[at])))
-      return false;
-    for (; at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])); ++at)
-      value = std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(bytes[at] - '0'), UINT32_MAX);
-    if (at < bytes.size())
-      ++at;  // the byte that ended the number
-  }
-  end = at;
-  return true;
-}
-
 std::optional<cv::Size> pnm(const std::string& bytes)
 {
   // "P1".."P6", then width and height.
-  std::uint64_t values[2];
-  std::size_t end = 0;
-  if (!pnmTokens(bytes, values, 2, end))
+  std::size_t at = 2;
+  std::uint64_t width = 0, height = 0;
+  if (!readPnmNumber(bytes, at, width) || !readPnmNumber(bytes, at, height))
     return std::nullopt;
-  return clamped(values[0], values[1]);
+  return clamped(width, height);
 }
 
 std::optional<cv::Size> jpeg(const std::string& bytes)
@@ -128,7 +97,7 @@ std::optional<cv::Size> bmp(const std::string& bytes)
 
 std::optional<cv::Size> imageSizeFromHeader(const std::string& bytes)
 {
-  if (bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0)
+  if (isPng(bytes))
     return png(bytes);
   if (isPnm(bytes))
     return pnm(bytes);
@@ -139,10 +108,40 @@ std::optional<cv::Size> imageSizeFromHeader(const std::string& bytes)
   return std::nullopt;
 }
 
+bool isPng(const std::string& bytes)
+{
+  return bytes.size() >= 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
 bool isPnm(const std::string& bytes)
 {
   return bytes.size() >= 3 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '6' &&
          std::isspace(static_cast<unsigned char>(bytes[2]));
+}
+
+void skipPnmSpace(const std::string& bytes, std::size_t& at)
+{
+  for (;;) {
+    while (at < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[at])))
+      ++at;
+    if (at >= bytes.size() || bytes[at] != '#')
+      return;
+    while (at < bytes.size() && bytes[at] != '\n' && bytes[at] != '\r')
+      ++at;
+  }
+}
+
+bool readPnmNumber(const std::string& bytes, std::size_t& at, std::uint64_t& value)
+{
+  skipPnmSpace(bytes, at);
+  if (at >= bytes.size() || !std::isdigit(static_cast<unsigned char>(bytes[at])))
+    return false;
+  value = 0;
+  for (; at < bytes.size() && std::isdigit(static_cast<unsigned char>(bytes[at])); ++at)
+    value = std::min<std::uint64_t>(value * 10 + static_cast<std::uint64_t>(bytes[at] - '0'), UINT32_MAX);
+  if (at < bytes.size())
+    ++at;  // the byte that ended the number
+  return true;
 }
 
 }  // namespace facade::detail

@@ -67,7 +67,7 @@ cv::Mat decodeImage(const std::string& path)
   cv::Mat image;
   std::string reason;
   try {
-    if (bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0)
+    if (detail::isPng(bytes))
       image = detail::decodePng(bytes);
     else if (detail::isPnm(bytes))
       image = detail::decodePnm(bytes);
