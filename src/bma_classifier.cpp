@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <string>
 #include <utility>
@@ -447,44 +448,35 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
                                            workingGeometry(geometry, image.cols, impl_->options.working_width_px));
   t.coarsening_ms = msSince(stage);
 
-  std::vector<int> pixels[2];
-  const std::uint8_t* valid = frame.validDisparity().ptr<std::uint8_t>();
-  // With a representative level, only the member of each aggregate nearest its centroid is scored.
+  // The pixels scored, in pixel order (the features are looked up so): every pixel, or with a representative level
+  // each aggregate's member nearest its centroid; split by whether they have a disparity.
   const AggregateLevel* rep = nullptr;
-  std::vector<int> representative;
+  std::vector<int> representative, scored;
   if (representative_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
     rep = &levelOrTop(frame.intensityHierarchy(), representative_level);
     representative = nearestToCentroids(*rep, working_image.cols);
-    for (const int p : representative)
-      pixels[valid[p] ? 1 : 0].push_back(p);
-    std::sort(pixels[0].begin(), pixels[0].end());
-    std::sort(pixels[1].begin(), pixels[1].end());
+    scored = representative;
+    std::sort(scored.begin(), scored.end());
   } else {
-    for (int p = 0; p < static_cast<int>(working_image.total()); ++p)
-      pixels[valid[p] ? 1 : 0].push_back(p);
+    scored.resize(working_image.total());
+    std::iota(scored.begin(), scored.end(), 0);
   }
+  std::vector<int> pixels[2];
+  const std::uint8_t* valid = frame.validDisparity().ptr<std::uint8_t>();
+  for (const int p : scored)
+    pixels[valid[p] ? 1 : 0].push_back(p);
   cv::Mat scores(working_image.size(), CV_32FC1, cv::Scalar(0));
   if (impl_->twoModels() && impl_->options.stack_image_score) {
     // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity.
-    std::vector<int> every;
-    if (rep) {
-      every = representative;
-      std::sort(every.begin(), every.end());  // the features are looked up in pixel order
-    } else {
-      every.resize(working_image.total());
-      for (std::size_t p = 0; p < every.size(); ++p)
-        every[p] = static_cast<int>(p);
-    }
     cv::Mat image_scores(working_image.size(), CV_32FC1);
-    impl_->scorePixels(frame, impl_->models[0], every, image_scores, &t);
+    impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t);
     image_scores.copyTo(scores);
     impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &image_scores);
   } else if (impl_->twoModels()) {
     for (int m = 0; m < 2; ++m)
       impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);
   } else {
-    pixels[0].insert(pixels[0].end(), pixels[1].begin(), pixels[1].end());
-    impl_->scorePixels(frame, impl_->models[0], pixels[0], scores, &t);
+    impl_->scorePixels(frame, impl_->models[0], scored, scores, &t);
   }
 
   if (rep) {
