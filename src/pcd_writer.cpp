@@ -1,12 +1,7 @@
 #include "facade/pcd_writer.h"
 
-#include <cerrno>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <sstream>
-#include <stdexcept>
-#include <vector>
+#include <string>
 
 #include "facade/io.h"
 
@@ -27,50 +22,34 @@ std::string pcdHeader(const pcl::PointCloud<PointT>& cloud, const char* fields, 
   return out.str();
 }
 
-void writeFile(const std::string& path, const std::string& header, const std::vector<unsigned char>& body)
-{
-  writeAtomically(path, [&](const std::string& temp) {
-    std::FILE* file = std::fopen(temp.c_str(), "wb");
-    if (!file)
-      throw std::runtime_error(std::strerror(errno));
-    bool written = std::fwrite(header.data(), 1, header.size(), file) == header.size();
-    // An empty cloud has no body (and an empty vector's data() may be null, which fwrite must not get).
-    written = written && (body.empty() || std::fwrite(body.data(), 1, body.size(), file) == body.size());
-    const int write_errno = errno;
-    if (std::fclose(file) != 0 || !written)
-      throw std::runtime_error(std::strerror(written ? errno : write_errno));
-  });
-}
-
 /// Appends the 4 bytes of \p value as they are in memory (PCL's binary PCD: the machine's byte order).
 template <typename T>
-void append(std::vector<unsigned char>& body, const T& value)
+void append(std::string& file, const T& value)
 {
   static_assert(sizeof(T) == 4);
-  const auto* bytes = reinterpret_cast<const unsigned char*>(&value);
-  body.insert(body.end(), bytes, bytes + 4);
+  file.append(reinterpret_cast<const char*>(&value), 4);
 }
 
 }  // namespace
 
 void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud)
 {
-  std::vector<unsigned char> body;
-  body.reserve(cloud.size() * 16);
+  std::string file = pcdHeader(cloud, "x y z label", "4 4 4 4", "F F F U", "1 1 1 1");
+  file.reserve(file.size() + cloud.size() * 16);
   for (const pcl::PointXYZL& p : cloud) {
-    append(body, p.x), append(body, p.y), append(body, p.z);
-    append(body, p.label);
+    append(file, p.x), append(file, p.y), append(file, p.z);
+    append(file, p.label);
   }
-  writeFile(path, pcdHeader(cloud, "x y z label", "4 4 4 4", "F F F U", "1 1 1 1"), body);
+  writeTextFile(path, file);
 }
 
 void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud)
 {
-  std::vector<unsigned char> body;
-  body.reserve(cloud.size() * 12);
+  std::string file = pcdHeader(cloud, "x y z", "4 4 4", "F F F", "1 1 1");
+  file.reserve(file.size() + cloud.size() * 12);
   for (const pcl::PointXYZ& p : cloud)
-    append(body, p.x), append(body, p.y), append(body, p.z);
-  writeFile(path, pcdHeader(cloud, "x y z", "4 4 4", "F F F", "1 1 1"), body);
+    append(file, p.x), append(file, p.y), append(file, p.z);
+  writeTextFile(path, file);
 }
 
 }  // namespace facade

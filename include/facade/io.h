@@ -103,7 +103,8 @@ void requireRegularFile(const std::string& path);
 /// thrown. Every writer here and in pcd_io.h writes through it.
 void writeAtomically(const std::string& path, const std::function<void(const std::string& temp)>& write_temp);
 
-/// \brief Writes \p content to \p path through a temporary file and a rename.
+/// \brief Writes \p content to \p path, byte for byte (binary content too: pcd_writer.h's files), through a
+/// temporary file and a rename.
 void writeTextFile(const std::string& path, const std::string& content);
 
 /// \brief One plane of planes.json (docs/design.md, "Files"): its estimate (disparity_plane, covariance and
