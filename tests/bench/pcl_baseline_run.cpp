@@ -24,12 +24,7 @@ int main(int argc, char** argv)
     const std::string method = argv[1];
     if (method != "omps" && method != "sac")
       throw facade::InputError("method must be omps or sac, not '" + method + "'");
-    facade::StereoCalibration calibration;
-    char comma = 0;
-    std::istringstream in(argv[3]);
-    in >> calibration.focal_px >> comma >> calibration.baseline_m >> comma >> calibration.cx_px >> comma >>
-        calibration.cy_px;
-    calibration.validate("the calibration argument");
+    const facade::StereoCalibration calibration = facade::StereoCalibration::parse(argv[3]);
     const cv::Mat disparity_px = facade::readDisparity(argv[2]);
     const facade::PclPlaneBaseline baseline(method == "omps" ? facade::PclPlaneBaseline::Options::organized()
                                                              : facade::PclPlaneBaseline::Options::sacNormals());
