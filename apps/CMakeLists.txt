@@ -20,7 +20,8 @@ foreach(app IN LISTS FACADE_APPS)
   endif()
   add_executable(${app} ${app}.cpp)
   target_link_libraries(${app} PRIVATE facade_app_common nlohmann_json::nlohmann_json opencv_imgproc)
-  # What a robot runs links the core library (and PCD writing); training, conversion and evaluation the rest.
+  # What a robot runs links the core library (PCD writing included); PCD reading, training, conversion and evaluation
+  # the rest.
   if(app IN_LIST FACADE_PCD_APPS)
     target_link_libraries(${app} PRIVATE facade_pcd)
   endif()
