@@ -269,12 +269,13 @@ void addTrainingOptions(po::options_description& options)
       ("working-width", po::value<int>()->default_value(defaults.working_width_px),
        "features are computed on frames resized to this width (px)")  //
       ("variant", po::value<std::string>()->default_value("bma+d"),
-       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")                    //
-      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")  //
-      ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")       //
-      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")         //
-      ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")  //
-      ("stack", "the image + disparity model also sees the image-only model's score (stacking)")               //
+       "bma+d (two models, §3.4) | bma (appearance only) | point+haar (standard boosting)")                        //
+      ("color", "add the Lab colour features (needs colour images; the model then classifies colour images)")      //
+      ("balance-classes", "draw half of each frame's training pixels from building, half from the rest")           //
+      ("image-model-on-all-pixels", "train the image-only model on pixels with and without disparity")             //
+      ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")      //
+      ("texture", "add the texture-structure features: gradient energy, orientation coherence, edge orientation")  //
+      ("stack", "the image + disparity model also sees the image-only model's score (stacking)")                   //
       ("score-level", po::value<int>()->default_value(defaults.score_aggregate_level),
        "P(building) averaged over the intensity aggregates of this level (0: per pixel)")  //
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
@@ -292,6 +293,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.balance_classes = vm.count("balance-classes") > 0;
   options.image_model_on_all_pixels = vm.count("image-model-on-all-pixels") > 0;
   options.features.geometry = vm.count("geometry") > 0;
+  options.features.texture = vm.count("texture") > 0;
   options.stack_image_score = vm.count("stack") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
   options.score_aggregate_level = vm["score-level"].as<int>();

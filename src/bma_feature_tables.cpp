@@ -1,5 +1,5 @@
 // BmaFeatures' per-aggregate tables (§3.3): moments, shape, context, histograms, relative Haar, Gabor, colour,
-// disparity gradients and geometry, one table per hierarchy, level and group (private to libfacade;
+// texture, disparity gradients and geometry, one table per hierarchy, level and group (private to libfacade;
 // bma_frame_data.h).
 #include <algorithm>
 #include <array>
@@ -235,6 +235,30 @@ Table computeGabor(detail::BmaFrameData& d, const AggregateLevel& level)
   return t;
 }
 
+Table computeTexture(detail::BmaFrameData& d, const AggregateLevel& level)
+{
+  requireTexture(d);
+  std::vector<const cv::Mat*> maps;
+  for (const cv::Mat& m : d.texture_maps)
+    maps.push_back(&m);
+  const Table means = meanTable(d, level, maps);
+  const int scales = static_cast<int>(d.options.texture_scales_px.size());
+  Table t(static_cast<std::size_t>(scales) * kTextureCount, std::vector<float>(level.size()));
+  for (int k = 0; k < scales; ++k) {
+    const std::vector<float>* m = &means[static_cast<std::size_t>(k) * kTextureMapsPerScale];
+    std::vector<float>* out = &t[static_cast<std::size_t>(k) * kTextureCount];
+    for (int a = 0; a < level.size(); ++a) {
+      // Means over the aggregate, so Σ J_xx / (Σ E + ε n) = mean J_xx / (mean E + ε).
+      const double energy = m[3][a] + kTextureEpsilon;
+      out[kTextureEnergy][a] = m[0][a];
+      out[kTextureCoherence][a] = m[1][a];
+      out[kTextureVertical][a] = static_cast<float>(m[2][a] / energy);
+      out[kTextureAxis][a] = static_cast<float>(m[4][a] / energy);
+    }
+  }
+  return t;
+}
+
 Table computeColor(const detail::BmaFrameData& d, const AggregateLevel& level)
 {
   std::vector<cv::Mat> channels;
@@ -324,6 +348,9 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
       break;
     case kGeometry:
       t = computeGeometry(d, agg);
+      break;
+    case kTexture:
+      t = computeTexture(d, agg);
       break;
     default:
       break;

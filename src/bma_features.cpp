@@ -23,6 +23,16 @@ namespace {
 
 using namespace detail;  // the recipes and the frame data (bma_frame_data.h)
 
+/// A texture scale in a feature name: "2", "6", "1.5".
+std::string scaleName(double sigma)
+{
+  std::string s = std::to_string(sigma);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.')
+    s.pop_back();
+  return s;
+}
+
 /// Makes sure everything \p r reads exists.
 void prepareRecipe(detail::BmaFrameData& d, const Recipe& r)
 {
@@ -146,6 +156,11 @@ void BmaFeatures::Options::validate() const
   for (const int window : geometry_windows_px)
     if (window < 3 || window > 101 || window % 2 == 0)
       throw InputError("BmaFeatures::Options: geometry window " + std::to_string(window) + " px must be odd, 3-101");
+  if (texture && (texture_scales_px.empty() || texture_scales_px.size() > 8))
+    throw InputError("BmaFeatures::Options: texture_scales_px needs 1-8 scales");
+  for (const double sigma : texture_scales_px)
+    if (!(sigma >= 0.5 && sigma <= 64.0))
+      throw InputError("BmaFeatures::Options: texture scale " + std::to_string(sigma) + " px outside 0.5-64");
 }
 
 BmaFeatures::Options BmaFeatures::Options::defaults()
@@ -212,6 +227,11 @@ BmaFeatures::BmaFeatures(const Options& options) : options_(options)
           column("gabor.mean." + std::to_string(o), kGabor, o);
         for (int o = 0; o < options_.gabor_orientations; ++o)
           column("gabor.hist." + std::to_string(o), kGabor, options_.gabor_orientations + o);
+        if (options_.texture)
+          for (std::size_t k = 0; k < options_.texture_scales_px.size(); ++k)
+            for (int c = 0; c < kTextureCount; ++c)
+              column("texture.s" + scaleName(options_.texture_scales_px[k]) + "." + kTextureNames[c], kTexture,
+                     static_cast<int>(k) * kTextureCount + c);
         if (options_.geometry)
           for (int c = 0; c < kGeometryCount; ++c)
             add(at + kGeometryNames[c], source, true, l, Recipe{Kind::Aggregate, h, l, kGeometry, c});

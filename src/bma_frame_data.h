@@ -78,6 +78,7 @@ enum Group
   kColor,      // intensity only: Lab a and b means and histograms
   kGradient,   // disparity only: Eq. 8 gradients and the Laplacian
   kGeometry,   // intensity only: valid share, plane fit residual and tilt, heights of the valid pixels
+  kTexture,    // intensity only: structure-tensor energy, coherence and orientation shares per scale
   kGroupCount
 };
 
@@ -93,6 +94,19 @@ enum GeometryColumn
 };
 const char* const kGeometryNames[kGeometryCount] = {"valid_share", "plane_rms",  "tilt",
                                                     "height.mean", "height.min", "height.max"};
+// The texture columns of one structure-tensor scale σ; J = G_σ * (∇I ∇Iᵀ), E = J_xx + J_yy.
+enum TextureColumn
+{
+  kTextureEnergy,     // mean sqrt(E): the local gradient RMS, gray levels per pixel
+  kTextureCoherence,  // mean sqrt((J_xx - J_yy)² + 4 J_xy²) / (E + ε): 1 for one orientation, 0 for none
+  kTextureVertical,   // Σ J_xx / (Σ E + ε n): the share of gradient energy across vertical edges
+  kTextureAxis,  // Σ G_σ * (|∇I|² cos 4θ) / (Σ E + ε n): +1 gradients along the axes, -1 diagonal, 0 isotropic
+  kTextureCount
+};
+const char* const kTextureNames[kTextureCount] = {"energy", "coherence", "vertical", "axis"};
+// ε of the texture ratios, in (gray levels per pixel)²: flat regions read as no orientation.
+constexpr double kTextureEpsilon = 4.0;
+
 // Values of a geometric feature where it is undefined (no valid disparity, too few pixels for a plane): outside
 // every real value, so a stump's threshold sets them apart.
 constexpr float kNoHeightM = -100.0f;
@@ -182,6 +196,7 @@ struct BmaFrameData
   std::vector<cv::Mat> geometry_maps;                 // height, then per window plane_rms and tilt, CV_32F
   std::vector<cv::Mat> gabor;                         // |response| per orientation, CV_32F
   cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
+  std::vector<cv::Mat> texture_maps;                  // per scale: sqrt(E), coherence, J_xx, E, axis term, CV_32F
   std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
   std::map<std::pair<int, int>, Boxes> boxes;         // (hierarchy, level): shape and relative Haar features
 };
@@ -239,6 +254,10 @@ void requireIntegral(detail::BmaFrameData& d, int which);
 void requirePixelMaps(detail::BmaFrameData& d);
 
 void requireGabor(detail::BmaFrameData& d);
+
+/// The per-pixel texture maps, kTextureMapsPerScale per scale of options.texture_scales_px.
+constexpr int kTextureMapsPerScale = 5;
+void requireTexture(detail::BmaFrameData& d);
 
 /// The least-squares disparity plane D = a u + b v + c of pixels given by their sums (n, Σu, Σv, ΣD, Σu², Σuv, Σv²,
 /// ΣuD, ΣvD, ΣD², in that order), centred; false when they do not determine one.

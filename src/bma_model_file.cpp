@@ -40,7 +40,8 @@ void writeFeatureOptions(cv::FileStorage& fs, const BmaFeatures::Options& o)
      << o.disparity_bins << "max_histogram_disparity_px" << o.max_histogram_disparity_px << "gabor_orientations"
      << o.gabor_orientations << "gabor_wavelength_px" << o.gabor_wavelength_px << "gradient_sigma_px"
      << o.gradient_sigma_px << "color" << static_cast<int>(o.color) << "color_bins" << o.color_bins << "geometry"
-     << static_cast<int>(o.geometry) << "geometry_windows_px" << o.geometry_windows_px << "}";
+     << static_cast<int>(o.geometry) << "geometry_windows_px" << o.geometry_windows_px << "texture"
+     << static_cast<int>(o.texture) << "texture_scales_px" << o.texture_scales_px << "}";
 }
 
 /// A required entry of a model file, or facade::InputError naming the file and the key.
@@ -96,6 +97,13 @@ BmaFeatures::Options readFeatureOptions(const cv::FileNode& node, const std::str
     o.geometry_windows_px.clear();
     for (const cv::FileNode& window : required(node, "geometry_windows_px", path))
       o.geometry_windows_px.push_back(static_cast<int>(window));
+  }
+  // Written since the texture features exist; a model without the keys has none.
+  if (!node["texture"].empty()) {
+    o.texture = readValue<int>(node, "texture", path) != 0;
+    o.texture_scales_px.clear();
+    for (const cv::FileNode& sigma : required(node, "texture_scales_px", path))
+      o.texture_scales_px.push_back(static_cast<double>(sigma));
   }
   return o;
 }

@@ -273,6 +273,36 @@ TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
   EXPECT_THROW(BmaClassifier::load(dir.file("moved.yml")), InputError);
 }
 
+TEST(BmaClassifier, TextureFeaturesAreSavedWithTheModel)
+{
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.features.texture = true;
+  options.features.texture_scales_px = {1.5, 4.0};
+  options.image_model_on_all_pixels = true;
+  const std::vector<BmaTrainingFrame> frames{trainingFrame(smallScene(11)), trainingFrame(smallScene(12))};
+  const BmaClassifier classifier = BmaClassifier::train(frames, options);
+  const test::TempDir dir;
+  classifier.save(dir.file("texture.yml"));
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("texture.yml"));
+  EXPECT_TRUE(loaded.options().features.texture);
+  EXPECT_EQ(loaded.options().features.texture_scales_px, (std::vector<double>{1.5, 4.0}));
+  EXPECT_GE(loaded.features().idOf("int.L2.texture.s1.5.coherence"), 0);
+  const SyntheticScene scene = smallScene(23);
+  EXPECT_EQ(cv::norm(loaded.predict(scene.left, scene.disparity), classifier.predict(scene.left, scene.disparity),
+                     cv::NORM_INF),
+            0.0);
+  // A model file from before the texture features (no texture keys) loads without them.
+  trainedClassifier().save(dir.file("plain.yml"));
+  std::ifstream in(dir.file("plain.yml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string old = std::regex_replace(text.str(), std::regex("\\n *texture(_scales_px)?:[^\\n]*"), "");
+  ASSERT_EQ(old.find("texture"), std::string::npos);
+  std::ofstream(dir.file("old.yml")) << old;
+  EXPECT_FALSE(BmaClassifier::load(dir.file("old.yml")).options().features.texture);
+}
+
 TEST(BmaClassifier, StumpModelsSumAsTheirStumpsDo)
 {
   // Prediction sums a stump model as step functions per feature; the reference is each stump of the saved model,

@@ -251,6 +251,61 @@ TEST(BmaFeatures, GaborHistogramsFindTheStripesOrientation)
             5.0f * valueOf(features, frame, "int.L1.gabor.mean.2", 20, 20));
 }
 
+TEST(BmaFeatures, TextureFeaturesTellOrientedEdgesFromIsotropicTexture)
+{
+  BmaFeatures::Options options = BmaFeatures::Options::defaults();
+  options.texture = true;
+  const BmaFeatures features(options);
+  EXPECT_EQ(features.specs().size(), BmaFeatures().specs().size() + 6 * 3 * 4);  // levels × scales × columns
+  for (const char* name : {"int.L1.texture.s2.energy", "int.L6.texture.s12.axis", "int.L3.texture.s6.coherence"})
+    EXPECT_FALSE(features.specs()[features.idOf(name)].uses_disparity) << name;
+  const int size = 64;
+  const cv::Mat disparity(size, size, CV_32FC1, cv::Scalar(kNaN));
+  // Stripes of wavelength 8 px whose intensity varies along direction (cos a, sin a).
+  const auto stripes = [&](double a) {
+    cv::Mat image(size, size, CV_8UC1);
+    for (int v = 0; v < size; ++v)
+      for (int u = 0; u < size; ++u)
+        image.at<std::uint8_t>(v, u) =
+            static_cast<std::uint8_t>(128 + 100 * std::cos(2 * 3.14159265 * (u * std::cos(a) + v * std::sin(a)) / 8.0));
+    return image;
+  };
+  const auto at = [&](BmaFrame& frame, const std::string& level, const std::string& column) {
+    return valueOf(features, frame, "int." + level + ".texture.s6." + column, size / 2, size / 2);
+  };
+  for (const char* level : {"L1", "L6"}) {
+    BmaFrame vertical_edges = features.prepare(stripes(0.0), disparity);
+    EXPECT_GT(at(vertical_edges, level, "coherence"), 0.9f) << level;
+    EXPECT_GT(at(vertical_edges, level, "vertical"), 0.95f) << level;
+    EXPECT_GT(at(vertical_edges, level, "axis"), 0.9f) << level;
+    EXPECT_GT(at(vertical_edges, level, "energy"), 20.0f) << level;
+    BmaFrame horizontal_edges = features.prepare(stripes(0.5 * 3.14159265), disparity);
+    EXPECT_LT(at(horizontal_edges, level, "vertical"), 0.05f) << level;
+    EXPECT_GT(at(horizontal_edges, level, "axis"), 0.9f) << level;
+    BmaFrame diagonal = features.prepare(stripes(0.25 * 3.14159265), disparity);
+    EXPECT_GT(at(diagonal, level, "coherence"), 0.9f) << level;
+    EXPECT_NEAR(at(diagonal, level, "vertical"), 0.5f, 0.05f) << level;
+    EXPECT_LT(at(diagonal, level, "axis"), -0.8f) << level;
+  }
+  // Noise has strong gradients in every orientation; a flat image none at all.
+  cv::Mat noise(size, size, CV_8UC1);
+  cv::RNG rng(3);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  BmaFrame isotropic = features.prepare(noise, disparity);
+  EXPECT_GT(at(isotropic, "L1", "energy"), 20.0f);
+  EXPECT_LT(at(isotropic, "L1", "coherence"), 0.3f);
+  EXPECT_NEAR(at(isotropic, "L1", "vertical"), 0.5f, 0.15f);
+  EXPECT_NEAR(at(isotropic, "L1", "axis"), 0.0f, 0.25f);
+  BmaFrame flat = features.prepare(cv::Mat(size, size, CV_8UC1, cv::Scalar(90)), disparity);
+  for (const char* column : {"energy", "coherence", "vertical", "axis"})
+    EXPECT_EQ(at(flat, "L1", column), 0.0f) << column;
+  // Scales that cannot be computed are refused.
+  options.texture_scales_px = {0.1};
+  EXPECT_THROW(BmaFeatures{options}, InputError);
+  options.texture_scales_px.clear();
+  EXPECT_THROW(BmaFeatures{options}, InputError);
+}
+
 TEST(BmaFeatures, ColourFeaturesReadLab)
 {
   BmaFeatures::Options options = BmaFeatures::Options::defaults();

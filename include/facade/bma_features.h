@@ -96,6 +96,11 @@ public:
     /// the plane fitted in each geometry window. Needs a SceneGeometry (a calibration) in prepare().
     bool geometry = false;
     std::vector<int> geometry_windows_px{9, 17};  ///< sides of the per-pixel plane-fit windows
+    /// Texture structure: per intensity aggregate and structure-tensor scale σ the mean local gradient RMS, the
+    /// mean orientation coherence, the share of gradient energy across vertical edges and how far the gradients
+    /// keep to the image axes (walls: straight, axis-aligned edges; trees: strong texture in every orientation).
+    bool texture = false;
+    std::vector<double> texture_scales_px{2.0, 6.0, 12.0};  ///< σ of the Gaussian smoothing the structure tensor
 
     /// \brief Throws facade::InputError naming the first bad field.
     void validate() const;
