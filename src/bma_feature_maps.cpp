@@ -92,47 +92,29 @@ void requireGabor(detail::BmaFrameData& d)
     }
 }
 
-void requireTexture(detail::BmaFrameData& d)
+std::array<cv::Mat, 4> textureProducts(const detail::BmaFrameData& d)
 {
-  if (!d.texture_maps.empty())
-    return;
-  // Central differences (Sobel, 1/8: gray levels per pixel) and the products the tensor smooths.
   cv::Mat gx, gy;
   cv::Sobel(d.gray, gx, CV_32F, 1, 0, 3, 0.125, 0.0, cv::BORDER_REPLICATE);
   cv::Sobel(d.gray, gy, CV_32F, 0, 1, 3, 0.125, 0.0, cv::BORDER_REPLICATE);
-  cv::Mat xx = gx.mul(gx), yy = gy.mul(gy), xy = gx.mul(gy);
+  std::array<cv::Mat, 4> out{gx.mul(gx), gy.mul(gy), gx.mul(gy), cv::Mat(d.gray.size(), CV_32F)};
   // |∇I|² cos 4θ = ((g_x² - g_y²)² - 4 g_x² g_y²) / |∇I|², θ the gradient's angle.
-  cv::Mat axis(d.gray.size(), CV_32F);
   for (int v = 0; v < d.height; ++v) {
-    const float *a = xx.ptr<float>(v), *b = yy.ptr<float>(v), *c = xy.ptr<float>(v);
-    float* o = axis.ptr<float>(v);
+    const float *a = out[0].ptr<float>(v), *b = out[1].ptr<float>(v), *c = out[2].ptr<float>(v);
+    float* o = out[3].ptr<float>(v);
     for (int u = 0; u < d.width; ++u) {
       const float w = a[u] + b[u];
       o[u] = w > 0.0f ? ((a[u] - b[u]) * (a[u] - b[u]) - 4.0f * c[u] * c[u]) / w : 0.0f;
     }
   }
-  for (const double sigma : d.options.texture_scales_px) {
-    cv::Mat jxx, jyy, jxy, ja;
-    const int side = 2 * static_cast<int>(std::ceil(3.0 * sigma)) + 1;
-    const cv::Size k(side, side);
-    cv::GaussianBlur(xx, jxx, k, sigma, sigma, cv::BORDER_REFLECT_101);
-    cv::GaussianBlur(yy, jyy, k, sigma, sigma, cv::BORDER_REFLECT_101);
-    cv::GaussianBlur(xy, jxy, k, sigma, sigma, cv::BORDER_REFLECT_101);
-    cv::GaussianBlur(axis, ja, k, sigma, sigma, cv::BORDER_REFLECT_101);
-    cv::Mat energy = jxx + jyy, rms(d.gray.size(), CV_32F), coherence(d.gray.size(), CV_32F);
-    for (int v = 0; v < d.height; ++v) {
-      const float *a = jxx.ptr<float>(v), *b = jyy.ptr<float>(v), *c = jxy.ptr<float>(v), *e = energy.ptr<float>(v);
-      float *r = rms.ptr<float>(v), *h = coherence.ptr<float>(v);
-      for (int u = 0; u < d.width; ++u) {
-        const float total = std::max(e[u], 0.0f);  // rounding of the blur can leave -0
-        r[u] = std::sqrt(total);
-        h[u] = std::sqrt((a[u] - b[u]) * (a[u] - b[u]) + 4.0f * c[u] * c[u]) /
-               (total + static_cast<float>(kTextureEpsilon));
-      }
-    }
-    for (cv::Mat* m : {&rms, &coherence, &jxx, &energy, &ja})
-      d.texture_maps.push_back(*m);
-  }
+  return out;
+}
+
+void smoothTexture(const std::array<cv::Mat, 4>& products, double sigma, std::array<cv::Mat, 4>& smoothed)
+{
+  const int side = 2 * static_cast<int>(std::ceil(3.0 * sigma)) + 1;
+  for (int i = 0; i < 4; ++i)
+    cv::GaussianBlur(products[i], smoothed[i], cv::Size(side, side), sigma, sigma, cv::BORDER_REFLECT_101);
 }
 
 /// The least-squares disparity plane D = a u + b v + c of pixels given by their sums (n, Σu, Σv, ΣD, Σu², Σuv, Σv²,

@@ -235,28 +235,71 @@ Table computeGabor(detail::BmaFrameData& d, const AggregateLevel& level)
   return t;
 }
 
-Table computeTexture(detail::BmaFrameData& d, const AggregateLevel& level)
+/// Every level's texture table of the intensity hierarchy at once: per scale one pass over the pixels sums the five
+/// per-pixel quantities into the level-1 aggregates, and each coarser level sums its children's sums (the levels
+/// nest), so no per-pixel map of them is kept and each level costs its aggregates, not the frame's pixels.
+void computeTextureTables(detail::BmaFrameData& d)
 {
-  requireTexture(d);
-  std::vector<const cv::Mat*> maps;
-  for (const cv::Mat& m : d.texture_maps)
-    maps.push_back(&m);
-  const Table means = meanTable(d, level, maps);
+  const AggregateHierarchy& hierarchy = d.hierarchies[kIntensity];
+  const int levels = hierarchy.levelCount();
   const int scales = static_cast<int>(d.options.texture_scales_px.size());
-  Table t(static_cast<std::size_t>(scales) * kTextureCount, std::vector<float>(level.size()));
+  constexpr int kSums = 5;  // sqrt(E), coherence, J_xx, E, the axis term
+  std::vector<Table> tables(levels);
+  for (int l = 0; l < levels; ++l)
+    tables[l].assign(static_cast<std::size_t>(scales) * kTextureCount, std::vector<float>(hierarchy.levels[l].size()));
+  const std::array<cv::Mat, 4> products = textureProducts(d);
+  std::array<cv::Mat, 4> j;
+  const float eps = static_cast<float>(kTextureEpsilon);
   for (int k = 0; k < scales; ++k) {
-    const std::vector<float>* m = &means[static_cast<std::size_t>(k) * kTextureMapsPerScale];
-    std::vector<float>* out = &t[static_cast<std::size_t>(k) * kTextureCount];
-    for (int a = 0; a < level.size(); ++a) {
-      // Means over the aggregate, so Σ J_xx / (Σ E + ε n) = mean J_xx / (mean E + ε).
-      const double energy = m[3][a] + kTextureEpsilon;
-      out[kTextureEnergy][a] = m[0][a];
-      out[kTextureCoherence][a] = m[1][a];
-      out[kTextureVertical][a] = static_cast<float>(m[2][a] / energy);
-      out[kTextureAxis][a] = static_cast<float>(m[4][a] / energy);
+    smoothTexture(products, d.options.texture_scales_px[k], j);
+    // sums[l][q * count + a]: quantity q summed over aggregate a of level l.
+    std::vector<std::vector<double>> sums(levels);
+    for (int l = 0; l < levels; ++l)
+      sums[l].assign(static_cast<std::size_t>(kSums) * hierarchy.levels[l].size(), 0.0);
+    const int* node = hierarchy.levels[0].node_of_pixel.ptr<int>();
+    const std::size_t count0 = hierarchy.levels[0].size();
+    double* s0 = sums[0].data();
+    for (int v = 0, p = 0; v < d.height; ++v) {
+      const float *xx = j[0].ptr<float>(v), *yy = j[1].ptr<float>(v), *xy = j[2].ptr<float>(v);
+      const float* ax = j[3].ptr<float>(v);
+      for (int u = 0; u < d.width; ++u, ++p) {
+        const float energy = std::max(xx[u] + yy[u], 0.0f);  // rounding of the blur can leave -0
+        const float coherence = std::sqrt((xx[u] - yy[u]) * (xx[u] - yy[u]) + 4.0f * xy[u] * xy[u]) / (energy + eps);
+        const std::size_t a = static_cast<std::size_t>(node[p]);
+        s0[a] += std::sqrt(energy);
+        s0[count0 + a] += coherence;
+        s0[2 * count0 + a] += xx[u];
+        s0[3 * count0 + a] += energy;
+        s0[4 * count0 + a] += ax[u];
+      }
+    }
+    for (int l = 1; l < levels; ++l) {
+      const AggregateLevel& level = hierarchy.levels[l];
+      const std::size_t count = level.size(), finer = hierarchy.levels[l - 1].size();
+      for (std::size_t a = 0; a < count; ++a)
+        for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c)
+          for (int q = 0; q < kSums; ++q)
+            sums[l][q * count + a] += sums[l - 1][q * finer + static_cast<std::size_t>(level.children[c])];
+    }
+    for (int l = 0; l < levels; ++l) {
+      const AggregateLevel& level = hierarchy.levels[l];
+      const std::size_t count = level.size();
+      const double* s = sums[l].data();
+      std::vector<float>* out = &tables[l][static_cast<std::size_t>(k) * kTextureCount];
+      for (std::size_t a = 0; a < count; ++a) {
+        const double m = level.mass[a];
+        // Σ J_xx / (Σ E + ε n) = mean J_xx / (mean E + ε).
+        const double energy = s[3 * count + a] / m + kTextureEpsilon;
+        out[kTextureEnergy][a] = static_cast<float>(s[a] / m);
+        out[kTextureCoherence][a] = static_cast<float>(s[count + a] / m);
+        out[kTextureVertical][a] = static_cast<float>(s[2 * count + a] / m / energy);
+        out[kTextureAxis][a] = static_cast<float>(s[4 * count + a] / m / energy);
+      }
     }
   }
-  return t;
+  for (int l = 0; l < levels; ++l)
+    d.tables.emplace(std::make_tuple(static_cast<int>(kIntensity), l, static_cast<int>(kTexture)),
+                     std::move(tables[l]));
 }
 
 Table computeColor(const detail::BmaFrameData& d, const AggregateLevel& level)
@@ -349,9 +392,9 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
     case kGeometry:
       t = computeGeometry(d, agg);
       break;
-    case kTexture:
-      t = computeTexture(d, agg);
-      break;
+    case kTexture:  // every level at once
+      computeTextureTables(d);
+      return d.tables.find(key)->second;
     default:
       break;
   }

@@ -5,6 +5,7 @@
 // tables.
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -196,7 +197,6 @@ struct BmaFrameData
   std::vector<cv::Mat> geometry_maps;                 // height, then per window plane_rms and tilt, CV_32F
   std::vector<cv::Mat> gabor;                         // |response| per orientation, CV_32F
   cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
-  std::vector<cv::Mat> texture_maps;                  // per scale: sqrt(E), coherence, J_xx, E, axis term, CV_32F
   std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
   std::map<std::pair<int, int>, Boxes> boxes;         // (hierarchy, level): shape and relative Haar features
 };
@@ -255,9 +255,12 @@ void requirePixelMaps(detail::BmaFrameData& d);
 
 void requireGabor(detail::BmaFrameData& d);
 
-/// The per-pixel texture maps, kTextureMapsPerScale per scale of options.texture_scales_px.
-constexpr int kTextureMapsPerScale = 5;
-void requireTexture(detail::BmaFrameData& d);
+/// The gray image's gradient products g_x², g_y², g_x g_y and |∇I|² cos 4θ (Sobel, gray levels per pixel), CV_32F:
+/// what the texture features' structure tensor smooths.
+std::array<cv::Mat, 4> textureProducts(const detail::BmaFrameData& d);
+
+/// \p products smoothed by a Gaussian of \p sigma px (J_xx, J_yy, J_xy and the axis term), into \p smoothed.
+void smoothTexture(const std::array<cv::Mat, 4>& products, double sigma, std::array<cv::Mat, 4>& smoothed);
 
 /// The least-squares disparity plane D = a u + b v + c of pixels given by their sums (n, Σu, Σv, ΣD, Σu², Σuv, Σv²,
 /// ΣuD, ΣvD, ΣD², in that order), centred; false when they do not determine one.

@@ -296,6 +296,30 @@ TEST(BmaFeatures, TextureFeaturesTellOrientedEdgesFromIsotropicTexture)
   EXPECT_LT(at(isotropic, "L1", "coherence"), 0.3f);
   EXPECT_NEAR(at(isotropic, "L1", "vertical"), 0.5f, 0.15f);
   EXPECT_NEAR(at(isotropic, "L1", "axis"), 0.0f, 0.25f);
+  // A coarser aggregate's mean quantities are the mass-weighted means of its children's (the levels nest).
+  const AggregateHierarchy& h = isotropic.intensityHierarchy();
+  for (int l = 1; l < h.levelCount(); ++l) {
+    const AggregateLevel& level = h.levels[l];
+    const AggregateLevel& finer = h.levels[l - 1];
+    const auto value = [&](int lv, const AggregateLevel& agg, int a, const char* column) {
+      // The feature at any pixel of aggregate a: find one.
+      const int* node = agg.node_of_pixel.ptr<int>();
+      int p = 0;
+      while (node[p] != a)
+        ++p;
+      return valueOf(features, isotropic, "int.L" + std::to_string(lv + 1) + ".texture.s2." + column, p % size,
+                     p / size);
+    };
+    for (int a = 0; a < level.size(); a += std::max(1, level.size() / 7))
+      for (const char* column : {"energy", "coherence"}) {
+        double sum = 0.0;
+        for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c)
+          sum += finer.mass[level.children[c]] * value(l - 1, finer, level.children[c], column);
+        const double expected = sum / level.mass[a];
+        EXPECT_NEAR(value(l, level, a, column), expected, 1e-5 * std::abs(expected) + 1e-6)
+            << "level " << l + 1 << " " << column;
+      }
+  }
   BmaFrame flat = features.prepare(cv::Mat(size, size, CV_8UC1, cv::Scalar(90)), disparity);
   for (const char* column : {"energy", "coherence", "vertical", "axis"})
     EXPECT_EQ(at(flat, "L1", column), 0.0f) << column;

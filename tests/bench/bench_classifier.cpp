@@ -4,6 +4,7 @@
 /// end to end, at 500×312 and at 2× and 4× the pixel count (predict() resizes frames to the working width first). The
 /// end-to-end benchmark reports the process's peak resident memory. Results: docs/benchmarks.md.
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 #include <memory>
@@ -82,7 +83,10 @@ void BM_Coarsening(benchmark::State& state)
   state.SetLabel(kSizes[static_cast<std::size_t>(state.range(0))].name);
 }
 
-void BM_UsedFeatures(benchmark::State& state)
+/// The used features (each once) whose names contain \p family (e.g. ".texture."; "" for all of them), all pixels of
+/// a fresh frame, 8 rows at a time: what that family adds to a frame's classification (its filtered images and
+/// tables included).
+void usedFamily(benchmark::State& state, const std::string& family)
 {
   if (!ready(state))
     return;
@@ -90,8 +94,10 @@ void BM_UsedFeatures(benchmark::State& state)
   std::vector<int> used;
   for (const bool disparity_model : {true, false})
     for (const std::string& name : model()->usedFeatures(disparity_model))
-      if (model()->features().idOf(name) >= 0)  // not the stacked image_model.score: no catalogue feature
+      if (name.find(family) != std::string::npos && model()->features().idOf(name) >= 0)
         used.push_back(model()->features().idOf(name));
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
   cv::Mat values;
   for (auto _ : state) {
     state.PauseTiming();
@@ -102,6 +108,21 @@ void BM_UsedFeatures(benchmark::State& state)
     benchmark::DoNotOptimize(values.data);
   }
   state.counters["features"] = static_cast<double>(used.size());
+}
+
+void BM_UsedFeatures(benchmark::State& state)
+{
+  usedFamily(state, "");
+}
+
+void BM_UsedTextureFeatures(benchmark::State& state)
+{
+  usedFamily(state, ".texture.");
+}
+
+void BM_UsedGaborFeatures(benchmark::State& state)
+{
+  usedFamily(state, ".gabor.");
 }
 
 void BM_Classify(benchmark::State& state)
@@ -129,6 +150,8 @@ void BM_Classify(benchmark::State& state)
 
 BENCHMARK(BM_Coarsening)->DenseRange(0, static_cast<int>(kSizes.size()) - 1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_UsedFeatures)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UsedTextureFeatures)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_UsedGaborFeatures)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Classify)->DenseRange(0, static_cast<int>(kSizes.size()) - 1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
