@@ -94,6 +94,7 @@ void usedFamily(benchmark::State& state, const std::string& family)
   std::vector<int> used;
   for (const bool disparity_model : {true, false})
     for (const std::string& name : model()->usedFeatures(disparity_model))
+      // idOf < 0: the stacked image_model.score, no catalogue feature.
       if (name.find(family) != std::string::npos && model()->features().idOf(name) >= 0)
         used.push_back(model()->features().idOf(name));
   std::sort(used.begin(), used.end());
