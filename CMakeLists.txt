@@ -94,6 +94,7 @@ add_library(facade
   src/graph_cut_mrf.cpp
   src/overlay.cpp
   src/facade_labeler.cpp
+  src/facade_crease_split.cpp
   src/facade_segmenter.cpp
   src/facade_tracker.cpp
   src/facade_sequence.cpp

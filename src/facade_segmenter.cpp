@@ -36,6 +36,16 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: merge_max_extra_rms must be finite and >= 0");
   if (!(merge_block_px >= 1 && merge_block_px <= 256))
     throw InputError("FacadeSegmenter::Options: merge_block_px must be in [1, 256]");
+  if (!(split_min_ratio >= 0.0) || !std::isfinite(split_min_ratio))
+    throw InputError("FacadeSegmenter::Options: split_min_ratio must be finite and >= 0");
+  if (!(split_min_f >= 0.0) || !std::isfinite(split_min_f))
+    throw InputError("FacadeSegmenter::Options: split_min_f must be finite and >= 0");
+  if (!(split_band_px > 0.0) || !std::isfinite(split_band_px))
+    throw InputError("FacadeSegmenter::Options: split_band_px must be finite and > 0");
+  if (!(split_min_share > 0.0 && split_min_share < 0.5))
+    throw InputError("FacadeSegmenter::Options: split_min_share must be in (0, 0.5)");
+  if (!(split_max_pieces >= 1 && split_max_pieces <= 16))
+    throw InputError("FacadeSegmenter::Options: split_max_pieces must be in [1, 16]");
   if (!(classify_level >= 0 && classify_level <= 16))
     throw InputError("FacadeSegmenter::Options: classify_level must be in [0, 16]");
   if (!(grow_band_px > 0.0) || !std::isfinite(grow_band_px))
@@ -61,9 +71,15 @@ FacadeSegmenter::Options FacadeSegmenter::Options::defaults(double disparity_sca
   options.max_facade_tilt_deg = 25.0;
   options.merge_coplanar = true;
   options.merge_max_angle_deg = 60.0;
-  options.merge_max_turn_deg = 15.0;
-  options.merge_max_extra_rms = 10.0;
+  options.merge_max_turn_deg = 20.0;
+  options.merge_max_extra_rms = 20.0;
   options.merge_block_px = 16;
+  options.split_creases = true;
+  options.split_min_ratio = 0.7;
+  options.split_min_f = 40.0;
+  options.split_band_px = 1.5;
+  options.split_min_share = 0.1;
+  options.split_max_pieces = 4;
   return options;
 }
 
@@ -126,6 +142,18 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     merge_max_extra_rms = strictNumber(key, value);
   else if (key == "merge_block_px")
     merge_block_px = strictInt(key, value);
+  else if (key == "split_creases")
+    split_creases = strictBool(key, value);
+  else if (key == "split_min_ratio")
+    split_min_ratio = strictNumber(key, value);
+  else if (key == "split_min_f")
+    split_min_f = strictNumber(key, value);
+  else if (key == "split_band_px")
+    split_band_px = strictNumber(key, value);
+  else if (key == "split_min_share")
+    split_min_share = strictNumber(key, value);
+  else if (key == "split_max_pieces")
+    split_max_pieces = strictInt(key, value);
   else if (key == "classify_level")
     classify_level = strictInt(key, value);
   else if (key == "min_facade_px")
@@ -556,6 +584,34 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
       if (i >= 0)
         result.facades.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>(group_of[static_cast<std::size_t>(i)] + 1);
     }
+  if (options_.split_creases && !result.planes.empty()) {
+    std::vector<Plane> facade_planes;
+    for (const SegmentedFacade& facade : result.planes)
+      facade_planes.push_back(facade.plane);
+    const std::vector<int> parent = splitFacadesAtCreases(
+        disparity_px, facade_planes, result.facades, options_.split_band_px, band_px, options_.merge_block_px,
+        options_.split_min_ratio, options_.split_min_f, options_.split_min_share, options_.split_max_pieces);
+    // The pieces, numbered as they come; a piece whose refitted plane the verticality prior refuses gets no label.
+    std::vector<SegmentedFacade> pieces;
+    std::vector<std::uint16_t> id_of(facade_planes.size() + 1, 0);
+    for (std::size_t k = 0; k < facade_planes.size(); ++k) {
+      if (tooTilted(facade_planes[k]))
+        continue;
+      SegmentedFacade facade;
+      facade.id = static_cast<int>(pieces.size() + 1);
+      facade.candidate_id = result.planes[static_cast<std::size_t>(parent[k])].candidate_id;
+      facade.plane = facade_planes[k];
+      id_of[k + 1] = static_cast<std::uint16_t>(facade.id);
+      pieces.push_back(std::move(facade));
+    }
+    if (pieces.size() != facade_planes.size())
+      for (int v = 0; v < disparity_px.rows; ++v) {
+        std::uint16_t* label = result.facades.ptr<std::uint16_t>(v);
+        for (int u = 0; u < width; ++u)
+          label[u] = id_of[label[u]];
+      }
+    result.planes = std::move(pieces);
+  }
   if (options_.grow_facades && !result.planes.empty()) {
     std::vector<Plane> facade_planes;
     for (const SegmentedFacade& facade : result.planes)

@@ -156,7 +156,7 @@ TEST(FacadeSegmenter, TheMergeTestAveragesPixelNoiseOverBlocks)
 {
   // Two walls 12 m away meeting at 45° in the middle of a 500 × 312 frame, every pixel building, Gaussian noise of
   // 0.3 px independent from pixel to pixel. On the pixels, one plane over both costs less RMS than the noise (the
-  // walls' planes are 1-2 px of disparity apart at the frame's edges): merged at merge_max_extra_rms 10. On 16-px
+  // walls' planes are 1-2 px of disparity apart at the frame's edges): merged at merge_max_extra_rms 20. On 16-px
   // block means the noise is 16 times smaller and the crease stands out: two facades.
   const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
   const auto wall = [&](double yaw_deg) {
@@ -185,7 +185,125 @@ TEST(FacadeSegmenter, TheMergeTestAveragesPixelNoiseOverBlocks)
     EXPECT_LT(facade::dihedralAngleDeg(facade.plane.metric(calibration).normal, truth.metric(calibration).normal), 2.0);
   }
   options.merge_block_px = 1;
+  options.split_creases = false;
   EXPECT_EQ(FacadeSegmenter(options).segment(disparity, probability, calibration).planes.size(), 1u);
+  // The split, tested on the same pixels, cuts the merged facade at the crease again.
+  options.split_creases = true;
+  EXPECT_EQ(FacadeSegmenter(options).segment(disparity, probability, calibration).planes.size(), 2u);
+}
+
+/// Walls 12 m away, vertical, yawed by yaw_deg, each continuing the previous one at the column where it starts: a
+/// 500 × 312 disparity map with SGBM-like noise (a smooth bias of 0.1 px correlated over ~40 px, and 0.2 px
+/// independent from pixel to pixel).
+struct Creased
+{
+  std::vector<facade::Plane> walls;
+  std::vector<int> starts;  // first column of each wall
+  cv::Mat disparity;
+};
+
+Creased creasedWalls(const std::vector<double>& yaws_deg, const std::vector<int>& starts, unsigned seed)
+{
+  const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
+  Creased out;
+  out.starts = starts;
+  for (std::size_t i = 0; i < yaws_deg.size(); ++i) {
+    const double yaw = yaws_deg[i] * M_PI / 180.0;
+    facade::Plane p =
+        facade::Plane::fromMetric({Eigen::Vector3d(std::sin(yaw), 0.0, std::cos(yaw)), 12.0}, calibration);
+    if (i > 0) {  // meet the previous wall at this wall's first column
+      const double step = out.walls.back().disparityAt(starts[i], 150) - p.disparityAt(starts[i], 150);
+      p = facade::Plane(p.a(), p.b(), p.c() + step);
+    }
+    out.walls.push_back(p);
+  }
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  out.disparity = cv::Mat(312, 500, CV_32FC1);
+  for (int v = 0; v < 312; ++v)
+    for (int u = 0; u < 500; ++u) {
+      std::size_t w = 0;
+      while (w + 1 < starts.size() && u >= starts[w + 1])
+        ++w;
+      const double bias = 0.1 * std::sin(u / 40.0 + 1.3 * seed) * std::cos(v / 35.0);
+      out.disparity.at<float>(v, u) = static_cast<float>(out.walls[w].disparityAt(u, v) + bias + noise(rng));
+    }
+  return out;
+}
+
+TEST(SplitFacadesAtCreases, CutsOneLabelOverThreeWallsAtTheirCreases)
+{
+  const facade::StereoCalibration calibration{412.6, 0.14, 255.9, 155.8};
+  const Creased scene = creasedWalls({20.0, 60.0, 15.0}, {0, 170, 330}, 1);
+  // One label over all three walls and their least-squares plane, as a merge across the creases leaves them.
+  cv::Mat facades(312, 500, CV_16UC1, cv::Scalar(1));
+  facade::PlaneFit all;
+  for (int v = 0; v < 312; ++v)
+    for (int u = 0; u < 500; ++u)
+      all.add(u, v, scene.disparity.at<float>(v, u));
+  std::vector<facade::Plane> planes(1);
+  ASSERT_TRUE(all.solve(planes[0]));
+  const std::vector<int> parent =
+      facade::splitFacadesAtCreases(scene.disparity, planes, facades, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4);
+  ASSERT_EQ(planes.size(), 3u);
+  EXPECT_EQ(parent, (std::vector<int>{0, 0, 0}));
+  // Left to right: labels 1, 2, 3, each on its wall's plane, changing within a few pixels of the creases.
+  const std::vector<std::uint16_t> order{1, 2, 3};
+  for (std::size_t w = 0; w < 3; ++w) {
+    const facade::Plane& found = planes[order[w] - 1U];
+    EXPECT_LT(facade::dihedralAngleDeg(found.metric(calibration).normal, scene.walls[w].metric(calibration).normal),
+              2.0)
+        << "wall " << w;
+  }
+  int wrong = 0;
+  for (int v = 0; v < 312; ++v)
+    for (int u = 0; u < 500; ++u) {
+      const std::uint16_t expected = u < 170 ? 1 : u < 330 ? 2 : 3;
+      const bool near_crease = std::abs(u - 170) <= 4 || std::abs(u - 330) <= 4;
+      if (!near_crease && facades.at<std::uint16_t>(v, u) != expected)
+        ++wrong;
+    }
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(SplitFacadesAtCreases, LeavesOneWallAndSmallFacadesWhole)
+{
+  // One wall with the same noise is not cut; nor is a crease seen on a small facade's few blocks (the F bound),
+  // nor anything with one piece allowed. Pixels of other facades and of none stay as they were.
+  const Creased wall = creasedWalls({35.0}, {0}, 2);
+  cv::Mat facades(312, 500, CV_16UC1, cv::Scalar(1));
+  facades(cv::Rect(0, 0, 500, 40)).setTo(0);
+  std::vector<facade::Plane> planes{wall.walls[0]};
+  EXPECT_EQ(facade::splitFacadesAtCreases(wall.disparity, planes, facades, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4),
+            (std::vector<int>{0}));
+  EXPECT_EQ(planes.size(), 1u);
+  EXPECT_EQ(cv::countNonZero(facades == 1), 500 * 272);
+
+  const Creased corner = creasedWalls({20.0, 70.0}, {0, 250}, 3);
+  cv::Mat small(312, 500, CV_16UC1, cv::Scalar(0));
+  small(cv::Rect(0, 0, 200, 312)).setTo(1);    // facade 1: the first wall only
+  small(cv::Rect(226, 140, 48, 48)).setTo(2);  // facade 2: 48 × 48 px across the crease, 9 blocks
+  const cv::Mat before = small.clone();
+  std::vector<facade::Plane> two{corner.walls[0], corner.walls[0]};
+  EXPECT_EQ(facade::splitFacadesAtCreases(corner.disparity, two, small, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4),
+            (std::vector<int>{0, 1}));
+  EXPECT_EQ(cv::countNonZero(small != before), 0);
+
+  // The whole corner as one facade: cut in two with four pieces allowed, whole with one.
+  cv::Mat whole(312, 500, CV_16UC1, cv::Scalar(1));
+  std::vector<facade::Plane> one{corner.walls[0]};
+  EXPECT_EQ(facade::splitFacadesAtCreases(corner.disparity, one, whole, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 1).size(), 1u);
+  EXPECT_EQ(cv::countNonZero(whole != 1), 0);
+  EXPECT_EQ(facade::splitFacadesAtCreases(corner.disparity, one, whole, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4),
+            (std::vector<int>{0, 0}));
+  EXPECT_EQ(cv::countNonZero(whole(cv::Rect(0, 0, 240, 312)) != 1), 0);
+  EXPECT_EQ(cv::countNonZero(whole(cv::Rect(260, 0, 240, 312)) != 2), 0);
+
+  EXPECT_THROW(facade::splitFacadesAtCreases(corner.disparity, one, small, 1.5, 0.5, 0, 0.7, 40.0, 0.1, 4),
+               facade::InputError);
+  cv::Mat wrong_type(312, 500, CV_8UC1, cv::Scalar(1));
+  EXPECT_THROW(facade::splitFacadesAtCreases(corner.disparity, one, wrong_type, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4),
+               facade::InputError);
 }
 
 TEST(FacadeSegmenter, FacadesGrowOntoThePixelsTheirPlanesExplain)

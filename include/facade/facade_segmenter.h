@@ -50,6 +50,28 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
                                       const std::optional<StereoCalibration>& calibration, double depth_scale,
                                       double max_angle_deg, double max_turn_deg, double max_extra_rms);
 
+/// \brief One facade, one plane: a facade that several planes side by side explain much better than one (walls
+/// that meet at a corner, or stand one behind another, given one label by the labelling or the coplanar merge) is
+/// split between image columns.
+///
+/// Facade k of \p facades (CV_16UC1, 0 = none, k = planes[k - 1]) is tested on the means of its pixels with a valid
+/// disparity within \p test_band_px of planes[k - 1] over blocks of \p block_px a side, weighted by their pixels
+/// (the coplanar merge's measure). Its block columns are cut into the pieces (each two or more non-empty block
+/// columns and at least \p min_share of those pixels) whose planes leave the least residual, for 1, 2, ... up to
+/// \p max_pieces pieces (dynamic programming over the cuts); p + 1 pieces are taken over p while the RMS the p
+/// pieces leave over the p + 1, in units of what the p + 1 leave, sqrt((RSS_p - RSS_p+1) / RSS_p+1), is at least
+/// \p min_ratio and the F statistic of that test, ratio² (blocks - 3 (p + 1)) / 3, at least \p min_f (a small
+/// facade's few blocks split well by chance). Within two blocks of each cut the labels change where the two
+/// neighbouring planes meet, row by row, when that line crosses the window in every row (two walls meeting in view),
+/// else at the one column where they explain the pixels best (residuals truncated at test_band_px); placed from the
+/// blocks' planes, then again from the planes fitted to the pieces' pixels within \p refit_band_px (twice). The
+/// leftmost piece keeps label k, the others become facades planes.size() + 1, ... with their planes appended. Pieces
+/// are cut along image columns: the line where two vertical walls meet while the camera is upright (little roll).
+/// Returns, for each facade of the output, the input facade it came from.
+std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<Plane>& planes, cv::Mat& facades,
+                                       double test_band_px, double refit_band_px, int block_px, double min_ratio,
+                                       double min_f, double min_share, int max_pieces);
+
 /// \brief Facades grown onto the pixels their planes explain: from every pixel labelled k in \p facades (CV_16UC1,
 /// 0 = none, k = planes[k - 1]), the label spreads to 4-neighbours labelled 0 that have a valid disparity within
 /// \p band_px of plane k and P(building) of at least \p min_probability in \p probability (CV_32FC1), breadth first
@@ -111,6 +133,15 @@ public:
     /// (weighted by their pixels; 1: on the pixels). Independent pixel noise averages out of the pieces' own RMS,
     /// the noise correlated over a block (SGBM's local biases) does not: one bound then serves both.
     int merge_block_px = 16;
+    /// One facade, one plane: after the merge, a facade that planes side by side explain better than one is split
+    /// between image columns (splitFacadesAtCreases with these bounds, on merge_block_px blocks of its pixels within
+    /// split_band_px of its plane, the pieces refitted in the labeler's refit band). Off in paper.
+    bool split_creases = false;
+    double split_min_ratio = 0.7;
+    double split_min_f = 10.0;
+    double split_band_px = 1.5;
+    double split_min_share = 0.1;
+    int split_max_pieces = 4;
     /// Facades grown (growFacades) onto the neighbouring pixels their final planes explain within grow_band_px whose
     /// P(building) is at least grow_min_probability; those pixels join the building mask. The classifier misses
     /// parts of real walls (shadows, windows, unusual textures) that the disparity shows lie on a facade's plane.
@@ -134,7 +165,8 @@ public:
     static Options fromSpec(const std::string& spec, double disparity_scale);
     /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
     /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
-    /// merge_block_px, classify_level, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and
+    /// merge_block_px, split_creases, split_min_ratio, split_min_f, split_band_px, split_min_share, split_max_pieces,
+    /// classify_level, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and
     /// labeler.gamma_mid, labeler.gamma_high, labeler.smoothness_reference_width_px, labeler.max_disparity_quantile,
     /// labeler.enclosed_holes_only, labeler.hole_border_share, labeler.plane_residual_scale_px,
     /// labeler.fill_invalid_regions, labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost.

@@ -77,7 +77,7 @@ int main(int argc, char** argv)
       variant("default, coplanar facades not merged", [](Options& o) { o.merge_coplanar = false; }),
       variant("default, merge: pieces within 10°", [](Options& o) { o.merge_max_angle_deg = 10.0; }),
       variant("default, merge: union within 10° of the larger", [](Options& o) { o.merge_max_turn_deg = 10.0; }),
-      variant("default, merge cost at most 5× the noise", [](Options& o) { o.merge_max_extra_rms = 5.0; }),
+      variant("default, merge cost at most 10× the noise", [](Options& o) { o.merge_max_extra_rms = 10.0; }),
       variant("default, merge tested on the pixels, not 16-px blocks", [](Options& o) { o.merge_block_px = 1; }),
       variant("default, merge on the pixels, 1.5× the noise, union within 10°",
               [](Options& o) {
@@ -85,6 +85,14 @@ int main(int argc, char** argv)
                 o.merge_max_extra_rms = 1.5;
                 o.merge_max_turn_deg = 10.0;
               }),
+      variant("default, creases not split", [](Options& o) { o.split_creases = false; }),
+      variant("default, no split, the merge's earlier bounds (10×, union within 15°)",
+              [](Options& o) {
+                o.split_creases = false;
+                o.merge_max_extra_rms = 10.0;
+                o.merge_max_turn_deg = 15.0;
+              }),
+      variant("default, split at F ≥ 20", [](Options& o) { o.split_min_f = 20.0; }),
       variant("default, no verticality prior", [](Options& o) { o.max_facade_tilt_deg = 90.0; }),
       variant("default, every hole takes a border label", [](Options& o) { o.labeler.enclosed_holes_only = false; }),
       variant("default, residual scale D_max (paper)", [](Options& o) { o.labeler.plane_residual_scale_px = 0.0; }),

@@ -1,0 +1,284 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include "facade/errors.h"
+#include "facade/facade_segmenter.h"
+#include "facade/plane_fit.h"
+#include "facade/uvd_cloud.h"
+
+namespace facade {
+
+namespace {
+
+/// The labels of one facade's pieces while it is split: its own and the new ones [first_new, last_new].
+struct Members
+{
+  std::uint16_t id = 0, first_new = 1, last_new = 0;
+  bool operator()(std::uint16_t label) const { return label == id || (label >= first_new && label <= last_new); }
+};
+
+struct Box
+{
+  int u0 = std::numeric_limits<int>::max(), v0 = std::numeric_limits<int>::max(), u1 = -1, v1 = -1;  // inclusive
+  bool empty() const { return u1 < u0; }
+};
+
+/// The block means of facade \p id's pixels with a valid disparity within band_px of \p plane, one fit per block
+/// column of the frame (column x holds the blocks whose left edge is x·block_px).
+std::vector<PlaneFit> blockColumnFits(const cv::Mat& disparity_px, const cv::Mat& facades, std::uint16_t id,
+                                      const Plane& plane, const Box& box, double band_px, int block_px,
+                                      std::vector<int>& blocks)
+{
+  std::vector<PlaneFit> columns(static_cast<std::size_t>((disparity_px.cols + block_px - 1) / block_px));
+  blocks.assign(columns.size(), 0);
+  for (int v0 = box.v0 / block_px * block_px; v0 <= box.v1; v0 += block_px)
+    for (int u0 = box.u0 / block_px * block_px; u0 <= box.u1; u0 += block_px) {
+      std::size_t n = 0;
+      double su = 0, sv = 0, sd = 0;
+      for (int v = v0; v < std::min(v0 + block_px, disparity_px.rows); ++v) {
+        const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        const float* d = disparity_px.ptr<float>(v);
+        for (int u = u0; u < std::min(u0 + block_px, disparity_px.cols); ++u)
+          if (label[u] == id && isValidDisparity(d[u]) && plane.residualPx(u, v, d[u]) < band_px)
+            ++n, su += u, sv += v, sd += d[u];
+      }
+      if (n > 0) {
+        const double w = static_cast<double>(n);
+        columns[static_cast<std::size_t>(u0 / block_px)].addMean(su / w, sv / w, sd / w, n);
+        ++blocks[static_cast<std::size_t>(u0 / block_px)];
+      }
+    }
+  return columns;
+}
+
+/// The least-squares plane of facade \p id's pixels in columns [u_begin, u_end) within band_px of \p plane,
+/// twice (the second band around the first fit); \p plane stays when a fit is degenerate.
+void refitPiece(const cv::Mat& disparity_px, const cv::Mat& facades, std::uint16_t id, const Box& box, double band_px,
+                Plane& plane)
+{
+  for (int round = 0; round < 2; ++round) {
+    PlaneFit fit;
+    for (int v = box.v0; v <= box.v1; ++v) {
+      const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+      const float* d = disparity_px.ptr<float>(v);
+      for (int u = box.u0; u <= box.u1; ++u)
+        if (label[u] == id && isValidDisparity(d[u]) && plane.residualPx(u, v, d[u]) < band_px)
+          fit.add(u, v, d[u]);
+    }
+    Plane fitted;
+    if (fit.solve(fitted))
+      plane = fitted;
+  }
+}
+
+/// For each row of \p box, the first column of the right one of two neighbouring pieces of a split facade (its
+/// pixels: \p members): where the two planes meet, when that line crosses [lo, hi] in every row (two walls that
+/// meet in view meet there), else the one column in [lo, hi] that minimises the two planes' residuals, truncated at
+/// band_px, over the pixels with a valid disparity.
+std::vector<int> rowBoundaries(const cv::Mat& disparity_px, const cv::Mat& facades, const Members& members,
+                               const Box& box, const Plane& left, const Plane& right, int lo, int hi, double band_px)
+{
+  std::vector<int> rows(static_cast<std::size_t>(box.v1 - box.v0 + 1), lo);
+  const double da = left.a() - right.a();
+  bool meet = std::abs(da) > 0.0;
+  for (int v = box.v0; v <= box.v1 && meet; ++v) {
+    const double u = -((left.b() - right.b()) * v + (left.c() - right.c())) / da;
+    meet = u >= lo && u <= hi;
+    if (meet)
+      rows[static_cast<std::size_t>(v - box.v0)] = static_cast<int>(std::ceil(u));
+  }
+  if (meet)
+    return rows;
+  // Columns [lo - 1, hi] hold what moving the boundary within the window changes.
+  const int c0 = lo - 1;
+  std::vector<double> cost_left(static_cast<std::size_t>(hi - c0 + 1), 0.0);
+  std::vector<double> cost_right(cost_left.size(), 0.0);
+  for (int v = box.v0; v <= box.v1; ++v) {
+    const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+    const float* d = disparity_px.ptr<float>(v);
+    for (int u = c0; u <= hi; ++u)
+      if (members(label[u]) && isValidDisparity(d[u])) {
+        cost_left[static_cast<std::size_t>(u - c0)] += std::min(left.residualPx(u, v, d[u]), band_px);
+        cost_right[static_cast<std::size_t>(u - c0)] += std::min(right.residualPx(u, v, d[u]), band_px);
+      }
+  }
+  int boundary = lo;
+  double best_cost = std::numeric_limits<double>::infinity();
+  double left_sum = 0.0, right_sum = std::accumulate(cost_right.begin(), cost_right.end(), 0.0);
+  for (int u = c0; u <= hi; ++u) {  // boundary u: columns < u left, >= u right
+    if (u >= lo && left_sum + right_sum < best_cost) {
+      best_cost = left_sum + right_sum;
+      boundary = u;
+    }
+    left_sum += cost_left[static_cast<std::size_t>(u - c0)];
+    right_sum -= cost_right[static_cast<std::size_t>(u - c0)];
+  }
+  std::fill(rows.begin(), rows.end(), boundary);
+  return rows;
+}
+
+}  // namespace
+
+std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<Plane>& planes, cv::Mat& facades,
+                                       double test_band_px, double refit_band_px, int block_px, double min_ratio,
+                                       double min_f, double min_share, int max_pieces)
+{
+  if (disparity_px.type() != CV_32FC1 || facades.type() != CV_16UC1 || facades.size() != disparity_px.size())
+    throw InputError("splitFacadesAtCreases: needs a CV_32FC1 disparity map and CV_16UC1 facades of its size");
+  if (!(block_px >= 1) || !(test_band_px > 0.0) || !(refit_band_px > 0.0) || !(min_share > 0.0 && min_share < 0.5) ||
+      !(max_pieces >= 1))
+    throw InputError(
+        "splitFacadesAtCreases: block_px >= 1, bands > 0, min_share in (0, 0.5) and max_pieces >= 1 expected");
+  const std::size_t facade_count = planes.size();
+  std::vector<int> parent(facade_count);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<Box> boxes(facade_count);
+  for (int v = 0; v < facades.rows; ++v) {
+    const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+    for (int u = 0; u < facades.cols; ++u)
+      if (label[u] > 0 && label[u] <= facade_count) {
+        Box& b = boxes[label[u] - 1U];
+        b.u0 = std::min(b.u0, u), b.u1 = std::max(b.u1, u), b.v0 = std::min(b.v0, v), b.v1 = std::max(b.v1, v);
+      }
+  }
+  const auto inf = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < facade_count; ++k) {
+    if (boxes[k].empty() || max_pieces < 2)
+      continue;
+    const auto id = static_cast<std::uint16_t>(k + 1);
+    std::vector<int> blocks;
+    const std::vector<PlaneFit> columns =
+        blockColumnFits(disparity_px, facades, id, planes[k], boxes[k], test_band_px, block_px, blocks);
+    const int c0 = boxes[k].u0 / block_px, c1 = boxes[k].u1 / block_px + 1;  // the facade's block columns [c0, c1)
+    const int n = c1 - c0;
+    const int total_blocks = std::accumulate(blocks.begin(), blocks.end(), 0);
+    double total = 0.0;
+    for (const PlaneFit& column : columns)
+      total += static_cast<double>(column.count());
+    if (!(total > 0.0))
+      continue;
+    // RSS of one plane over the block columns [c0 + i, c0 + j); infinite for a piece with fewer than two non-empty
+    // columns or less than min_share of the pixels.
+    std::vector<double> piece_rss(static_cast<std::size_t>((n + 1) * (n + 1)), inf);
+    std::vector<PlaneFit> piece_fit(static_cast<std::size_t>((n + 1) * (n + 1)));
+    const auto at = [n](int i, int j) { return static_cast<std::size_t>(i * (n + 1) + j); };
+    for (int i = 0; i < n; ++i) {
+      PlaneFit fit;
+      int filled = 0;
+      for (int j = i + 1; j <= n; ++j) {
+        const PlaneFit& column = columns[static_cast<std::size_t>(c0 + j - 1)];
+        fit.merge(column);
+        filled += column.count() > 0 ? 1 : 0;
+        piece_fit[at(i, j)] = fit;
+        if (filled >= 2 && static_cast<double>(fit.count()) >= min_share * total) {
+          const double rss = fit.residualSumOfSquares();
+          if (std::isfinite(rss))
+            piece_rss[at(i, j)] = rss;
+        }
+      }
+    }
+    // The least RSS over the block columns cut into p pieces (dynamic programming over the cut columns).
+    const int most = std::min(max_pieces, n);
+    std::vector<std::vector<double>> best(static_cast<std::size_t>(most + 1), std::vector<double>(n + 1, inf));
+    std::vector<std::vector<int>> cut(static_cast<std::size_t>(most + 1), std::vector<int>(n + 1, -1));
+    best[0][0] = 0.0;
+    for (int p = 1; p <= most; ++p)
+      for (int j = 1; j <= n; ++j)
+        for (int i = p - 1; i < j; ++i) {
+          const double r = best[static_cast<std::size_t>(p - 1)][static_cast<std::size_t>(i)] + piece_rss[at(i, j)];
+          if (r < best[static_cast<std::size_t>(p)][static_cast<std::size_t>(j)]) {
+            best[static_cast<std::size_t>(p)][static_cast<std::size_t>(j)] = r;
+            cut[static_cast<std::size_t>(p)][static_cast<std::size_t>(j)] = i;
+          }
+        }
+    // One more piece while it explains the blocks better by min_ratio of their own RMS, and by an F statistic of
+    // min_f (a small facade's few blocks split well by chance).
+    int pieces = 1;
+    while (pieces < most) {
+      const double rss_now = best[static_cast<std::size_t>(pieces)][static_cast<std::size_t>(n)];
+      const double rss_next = best[static_cast<std::size_t>(pieces + 1)][static_cast<std::size_t>(n)];
+      if (!std::isfinite(rss_now) || !std::isfinite(rss_next))
+        break;
+      const double ratio = std::sqrt(std::max(0.0, rss_now - rss_next) / std::max(rss_next, 1e-12 * total));
+      const double f_statistic = ratio * ratio * (total_blocks - 3.0 * (pieces + 1)) / 3.0;
+      if (ratio < min_ratio || !(f_statistic >= min_f))
+        break;
+      ++pieces;
+    }
+    if (pieces < 2)
+      continue;
+    // The pieces' block columns and planes, left to right.
+    std::vector<int> ends(static_cast<std::size_t>(pieces + 1));
+    ends[static_cast<std::size_t>(pieces)] = n;
+    for (int p = pieces; p >= 1; --p)
+      ends[static_cast<std::size_t>(p - 1)] = cut[static_cast<std::size_t>(p)][static_cast<std::size_t>(ends[p])];
+    std::vector<Plane> piece_planes(static_cast<std::size_t>(pieces));
+    bool solved = true;
+    for (int p = 0; p < pieces && solved; ++p)
+      solved = piece_fit[at(ends[static_cast<std::size_t>(p)], ends[static_cast<std::size_t>(p + 1)])].solve(
+          piece_planes[static_cast<std::size_t>(p)]);
+    if (!solved)
+      continue;
+    // Where the labels change, within two blocks of each cut: placed from the blocks' planes, then again from the
+    // planes refitted to the pieces. Piece 0 keeps the facade's label; the others are new facades.
+    const Box box = boxes[k];
+    Members members{id, static_cast<std::uint16_t>(planes.size() + 1),
+                    static_cast<std::uint16_t>(planes.size() + static_cast<std::size_t>(pieces) - 1)};
+    if (planes.size() + static_cast<std::size_t>(pieces) > std::numeric_limits<std::uint16_t>::max())
+      break;
+    const auto labelOf = [&](int p) { return p == 0 ? id : static_cast<std::uint16_t>(members.first_new + p - 1); };
+    std::vector<Box> piece_boxes;
+    for (int round = 0; round < 2; ++round) {
+      std::vector<std::vector<int>> row_cuts;  // per cut, the first column of its right piece in each row
+      for (int p = 1; p < pieces; ++p) {
+        const int cut_px = (c0 + ends[static_cast<std::size_t>(p)]) * block_px;
+        const int lo = std::max(box.u0 + 1, cut_px - 2 * block_px), hi = std::min(box.u1, cut_px + 2 * block_px);
+        row_cuts.push_back(
+            rowBoundaries(disparity_px, facades, members, box, piece_planes[static_cast<std::size_t>(p - 1)],
+                          piece_planes[static_cast<std::size_t>(p)], lo, std::max(lo, hi), test_band_px));
+      }
+      piece_boxes.assign(static_cast<std::size_t>(pieces), Box());
+      for (int v = box.v0; v <= box.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        const auto row = static_cast<std::size_t>(v - box.v0);
+        for (int u = box.u0; u <= box.u1; ++u) {
+          if (!members(label[u]))
+            continue;
+          int p = 0;
+          while (p + 1 < pieces && u >= row_cuts[static_cast<std::size_t>(p)][row])
+            ++p;
+          label[u] = labelOf(p);
+          Box& b = piece_boxes[static_cast<std::size_t>(p)];
+          b.u0 = std::min(b.u0, u), b.u1 = std::max(b.u1, u), b.v0 = std::min(b.v0, v), b.v1 = std::max(b.v1, v);
+        }
+      }
+      if (std::any_of(piece_boxes.begin(), piece_boxes.end(), [](const Box& b) { return b.empty(); }))
+        break;
+      for (int p = 0; p < pieces; ++p)
+        refitPiece(disparity_px, facades, labelOf(p), piece_boxes[static_cast<std::size_t>(p)], refit_band_px,
+                   piece_planes[static_cast<std::size_t>(p)]);
+    }
+    if (std::any_of(piece_boxes.begin(), piece_boxes.end(), [](const Box& b) { return b.empty(); })) {
+      // A boundary left a piece without pixels: the facade stays whole.
+      for (int v = box.v0; v <= box.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        for (int u = box.u0; u <= box.u1; ++u)
+          if (members(label[u]))
+            label[u] = id;
+      }
+      continue;
+    }
+    planes[k] = piece_planes[0];
+    for (int p = 1; p < pieces; ++p) {
+      planes.push_back(piece_planes[static_cast<std::size_t>(p)]);
+      parent.push_back(static_cast<int>(k));
+    }
+  }
+  return parent;
+}
+
+}  // namespace facade
