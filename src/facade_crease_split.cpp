@@ -14,6 +14,10 @@ namespace facade {
 
 namespace {
 
+/// A piece spans at least this many non-empty block columns: a narrower one is the blocks a crease runs through,
+/// mixed and fitted by a plane of neither wall.
+constexpr int kMinPieceColumns = 3;
+
 /// The labels of one facade's pieces while it is split: its own and the new ones [first_new, last_new].
 struct Members
 {
@@ -78,7 +82,7 @@ void refitPiece(const cv::Mat& disparity_px, const cv::Mat& facades, std::uint16
 /// For each row of \p box, the first column of the right one of two neighbouring pieces of a split facade (its
 /// pixels: \p members): where the two planes meet, when that line crosses [lo, hi] in every row (two walls that
 /// meet in view meet there), else the one column in [lo, hi] that minimises the two planes' residuals, truncated at
-/// band_px, over the pixels with a valid disparity.
+/// band_px, over the pixels with a valid disparity (one row's few pixels would decide by their noise).
 std::vector<int> rowBoundaries(const cv::Mat& disparity_px, const cv::Mat& facades, const Members& members,
                                const Box& box, const Plane& left, const Plane& right, int lo, int hi, double band_px)
 {
@@ -161,8 +165,8 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
       total += static_cast<double>(column.count());
     if (!(total > 0.0))
       continue;
-    // RSS of one plane over the block columns [c0 + i, c0 + j); infinite for a piece with fewer than two non-empty
-    // columns or less than min_share of the pixels.
+    // RSS of one plane over the block columns [c0 + i, c0 + j); infinite for a piece with fewer than
+    // kMinPieceColumns non-empty columns or less than min_share of the pixels.
     std::vector<double> piece_rss(static_cast<std::size_t>((n + 1) * (n + 1)), inf);
     std::vector<PlaneFit> piece_fit(static_cast<std::size_t>((n + 1) * (n + 1)));
     const auto at = [n](int i, int j) { return static_cast<std::size_t>(i * (n + 1) + j); };
@@ -174,7 +178,7 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
         fit.merge(column);
         filled += column.count() > 0 ? 1 : 0;
         piece_fit[at(i, j)] = fit;
-        if (filled >= 2 && static_cast<double>(fit.count()) >= min_share * total) {
+        if (filled >= kMinPieceColumns && static_cast<double>(fit.count()) >= min_share * total) {
           const double rss = fit.residualSumOfSquares();
           if (std::isfinite(rss))
             piece_rss[at(i, j)] = rss;
@@ -272,9 +276,82 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
       }
       continue;
     }
+    // Each cut once more, on the pieces as now labelled: two neighbours the test no longer tells apart (a piece
+    // that only held the mixed blocks a crease runs through) become one, the least distinct pair first.
+    std::vector<std::uint16_t> piece_labels;
+    for (int p = 0; p < pieces; ++p)
+      piece_labels.push_back(labelOf(p));
+    while (piece_labels.size() > 1) {
+      std::vector<PlaneFit> fits;
+      std::vector<int> block_counts;
+      for (std::size_t p = 0; p < piece_labels.size(); ++p) {
+        std::vector<int> piece_blocks;
+        PlaneFit fit;
+        for (const PlaneFit& column : blockColumnFits(disparity_px, facades, piece_labels[p], piece_planes[p],
+                                                      piece_boxes[p], test_band_px, block_px, piece_blocks))
+          fit.merge(column);
+        fits.push_back(fit);
+        block_counts.push_back(std::accumulate(piece_blocks.begin(), piece_blocks.end(), 0));
+      }
+      double weakest = inf;
+      std::size_t pair = 0;
+      bool distinct = true;
+      for (std::size_t p = 0; p + 1 < piece_labels.size(); ++p) {
+        PlaneFit both = fits[p];
+        both.merge(fits[p + 1]);
+        const double rss_a = fits[p].residualSumOfSquares(), rss_b = fits[p + 1].residualSumOfSquares();
+        const double rss_both = both.residualSumOfSquares();
+        double ratio = 0.0;
+        if (std::isfinite(rss_a) && std::isfinite(rss_b) && std::isfinite(rss_both))
+          ratio = std::sqrt(std::max(0.0, rss_both - rss_a - rss_b) /
+                            std::max(rss_a + rss_b, 1e-12 * static_cast<double>(both.count())));
+        const double f_statistic = ratio * ratio * (block_counts[p] + block_counts[p + 1] - 6) / 3.0;
+        const bool passes = ratio >= min_ratio && f_statistic >= min_f;
+        if (!passes && ratio < weakest) {
+          weakest = ratio;
+          pair = p;
+          distinct = false;
+        }
+      }
+      if (distinct)
+        break;
+      // Piece pair + 1 joins piece pair.
+      const std::uint16_t from = piece_labels[pair + 1], to = piece_labels[pair];
+      Box& joined = piece_boxes[pair];
+      const Box& other = piece_boxes[pair + 1];
+      for (int v = other.v0; v <= other.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        for (int u = other.u0; u <= other.u1; ++u)
+          if (label[u] == from)
+            label[u] = to;
+      }
+      joined.u0 = std::min(joined.u0, other.u0), joined.u1 = std::max(joined.u1, other.u1);
+      joined.v0 = std::min(joined.v0, other.v0), joined.v1 = std::max(joined.v1, other.v1);
+      PlaneFit both = fits[pair];
+      both.merge(fits[pair + 1]);
+      both.solve(piece_planes[pair]);
+      refitPiece(disparity_px, facades, to, joined, refit_band_px, piece_planes[pair]);
+      piece_labels.erase(piece_labels.begin() + static_cast<std::ptrdiff_t>(pair) + 1);
+      piece_planes.erase(piece_planes.begin() + static_cast<std::ptrdiff_t>(pair) + 1);
+      piece_boxes.erase(piece_boxes.begin() + static_cast<std::ptrdiff_t>(pair) + 1);
+    }
+    // The pieces left take the facade's label and the next new ones, in order (a piece's new label is never above
+    // its old one, nor that of a piece after it).
+    for (std::size_t p = 1; p < piece_labels.size(); ++p) {
+      const auto target = static_cast<std::uint16_t>(members.first_new + p - 1);
+      if (piece_labels[p] == target)
+        continue;
+      const Box& b = piece_boxes[p];
+      for (int v = b.v0; v <= b.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        for (int u = b.u0; u <= b.u1; ++u)
+          if (label[u] == piece_labels[p])
+            label[u] = target;
+      }
+    }
     planes[k] = piece_planes[0];
-    for (int p = 1; p < pieces; ++p) {
-      planes.push_back(piece_planes[static_cast<std::size_t>(p)]);
+    for (std::size_t p = 1; p < piece_labels.size(); ++p) {
+      planes.push_back(piece_planes[p]);
       parent.push_back(static_cast<int>(k));
     }
   }
