@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -32,29 +33,54 @@ struct Box
 };
 
 /// The block means of facade \p id's pixels with a valid disparity within band_px of \p plane, one fit per block
-/// column of the frame (column x holds the blocks whose left edge is x·block_px).
+/// column of the frame (column x holds the blocks whose left edge is x·block_px). A block whose residuals about
+/// \p plane spread more than twice as widely as the median block's is left out: not locally planar, it is clutter
+/// the label took (a tree in front of the wall), whose block mean would decide the test.
 std::vector<PlaneFit> blockColumnFits(const cv::Mat& disparity_px, const cv::Mat& facades, std::uint16_t id,
                                       const Plane& plane, const Box& box, double band_px, int block_px,
                                       std::vector<int>& blocks)
 {
-  std::vector<PlaneFit> columns(static_cast<std::size_t>((disparity_px.cols + block_px - 1) / block_px));
-  blocks.assign(columns.size(), 0);
+  struct Block
+  {
+    std::size_t column = 0, n = 0;
+    double u = 0, v = 0, d = 0, spread = 0;  // means, and the variance of the residuals about their mean
+  };
+  std::vector<Block> list;
   for (int v0 = box.v0 / block_px * block_px; v0 <= box.v1; v0 += block_px)
     for (int u0 = box.u0 / block_px * block_px; u0 <= box.u1; u0 += block_px) {
       std::size_t n = 0;
-      double su = 0, sv = 0, sd = 0;
+      double su = 0, sv = 0, sd = 0, sr = 0, srr = 0;
       for (int v = v0; v < std::min(v0 + block_px, disparity_px.rows); ++v) {
         const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
         const float* d = disparity_px.ptr<float>(v);
-        for (int u = u0; u < std::min(u0 + block_px, disparity_px.cols); ++u)
-          if (label[u] == id && isValidDisparity(d[u]) && plane.residualPx(u, v, d[u]) < band_px)
-            ++n, su += u, sv += v, sd += d[u];
+        for (int u = u0; u < std::min(u0 + block_px, disparity_px.cols); ++u) {
+          if (label[u] != id || !isValidDisparity(d[u]))
+            continue;
+          const double r = d[u] - plane.disparityAt(u, v);
+          if (!(std::abs(r) < band_px))
+            continue;
+          ++n, su += u, sv += v, sd += d[u], sr += r, srr += r * r;
+        }
       }
       if (n > 0) {
         const double w = static_cast<double>(n);
-        columns[static_cast<std::size_t>(u0 / block_px)].addMean(su / w, sv / w, sd / w, n);
-        ++blocks[static_cast<std::size_t>(u0 / block_px)];
+        list.push_back({static_cast<std::size_t>(u0 / block_px), n, su / w, sv / w, sd / w,
+                        std::max(0.0, srr / w - (sr / w) * (sr / w))});
       }
+    }
+  std::vector<PlaneFit> columns(static_cast<std::size_t>((disparity_px.cols + block_px - 1) / block_px));
+  blocks.assign(columns.size(), 0);
+  if (list.empty())
+    return columns;
+  std::vector<double> spreads;
+  for (const Block& b : list)
+    spreads.push_back(b.spread);
+  std::nth_element(spreads.begin(), spreads.begin() + static_cast<std::ptrdiff_t>(spreads.size() / 2), spreads.end());
+  const double limit = 4.0 * spreads[spreads.size() / 2];  // variance: twice the median spread
+  for (const Block& b : list)
+    if (b.spread <= limit) {
+      columns[b.column].addMean(b.u, b.v, b.d, b.n);
+      ++blocks[b.column];
     }
   return columns;
 }
@@ -129,7 +155,8 @@ std::vector<int> rowBoundaries(const cv::Mat& disparity_px, const cv::Mat& facad
 
 std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<Plane>& planes, cv::Mat& facades,
                                        double test_band_px, double refit_band_px, int block_px, double min_ratio,
-                                       double min_f, double min_share, int max_pieces)
+                                       double min_f, double min_share, int max_pieces,
+                                       const std::function<bool(const Plane&)>& accept)
 {
   if (disparity_px.type() != CV_32FC1 || facades.type() != CV_16UC1 || facades.size() != disparity_px.size())
     throw InputError("splitFacadesAtCreases: needs a CV_32FC1 disparity map and CV_16UC1 facades of its size");
@@ -276,14 +303,22 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
       }
       continue;
     }
-    // Each cut once more, on the pieces as now labelled: two neighbours the test no longer tells apart (a piece
-    // that only held the mixed blocks a crease runs through) become one, the least distinct pair first.
+    // Each cut once more, on the pieces as now labelled: a piece left with less than min_share of the facade's
+    // pixels joins the neighbour it is least distinct from, and two neighbours the test no longer tells apart (a
+    // piece that only held the mixed blocks a crease runs through) become one, the least distinct pair first.
     std::vector<std::uint16_t> piece_labels;
     for (int p = 0; p < pieces; ++p)
       piece_labels.push_back(labelOf(p));
+    std::size_t facade_pixels = 0;
+    for (int v = box.v0; v <= box.v1; ++v) {
+      const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+      for (int u = box.u0; u <= box.u1; ++u)
+        facade_pixels += members(label[u]) ? 1 : 0;
+    }
     while (piece_labels.size() > 1) {
       std::vector<PlaneFit> fits;
       std::vector<int> block_counts;
+      std::vector<std::size_t> pixel_counts;
       for (std::size_t p = 0; p < piece_labels.size(); ++p) {
         std::vector<int> piece_blocks;
         PlaneFit fit;
@@ -292,10 +327,17 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
           fit.merge(column);
         fits.push_back(fit);
         block_counts.push_back(std::accumulate(piece_blocks.begin(), piece_blocks.end(), 0));
+        std::size_t count = 0;
+        const Box& b = piece_boxes[p];
+        for (int v = b.v0; v <= b.v1; ++v) {
+          const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+          for (int u = b.u0; u <= b.u1; ++u)
+            count += label[u] == piece_labels[p] ? 1 : 0;
+        }
+        pixel_counts.push_back(count);
       }
-      double weakest = inf;
-      std::size_t pair = 0;
-      bool distinct = true;
+      std::vector<double> ratios;
+      std::vector<bool> passes;
       for (std::size_t p = 0; p + 1 < piece_labels.size(); ++p) {
         PlaneFit both = fits[p];
         both.merge(fits[p + 1]);
@@ -306,14 +348,28 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
           ratio = std::sqrt(std::max(0.0, rss_both - rss_a - rss_b) /
                             std::max(rss_a + rss_b, 1e-12 * static_cast<double>(both.count())));
         const double f_statistic = ratio * ratio * (block_counts[p] + block_counts[p + 1] - 6) / 3.0;
-        const bool passes = ratio >= min_ratio && f_statistic >= min_f;
-        if (!passes && ratio < weakest) {
-          weakest = ratio;
-          pair = p;
-          distinct = false;
-        }
+        ratios.push_back(ratio);
+        passes.push_back(ratio >= min_ratio && f_statistic >= min_f);
       }
-      if (distinct)
+      std::size_t pair = ratios.size();
+      for (std::size_t p = 0; p < piece_labels.size() && pair == ratios.size(); ++p)
+        if (static_cast<double>(pixel_counts[p]) < min_share * static_cast<double>(facade_pixels)) {
+          if (p == 0)
+            pair = 0;
+          else if (p + 1 == piece_labels.size())
+            pair = p - 1;
+          else
+            pair = ratios[p - 1] <= ratios[p] ? p - 1 : p;
+        }
+      if (pair == ratios.size()) {
+        double weakest = inf;
+        for (std::size_t p = 0; p < ratios.size(); ++p)
+          if (!passes[p] && ratios[p] < weakest) {
+            weakest = ratios[p];
+            pair = p;
+          }
+      }
+      if (pair == ratios.size())
         break;
       // Piece pair + 1 joins piece pair.
       const std::uint16_t from = piece_labels[pair + 1], to = piece_labels[pair];
@@ -348,6 +404,17 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
           if (label[u] == piece_labels[p])
             label[u] = target;
       }
+    }
+    if (accept && !std::all_of(piece_planes.begin(), piece_planes.end(), accept)) {
+      // A piece the caller would not keep as a facade (a plane tilted off vertical, fitted to a mixed region):
+      // the facade stays whole.
+      for (int v = box.v0; v <= box.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        for (int u = box.u0; u <= box.u1; ++u)
+          if (members(label[u]))
+            label[u] = id;
+      }
+      continue;
     }
     planes[k] = piece_planes[0];
     for (std::size_t p = 1; p < piece_labels.size(); ++p) {

@@ -590,26 +590,17 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
       facade_planes.push_back(facade.plane);
     const std::vector<int> parent = splitFacadesAtCreases(
         disparity_px, facade_planes, result.facades, options_.split_band_px, band_px, options_.merge_block_px,
-        options_.split_min_ratio, options_.split_min_f, options_.split_min_share, options_.split_max_pieces);
-    // The pieces, numbered as they come; a piece whose refitted plane the verticality prior refuses gets no label.
+        options_.split_min_ratio, options_.split_min_f, options_.split_min_share, options_.split_max_pieces,
+        [&](const Plane& plane) { return !tooTilted(plane); });
+    // The pieces, numbered as they come: a split facade's first piece keeps its number.
     std::vector<SegmentedFacade> pieces;
-    std::vector<std::uint16_t> id_of(facade_planes.size() + 1, 0);
     for (std::size_t k = 0; k < facade_planes.size(); ++k) {
-      if (tooTilted(facade_planes[k]))
-        continue;
       SegmentedFacade facade;
-      facade.id = static_cast<int>(pieces.size() + 1);
+      facade.id = static_cast<int>(k + 1);
       facade.candidate_id = result.planes[static_cast<std::size_t>(parent[k])].candidate_id;
       facade.plane = facade_planes[k];
-      id_of[k + 1] = static_cast<std::uint16_t>(facade.id);
       pieces.push_back(std::move(facade));
     }
-    if (pieces.size() != facade_planes.size())
-      for (int v = 0; v < disparity_px.rows; ++v) {
-        std::uint16_t* label = result.facades.ptr<std::uint16_t>(v);
-        for (int u = 0; u < width; ++u)
-          label[u] = id_of[label[u]];
-      }
     result.planes = std::move(pieces);
   }
   if (options_.grow_facades && !result.planes.empty()) {

@@ -289,11 +289,20 @@ TEST(SplitFacadesAtCreases, LeavesOneWallAndSmallFacadesWhole)
             (std::vector<int>{0, 1}));
   EXPECT_EQ(cv::countNonZero(small != before), 0);
 
-  // The whole corner as one facade: cut in two with four pieces allowed, whole with one.
+  // The whole corner as one facade: cut in two with four pieces allowed, whole with one, or when the caller refuses
+  // a piece's plane.
   cv::Mat whole(312, 500, CV_16UC1, cv::Scalar(1));
   std::vector<facade::Plane> one{corner.walls[0]};
   EXPECT_EQ(facade::splitFacadesAtCreases(corner.disparity, one, whole, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 1).size(), 1u);
   EXPECT_EQ(cv::countNonZero(whole != 1), 0);
+  const facade::Plane second = corner.walls[1];
+  const auto notTheSecondWall = [&](const facade::Plane& p) { return std::abs(p.a() - second.a()) > 0.002; };
+  EXPECT_EQ(
+      facade::splitFacadesAtCreases(corner.disparity, one, whole, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4, notTheSecondWall)
+          .size(),
+      1u);
+  EXPECT_EQ(cv::countNonZero(whole != 1), 0);
+  EXPECT_EQ(one[0].coefficients(), corner.walls[0].coefficients());
   EXPECT_EQ(facade::splitFacadesAtCreases(corner.disparity, one, whole, 1.5, 0.5, 16, 0.7, 40.0, 0.1, 4),
             (std::vector<int>{0, 0}));
   EXPECT_EQ(cv::countNonZero(whole(cv::Rect(0, 0, 240, 312)) != 1), 0);

@@ -3,6 +3,7 @@
 /// \brief The whole chain of docs/design.md's data flow for one frame: candidate planes (§4.2), the mid-level building
 /// mask and the high-level facade labels (§4.3-4.4), and each facade's plane in every form.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -67,10 +68,12 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
 /// blocks' planes, then again from the planes fitted to the pieces' pixels within \p refit_band_px (twice). The
 /// leftmost piece keeps label k, the others become facades planes.size() + 1, ... with their planes appended. Pieces
 /// are cut along image columns: the line where two vertical walls meet while the camera is upright (little roll).
-/// Returns, for each facade of the output, the input facade it came from.
+/// With \p accept, a facade is split only when it accepts every piece's plane (the verticality prior). Returns, for
+/// each facade of the output, the input facade it came from.
 std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<Plane>& planes, cv::Mat& facades,
                                        double test_band_px, double refit_band_px, int block_px, double min_ratio,
-                                       double min_f, double min_share, int max_pieces);
+                                       double min_f, double min_share, int max_pieces,
+                                       const std::function<bool(const Plane&)>& accept = {});
 
 /// \brief Facades grown onto the pixels their planes explain: from every pixel labelled k in \p facades (CV_16UC1,
 /// 0 = none, k = planes[k - 1]), the label spreads to 4-neighbours labelled 0 that have a valid disparity within
