@@ -262,6 +262,14 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
     if (planes.size() + static_cast<std::size_t>(pieces) > std::numeric_limits<std::uint16_t>::max())
       break;
     const auto labelOf = [&](int p) { return p == 0 ? id : static_cast<std::uint16_t>(members.first_new + p - 1); };
+    const auto keepWhole = [&] {  // every piece back to the facade's label
+      for (int v = box.v0; v <= box.v1; ++v) {
+        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
+        for (int u = box.u0; u <= box.u1; ++u)
+          if (members(label[u]))
+            label[u] = id;
+      }
+    };
     std::vector<Box> piece_boxes;
     for (int round = 0; round < 2; ++round) {
       std::vector<std::vector<int>> row_cuts;  // per cut, the first column of its right piece in each row
@@ -295,12 +303,7 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
     }
     if (std::any_of(piece_boxes.begin(), piece_boxes.end(), [](const Box& b) { return b.empty(); })) {
       // A boundary left a piece without pixels: the facade stays whole.
-      for (int v = box.v0; v <= box.v1; ++v) {
-        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
-        for (int u = box.u0; u <= box.u1; ++u)
-          if (members(label[u]))
-            label[u] = id;
-      }
+      keepWhole();
       continue;
     }
     // Each cut once more, on the pieces as now labelled: a piece left with less than min_share of the facade's
@@ -408,12 +411,7 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
     if (accept && !std::all_of(piece_planes.begin(), piece_planes.end(), accept)) {
       // A piece the caller would not keep as a facade (a plane tilted off vertical, fitted to a mixed region):
       // the facade stays whole.
-      for (int v = box.v0; v <= box.v1; ++v) {
-        std::uint16_t* label = facades.ptr<std::uint16_t>(v);
-        for (int u = box.u0; u <= box.u1; ++u)
-          if (members(label[u]))
-            label[u] = id;
-      }
+      keepWhole();
       continue;
     }
     planes[k] = piece_planes[0];
