@@ -326,6 +326,28 @@ void BmaFeatures::compute(BmaFrame& frame, const std::vector<int>& feature_ids, 
   }
 }
 
+BmaFeatures::AggregateColumn BmaFeatures::aggregateColumn(BmaFrame& frame, int id) const
+{
+  detail::BmaFrameData& d = *frame.data_;
+  if (id < 0 || id >= static_cast<int>(specs_.size()))
+    throw InputError("BmaFeatures::aggregateColumn: feature id " + std::to_string(id) + " outside 0.." +
+                     std::to_string(specs_.size() - 1));
+  if (d.recipes != recipes_)
+    throw InputError("BmaFeatures::aggregateColumn: the frame was prepared by another BmaFeatures");
+  const Recipe& r = d.recipes->list[static_cast<std::size_t>(id)];
+  AggregateColumn column;
+  if (r.kind != Kind::Aggregate)
+    return column;
+  const detail::Table& table = detail::requireTable(d, r.hierarchy, r.level, r.group);
+  const AggregateLevel& level = d.hierarchies[r.hierarchy].levels[static_cast<std::size_t>(r.level)];
+  column.values = table[static_cast<std::size_t>(r.column)].data();
+  column.node_of_pixel = level.node_of_pixel.ptr<int>();
+  column.aggregates = level.size();
+  column.hierarchy = r.hierarchy;
+  column.level = r.level;
+  return column;
+}
+
 void BmaFeatures::computeRows(BmaFrame& frame, const std::vector<int>& feature_ids, int row_begin, int row_end,
                               cv::Mat& out) const
 {

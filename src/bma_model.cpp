@@ -75,3 +75,119 @@ FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<in
 }
 
 }  // namespace facade::detail
+
+namespace facade {
+
+void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels,
+                                      cv::Mat& scores, BmaTimings* timings, const cv::Mat* image_scores) const
+{
+  const detail::FlatModel& flat = model.flat;
+  const bool stacked = !flat.used_ids.empty() && flat.used_ids.back() == imageScoreId();
+  if (stacked && !image_scores)
+    throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
+  const int stacked_feature = stacked ? static_cast<int>(flat.used_ids.size()) - 1 : -1;
+  float* out = scores.ptr<float>();
+  const float* image_f = stacked ? image_scores->ptr<float>() : nullptr;
+
+  // A stump model's step functions split: those over a per-aggregate feature by the aggregates they are constant
+  // on (one sum per aggregate, filled the first time a pixel of it is scored), the others by pixel. OpenCV's
+  // models (no steps) go tree by tree over every used feature at each pixel.
+  struct Level
+  {
+    int hierarchy = 0, level = -1;
+    const int* node_of_pixel = nullptr;
+    std::vector<std::pair<const float*, const detail::FlatModel::Steps*>> steps;
+    std::vector<double> sum;
+    std::vector<unsigned char> done;
+  };
+  std::vector<Level> levels;
+  std::vector<int> pixel_ids;                                // catalogue ids computed per pixel
+  std::vector<const detail::FlatModel::Steps*> pixel_steps;  // with their column in `values`, -1: the stacked score
+  std::vector<int> pixel_columns;
+  detail::Clock::time_point start = detail::Clock::now();
+  if (!flat.steps.empty()) {
+    for (const detail::FlatModel::Steps& st : flat.steps) {
+      if (st.feature == stacked_feature) {
+        pixel_steps.push_back(&st);
+        pixel_columns.push_back(-1);
+        continue;
+      }
+      const int id = flat.used_ids[static_cast<std::size_t>(st.feature)];
+      const BmaFeatures::AggregateColumn column = features.aggregateColumn(frame, id);
+      if (!column.values) {
+        pixel_steps.push_back(&st);
+        pixel_columns.push_back(static_cast<int>(pixel_ids.size()));
+        pixel_ids.push_back(id);
+        continue;
+      }
+      auto level = std::find_if(levels.begin(), levels.end(), [&](const Level& l) {
+        return l.hierarchy == column.hierarchy && l.level == column.level;
+      });
+      if (level == levels.end()) {
+        Level l;
+        l.hierarchy = column.hierarchy;
+        l.level = column.level;
+        l.node_of_pixel = column.node_of_pixel;
+        l.sum.assign(static_cast<std::size_t>(column.aggregates), 0.0);
+        l.done.assign(static_cast<std::size_t>(column.aggregates), 0);
+        levels.push_back(std::move(l));
+        level = levels.end() - 1;
+      }
+      level->steps.emplace_back(column.values, &st);
+    }
+  } else {
+    pixel_ids.assign(flat.used_ids.begin(), flat.used_ids.end() - (stacked ? 1 : 0));
+  }
+  if (timings)
+    timings->features_ms += detail::msSince(start);
+
+  cv::Mat computed, values;
+  std::vector<int> band;
+  for (std::size_t begin = 0; begin < pixels.size(); begin += detail::kBandPixels) {
+    const std::size_t end = std::min(pixels.size(), begin + detail::kBandPixels);
+    band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin), pixels.begin() + static_cast<std::ptrdiff_t>(end));
+    start = detail::Clock::now();
+    if (!pixel_ids.empty())
+      features.compute(frame, pixel_ids, band, computed);
+    if (timings)
+      timings->features_ms += detail::msSince(start);
+    start = detail::Clock::now();
+    if (flat.steps.empty()) {
+      // The trees read the used features in used_ids order, the stacked score last.
+      if (stacked) {
+        values.create(static_cast<int>(band.size()), computed.cols + 1, CV_32FC1);
+        computed.copyTo(values.colRange(0, computed.cols));
+        for (std::size_t i = 0; i < band.size(); ++i)
+          values.at<float>(static_cast<int>(i), computed.cols) = image_f[band[i]];
+      } else {
+        values = computed;
+      }
+      for (std::size_t i = 0; i < band.size(); ++i)
+        out[band[i]] = static_cast<float>(flat.sum(values.ptr<float>(static_cast<int>(i))));
+    } else {
+      for (std::size_t i = 0; i < band.size(); ++i) {
+        const int p = band[i];
+        double f = flat.steps_base;
+        const float* x = pixel_ids.empty() ? nullptr : computed.ptr<float>(static_cast<int>(i));
+        for (std::size_t k = 0; k < pixel_steps.size(); ++k)
+          f += pixel_steps[k]->at(pixel_columns[k] < 0 ? image_f[p] : x[pixel_columns[k]]);
+        for (Level& level : levels) {
+          const auto a = static_cast<std::size_t>(level.node_of_pixel[p]);
+          if (!level.done[a]) {
+            double g = 0.0;
+            for (const auto& [column, st] : level.steps)
+              g += st->at(column[a]);
+            level.sum[a] = g;
+            level.done[a] = 1;
+          }
+          f += level.sum[a];
+        }
+        out[p] = static_cast<float>(f);
+      }
+    }
+    if (timings)
+      timings->prediction_ms += detail::msSince(start);
+  }
+}
+
+}  // namespace facade

@@ -63,6 +63,23 @@ struct FlatModel
     int feature = 0;
     std::vector<float> thresholds;  // ascending
     std::vector<double> suffix;     // suffix[i] = Σ_{j ≥ i} (left_j − right_j); suffix.back() = 0
+
+    /// The stumps' sum at feature value \p v over Σ right: x <= t for every threshold from the first t >= x on,
+    /// whose index is the count of thresholds below x, counted without branches when there are few (most
+    /// features carry one to three stumps).
+    double at(float v) const
+    {
+      const std::size_t n = thresholds.size();
+      std::size_t below = 0;
+      if (n <= 16) {
+        for (std::size_t i = 0; i < n; ++i)
+          below += thresholds[i] < v;
+      } else {
+        below =
+            static_cast<std::size_t>(std::lower_bound(thresholds.begin(), thresholds.end(), v) - thresholds.begin());
+      }
+      return suffix[below];
+    }
   };
   std::vector<Steps> steps;
   double steps_base = 0.0;  // Σ right over the stumps, and the constant stumps' values
@@ -104,21 +121,8 @@ struct FlatModel
     double f = 0.0;
     if (!steps.empty()) {
       f = steps_base;
-      for (const Steps& st : steps) {
-        // x <= t for every threshold from the first t >= x on: its index is the count of thresholds below x,
-        // counted without branches when there are few (most features carry one to three stumps).
-        const float v = x[st.feature];
-        const std::size_t n = st.thresholds.size();
-        std::size_t below = 0;
-        if (n <= 16) {
-          for (std::size_t i = 0; i < n; ++i)
-            below += st.thresholds[i] < v;
-        } else {
-          below = static_cast<std::size_t>(std::lower_bound(st.thresholds.begin(), st.thresholds.end(), v) -
-                                           st.thresholds.begin());
-        }
-        f += st.suffix[below];
-      }
+      for (const Steps& st : steps)
+        f += st.at(x[st.feature]);
       return f;
     }
     if (!stumps.empty()) {
@@ -194,41 +198,10 @@ struct BmaClassifier::Impl
 
   /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses the
   /// stacked image score (the last of its used ids) reads it from \p image_scores, the image-only model's F.
+  /// A stump model's step functions over per-aggregate features are summed once per aggregate they are asked at
+  /// (one sum per hierarchy level), the others per pixel; OpenCV's models are summed tree by tree at each pixel.
   void scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels, cv::Mat& scores,
-                   BmaTimings* timings, const cv::Mat* image_scores = nullptr) const
-  {
-    const bool stacked = !model.flat.used_ids.empty() && model.flat.used_ids.back() == imageScoreId();
-    if (stacked && !image_scores)
-      throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
-    const std::vector<int> catalogue_ids(model.flat.used_ids.begin(), model.flat.used_ids.end() - (stacked ? 1 : 0));
-    cv::Mat values;
-    std::vector<int> band;
-    float* out = scores.ptr<float>();
-    for (std::size_t begin = 0; begin < pixels.size(); begin += detail::kBandPixels) {
-      const std::size_t end = std::min(pixels.size(), begin + detail::kBandPixels);
-      band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin),
-                  pixels.begin() + static_cast<std::ptrdiff_t>(end));
-      detail::Clock::time_point start = detail::Clock::now();
-      if (stacked) {
-        cv::Mat computed;
-        features.compute(frame, catalogue_ids, band, computed);
-        values.create(computed.rows, computed.cols + 1, CV_32FC1);
-        computed.copyTo(values.colRange(0, computed.cols));
-        const float* f = image_scores->ptr<float>();
-        for (std::size_t i = 0; i < band.size(); ++i)
-          values.at<float>(static_cast<int>(i), computed.cols) = f[band[i]];
-      } else {
-        features.compute(frame, catalogue_ids, band, values);
-      }
-      if (timings)
-        timings->features_ms += detail::msSince(start);
-      start = detail::Clock::now();
-      for (std::size_t i = 0; i < band.size(); ++i)
-        out[band[i]] = static_cast<float>(model.flat.sum(values.ptr<float>(static_cast<int>(i))));
-      if (timings)
-        timings->prediction_ms += detail::msSince(start);
-    }
-  }
+                   BmaTimings* timings, const cv::Mat* image_scores = nullptr) const;
 };
 
 }  // namespace facade

@@ -305,8 +305,9 @@ TEST(BmaClassifier, TextureFeaturesAreSavedWithTheModel)
 
 TEST(BmaClassifier, StumpModelsSumAsTheirStumpsDo)
 {
-  // Prediction sums a stump model as step functions per feature; the reference is each stump of the saved model,
-  // one after the other, over the full sample vector.
+  // Prediction sums a stump model as step functions per feature, those of per-aggregate features once per aggregate
+  // (both hierarchies, every level); the reference is each stump of the saved model, one after the other, over the
+  // full sample vector at each pixel.
   BmaClassifier::Options options = smallOptions();
   options.trainer = BmaClassifier::Trainer::Stumps;
   options.weak_count = 60;

@@ -134,6 +134,21 @@ public:
   void computeRows(BmaFrame& frame, const std::vector<int>& feature_ids, int row_begin, int row_end,
                    cv::Mat& out) const;
 
+  /// \brief An aggregate feature's values once per aggregate: `values[node_of_pixel[p]]` is its value at pixel p.
+  /// The pointers stay valid while \p frame lives. \p hierarchy (0 intensity, 1 disparity) and \p level name the
+  /// aggregates: features of the same hierarchy and level share node_of_pixel.
+  struct AggregateColumn
+  {
+    const float* values = nullptr;
+    const int* node_of_pixel = nullptr;
+    int aggregates = 0;
+    int hierarchy = 0;
+    int level = -1;
+  };
+  /// \brief Feature \p id's AggregateColumn, computing its table if needed; empty (values null) for a feature
+  /// that is not a per-aggregate value (position, patches, per-pixel maps).
+  AggregateColumn aggregateColumn(BmaFrame& frame, int id) const;
+
 private:
   Options options_;
   std::vector<FeatureSpec> specs_;
