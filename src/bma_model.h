@@ -113,18 +113,13 @@ struct FlatModel
     }
   }
 
-  /// F = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM) returns: an ordered
-  /// split sends x <= c to the left child (a NaN would go right; features are always finite here). Summed in double
-  /// in tree order, as OpenCV does, so the two agree to the bit.
+  /// F of an OpenCV model (no steps; a stump model's steps are summed by BmaClassifier::Impl::scorePixels, per
+  /// aggregate where it can) = Σ over trees of the leaf reached, the sum cv::ml::Boost::predict(..., PREDICT_SUM)
+  /// returns: an ordered split sends x <= c to the left child (a NaN would go right; features are always finite
+  /// here). Summed in double in tree order, as OpenCV does, so the two agree to the bit.
   double sum(const float* x) const
   {
     double f = 0.0;
-    if (!steps.empty()) {
-      f = steps_base;
-      for (const Steps& st : steps)
-        f += st.at(x[st.feature]);
-      return f;
-    }
     if (!stumps.empty()) {
       for (const Stump& t : stumps)
         f += t.feature < 0 || x[t.feature] <= t.threshold ? t.left : t.right;
