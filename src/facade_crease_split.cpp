@@ -15,6 +15,26 @@ namespace facade {
 
 namespace {
 
+/// More planes against fewer over a facade's block means: the RMS the fewer leave over the more, in units of what the
+/// more leave (floored at 1e-12 of the pixels, for pieces fitted exactly), taken when it is at least min_ratio and
+/// its F statistic, ratio² (blocks - 3 planes) / 3 for \p planes planes, at least min_f (a small facade's few blocks
+/// split well by chance). A degenerate fit (an infinite RSS) counts as a ratio of 0.
+struct SplitTest
+{
+  double ratio = 0.0;
+  bool passes = false;
+};
+SplitTest splitTest(double rss_fewer, double rss_more, double pixels, int blocks, int planes, double min_ratio,
+                    double min_f)
+{
+  SplitTest test;
+  if (std::isfinite(rss_fewer) && std::isfinite(rss_more))
+    test.ratio = std::sqrt(std::max(0.0, rss_fewer - rss_more) / std::max(rss_more, 1e-12 * pixels));
+  const double f_statistic = test.ratio * test.ratio * (blocks - 3.0 * planes) / 3.0;
+  test.passes = test.ratio >= min_ratio && f_statistic >= min_f;
+  return test;
+}
+
 /// A piece spans at least this many non-empty block columns: a narrower one is the blocks a crease runs through,
 /// mixed and fitted by a plane of neither wall.
 constexpr int kMinPieceColumns = 3;
@@ -30,6 +50,11 @@ struct Box
 {
   int u0 = std::numeric_limits<int>::max(), v0 = std::numeric_limits<int>::max(), u1 = -1, v1 = -1;  // inclusive
   bool empty() const { return u1 < u0; }
+  void add(int u, int v) { u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v); }
+  void add(const Box& b)
+  {
+    u0 = std::min(u0, b.u0), u1 = std::max(u1, b.u1), v0 = std::min(v0, b.v0), v1 = std::max(v1, b.v1);
+  }
 };
 
 /// The block means of facade \p id's pixels with a valid disparity within band_px of \p plane, one fit per block
@@ -171,10 +196,8 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
   for (int v = 0; v < facades.rows; ++v) {
     const std::uint16_t* label = facades.ptr<std::uint16_t>(v);
     for (int u = 0; u < facades.cols; ++u)
-      if (label[u] > 0 && label[u] <= facade_count) {
-        Box& b = boxes[label[u] - 1U];
-        b.u0 = std::min(b.u0, u), b.u1 = std::max(b.u1, u), b.v0 = std::min(b.v0, v), b.v1 = std::max(b.v1, v);
-      }
+      if (label[u] > 0 && label[u] <= facade_count)
+        boxes[label[u] - 1U].add(u, v);
   }
   const auto inf = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < facade_count; ++k) {
@@ -226,17 +249,13 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
             cut[static_cast<std::size_t>(p)][static_cast<std::size_t>(j)] = i;
           }
         }
-    // One more piece while it explains the blocks better by min_ratio of their own RMS, and by an F statistic of
-    // min_f (a small facade's few blocks split well by chance).
+    // One more piece while the blocks pass the split test with it.
     int pieces = 1;
     while (pieces < most) {
       const double rss_now = best[static_cast<std::size_t>(pieces)][static_cast<std::size_t>(n)];
       const double rss_next = best[static_cast<std::size_t>(pieces + 1)][static_cast<std::size_t>(n)];
-      if (!std::isfinite(rss_now) || !std::isfinite(rss_next))
-        break;
-      const double ratio = std::sqrt(std::max(0.0, rss_now - rss_next) / std::max(rss_next, 1e-12 * total));
-      const double f_statistic = ratio * ratio * (total_blocks - 3.0 * (pieces + 1)) / 3.0;
-      if (ratio < min_ratio || !(f_statistic >= min_f))
+      if (!std::isfinite(rss_now) || !std::isfinite(rss_next) ||
+          !splitTest(rss_now, rss_next, total, total_blocks, pieces + 1, min_ratio, min_f).passes)
         break;
       ++pieces;
     }
@@ -291,8 +310,7 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
           while (p + 1 < pieces && u >= row_cuts[static_cast<std::size_t>(p)][row])
             ++p;
           label[u] = labelOf(p);
-          Box& b = piece_boxes[static_cast<std::size_t>(p)];
-          b.u0 = std::min(b.u0, u), b.u1 = std::max(b.u1, u), b.v0 = std::min(b.v0, v), b.v1 = std::max(b.v1, v);
+          piece_boxes[static_cast<std::size_t>(p)].add(u, v);
         }
       }
       if (std::any_of(piece_boxes.begin(), piece_boxes.end(), [](const Box& b) { return b.empty(); }))
@@ -344,15 +362,11 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
       for (std::size_t p = 0; p + 1 < piece_labels.size(); ++p) {
         PlaneFit both = fits[p];
         both.merge(fits[p + 1]);
-        const double rss_a = fits[p].residualSumOfSquares(), rss_b = fits[p + 1].residualSumOfSquares();
-        const double rss_both = both.residualSumOfSquares();
-        double ratio = 0.0;
-        if (std::isfinite(rss_a) && std::isfinite(rss_b) && std::isfinite(rss_both))
-          ratio = std::sqrt(std::max(0.0, rss_both - rss_a - rss_b) /
-                            std::max(rss_a + rss_b, 1e-12 * static_cast<double>(both.count())));
-        const double f_statistic = ratio * ratio * (block_counts[p] + block_counts[p + 1] - 6) / 3.0;
-        ratios.push_back(ratio);
-        passes.push_back(ratio >= min_ratio && f_statistic >= min_f);
+        const SplitTest test =
+            splitTest(both.residualSumOfSquares(), fits[p].residualSumOfSquares() + fits[p + 1].residualSumOfSquares(),
+                      static_cast<double>(both.count()), block_counts[p] + block_counts[p + 1], 2, min_ratio, min_f);
+        ratios.push_back(test.ratio);
+        passes.push_back(test.passes);
       }
       std::size_t pair = ratios.size();
       for (std::size_t p = 0; p < piece_labels.size() && pair == ratios.size(); ++p)
@@ -384,8 +398,7 @@ std::vector<int> splitFacadesAtCreases(const cv::Mat& disparity_px, std::vector<
           if (label[u] == from)
             label[u] = to;
       }
-      joined.u0 = std::min(joined.u0, other.u0), joined.u1 = std::max(joined.u1, other.u1);
-      joined.v0 = std::min(joined.v0, other.v0), joined.v1 = std::max(joined.v1, other.v1);
+      joined.add(other);
       PlaneFit both = fits[pair];
       both.merge(fits[pair + 1]);
       both.solve(piece_planes[pair]);

@@ -57,7 +57,7 @@ std::vector<int> groupCoplanarFacades(std::vector<PlaneFit>& fits, const std::ve
 ///
 /// Facade k of \p facades (CV_16UC1, 0 = none, k = planes[k - 1]) is tested on the means of its pixels with a valid
 /// disparity within \p test_band_px of planes[k - 1] over blocks of \p block_px a side, weighted by their pixels
-/// (the coplanar merge's measure). Its block columns are cut into the pieces (each two or more non-empty block
+/// (the coplanar merge's measure). Its block columns are cut into the pieces (each three or more non-empty block
 /// columns and at least \p min_share of those pixels) whose planes leave the least residual, for 1, 2, ... up to
 /// \p max_pieces pieces (dynamic programming over the cuts); p + 1 pieces are taken over p while the RMS the p
 /// pieces leave over the p + 1, in units of what the p + 1 leave, sqrt((RSS_p - RSS_p+1) / RSS_p+1), is at least
