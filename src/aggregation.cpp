@@ -52,6 +52,18 @@ AggregateLevel pixelGraph(const cv::Mat& statistic)
   return g;
 }
 
+/// Sorts [first, last) ascending: an insertion sort, since an aggregate has a handful of neighbours.
+void sortFew(int* first, int* last)
+{
+  for (int* i = first; i != last; ++i) {
+    const int value = *i;
+    int* j = i;
+    for (; j > first && *(j - 1) > value; --j)
+      *j = *(j - 1);
+    *j = value;
+  }
+}
+
 /// One coarsening step of \p fine into \p level (children, mass, statistics, adjacency); returns each fine node's
 /// aggregate.
 std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation::Options& options, double scale,
@@ -164,7 +176,9 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
   level.statistic.assign(count, 0.0);
   level.x.assign(count, 0.0);
   level.y.assign(count, 0.0);
-  level.neighbour_offsets.assign(1, 0);
+  level.neighbour_offsets.clear();
+  level.neighbour_offsets.reserve(static_cast<std::size_t>(count) + 1);
+  level.neighbour_offsets.push_back(0);
   level.neighbours.clear();
   std::vector<int> seen_by(count, -1);
   for (int a = 0; a < count; ++a) {
@@ -185,7 +199,7 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
         }
       }
     }
-    std::sort(level.neighbours.begin() + static_cast<std::ptrdiff_t>(begin), level.neighbours.end());
+    sortFew(level.neighbours.data() + begin, level.neighbours.data() + level.neighbours.size());
     level.neighbour_offsets.push_back(static_cast<int>(level.neighbours.size()));
     level.mass[a] = mass;
     level.statistic[a] = statistic / mass;

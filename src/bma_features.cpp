@@ -74,10 +74,27 @@ void fillColumn(detail::BmaFrameData& d, const Recipe& r, const std::vector<int>
       break;
     }
     case Kind::Patch: {
+      // Boxes inside the frame (most) skip the clipping; the row is followed rather than divided out pixel by
+      // pixel when the pixels come in order.
       const cv::Mat& integral = d.integral[r.hierarchy];
+      const double* table = integral.ptr<double>();
+      const std::size_t stride = integral.step1();
+      const auto inside = [&](int a0, int b0, int a1, int b1, double fallback) {
+        return insideRectMean(table, stride, a0, b0, a1, b1, fallback);
+      };
+      const int half = r.side / 2;
+      int row = -1, row_start = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        const int x0 = pixels[i] % d.width - r.side / 2, y0 = pixels[i] / d.width - r.side / 2;
-        o[i * step] = static_cast<float>(haarValue(integral, r.column, x0, y0, x0 + r.side, y0 + r.side));
+        const int p = pixels[i];
+        if (row < 0 || p < row_start || p >= row_start + d.width) {
+          row = p / d.width;
+          row_start = row * d.width;
+        }
+        const int x0 = p - row_start - half, y0 = row - half;
+        const int x1 = x0 + r.side, y1 = y0 + r.side;
+        const bool within = x0 >= 0 && y0 >= 0 && x1 <= d.width && y1 <= d.height;
+        o[i * step] = static_cast<float>(within ? haarShape(r.column, x0, y0, x1, y1, inside)
+                                                : haarValue(integral, r.column, x0, y0, x1, y1));
       }
       break;
     }

@@ -218,10 +218,24 @@ inline double rectMean(const cv::Mat& integral, int x0, int y0, int x1, int y1, 
   return sum / (static_cast<double>(x1 - x0) * (y1 - y0));
 }
 
-/// A Haar shape on the box [x0, x1) × [y0, y1) (which may stick out of the frame).
-inline double haarValue(const cv::Mat& integral, int shape, int x0, int y0, int x1, int y1)
+/// rectMean() of a box known to lie inside the frame (nothing to clip): the same sum and division, the integral
+/// image read through its row stride (\p stride doubles).
+inline double insideRectMean(const double* integral, std::size_t stride, int x0, int y0, int x1, int y1,
+                             double fallback)
 {
-  const double whole = rectMean(integral, x0, y0, x1, y1, 0.0);
+  if (x1 <= x0 || y1 <= y0)
+    return fallback;
+  const double* top = integral + static_cast<std::size_t>(y0) * stride;
+  const double* bottom = integral + static_cast<std::size_t>(y1) * stride;
+  const double sum = bottom[x1] - top[x1] - bottom[x0] + top[x0];
+  return sum / (static_cast<double>(x1 - x0) * (y1 - y0));
+}
+
+/// A Haar shape on the box [x0, x1) × [y0, y1) from \p mean(x0, y0, x1, y1, fallback), a box mean.
+template <class BoxMean>
+double haarShape(int shape, int x0, int y0, int x1, int y1, const BoxMean& mean)
+{
+  const double whole = mean(x0, y0, x1, y1, 0.0);
   const int xm = (x0 + x1) / 2, ym = (y0 + y1) / 2;
   const int x13 = x0 + (x1 - x0) / 3, x23 = x1 - (x1 - x0) / 3;
   const int y13 = y0 + (y1 - y0) / 3, y23 = y1 - (y1 - y0) / 3;
@@ -229,21 +243,29 @@ inline double haarValue(const cv::Mat& integral, int shape, int x0, int y0, int 
     case kMean:
       return whole;
     case kEdgeH:
-      return rectMean(integral, x0, y0, x1, ym, whole) - rectMean(integral, x0, ym, x1, y1, whole);
+      return mean(x0, y0, x1, ym, whole) - mean(x0, ym, x1, y1, whole);
     case kEdgeV:
-      return rectMean(integral, x0, y0, xm, y1, whole) - rectMean(integral, xm, y0, x1, y1, whole);
+      return mean(x0, y0, xm, y1, whole) - mean(xm, y0, x1, y1, whole);
     case kLineH:
-      return rectMean(integral, x0, y13, x1, y23, whole) - whole;
+      return mean(x0, y13, x1, y23, whole) - whole;
     case kLineV:
-      return rectMean(integral, x13, y0, x23, y1, whole) - whole;
+      return mean(x13, y0, x23, y1, whole) - whole;
     case kChecker:
-      return 0.5 * (rectMean(integral, x0, y0, xm, ym, whole) + rectMean(integral, xm, ym, x1, y1, whole) -
-                    rectMean(integral, xm, y0, x1, ym, whole) - rectMean(integral, x0, ym, xm, y1, whole));
+      return 0.5 * (mean(x0, y0, xm, ym, whole) + mean(xm, ym, x1, y1, whole) - mean(xm, y0, x1, ym, whole) -
+                    mean(x0, ym, xm, y1, whole));
     case kCentre:
-      return rectMean(integral, x13, y13, x23, y23, whole) - whole;
+      return mean(x13, y13, x23, y23, whole) - whole;
     default:
       return 0.0;
   }
+}
+
+/// A Haar shape on the box [x0, x1) × [y0, y1) (which may stick out of the frame).
+inline double haarValue(const cv::Mat& integral, int shape, int x0, int y0, int x1, int y1)
+{
+  return haarShape(shape, x0, y0, x1, y1, [&](int a0, int b0, int a1, int b1, double fallback) {
+    return rectMean(integral, a0, b0, a1, b1, fallback);
+  });
 }
 
 /// Eq. 8 sampled on [-3σ, 3σ], as a correlation kernel scaled so that a ramp of slope a gives exactly a.
