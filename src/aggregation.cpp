@@ -15,42 +15,69 @@ namespace facade {
 
 namespace {
 
-/// The 4-connected pixel graph of a CV_32F statistic image, as the level below level 1: every pixel a node of
-/// mass 1 (children and node_of_pixel are not needed below level 1 and stay empty).
-AggregateLevel pixelGraph(const cv::Mat& statistic)
+/// The fine nodes coarsen() reads: an aggregate level of the hierarchy...
+struct LevelNodes
 {
-  const int w = statistic.cols;
-  const int h = statistic.rows;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
-  AggregateLevel g;
-  g.statistic.resize(n);
-  g.mass.assign(n, 1.0);
-  g.x.resize(n);
-  g.y.resize(n);
-  g.neighbour_offsets.resize(n + 1);
-  g.neighbours.reserve(4 * n);
-  for (int v = 0; v < h; ++v) {
-    const float* row = statistic.ptr<float>(v);
-    for (int u = 0; u < w; ++u) {
-      const int i = v * w + u;
-      g.statistic[i] = row[u];
-      g.x[i] = u;
-      g.y[i] = v;
-      g.neighbour_offsets[i] = static_cast<int>(g.neighbours.size());
-      // Ascending order, as every level's adjacency is kept.
-      if (v > 0)
-        g.neighbours.push_back(i - w);
-      if (u > 0)
-        g.neighbours.push_back(i - 1);
-      if (u + 1 < w)
-        g.neighbours.push_back(i + 1);
-      if (v + 1 < h)
-        g.neighbours.push_back(i + w);
-    }
+  const AggregateLevel& level;
+
+  int size() const { return level.size(); }
+  double statistic(int v) const { return level.statistic[static_cast<std::size_t>(v)]; }
+  double mass(int v) const { return level.mass[static_cast<std::size_t>(v)]; }
+  double x(int v) const { return level.x[static_cast<std::size_t>(v)]; }
+  double y(int v) const { return level.y[static_cast<std::size_t>(v)]; }
+  /// f(t) for each neighbour t of v, ascending.
+  template <class F>
+  void forEachNeighbour(int v, const F& f) const
+  {
+    for (int k = level.neighbour_offsets[static_cast<std::size_t>(v)]; k < level.neighbour_offsets[v + 1]; ++k)
+      f(level.neighbours[static_cast<std::size_t>(k)]);
   }
-  g.neighbour_offsets.back() = static_cast<int>(g.neighbours.size());
-  return g;
-}
+};
+
+/// ...or the pixels of a CV_32F statistic image, the level below level 1: every pixel a node of mass 1 at its own
+/// position, 4-connected, without adjacency lists.
+class PixelNodes
+{
+public:
+  explicit PixelNodes(const cv::Mat& statistic)
+      : values_(statistic.ptr<float>()),
+        width_(statistic.cols),
+        count_(static_cast<int>(statistic.total())),
+        column_(statistic.total()),
+        row_(statistic.total())
+  {
+    for (int v = 0, i = 0; v < statistic.rows; ++v)
+      for (int u = 0; u < width_; ++u, ++i) {
+        column_[static_cast<std::size_t>(i)] = u;
+        row_[static_cast<std::size_t>(i)] = v;
+      }
+  }
+
+  int size() const { return count_; }
+  double statistic(int v) const { return values_[v]; }
+  double mass(int) const { return 1.0; }
+  double x(int v) const { return column_[static_cast<std::size_t>(v)]; }
+  double y(int v) const { return row_[static_cast<std::size_t>(v)]; }
+  template <class F>
+  void forEachNeighbour(int v, const F& f) const
+  {
+    // Ascending, as every level's adjacency is kept.
+    const int u = column_[static_cast<std::size_t>(v)];
+    if (v >= width_)
+      f(v - width_);
+    if (u > 0)
+      f(v - 1);
+    if (u + 1 < width_)
+      f(v + 1);
+    if (v + width_ < count_)
+      f(v + width_);
+  }
+
+private:
+  const float* values_;
+  int width_, count_;
+  std::vector<int> column_, row_;
+};
 
 /// Sorts [first, last) ascending: an insertion sort, since an aggregate has a handful of neighbours.
 void sortFew(int* first, int* last)
@@ -64,9 +91,10 @@ void sortFew(int* first, int* last)
   }
 }
 
-/// One coarsening step of \p fine into \p level (children, mass, statistics, adjacency); returns each fine node's
-/// aggregate.
-std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation::Options& options, double scale,
+/// One coarsening step of \p fine (LevelNodes or PixelNodes) into \p level (children, mass, statistics, adjacency);
+/// returns each fine node's aggregate.
+template <class Nodes>
+std::vector<int> coarsen(const Nodes& fine, const MultilevelAggregation::Options& options, double scale,
                          AggregateLevel& level)
 {
   const int n = fine.size();
@@ -75,12 +103,11 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
   const double floor = -scale * std::log(options.min_affinity);
   const double slack = options.relative_affinity > 0.0 ? -scale * std::log(options.relative_affinity)
                                                        : std::numeric_limits<double>::infinity();
-  const auto difference = [&](int a, int b) { return std::abs(fine.statistic[a] - fine.statistic[b]); };
+  const auto difference = [&](int a, int b) { return std::abs(fine.statistic(a) - fine.statistic(b)); };
   std::vector<double> relative_allowed(n), allowed(n);
   for (int v = 0; v < n; ++v) {
     double closest = std::numeric_limits<double>::infinity();
-    for (int k = fine.neighbour_offsets[v]; k < fine.neighbour_offsets[v + 1]; ++k)
-      closest = std::min(closest, difference(v, fine.neighbours[k]));
+    fine.forEachNeighbour(v, [&](int t) { closest = std::min(closest, difference(v, t)); });
     relative_allowed[v] = closest + slack;
     allowed[v] = std::min(floor, relative_allowed[v]);
   }
@@ -98,26 +125,26 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
     const int id = static_cast<int>(size.size());
     aggregate_of[seed] = id;
     members.assign(1, seed);
+    const double seed_x = fine.x(seed), seed_y = fine.y(seed);
     while (static_cast<int>(members.size()) < max_children) {
       int best = -1;
       double best_difference = std::numeric_limits<double>::infinity();
       double best_distance = 0.0;
       for (const int u : members)
-        for (int k = fine.neighbour_offsets[u]; k < fine.neighbour_offsets[u + 1]; ++k) {
-          const int v = fine.neighbours[k];
+        fine.forEachNeighbour(u, [&](int v) {
           if (aggregate_of[v] >= 0)
-            continue;
+            return;
           const double d = difference(u, v);
           if (d > allowed[v] || d > best_difference)
-            continue;
-          const double dx = fine.x[v] - fine.x[seed], dy = fine.y[v] - fine.y[seed];
+            return;
+          const double dx = fine.x(v) - seed_x, dy = fine.y(v) - seed_y;
           const double distance = dx * dx + dy * dy;
           if (d < best_difference || distance < best_distance || (distance == best_distance && v < best)) {
             best = v;
             best_difference = d;
             best_distance = distance;
           }
-        }
+        });
       if (best < 0)
         break;
       aggregate_of[best] = id;
@@ -133,20 +160,19 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
     const int own = aggregate_of[v];
     if (size[own] != 1)
       continue;
-    const double limit = fine.mass[v] < options.min_region_px ? relative_allowed[v] : allowed[v];
+    const double limit = fine.mass(v) < options.min_region_px ? relative_allowed[v] : allowed[v];
     int best = -1;
     double best_difference = std::numeric_limits<double>::infinity();
-    for (int k = fine.neighbour_offsets[v]; k < fine.neighbour_offsets[v + 1]; ++k) {
-      const int t = fine.neighbours[k];
+    fine.forEachNeighbour(v, [&](int t) {
       const int target = aggregate_of[t];
       const double d = difference(v, t);
       if (target == own || size[target] >= max_children || d > limit)
-        continue;
+        return;
       if (d < best_difference || (d == best_difference && target < best)) {
         best = target;
         best_difference = d;
       }
-    }
+    });
     if (best >= 0) {
       size[own] = 0;
       ++size[best];
@@ -186,18 +212,18 @@ std::vector<int> coarsen(const AggregateLevel& fine, const MultilevelAggregation
     const std::size_t begin = level.neighbours.size();
     for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c) {
       const int child = level.children[c];
-      const double m = fine.mass[child];
+      const double m = fine.mass(child);
       mass += m;
-      statistic += m * fine.statistic[child];
-      x += m * fine.x[child];
-      y += m * fine.y[child];
-      for (int k = fine.neighbour_offsets[child]; k < fine.neighbour_offsets[child + 1]; ++k) {
-        const int b = aggregate_of[fine.neighbours[k]];
+      statistic += m * fine.statistic(child);
+      x += m * fine.x(child);
+      y += m * fine.y(child);
+      fine.forEachNeighbour(child, [&](int t) {
+        const int b = aggregate_of[t];
         if (b != a && seen_by[b] != a) {
           seen_by[b] = a;
           level.neighbours.push_back(b);
         }
-      }
+      });
     }
     sortFew(level.neighbours.data() + begin, level.neighbours.data() + level.neighbours.size());
     level.neighbour_offsets.push_back(static_cast<int>(level.neighbours.size()));
@@ -304,13 +330,12 @@ AggregateHierarchy MultilevelAggregation::compute(const cv::Mat& statistic) cons
   hierarchy.height = values.rows;
   hierarchy.levels.resize(options_.levels);
 
-  const AggregateLevel pixels = pixelGraph(values);
-  const AggregateLevel* fine = &pixels;
   const std::size_t n = values.total();
   double scale = options_.statistic_scale;
   for (int l = 0; l < options_.levels; ++l, scale *= options_.scale_growth) {
     AggregateLevel& level = hierarchy.levels[l];
-    const std::vector<int> aggregate_of = coarsen(*fine, options_, scale, level);
+    const std::vector<int> aggregate_of = l == 0 ? coarsen(PixelNodes(values), options_, scale, level)
+                                                 : coarsen(LevelNodes{hierarchy.levels[l - 1]}, options_, scale, level);
     level.node_of_pixel.create(values.size(), CV_32SC1);
     int* to = level.node_of_pixel.ptr<int>();
     if (l == 0) {
@@ -320,7 +345,6 @@ AggregateHierarchy MultilevelAggregation::compute(const cv::Mat& statistic) cons
       for (std::size_t i = 0; i < n; ++i)
         to[i] = aggregate_of[from[i]];
     }
-    fine = &level;
   }
   return hierarchy;
 }
