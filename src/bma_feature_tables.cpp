@@ -84,17 +84,29 @@ const Boxes& requireBoxes(detail::BmaFrameData& d, int h, int l)
     return found->second;
   const AggregateLevel& level = d.hierarchies[h].levels[l];
   const int count = level.size();
-  Boxes b{std::vector<int>(count, d.width), std::vector<int>(count, -1), std::vector<int>(count, d.height),
-          std::vector<int>(count, -1)};
+  // Grown with each aggregate's four bounds together (the pixels visit the aggregates in no order), then split.
+  struct Box
+  {
+    int x0, x1, y0, y1;
+  };
+  std::vector<Box> grown(static_cast<std::size_t>(count), Box{d.width, -1, d.height, -1});
   const int* node = level.node_of_pixel.ptr<int>();
   for (int v = 0, p = 0; v < d.height; ++v)
     for (int u = 0; u < d.width; ++u, ++p) {
-      const int a = node[p];
-      b.x0[a] = std::min(b.x0[a], u);
-      b.x1[a] = std::max(b.x1[a], u);
-      b.y0[a] = std::min(b.y0[a], v);
-      b.y1[a] = std::max(b.y1[a], v);
+      Box& a = grown[static_cast<std::size_t>(node[p])];
+      a.x0 = std::min(a.x0, u);
+      a.x1 = std::max(a.x1, u);
+      a.y0 = std::min(a.y0, v);
+      a.y1 = std::max(a.y1, v);
     }
+  Boxes b{std::vector<int>(count), std::vector<int>(count), std::vector<int>(count), std::vector<int>(count)};
+  for (int a = 0; a < count; ++a) {
+    const Box& g = grown[static_cast<std::size_t>(a)];
+    b.x0[a] = g.x0;
+    b.x1[a] = g.x1;
+    b.y0[a] = g.y0;
+    b.y1[a] = g.y1;
+  }
   return d.boxes.emplace(key, std::move(b)).first->second;
 }
 
@@ -103,31 +115,36 @@ Table computeBase(detail::BmaFrameData& d, int h, int l)
   const AggregateLevel& level = d.hierarchies[h].levels[l];
   const Boxes& box = requireBoxes(d, h, l);
   const int count = level.size();
-  std::vector<double> s1(count, 0.0), s2(count, 0.0), s3(count, 0.0), x1(count, 0.0), y1(count, 0.0), x2(count, 0.0),
-      y2(count, 0.0), xy(count, 0.0);
+  // One aggregate's sums together (one cache line): the pixels visit the aggregates in no order.
+  struct Sums
+  {
+    double s1 = 0.0, s2 = 0.0, s3 = 0.0, x1 = 0.0, y1 = 0.0, x2 = 0.0, y2 = 0.0, xy = 0.0;
+  };
+  std::vector<Sums> sums(static_cast<std::size_t>(count));
   const int* node = level.node_of_pixel.ptr<int>();
   for (int v = 0, p = 0; v < d.height; ++v)
     for (int u = 0; u < d.width; ++u, ++p) {
-      const int a = node[p];
+      Sums& a = sums[static_cast<std::size_t>(node[p])];
       const double s = statisticAt(d, h, p);
-      s1[a] += s;
-      s2[a] += s * s;
-      s3[a] += s * s * s;
-      x1[a] += u;
-      y1[a] += v;
-      x2[a] += static_cast<double>(u) * u;
-      y2[a] += static_cast<double>(v) * v;
-      xy[a] += static_cast<double>(u) * v;
+      a.s1 += s;
+      a.s2 += s * s;
+      a.s3 += s * s * s;
+      a.x1 += u;
+      a.y1 += v;
+      a.x2 += static_cast<double>(u) * u;
+      a.y2 += static_cast<double>(v) * v;
+      a.xy += static_cast<double>(u) * v;
     }
   const double area = static_cast<double>(d.width) * d.height;
   Table t(kBaseCount, std::vector<float>(count));
   for (int a = 0; a < count; ++a) {
+    const Sums& z = sums[static_cast<std::size_t>(a)];
     const double m = level.mass[a];
-    const double mean = s1[a] / m;
-    const double e2 = s2[a] / m, e3 = s3[a] / m;
-    const double mx = x1[a] / m, my = y1[a] / m;
-    const double vx = std::max(0.0, x2[a] / m - mx * mx), vy = std::max(0.0, y2[a] / m - my * my);
-    const double cxy = xy[a] / m - mx * my;
+    const double mean = z.s1 / m;
+    const double e2 = z.s2 / m, e3 = z.s3 / m;
+    const double mx = z.x1 / m, my = z.y1 / m;
+    const double vx = std::max(0.0, z.x2 / m - mx * mx), vy = std::max(0.0, z.y2 / m - my * my);
+    const double cxy = z.xy / m - mx * my;
     const double w = box.x1[a] - box.x0[a] + 1.0, hgt = box.y1[a] - box.y0[a] + 1.0;
     // Eigenvalues of the 2×2 spatial covariance.
     const double half_trace = 0.5 * (vx + vy);
@@ -195,14 +212,20 @@ Table meanTable(const detail::BmaFrameData& d, const AggregateLevel& level, cons
   Table t(maps.size(), std::vector<float>(level.size(), 0.0f));
   const int* node = level.node_of_pixel.ptr<int>();
   const int n = d.width * d.height;
-  for (std::size_t m = 0; m < maps.size(); ++m) {
-    const float* values = maps[m]->ptr<float>();
-    std::vector<double> sum(level.size(), 0.0);
-    for (int p = 0; p < n; ++p)
-      sum[node[p]] += values[p];
-    for (int a = 0; a < level.size(); ++a)
-      t[m][a] = static_cast<float>(sum[a] / level.mass[a]);
+  // All maps in one pass, an aggregate's sums side by side: sum[a · M + m].
+  const std::size_t count = maps.size();
+  std::vector<const float*> values(count);
+  for (std::size_t m = 0; m < count; ++m)
+    values[m] = maps[m]->ptr<float>();
+  std::vector<double> sum(static_cast<std::size_t>(level.size()) * count, 0.0);
+  for (int p = 0; p < n; ++p) {
+    double* at = sum.data() + static_cast<std::size_t>(node[p]) * count;
+    for (std::size_t m = 0; m < count; ++m)
+      at[m] += values[m][p];
   }
+  for (std::size_t m = 0; m < count; ++m)
+    for (int a = 0; a < level.size(); ++a)
+      t[m][a] = static_cast<float>(sum[static_cast<std::size_t>(a) * count + m] / level.mass[a]);
   return t;
 }
 
