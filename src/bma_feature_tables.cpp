@@ -84,7 +84,24 @@ const Boxes& requireBoxes(detail::BmaFrameData& d, int h, int l)
     return found->second;
   const AggregateLevel& level = d.hierarchies[h].levels[l];
   const int count = level.size();
-  // Grown with each aggregate's four bounds together (the pixels visit the aggregates in no order), then split.
+  Boxes b{std::vector<int>(count, d.width), std::vector<int>(count, -1), std::vector<int>(count, d.height),
+          std::vector<int>(count, -1)};
+  if (l > 0) {
+    // An aggregate's box bounds its children's boxes (exact: min and max in any order), a pass over the level
+    // below instead of the pixels.
+    const Boxes& below = requireBoxes(d, h, l - 1);
+    for (int a = 0; a < count; ++a)
+      for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c) {
+        const auto child = static_cast<std::size_t>(level.children[static_cast<std::size_t>(c)]);
+        b.x0[a] = std::min(b.x0[a], below.x0[child]);
+        b.x1[a] = std::max(b.x1[a], below.x1[child]);
+        b.y0[a] = std::min(b.y0[a], below.y0[child]);
+        b.y1[a] = std::max(b.y1[a], below.y1[child]);
+      }
+    return d.boxes.emplace(key, std::move(b)).first->second;
+  }
+  // Level 1 from its pixels, each aggregate's four bounds grown together (the pixels visit the aggregates in no
+  // order), then split.
   struct Box
   {
     int x0, x1, y0, y1;
@@ -99,7 +116,6 @@ const Boxes& requireBoxes(detail::BmaFrameData& d, int h, int l)
       a.y0 = std::min(a.y0, v);
       a.y1 = std::max(a.y1, v);
     }
-  Boxes b{std::vector<int>(count), std::vector<int>(count), std::vector<int>(count), std::vector<int>(count)};
   for (int a = 0; a < count; ++a) {
     const Box& g = grown[static_cast<std::size_t>(a)];
     b.x0[a] = g.x0;
@@ -191,15 +207,43 @@ Table computeContext(const AggregateLevel& level)
   return t;
 }
 
-/// Histograms over each aggregate's pixels of a per-pixel bin index; bins per column, normalised by the mass (Eq. 4).
+/// How many pixels of each aggregate of level \p l of hierarchy \p h fall in each of \p bins bins of a per-pixel bin
+/// index (\p bin_of(pixel index)), one column per bin; kept in the frame under \p source, which names the map.
 template <class BinOf>
-Table histogramTable(const detail::BmaFrameData& d, const AggregateLevel& level, int bins, BinOf bin_of)
+const Table& requireCounts(detail::BmaFrameData& d, int h, int l, int source, int bins, const BinOf& bin_of)
 {
+  const auto key = std::make_tuple(h, l, source);
+  auto found = d.counts.find(key);
+  if (found != d.counts.end())
+    return found->second;
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
   Table t(bins, std::vector<float>(level.size(), 0.0f));
-  const int* node = level.node_of_pixel.ptr<int>();
-  const int n = d.width * d.height;
-  for (int p = 0; p < n; ++p)
-    t[bin_of(p)][node[p]] += 1.0f;
+  if (l == 0) {
+    const int* node = level.node_of_pixel.ptr<int>();
+    const int n = d.width * d.height;
+    for (int p = 0; p < n; ++p)
+      t[bin_of(p)][node[p]] += 1.0f;
+  } else {
+    // Whole numbers below 2^24 add exactly in float, in any order: the children's counts instead of the pixels.
+    const Table& below = requireCounts(d, h, l - 1, source, bins, bin_of);
+    for (int b = 0; b < bins; ++b)
+      for (int a = 0; a < level.size(); ++a) {
+        float sum = 0.0f;
+        for (int c = level.children_offsets[a]; c < level.children_offsets[a + 1]; ++c)
+          sum += below[b][static_cast<std::size_t>(level.children[static_cast<std::size_t>(c)])];
+        t[b][a] = sum;
+      }
+  }
+  return d.counts.emplace(key, std::move(t)).first->second;
+}
+
+/// Histograms over each aggregate's pixels of a per-pixel bin index (requireCounts()), normalised by the mass
+/// (Eq. 4).
+template <class BinOf>
+Table histogramTable(detail::BmaFrameData& d, int h, int l, int source, int bins, const BinOf& bin_of)
+{
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
+  Table t = requireCounts(d, h, l, source, bins, bin_of);
   for (int b = 0; b < bins; ++b)
     for (int a = 0; a < level.size(); ++a)
       t[b][a] /= static_cast<float>(level.mass[a]);
@@ -243,8 +287,9 @@ Table computeRelHaar(detail::BmaFrameData& d, int h, int l)
   return t;
 }
 
-Table computeGabor(detail::BmaFrameData& d, const AggregateLevel& level)
+Table computeGabor(detail::BmaFrameData& d, int h, int l)
 {
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
   requireGabor(d);
   const int n = d.options.gabor_orientations;
   std::vector<const cv::Mat*> maps;
@@ -252,7 +297,7 @@ Table computeGabor(detail::BmaFrameData& d, const AggregateLevel& level)
     maps.push_back(&m);
   Table t = meanTable(d, level, maps);
   const std::uint8_t* strongest = d.gabor_strongest.ptr<std::uint8_t>();
-  Table hist = histogramTable(d, level, n, [&](int p) { return strongest[p]; });
+  Table hist = histogramTable(d, h, l, kGabor, n, [&](int p) { return strongest[p]; });
   for (auto& column : hist)
     t.push_back(std::move(column));
   return t;
@@ -325,8 +370,9 @@ void computeTextureTables(detail::BmaFrameData& d)
                      std::move(tables[l]));
 }
 
-Table computeColor(const detail::BmaFrameData& d, const AggregateLevel& level)
+Table computeColor(detail::BmaFrameData& d, int h, int l)
 {
+  const AggregateLevel& level = d.hierarchies[h].levels[l];
   std::vector<cv::Mat> channels;
   cv::split(d.lab, channels);
   cv::Mat a, b;
@@ -336,7 +382,7 @@ Table computeColor(const detail::BmaFrameData& d, const AggregateLevel& level)
   const int bins = d.options.color_bins;
   for (int c = 1; c <= 2; ++c) {
     const std::uint8_t* values = channels[c].ptr<std::uint8_t>();
-    Table hist = histogramTable(d, level, bins, [&](int p) { return values[p] * bins / 256; });
+    Table hist = histogramTable(d, h, l, kColor * 4 + c, bins, [&](int p) { return values[p] * bins / 256; });
     for (auto& column : hist)
       t.push_back(std::move(column));
   }
@@ -397,17 +443,18 @@ const Table& requireTable(detail::BmaFrameData& d, int h, int level, int group)
       break;
     case kHistogram: {
       const int bins = h == kIntensity ? d.options.intensity_bins : d.options.disparity_bins;
-      t = histogramTable(d, agg, bins, [&](int p) { return histogramBin(d.options, h, statisticAt(d, h, p)); });
+      t = histogramTable(d, h, level, kHistogram, bins,
+                         [&](int p) { return histogramBin(d.options, h, statisticAt(d, h, p)); });
       break;
     }
     case kRelHaar:
       t = computeRelHaar(d, h, level);
       break;
     case kGabor:
-      t = computeGabor(d, agg);
+      t = computeGabor(d, h, level);
       break;
     case kColor:
-      t = computeColor(d, agg);
+      t = computeColor(d, h, level);
       break;
     case kGradient:
       t = computeGradient(d, agg);

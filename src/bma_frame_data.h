@@ -199,6 +199,7 @@ struct BmaFrameData
   cv::Mat gabor_strongest;                            // CV_8U orientation index of the largest |response|
   std::map<std::tuple<int, int, int>, Table> tables;  // (hierarchy, level, group)
   std::map<std::pair<int, int>, Boxes> boxes;         // (hierarchy, level): shape and relative Haar features
+  std::map<std::tuple<int, int, int>, Table> counts;  // (hierarchy, level, map): histograms' bin counts
 };
 
 // ---- per-pixel maps and patch sums (bma_feature_maps.cpp) ----
