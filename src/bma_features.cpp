@@ -76,11 +76,14 @@ void fillColumn(detail::BmaFrameData& d, const Recipe& r, const std::vector<int>
     case Kind::Patch: {
       // Boxes inside the frame (most) skip the clipping; the row is followed rather than divided out pixel by
       // pixel when the pixels come in order.
+      // An inside box is evaluated from its own corner, [0, side)², so that the shape's sub-boxes are the same for
+      // every pixel.
       const cv::Mat& integral = d.integral[r.hierarchy];
       const double* table = integral.ptr<double>();
       const std::size_t stride = integral.step1();
+      const double* corner = table;
       const auto inside = [&](int a0, int b0, int a1, int b1, double fallback) {
-        return insideRectMean(table, stride, a0, b0, a1, b1, fallback);
+        return insideRectMean(corner, stride, a0, b0, a1, b1, fallback);
       };
       const int half = r.side / 2;
       int row = -1, row_start = 0;
@@ -92,9 +95,12 @@ void fillColumn(detail::BmaFrameData& d, const Recipe& r, const std::vector<int>
         }
         const int x0 = p - row_start - half, y0 = row - half;
         const int x1 = x0 + r.side, y1 = y0 + r.side;
-        const bool within = x0 >= 0 && y0 >= 0 && x1 <= d.width && y1 <= d.height;
-        o[i * step] = static_cast<float>(within ? haarShape(r.column, x0, y0, x1, y1, inside)
-                                                : haarValue(integral, r.column, x0, y0, x1, y1));
+        if (x0 >= 0 && y0 >= 0 && x1 <= d.width && y1 <= d.height) {
+          corner = table + static_cast<std::size_t>(y0) * stride + static_cast<std::size_t>(x0);
+          o[i * step] = static_cast<float>(haarShape(r.column, 0, 0, r.side, r.side, inside));
+        } else {
+          o[i * step] = static_cast<float>(haarValue(integral, r.column, x0, y0, x1, y1));
+        }
       }
       break;
     }
