@@ -143,6 +143,7 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
 
   cv::Mat computed, values;
   std::vector<int> band;
+  std::vector<double> sum;
   for (std::size_t begin = 0; begin < pixels.size(); begin += detail::kBandPixels) {
     const std::size_t end = std::min(pixels.size(), begin + detail::kBandPixels);
     band.assign(pixels.begin() + static_cast<std::ptrdiff_t>(begin), pixels.begin() + static_cast<std::ptrdiff_t>(end));
@@ -165,14 +166,24 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
       for (std::size_t i = 0; i < band.size(); ++i)
         out[band[i]] = static_cast<float>(flat.sum(values.ptr<float>(static_cast<int>(i))));
     } else {
-      for (std::size_t i = 0; i < band.size(); ++i) {
-        const int p = band[i];
-        double f = flat.steps_base;
-        const float* x = pixel_ids.empty() ? nullptr : computed.ptr<float>(static_cast<int>(i));
-        for (std::size_t k = 0; k < pixel_steps.size(); ++k)
-          f += pixel_steps[k]->at(pixel_columns[k] < 0 ? image_f[p] : x[pixel_columns[k]]);
-        for (Level& level : levels) {
-          const auto a = static_cast<std::size_t>(level.node_of_pixel[p]);
+      // Step function by step function over the band, each pixel's sum in the same order: its per-pixel features'
+      // steps, then its aggregates' sums level by level.
+      sum.assign(band.size(), flat.steps_base);
+      for (std::size_t k = 0; k < pixel_steps.size(); ++k) {
+        const detail::FlatModel::Steps& st = *pixel_steps[k];
+        if (pixel_columns[k] < 0) {
+          for (std::size_t i = 0; i < band.size(); ++i)
+            sum[i] += st.at(image_f[band[i]]);
+        } else {
+          const float* x = computed.ptr<float>() + pixel_columns[k];
+          const std::size_t step = computed.step1();
+          for (std::size_t i = 0; i < band.size(); ++i)
+            sum[i] += st.at(x[i * step]);
+        }
+      }
+      for (Level& level : levels)
+        for (std::size_t i = 0; i < band.size(); ++i) {
+          const auto a = static_cast<std::size_t>(level.node_of_pixel[band[i]]);
           if (!level.done[a]) {
             double g = 0.0;
             for (const auto& [column, st] : level.steps)
@@ -180,10 +191,10 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
             level.sum[a] = g;
             level.done[a] = 1;
           }
-          f += level.sum[a];
+          sum[i] += level.sum[a];
         }
-        out[p] = static_cast<float>(f);
-      }
+      for (std::size_t i = 0; i < band.size(); ++i)
+        out[band[i]] = static_cast<float>(sum[i]);
     }
     if (timings)
       timings->prediction_ms += detail::msSince(start);
