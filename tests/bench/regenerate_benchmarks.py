@@ -24,6 +24,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from summarise import number as num  # noqa: E402  (the same rounding as the other tables)
 PIN = ["taskset", "-c", "1"]
 CALIB = "412.6,0.14,255.9,155.8"  # the synthetic scenes' camera
 KITTI_CALIB = "721.5377,0.5327,609.5593,172.854"  # KITTI 2015's colour pair
@@ -59,16 +61,6 @@ def cold_and_warm(cmd, warm_runs=5):
 def stages(folder):
     with open(os.path.join(folder, "timing.json")) as f:
         return json.load(f)["stages_ms"]
-
-
-def num(value):
-    if value is None:
-        return ""
-    if abs(value) >= 100:
-        return f"{value:.0f}"
-    if abs(value) >= 10:
-        return f"{value:.1f}"
-    return f"{value:.2f}"
 
 
 def means(path):
