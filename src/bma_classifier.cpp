@@ -468,10 +468,18 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   cv::Mat scores(working_image.size(), CV_32FC1, cv::Scalar(0));
   if (impl_->twoModels() && impl_->options.stack_image_score) {
     // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity.
+    // The per-pixel features both models use are computed once, on every pixel scored, for the image-only model.
     cv::Mat image_scores(working_image.size(), CV_32FC1);
-    impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t);
+    Impl::PixelValues shared;
+    const std::vector<int>& image_ids = impl_->models[0].flat.used_ids;
+    for (const int id : impl_->models[1].flat.used_ids)
+      if (id < impl_->imageScoreId() &&
+          impl_->features.specs()[static_cast<std::size_t>(id)].source == FeatureSource::Pixel &&
+          std::binary_search(image_ids.begin(), image_ids.end(), id))
+        shared.emplace(id, cv::Mat());
+    impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t, nullptr, &shared);
     image_scores.copyTo(scores);
-    impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &image_scores);
+    impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &image_scores, &shared);
   } else if (impl_->twoModels()) {
     for (int m = 0; m < 2; ++m)
       impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);

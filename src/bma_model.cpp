@@ -79,7 +79,8 @@ FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<in
 namespace facade {
 
 void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels,
-                                      cv::Mat& scores, BmaTimings* timings, const cv::Mat* image_scores) const
+                                      cv::Mat& scores, BmaTimings* timings, const cv::Mat* image_scores,
+                                      PixelValues* shared) const
 {
   const detail::FlatModel& flat = model.flat;
   const bool stacked = !flat.used_ids.empty() && flat.used_ids.back() == imageScoreId();
@@ -102,21 +103,35 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
   };
   std::vector<Level> levels;
   std::vector<int> pixel_ids;                                // catalogue ids computed per pixel
-  std::vector<const detail::FlatModel::Steps*> pixel_steps;  // with their column in `values`, -1: the stacked score
+  std::vector<const detail::FlatModel::Steps*> pixel_steps;  // with their column in `computed`, or -1 and...
   std::vector<int> pixel_columns;
+  std::vector<const float*> pixel_maps;            // ...the frame's values (the stacked score, shared ones)
+  std::vector<std::pair<int, cv::Mat*>> to_share;  // computed columns kept for the next model
   detail::Clock::time_point start = detail::Clock::now();
   if (!flat.steps.empty()) {
     for (const detail::FlatModel::Steps& st : flat.steps) {
       if (st.feature == stacked_feature) {
         pixel_steps.push_back(&st);
         pixel_columns.push_back(-1);
+        pixel_maps.push_back(image_f);
         continue;
       }
       const int id = flat.used_ids[static_cast<std::size_t>(st.feature)];
       const BmaFeatures::AggregateColumn column = features.aggregateColumn(frame, id);
       if (!column.values) {
         pixel_steps.push_back(&st);
+        const auto found = shared ? shared->find(id) : PixelValues::iterator{};
+        if (shared && found != shared->end() && !found->second.empty()) {
+          pixel_columns.push_back(-1);
+          pixel_maps.push_back(found->second.ptr<float>());
+          continue;
+        }
         pixel_columns.push_back(static_cast<int>(pixel_ids.size()));
+        pixel_maps.push_back(nullptr);
+        if (shared && found != shared->end()) {
+          found->second.create(scores.size(), CV_32FC1);
+          to_share.emplace_back(static_cast<int>(pixel_ids.size()), &found->second);
+        }
         pixel_ids.push_back(id);
         continue;
       }
@@ -150,6 +165,11 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
     start = detail::Clock::now();
     if (!pixel_ids.empty())
       features.compute(frame, pixel_ids, band, computed);
+    for (const auto& [c, values_of] : to_share) {
+      float* keep = values_of->ptr<float>();
+      for (std::size_t i = 0; i < band.size(); ++i)
+        keep[band[i]] = computed.at<float>(static_cast<int>(i), c);
+    }
     if (timings)
       timings->features_ms += detail::msSince(start);
     start = detail::Clock::now();
@@ -172,8 +192,9 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
       for (std::size_t k = 0; k < pixel_steps.size(); ++k) {
         const detail::FlatModel::Steps& st = *pixel_steps[k];
         if (pixel_columns[k] < 0) {
+          const float* map = pixel_maps[k];
           for (std::size_t i = 0; i < band.size(); ++i)
-            sum[i] += st.at(image_f[band[i]]);
+            sum[i] += st.at(map[band[i]]);
         } else {
           const float* x = computed.ptr<float>() + pixel_columns[k];
           const std::size_t step = computed.step1();

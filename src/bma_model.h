@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -191,12 +192,17 @@ struct BmaClassifier::Impl
                                 : features.specs()[static_cast<std::size_t>(id)].name;
   }
 
+  /// Per-pixel feature values one model's scoring hands to the next: catalogue id → the frame's values (CV_32F).
+  using PixelValues = std::map<int, cv::Mat>;
+
   /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses the
   /// stacked image score (the last of its used ids) reads it from \p image_scores, the image-only model's F.
   /// A stump model's step functions over per-aggregate features are summed once per aggregate they are asked at
   /// (one sum per hierarchy level), the others per pixel; OpenCV's models are summed tree by tree at each pixel.
+  /// \p shared, for a stump model: a per-pixel feature listed there with no values is computed and its values kept
+  /// at \p pixels; one listed with values is read from them (which must hold \p pixels) instead of computed.
   void scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels, cv::Mat& scores,
-                   BmaTimings* timings, const cv::Mat* image_scores = nullptr) const;
+                   BmaTimings* timings, const cv::Mat* image_scores = nullptr, PixelValues* shared = nullptr) const;
 };
 
 }  // namespace facade

@@ -345,6 +345,37 @@ TEST(BmaClassifier, StumpModelsSumAsTheirStumpsDo)
   }
 }
 
+TEST(BmaClassifier, AStackedPredictionIsItsModelsScores)
+{
+  // predict() computes the per-pixel features both models use once (for the image-only model, on every pixel) and
+  // hands their values to the image + disparity model; score() computes each model's on its own. P must be the
+  // same bits: 1 / (1 + e^(-2F)) of the disparity model's F where there is a disparity, the image-only model's
+  // elsewhere. The shipped gray model (stacked; its models share patch features) on a frame at its working width.
+  const BmaClassifier classifier = BmaClassifier::load(std::string(FACADE_SOURCE_DIR) + "/data/bma_default.yml");
+  ASSERT_TRUE(classifier.options().stack_image_score);
+  std::vector<std::string> shared;
+  const std::vector<std::string> image = classifier.usedFeatures(false);
+  for (const std::string& name : classifier.usedFeatures(true))
+    if (name.rfind("patch.", 0) == 0 && std::find(image.begin(), image.end(), name) != image.end())
+      shared.push_back(name);
+  ASSERT_FALSE(shared.empty()) << "no per-pixel feature used by both models: the test would not test the sharing";
+  SyntheticSceneGenerator::Options o;
+  o.width = classifier.options().working_width_px;
+  o.height = 312;
+  o.seed = 24;
+  SyntheticScene scene = SyntheticSceneGenerator(o).generate();
+  scene.disparity(cv::Rect(0, 0, scene.disparity.cols / 3, scene.disparity.rows)).setTo(0.0f);  // pixels of both
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);
+  const cv::Mat with = classifier.score(scene.left, scene.disparity, true);
+  const cv::Mat without = classifier.score(scene.left, scene.disparity, false);
+  cv::Mat f = without.clone();
+  with.copyTo(f, scene.disparity > 0.0f);
+  cv::Mat expected;
+  cv::exp(f * -2.0, expected);
+  expected = 1.0 / (1.0 + expected);
+  EXPECT_EQ(cv::countNonZero(expected != p), 0);
+}
+
 TEST(BmaClassifier, ScoreAggregateLevelMakesPConstantOverEachAggregate)
 {
   BmaClassifier::Options options = smallOptions();
