@@ -74,10 +74,9 @@ void fillColumn(detail::BmaFrameData& d, const Recipe& r, const std::vector<int>
       break;
     }
     case Kind::Patch: {
-      // Boxes inside the frame (most) skip the clipping; the row is followed rather than divided out pixel by
+      // A box inside the frame (most) skips the clipping and is evaluated from its own corner, [0, side)², so that
+      // the shape's sub-boxes are the same at every pixel; the row is followed rather than divided out pixel by
       // pixel when the pixels come in order.
-      // An inside box is evaluated from its own corner, [0, side)², so that the shape's sub-boxes are the same for
-      // every pixel.
       const cv::Mat& integral = d.integral[r.hierarchy];
       const double* table = integral.ptr<double>();
       const std::size_t stride = integral.step1();

@@ -102,35 +102,40 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
     std::vector<unsigned char> done;
   };
   std::vector<Level> levels;
-  std::vector<int> pixel_ids;                                // catalogue ids computed per pixel
-  std::vector<const detail::FlatModel::Steps*> pixel_steps;  // with their column in `computed`, or -1 and...
-  std::vector<int> pixel_columns;
-  std::vector<const float*> pixel_maps;            // ...the frame's values (the stacked score, shared ones)
+  // A per-pixel step function reads its feature from the frame's values (the stacked score, a shared feature) or
+  // from its column of `computed`.
+  struct PixelStep
+  {
+    const detail::FlatModel::Steps* steps = nullptr;
+    const float* values = nullptr;
+    int column = -1;
+  };
+  std::vector<PixelStep> pixel_steps;
+  std::vector<int> pixel_ids;                      // catalogue ids computed per pixel, the columns of `computed`
   std::vector<std::pair<int, cv::Mat*>> to_share;  // computed columns kept for the next model
   detail::Clock::time_point start = detail::Clock::now();
   if (!flat.steps.empty()) {
     for (const detail::FlatModel::Steps& st : flat.steps) {
       if (st.feature == stacked_feature) {
-        pixel_steps.push_back(&st);
-        pixel_columns.push_back(-1);
-        pixel_maps.push_back(image_f);
+        pixel_steps.push_back({&st, image_f});
         continue;
       }
       const int id = flat.used_ids[static_cast<std::size_t>(st.feature)];
       const BmaFeatures::AggregateColumn column = features.aggregateColumn(frame, id);
       if (!column.values) {
-        pixel_steps.push_back(&st);
-        const auto found = shared ? shared->find(id) : PixelValues::iterator{};
-        if (shared && found != shared->end() && !found->second.empty()) {
-          pixel_columns.push_back(-1);
-          pixel_maps.push_back(found->second.ptr<float>());
+        cv::Mat* listed = nullptr;
+        if (shared)
+          if (const auto found = shared->find(id); found != shared->end())
+            listed = &found->second;
+        if (listed && !listed->empty()) {
+          pixel_steps.push_back({&st, listed->ptr<float>()});
           continue;
         }
-        pixel_columns.push_back(static_cast<int>(pixel_ids.size()));
-        pixel_maps.push_back(nullptr);
-        if (shared && found != shared->end()) {
-          found->second.create(scores.size(), CV_32FC1);
-          to_share.emplace_back(static_cast<int>(pixel_ids.size()), &found->second);
+        const int c = static_cast<int>(pixel_ids.size());
+        pixel_steps.push_back({&st, nullptr, c});
+        if (listed) {
+          listed->create(scores.size(), CV_32FC1);
+          to_share.emplace_back(c, listed);
         }
         pixel_ids.push_back(id);
         continue;
@@ -189,14 +194,13 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
       // Step function by step function over the band, each pixel's sum in the same order: its per-pixel features'
       // steps, then its aggregates' sums level by level.
       sum.assign(band.size(), flat.steps_base);
-      for (std::size_t k = 0; k < pixel_steps.size(); ++k) {
-        const detail::FlatModel::Steps& st = *pixel_steps[k];
-        if (pixel_columns[k] < 0) {
-          const float* map = pixel_maps[k];
+      for (const PixelStep& ps : pixel_steps) {
+        const detail::FlatModel::Steps& st = *ps.steps;
+        if (ps.values) {
           for (std::size_t i = 0; i < band.size(); ++i)
-            sum[i] += st.at(map[band[i]]);
+            sum[i] += st.at(ps.values[band[i]]);
         } else {
-          const float* x = computed.ptr<float>() + pixel_columns[k];
+          const float* x = computed.ptr<float>() + ps.column;
           const std::size_t step = computed.step1();
           for (std::size_t i = 0; i < band.size(); ++i)
             sum[i] += st.at(x[i * step]);
