@@ -86,6 +86,7 @@ add_library(facade
   src/bma_feature_tables.cpp
   src/real_adaboost.cpp
   src/bma_model.cpp
+  src/bma_stacked_columns.cpp
   src/bma_model_file.cpp
   src/bma_classifier.cpp
   src/mrf_problem.cpp

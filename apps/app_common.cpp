@@ -276,6 +276,8 @@ void addTrainingOptions(po::options_description& options)
       ("geometry", "add the geometric features: height, tilt, planarity, validity (needs calibrated frames)")      //
       ("texture", "add the texture-structure features: gradient energy, orientation coherence, edge orientation")  //
       ("stack", "the image + disparity model also sees the image-only model's score (stacking)")                   //
+      ("stack-context",
+       "with --stack: and that score around the pixel (over its aggregates, above, below, beside it: auto-context)")  //
       ("score-level", po::value<int>()->default_value(defaults.score_aggregate_level),
        "P(building) averaged over the intensity aggregates of this level (0: per pixel)")  //
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
@@ -295,6 +297,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.features.geometry = vm.count("geometry") > 0;
   options.features.texture = vm.count("texture") > 0;
   options.stack_image_score = vm.count("stack") > 0;
+  options.stack_context = vm.count("stack-context") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
   options.score_aggregate_level = vm["score-level"].as<int>();
   try {

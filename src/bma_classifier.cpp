@@ -134,6 +134,8 @@ void BmaClassifier::Options::validate() const
   if (score_aggregate_level < 0 || score_aggregate_level > features.intensity_aggregation.levels)
     throw InputError("BmaClassifier::Options: score_aggregate_level must be 0 (off) to the hierarchy's " +
                      std::to_string(features.intensity_aggregation.levels) + " levels");
+  if (stack_context && !(stack_image_score && variant == Variant::BmaD))
+    throw InputError("BmaClassifier::Options: stack_context needs stack_image_score (and the bma+d variant)");
   if (!(label_consistency > 0.5 && label_consistency <= 1.0))
     throw InputError("BmaClassifier::Options: label_consistency must be in (0.5, 1]");
 }
@@ -231,13 +233,22 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
   s = BmaTrainingStats{};
   std::mt19937 rng(options.seed);
   cv::Mat samples[2], responses[2];
-  // With stacking: each image + disparity sample's values over the image-only model's columns, and the frame of every
-  // sample of both models (for the stacking folds).
+  // With stacking: each image + disparity sample's values over the image-only model's columns (the score alone) or
+  // where its frame's samples are (the score with its context, computed again from the frame), and the frame of
+  // every sample of both models (for the stacking folds).
   const bool stacking = impl->twoModels() && options.stack_image_score;
+  const bool context = stacking && options.stack_context;
+  const int stacked_count = impl->stackedCount();
   cv::Mat stack_values;
   std::vector<int> frame_of[2];
-  const Clock::time_point features_start = Clock::now();
-  for (std::size_t f = 0; f < frames.size(); ++f) {
+  struct FrameSamples
+  {
+    int first_row = 0;
+    std::vector<int> pixels;
+  };
+  std::vector<FrameSamples> disparity_samples(frames.size());
+  // A frame at the working resolution, its features prepared, and its labels.
+  const auto prepareFrame = [&](std::size_t f, cv::Mat& building) {
     const BmaTrainingFrame& frame = frames[f];
     const std::string what = "BmaClassifier::train: frame " + (frame.name.empty() ? std::to_string(f) : frame.name);
     checkFrame(frame.image, frame.disparity_px, what);
@@ -247,18 +258,22 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
       throw InputError(what + ": sample_weight must be finite and positive");
     cv::Mat image, disparity;
     toWorkingResolution(options.working_width_px, frame.image, frame.disparity_px, image, disparity);
-    const cv::Mat building = resizedNearest(frame.building, image.size());
-    BmaFrame prepared = [&] {
-      try {
-        return impl->features.prepare(image, disparity,
-                                      workingGeometry(frame.geometry, frame.image.cols, options.working_width_px));
-      } catch (const InputError& e) {
-        throw InputError(what + ": " + e.what());
-      }
-    }();
+    building = resizedNearest(frame.building, image.size());
+    try {
+      return impl->features.prepare(image, disparity,
+                                    workingGeometry(frame.geometry, frame.image.cols, options.working_width_px));
+    } catch (const InputError& e) {
+      throw InputError(what + ": " + e.what());
+    }
+  };
+  const Clock::time_point features_start = Clock::now();
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    cv::Mat building;
+    BmaFrame prepared = prepareFrame(f, building);
+    const cv::Size size = building.size();
     // §3.4: BMA+D trains on pixels consistent up both hierarchies, split by valid disparity; appearance-only BMA on
     // pixels consistent up the intensity hierarchy; point + Haar boosting, which has no aggregates, on all pixels.
-    cv::Mat consistent(image.size(), CV_8UC1, cv::Scalar(255));
+    cv::Mat consistent(size, CV_8UC1, cv::Scalar(255));
     if (options.variant != Variant::PointHaar)
       consistent = consistentPixels(prepared.intensityHierarchy(), building, options.label_consistency);
     cv::Mat intensity_consistent = consistent.clone();
@@ -284,14 +299,19 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
       cv::Mat values;
       std::vector<int> columns = impl->models[m].columns;
       if (stacking && m == 1) {
-        columns.pop_back();  // the stacked score, filled in once the image-only models exist
-        cv::Mat image_values;
-        impl->features.compute(prepared, impl->models[0].columns, chosen, image_values);
-        stack_values.push_back(image_values);
+        // The stacked columns, filled in once the image-only models exist.
+        columns.resize(columns.size() - static_cast<std::size_t>(stacked_count));
+        if (context) {
+          disparity_samples[f] = {samples[1].rows, chosen};
+        } else {
+          cv::Mat image_values;
+          impl->features.compute(prepared, impl->models[0].columns, chosen, image_values);
+          stack_values.push_back(image_values);
+        }
       }
       impl->features.compute(prepared, columns, chosen, values);
       if (stacking && m == 1)
-        cv::hconcat(values, cv::Mat::zeros(values.rows, 1, CV_32FC1), values);
+        cv::hconcat(values, cv::Mat::zeros(values.rows, stacked_count, CV_32FC1), values);
       cv::Mat labels(static_cast<int>(chosen.size()), 1, CV_32SC1);
       for (std::size_t i = 0; i < chosen.size(); ++i)
         labels.at<int>(static_cast<int>(i)) = label[chosen[i]] ? 1 : 0;
@@ -344,9 +364,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
                                                                                           : " with invalid disparity") +
                        " among the frames");
     if (m == 1 && stacking) {
-      // Each image + disparity sample gets the score of an image-only model trained without its frame's fold (the
-      // final model where a fold's complement has one class only).
-      const int score_column = samples[1].cols - 1;
+      // Each image + disparity sample gets the score (and its context) of an image-only model trained without its
+      // frame's fold (the final model where a fold's complement has one class only).
+      const int score_column = samples[1].cols - stacked_count;
       for (int fold = 0; fold < kStackFolds; ++fold) {
         cv::Mat x, y;
         for (int i = 0; i < samples[0].rows; ++i)
@@ -355,9 +375,28 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
             y.push_back(responses[0].row(i));
           }
         const Model other = twoClasses(y) ? trainModel(x, y, impl->models[0].columns) : impl->models[0];
-        for (int i = 0; i < samples[1].rows; ++i)
-          if (frame_of[1][static_cast<std::size_t>(i)] % kStackFolds == fold)
-            samples[1].at<float>(i, score_column) = static_cast<float>(other.score(stack_values.row(i)));
+        if (!context) {
+          for (int i = 0; i < samples[1].rows; ++i)
+            if (frame_of[1][static_cast<std::size_t>(i)] % kStackFolds == fold)
+              samples[1].at<float>(i, score_column) = static_cast<float>(other.score(stack_values.row(i)));
+          continue;
+        }
+        for (std::size_t f = static_cast<std::size_t>(fold); f < frames.size(); f += kStackFolds) {
+          const FrameSamples& own = disparity_samples[f];
+          if (own.pixels.empty())
+            continue;
+          cv::Mat building;
+          BmaFrame prepared = prepareFrame(f, building);
+          std::vector<int> every(building.total());
+          std::iota(every.begin(), every.end(), 0);
+          cv::Mat image_f(building.size(), CV_32FC1);
+          impl->scorePixels(prepared, other, every, image_f, nullptr);
+          const std::vector<cv::Mat> maps = detail::stackedColumns(image_f, prepared.intensityHierarchy(), true);
+          for (std::size_t i = 0; i < own.pixels.size(); ++i)
+            for (int k = 0; k < stacked_count; ++k)
+              samples[1].at<float>(own.first_row + static_cast<int>(i), score_column + k) =
+                  maps[static_cast<std::size_t>(k)].ptr<float>()[own.pixels[i]];
+        }
       }
     }
     impl->models[m] = trainModel(samples[m], responses[m], impl->models[m].columns);
@@ -389,13 +428,14 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
   for (std::size_t p = 0; p < pixels.size(); ++p)
     pixels[p] = static_cast<int>(p);
   cv::Mat scores(working_image.size(), CV_32FC1);
-  cv::Mat image_scores;
-  if (disparity_model && impl_->twoModels() && impl_->options.stack_image_score) {
-    image_scores.create(working_image.size(), CV_32FC1);
+  std::vector<cv::Mat> stacked;
+  if (disparity_model && impl_->stackedCount() > 0) {
+    cv::Mat image_scores(working_image.size(), CV_32FC1);
     impl_->scorePixels(frame, impl_->models[0], pixels, image_scores, nullptr);
+    stacked = detail::stackedColumns(image_scores, frame.intensityHierarchy(), impl_->options.stack_context);
   }
   impl_->scorePixels(frame, impl_->model(disparity_model), pixels, scores, nullptr,
-                     image_scores.empty() ? nullptr : &image_scores);
+                     stacked.empty() ? nullptr : &stacked);
   return scores;
 }
 
@@ -479,7 +519,18 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
         shared.emplace(id, cv::Mat());
     impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t, nullptr, &shared);
     image_scores.copyTo(scores);
-    impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &image_scores, &shared);
+    if (impl_->options.stack_context && rep) {
+      // The context is a mean over the image model's F on every pixel: each takes its representative's.
+      const int* node = rep->node_of_pixel.ptr<int>();
+      float* f = image_scores.ptr<float>();
+      for (int p = 0; p < static_cast<int>(image_scores.total()); ++p)
+        f[p] = f[representative[static_cast<std::size_t>(node[p])]];
+    }
+    const Clock::time_point context_start = Clock::now();
+    const std::vector<cv::Mat> stacked =
+        detail::stackedColumns(image_scores, frame.intensityHierarchy(), impl_->options.stack_context);
+    t.features_ms += msSince(context_start);
+    impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &stacked, &shared);
   } else if (impl_->twoModels()) {
     for (int m = 0; m < 2; ++m)
       impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);

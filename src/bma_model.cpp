@@ -79,16 +79,21 @@ FlatModel flatten(const std::vector<detail::Stump>& stumps, const std::vector<in
 namespace facade {
 
 void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels,
-                                      cv::Mat& scores, BmaTimings* timings, const cv::Mat* image_scores,
+                                      cv::Mat& scores, BmaTimings* timings, const std::vector<cv::Mat>* stacked,
                                       PixelValues* shared) const
 {
   const detail::FlatModel& flat = model.flat;
-  const bool stacked = !flat.used_ids.empty() && flat.used_ids.back() == imageScoreId();
-  if (stacked && !image_scores)
+  // The used features that are stacked columns (the last used ids) read their values from the stacked maps.
+  const auto first_stacked = static_cast<int>(
+      std::lower_bound(flat.used_ids.begin(), flat.used_ids.end(), imageScoreId()) - flat.used_ids.begin());
+  const int stacked_used = static_cast<int>(flat.used_ids.size()) - first_stacked;
+  if (stacked_used > 0 && (!stacked || static_cast<int>(stacked->size()) <= flat.used_ids.back() - imageScoreId()))
     throw InputError("BmaClassifier: the image + disparity model needs the image-only model's scores");
-  const int stacked_feature = stacked ? static_cast<int>(flat.used_ids.size()) - 1 : -1;
+  const auto stackedValues = [&](int feature) {
+    return (*stacked)[static_cast<std::size_t>(flat.used_ids[static_cast<std::size_t>(feature)] - imageScoreId())]
+        .ptr<float>();
+  };
   float* out = scores.ptr<float>();
-  const float* image_f = stacked ? image_scores->ptr<float>() : nullptr;
 
   // A stump model's step functions split: those over a per-aggregate feature by the aggregates they are constant
   // on (one sum per aggregate, filled the first time a pixel of it is scored), the others by pixel. OpenCV's
@@ -116,8 +121,8 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
   detail::Clock::time_point start = detail::Clock::now();
   if (!flat.steps.empty()) {
     for (const detail::FlatModel::Steps& st : flat.steps) {
-      if (st.feature == stacked_feature) {
-        pixel_steps.push_back({&st, image_f});
+      if (st.feature >= first_stacked) {
+        pixel_steps.push_back({&st, stackedValues(st.feature)});
         continue;
       }
       const int id = flat.used_ids[static_cast<std::size_t>(st.feature)];
@@ -156,7 +161,7 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
       level->steps.emplace_back(column.values, &st);
     }
   } else {
-    pixel_ids.assign(flat.used_ids.begin(), flat.used_ids.end() - (stacked ? 1 : 0));
+    pixel_ids.assign(flat.used_ids.begin(), flat.used_ids.begin() + first_stacked);
   }
   if (timings)
     timings->features_ms += detail::msSince(start);
@@ -179,12 +184,16 @@ void BmaClassifier::Impl::scorePixels(BmaFrame& frame, const detail::Model& mode
       timings->features_ms += detail::msSince(start);
     start = detail::Clock::now();
     if (flat.steps.empty()) {
-      // The trees read the used features in used_ids order, the stacked score last.
-      if (stacked) {
-        values.create(static_cast<int>(band.size()), computed.cols + 1, CV_32FC1);
-        computed.copyTo(values.colRange(0, computed.cols));
-        for (std::size_t i = 0; i < band.size(); ++i)
-          values.at<float>(static_cast<int>(i), computed.cols) = image_f[band[i]];
+      // The trees read the used features in used_ids order, the stacked columns last.
+      if (stacked_used > 0) {
+        values.create(static_cast<int>(band.size()), computed.cols + stacked_used, CV_32FC1);
+        if (computed.cols > 0)
+          computed.copyTo(values.colRange(0, computed.cols));
+        for (int k = 0; k < stacked_used; ++k) {
+          const float* v = stackedValues(first_stacked + k);
+          for (std::size_t i = 0; i < band.size(); ++i)
+            values.at<float>(static_cast<int>(i), computed.cols + k) = v[band[i]];
+        }
       } else {
         values = computed;
       }

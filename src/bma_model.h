@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
+#include "bma_stacked_columns.h"
 #include "facade/bma_classifier.h"
 #include "facade/errors.h"
 #include "real_adaboost.h"
@@ -25,9 +26,6 @@ namespace detail {
 // OpenCV's cv::ml::Boost models.
 constexpr const char* kFormat = "facade-bma/2";
 constexpr const char* kOpenCvFormat = "facade-bma/1";
-// The stacked column of the image + disparity model: the image-only model's F at the pixel
-// (Options::stack_image_score).
-constexpr const char* kImageScoreName = "image_model.score";
 // Frames are split into this many groups to give the stacked column scores of models that did not see the frame.
 constexpr int kStackFolds = 2;
 // Pixels scored per call to BmaFeatures::compute: the used features of this many pixels stay in cache.
@@ -179,30 +177,40 @@ struct BmaClassifier::Impl
       if (wanted)
         columns.push_back(static_cast<int>(id));
     }
-    if (m == 1 && options.stack_image_score)
-      columns.push_back(imageScoreId());
+    if (m == 1)
+      for (int k = 0; k < stackedCount(); ++k)
+        columns.push_back(imageScoreId() + k);
     return columns;
   }
 
-  /// The id that stands for the stacked image score among a model's columns: one past the catalogue's.
+  /// The id that stands for the first stacked column (the image score) among a model's columns: one past the
+  /// catalogue's; the other stacked columns (detail::stackedColumnNames) follow it.
   int imageScoreId() const { return static_cast<int>(features.specs().size()); }
+  /// The image + disparity model's stacked columns: 0 unstacked, 1 the score, more with its context.
+  int stackedCount() const
+  {
+    return twoModels() && options.stack_image_score
+               ? static_cast<int>(detail::stackedColumnNames(options.stack_context).size())
+               : 0;
+  }
   std::string nameOf(int id) const
   {
-    return id == imageScoreId() ? std::string(detail::kImageScoreName)
+    return id >= imageScoreId() ? detail::stackedColumnNames(true)[static_cast<std::size_t>(id - imageScoreId())]
                                 : features.specs()[static_cast<std::size_t>(id)].name;
   }
 
   /// Per-pixel feature values one model's scoring hands to the next: catalogue id → the frame's values (CV_32F).
   using PixelValues = std::map<int, cv::Mat>;
 
-  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses the
-  /// stacked image score (the last of its used ids) reads it from \p image_scores, the image-only model's F.
+  /// F of \p model at \p pixels of \p frame into \p scores (indexed like the frame's pixels). A model that uses
+  /// stacked columns (the last of its used ids) reads them from \p stacked, the maps of detail::stackedColumns.
   /// A stump model's step functions over per-aggregate features are summed once per aggregate they are asked at
   /// (one sum per hierarchy level), the others per pixel; OpenCV's models are summed tree by tree at each pixel.
   /// \p shared, for a stump model: a per-pixel feature listed there with no values is computed and its values kept
   /// at \p pixels; one listed with values is read from them (which must hold \p pixels) instead of computed.
   void scorePixels(BmaFrame& frame, const detail::Model& model, const std::vector<int>& pixels, cv::Mat& scores,
-                   BmaTimings* timings, const cv::Mat* image_scores = nullptr, PixelValues* shared = nullptr) const;
+                   BmaTimings* timings, const std::vector<cv::Mat>* stacked = nullptr,
+                   PixelValues* shared = nullptr) const;
 };
 
 }  // namespace facade

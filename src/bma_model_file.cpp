@@ -1,6 +1,7 @@
 // BmaClassifier::save and load: the model file (docs/bma.md, "The model file").
 #include "facade/bma_classifier.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -20,7 +21,6 @@ namespace {
 using detail::FlatModel;
 using detail::flatten;
 using detail::kFormat;
-using detail::kImageScoreName;
 using detail::kOpenCvFormat;
 using detail::Model;
 
@@ -131,7 +131,8 @@ void BmaClassifier::save(const std::string& path) const
      << "label_consistency" << impl_->options.label_consistency << "seed" << static_cast<int>(impl_->options.seed)
      << "balance_classes" << static_cast<int>(impl_->options.balance_classes) << "image_model_on_all_pixels"
      << static_cast<int>(impl_->options.image_model_on_all_pixels) << "stack_image_score"
-     << static_cast<int>(impl_->options.stack_image_score) << "threshold_bins" << impl_->options.threshold_bins
+     << static_cast<int>(impl_->options.stack_image_score) << "stack_context"
+     << static_cast<int>(impl_->options.stack_context) << "threshold_bins" << impl_->options.threshold_bins
      << "score_aggregate_level" << impl_->options.score_aggregate_level << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
@@ -205,6 +206,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.image_model_on_all_pixels = readValue<int>(training, "image_model_on_all_pixels", path) != 0;
     if (!training["stack_image_score"].empty())
       options.stack_image_score = readValue<int>(training, "stack_image_score", path) != 0;
+    if (!training["stack_context"].empty())
+      options.stack_context = readValue<int>(training, "stack_context", path) != 0;
     if (!training["threshold_bins"].empty())
       options.threshold_bins = readValue<int>(training, "threshold_bins", path);
     if (!training["score_aggregate_level"].empty())
@@ -225,20 +228,32 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       const char* key = modelKey(options.variant, m);
       const cv::FileNode node = required(root, key, path);
       Model& model = impl->models[m];
+      const std::vector<std::string>& stacked_names = detail::stackedColumnNames(true);
       for (const cv::FileNode& name : required(node, "columns", path)) {
         const std::string text = static_cast<std::string>(name);
-        const int id = text == kImageScoreName ? impl->imageScoreId() : impl->features.idOf(text);
+        const auto stacked = std::find(stacked_names.begin(), stacked_names.end(), text);
+        const int id = stacked != stacked_names.end()
+                           ? impl->imageScoreId() + static_cast<int>(stacked - stacked_names.begin())
+                           : impl->features.idOf(text);
         if (id < 0)
           throw InputError(path + ": " + key + " uses feature '" + text + "', which this build does not compute");
         model.columns.push_back(id);
       }
-      // The stacked score is the last column of a stacked image + disparity model, and nowhere else.
-      const bool wants_score = m == 1 && impl->twoModels() && options.stack_image_score;
-      const auto score_at = std::find(model.columns.begin(), model.columns.end(), impl->imageScoreId());
-      if (wants_score ? (model.columns.empty() || score_at != model.columns.end() - 1)
-                      : score_at != model.columns.end())
-        throw InputError(path + ": " + key + (wants_score ? " lacks " : " holds ") + "the column " + kImageScoreName +
-                         (wants_score ? " as its last column (stack_image_score is set)" : " but is not stacked"));
+      // The stacked columns are the last columns of a stacked image + disparity model, in their order, and nowhere
+      // else.
+      const int wanted = m == 1 ? impl->stackedCount() : 0;
+      const auto first_stacked =
+          std::find_if(model.columns.begin(), model.columns.end(), [&](int id) { return id >= impl->imageScoreId(); });
+      bool in_order = model.columns.end() - first_stacked == wanted;
+      for (auto c = first_stacked; in_order && c != model.columns.end(); ++c)
+        in_order = *c == impl->imageScoreId() + static_cast<int>(c - first_stacked);
+      if (!in_order)
+        throw InputError(path + ": " + key +
+                         (wanted == 0 ? " holds stacked columns (" + stacked_names.front() + ", ...) but is not stacked"
+                                      : " lacks the stacked columns " +
+                                            std::string(options.stack_context ? "(the image score and its context) "
+                                                                              : "(" + stacked_names.front() + ") ") +
+                                            "as its last columns, in order (stack_image_score is set)"));
       if (options.trainer == Trainer::OpenCv) {
         model.boost = cv::ml::Boost::create();
         model.boost->read(required(node, "boost", path));

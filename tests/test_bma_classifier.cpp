@@ -229,19 +229,23 @@ TEST(BmaClassifier, AWrongOrCorruptModelFileIsAClearError)
 
 /// A classifier trained by the stump trainer, with the options that real frames want: balanced classes, the image
 /// model on every pixel, the image + disparity model stacked on its score.
+BmaClassifier stackedTraining(bool context)
+{
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.balance_classes = true;
+  options.image_model_on_all_pixels = true;
+  options.stack_image_score = true;
+  options.stack_context = context;
+  std::vector<BmaTrainingFrame> frames;
+  for (unsigned seed : {11u, 12u, 13u, 14u})
+    frames.push_back(trainingFrame(smallScene(seed)));
+  return BmaClassifier::train(frames, options);
+}
+
 const BmaClassifier& stackedClassifier()
 {
-  static const BmaClassifier classifier = [] {
-    BmaClassifier::Options options = smallOptions();
-    options.trainer = BmaClassifier::Trainer::Stumps;
-    options.balance_classes = true;
-    options.image_model_on_all_pixels = true;
-    options.stack_image_score = true;
-    std::vector<BmaTrainingFrame> frames;
-    for (unsigned seed : {11u, 12u, 13u, 14u})
-      frames.push_back(trainingFrame(smallScene(seed)));
-    return BmaClassifier::train(frames, options);
-  }();
+  static const BmaClassifier classifier = stackedTraining(false);
   return classifier;
 }
 
@@ -271,6 +275,63 @@ TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
   const std::string moved = std::regex_replace(text.str(), std::regex("stack_image_score: 1"), "stack_image_score: 0");
   std::ofstream(dir.file("moved.yml")) << moved;
   EXPECT_THROW(BmaClassifier::load(dir.file("moved.yml")), InputError);
+}
+
+TEST(BmaClassifier, StackedContextTrainsPredictsAndRoundTrips)
+{
+  // The image + disparity model stacked on the image score and its context (auto-context): its columns end with the
+  // 16 stacked columns in order, it separates buildings, predict() is its models' score(), every pixel or once per
+  // aggregate, and the file keeps it.
+  const BmaClassifier classifier = stackedTraining(true);
+  const std::vector<int>& columns = classifier.columns(true);
+  const int first = static_cast<int>(classifier.features().specs().size());
+  ASSERT_GE(columns.size(), 16u);
+  for (int k = 0; k < 16; ++k)
+    EXPECT_EQ(columns[columns.size() - 16 + static_cast<std::size_t>(k)], first + k);
+  bool uses_context = false;
+  for (const std::string& name : classifier.usedFeatures(true))
+    uses_context |= name.rfind("image_model.context.", 0) == 0;
+  EXPECT_TRUE(uses_context) << "the boosting picked no context column: the test would not test them";
+
+  SyntheticScene scene = smallScene(22);
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);
+  EXPECT_GT(cv::mean(p, scene.building)[0], cv::mean(p, scene.building == 0)[0] + 0.3);
+  scene.disparity(cv::Rect(0, 0, scene.disparity.cols / 3, scene.disparity.rows)).setTo(0.0f);  // pixels of both
+  const cv::Mat mixed = classifier.predict(scene.left, scene.disparity);
+  cv::Mat f = classifier.score(scene.left, scene.disparity, false);
+  classifier.score(scene.left, scene.disparity, true).copyTo(f, scene.disparity > 0.0f);
+  cv::Mat expected;
+  cv::exp(f * -2.0, expected);
+  expected = 1.0 / (1.0 + expected);
+  EXPECT_EQ(cv::countNonZero(expected != mixed), 0);
+  const cv::Mat level2 = classifier.predict(scene.left, scene.disparity, std::nullopt, nullptr, 2);
+  EXPECT_LT(cv::norm(level2, mixed, cv::NORM_L1) / static_cast<double>(mixed.total()), 0.1);
+
+  const test::TempDir dir;
+  classifier.save(dir.file("context.yml"));
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("context.yml"));
+  EXPECT_TRUE(loaded.options().stack_context);
+  EXPECT_EQ(loaded.columns(true), columns);
+  EXPECT_EQ(cv::norm(loaded.predict(scene.left, scene.disparity), mixed, cv::NORM_INF), 0.0);
+  // The context columns in a model that says it has none, or a context model without them, are refused.
+  std::ifstream in(dir.file("context.yml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::ofstream(dir.file("no-context.yml"))
+      << std::regex_replace(text.str(), std::regex("stack_context: 1"), "stack_context: 0");
+  EXPECT_THROW(BmaClassifier::load(dir.file("no-context.yml")), InputError);
+  stackedClassifier().save(dir.file("plain.yml"));
+  std::ifstream plain_in(dir.file("plain.yml"));
+  std::stringstream plain;
+  plain << plain_in.rdbuf();
+  ASSERT_NE(plain.str().find("stack_context: 0"), std::string::npos);
+  std::ofstream(dir.file("wants-context.yml"))
+      << std::regex_replace(plain.str(), std::regex("stack_context: 0"), "stack_context: 1");
+  EXPECT_THROW(BmaClassifier::load(dir.file("wants-context.yml")), InputError);
+  // Context needs the stacked score.
+  BmaClassifier::Options options = classifier.options();
+  options.stack_image_score = false;
+  EXPECT_THROW(options.validate(), InputError);
 }
 
 TEST(BmaClassifier, TextureFeaturesAreSavedWithTheModel)
