@@ -278,6 +278,8 @@ void addTrainingOptions(po::options_description& options)
       ("stack", "the image + disparity model also sees the image-only model's score (stacking)")                   //
       ("stack-context",
        "with --stack: and that score around the pixel (over its aggregates, above, below, beside it: auto-context)")  //
+      ("image-context",
+       "with --stack-context: pixels without a disparity get a second image-only model that sees that context too")  //
       ("score-level", po::value<int>()->default_value(defaults.score_aggregate_level),
        "P(building) averaged over the intensity aggregates of this level (0: per pixel)")  //
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
@@ -298,6 +300,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.features.texture = vm.count("texture") > 0;
   options.stack_image_score = vm.count("stack") > 0;
   options.stack_context = vm.count("stack-context") > 0;
+  options.image_context_model = vm.count("image-context") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
   options.score_aggregate_level = vm["score-level"].as<int>();
   try {

@@ -136,6 +136,8 @@ void BmaClassifier::Options::validate() const
                      std::to_string(features.intensity_aggregation.levels) + " levels");
   if (stack_context && !(stack_image_score && variant == Variant::BmaD))
     throw InputError("BmaClassifier::Options: stack_context needs stack_image_score (and the bma+d variant)");
+  if (image_context_model && !stack_context)
+    throw InputError("BmaClassifier::Options: image_context_model needs stack_context");
   if (!(label_consistency > 0.5 && label_consistency <= 1.0))
     throw InputError("BmaClassifier::Options: label_consistency must be in (0.5, 1]");
 }
@@ -225,14 +227,14 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     throw InputError("BmaClassifier::train: no training frames");
   auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
   const int model_count = impl->twoModels() ? 2 : 1;
-  for (int m = 0; m < model_count; ++m)
+  for (int m = 0; m <= impl->lastModel(); ++m)
     impl->models[m].columns = impl->columnsOf(m);
 
   BmaTrainingStats local;
   BmaTrainingStats& s = stats ? *stats : local;
   s = BmaTrainingStats{};
   std::mt19937 rng(options.seed);
-  cv::Mat samples[2], responses[2];
+  cv::Mat samples[3], responses[2];  // samples[2]: the image context model's, samples[0] with the stacked columns
   // With stacking: each image + disparity sample's values over the image-only model's columns (the score alone) or
   // where its frame's samples are (the score with its context, computed again from the frame), and the frame of
   // every sample of both models (for the stacking folds).
@@ -246,7 +248,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     int first_row = 0;
     std::vector<int> pixels;
   };
-  std::vector<FrameSamples> disparity_samples(frames.size());
+  std::vector<FrameSamples> own_samples[2];  // per frame, of the image-only model and the image + disparity model
+  own_samples[0].resize(frames.size());
+  own_samples[1].resize(frames.size());
   // A frame at the working resolution, its features prepared, and its labels.
   const auto prepareFrame = [&](std::size_t f, cv::Mat& building) {
     const BmaTrainingFrame& frame = frames[f];
@@ -302,13 +306,15 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
         // The stacked columns, filled in once the image-only models exist.
         columns.resize(columns.size() - static_cast<std::size_t>(stacked_count));
         if (context) {
-          disparity_samples[f] = {samples[1].rows, chosen};
+          own_samples[1][f] = {samples[1].rows, chosen};
         } else {
           cv::Mat image_values;
           impl->features.compute(prepared, impl->models[0].columns, chosen, image_values);
           stack_values.push_back(image_values);
         }
       }
+      if (m == 0 && impl->imageContextModel())
+        own_samples[0][f] = {samples[0].rows, chosen};
       impl->features.compute(prepared, columns, chosen, values);
       if (stacking && m == 1)
         cv::hconcat(values, cv::Mat::zeros(values.rows, stacked_count, CV_32FC1), values);
@@ -364,9 +370,12 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
                                                                                           : " with invalid disparity") +
                        " among the frames");
     if (m == 1 && stacking) {
-      // Each image + disparity sample gets the score (and its context) of an image-only model trained without its
-      // frame's fold (the final model where a fold's complement has one class only).
+      // Each image + disparity sample (and with an image context model each image-only sample) gets the score (and
+      // its context) of an image-only model trained without its frame's fold (the final model where a fold's
+      // complement has one class only).
       const int score_column = samples[1].cols - stacked_count;
+      if (impl->imageContextModel())
+        cv::hconcat(samples[0], cv::Mat::zeros(samples[0].rows, stacked_count, CV_32FC1), samples[2]);
       for (int fold = 0; fold < kStackFolds; ++fold) {
         cv::Mat x, y;
         for (int i = 0; i < samples[0].rows; ++i)
@@ -382,8 +391,7 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           continue;
         }
         for (std::size_t f = static_cast<std::size_t>(fold); f < frames.size(); f += kStackFolds) {
-          const FrameSamples& own = disparity_samples[f];
-          if (own.pixels.empty())
+          if (own_samples[0][f].pixels.empty() && own_samples[1][f].pixels.empty())
             continue;
           cv::Mat building;
           BmaFrame prepared = prepareFrame(f, building);
@@ -391,17 +399,27 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           std::iota(every.begin(), every.end(), 0);
           cv::Mat image_f(building.size(), CV_32FC1);
           impl->scorePixels(prepared, other, every, image_f, nullptr);
-          const std::vector<cv::Mat> maps = detail::stackedColumns(image_f, prepared.intensityHierarchy(), true);
-          for (std::size_t i = 0; i < own.pixels.size(); ++i)
-            for (int k = 0; k < stacked_count; ++k)
-              samples[1].at<float>(own.first_row + static_cast<int>(i), score_column + k) =
-                  maps[static_cast<std::size_t>(k)].ptr<float>()[own.pixels[i]];
+          const std::vector<cv::Mat> maps =
+              detail::stackedColumns(image_f, prepared.intensityHierarchy(), prepared.disparityHierarchy(), true);
+          for (const int into : {1, 2}) {
+            const FrameSamples& own = own_samples[into == 1 ? 1 : 0][f];
+            const int first = samples[into].cols - stacked_count;
+            for (std::size_t i = 0; i < own.pixels.size() && !samples[into].empty(); ++i)
+              for (int k = 0; k < stacked_count; ++k)
+                samples[into].at<float>(own.first_row + static_cast<int>(i), first + k) =
+                    maps[static_cast<std::size_t>(k)].ptr<float>()[own.pixels[i]];
+          }
         }
       }
     }
     impl->models[m] = trainModel(samples[m], responses[m], impl->models[m].columns);
     if (progress)
       progress(std::string("model ") + name, m + 1, model_count);
+  }
+  if (impl->imageContextModel()) {
+    impl->models[2] = trainModel(samples[2], responses[0], impl->models[2].columns);
+    if (progress)
+      progress("model image-only with context", 3, 3);
   }
   s.training_ms = msSince(training_start);
   return BmaClassifier(std::move(impl));
@@ -429,10 +447,11 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
     pixels[p] = static_cast<int>(p);
   cv::Mat scores(working_image.size(), CV_32FC1);
   std::vector<cv::Mat> stacked;
-  if (disparity_model && impl_->stackedCount() > 0) {
+  if ((disparity_model || impl_->imageContextModel()) && impl_->stackedCount() > 0) {
     cv::Mat image_scores(working_image.size(), CV_32FC1);
     impl_->scorePixels(frame, impl_->models[0], pixels, image_scores, nullptr);
-    stacked = detail::stackedColumns(image_scores, frame.intensityHierarchy(), impl_->options.stack_context);
+    stacked = detail::stackedColumns(image_scores, frame.intensityHierarchy(), frame.disparityHierarchy(),
+                                     impl_->options.stack_context);
   }
   impl_->scorePixels(frame, impl_->model(disparity_model), pixels, scores, nullptr,
                      stacked.empty() ? nullptr : &stacked);
@@ -507,16 +526,18 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
     pixels[valid[p] ? 1 : 0].push_back(p);
   cv::Mat scores(working_image.size(), CV_32FC1, cv::Scalar(0));
   if (impl_->twoModels() && impl_->options.stack_image_score) {
-    // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity.
-    // The per-pixel features both models use are computed once, on every pixel scored, for the image-only model.
+    // The image-only model's F on every pixel; the image + disparity model's replaces it where there is a disparity,
+    // the image context model's where there is none. The per-pixel features the image-only model shares with the
+    // others are computed once, on every pixel scored, for the image-only model.
     cv::Mat image_scores(working_image.size(), CV_32FC1);
     Impl::PixelValues shared;
     const std::vector<int>& image_ids = impl_->models[0].flat.used_ids;
-    for (const int id : impl_->models[1].flat.used_ids)
-      if (id < impl_->imageScoreId() &&
-          impl_->features.specs()[static_cast<std::size_t>(id)].source == FeatureSource::Pixel &&
-          std::binary_search(image_ids.begin(), image_ids.end(), id))
-        shared.emplace(id, cv::Mat());
+    for (int m = 1; m <= impl_->lastModel(); ++m)
+      for (const int id : impl_->models[m].flat.used_ids)
+        if (id < impl_->imageScoreId() &&
+            impl_->features.specs()[static_cast<std::size_t>(id)].source == FeatureSource::Pixel &&
+            std::binary_search(image_ids.begin(), image_ids.end(), id))
+          shared.emplace(id, cv::Mat());
     impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t, nullptr, &shared);
     image_scores.copyTo(scores);
     if (impl_->options.stack_context && rep) {
@@ -527,10 +548,12 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
         f[p] = f[representative[static_cast<std::size_t>(node[p])]];
     }
     const Clock::time_point context_start = Clock::now();
-    const std::vector<cv::Mat> stacked =
-        detail::stackedColumns(image_scores, frame.intensityHierarchy(), impl_->options.stack_context);
+    const std::vector<cv::Mat> stacked = detail::stackedColumns(
+        image_scores, frame.intensityHierarchy(), frame.disparityHierarchy(), impl_->options.stack_context);
     t.features_ms += msSince(context_start);
     impl_->scorePixels(frame, impl_->models[1], pixels[1], scores, &t, &stacked, &shared);
+    if (impl_->imageContextModel())
+      impl_->scorePixels(frame, impl_->models[2], pixels[0], scores, &t, &stacked, &shared);
   } else if (impl_->twoModels()) {
     for (int m = 0; m < 2; ++m)
       impl_->scorePixels(frame, impl_->models[m], pixels[m], scores, &t);

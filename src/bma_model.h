@@ -160,14 +160,29 @@ struct BmaClassifier::Impl
 {
   Options options;
   BmaFeatures features;
-  detail::Model models[2];  // BmaD: [0] image only, [1] image + disparity; the other variants: [0] only
+  // BmaD: [0] image only, [1] image + disparity, [2] image only stacked on [0]'s context (image_context_model);
+  // the other variants: [0] only.
+  detail::Model models[3];
 
   bool twoModels() const { return options.variant == Variant::BmaD; }
-  const detail::Model& model(bool disparity_model) const { return models[disparity_model && twoModels() ? 1 : 0]; }
+  bool imageContextModel() const { return twoModels() && options.image_context_model; }
+  /// The index of the last model (the models are 0..lastModel()).
+  int lastModel() const { return imageContextModel() ? 2 : twoModels() ? 1 : 0; }
+  /// The model that scores pixels with (\p disparity_model) or without a disparity.
+  const detail::Model& model(bool disparity_model) const
+  {
+    return models[disparity_model && twoModels() ? 1 : imageContextModel() ? 2 : 0];
+  }
 
   /// The sample columns of model \p m.
   std::vector<int> columnsOf(int m) const
   {
+    if (m == 2) {
+      std::vector<int> columns = columnsOf(0);
+      for (int k = 0; k < stackedCount(); ++k)
+        columns.push_back(imageScoreId() + k);
+      return columns;
+    }
     std::vector<int> columns;
     for (std::size_t id = 0; id < features.specs().size(); ++id) {
       const FeatureSpec& spec = features.specs()[id];

@@ -112,7 +112,7 @@ const char* modelKey(BmaClassifier::Variant variant, int m)
 {
   if (variant != BmaClassifier::Variant::BmaD)
     return "model";
-  return m == 1 ? "disparity_model" : "image_model";
+  return m == 2 ? "image_context_model" : m == 1 ? "disparity_model" : "image_model";
 }
 
 }  // namespace
@@ -132,10 +132,11 @@ void BmaClassifier::save(const std::string& path) const
      << "balance_classes" << static_cast<int>(impl_->options.balance_classes) << "image_model_on_all_pixels"
      << static_cast<int>(impl_->options.image_model_on_all_pixels) << "stack_image_score"
      << static_cast<int>(impl_->options.stack_image_score) << "stack_context"
-     << static_cast<int>(impl_->options.stack_context) << "threshold_bins" << impl_->options.threshold_bins
+     << static_cast<int>(impl_->options.stack_context) << "image_context_model"
+     << static_cast<int>(impl_->options.image_context_model) << "threshold_bins" << impl_->options.threshold_bins
      << "score_aggregate_level" << impl_->options.score_aggregate_level << "}";
   fs << "variant" << toString(impl_->options.variant);
-  for (int m = impl_->twoModels() ? 1 : 0; m >= 0; --m) {
+  for (int m = impl_->lastModel(); m >= 0; --m) {
     const Model& model = impl_->models[m];
     std::vector<std::string> names;
     for (const int id : model.columns)
@@ -208,6 +209,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.stack_image_score = readValue<int>(training, "stack_image_score", path) != 0;
     if (!training["stack_context"].empty())
       options.stack_context = readValue<int>(training, "stack_context", path) != 0;
+    if (!training["image_context_model"].empty())
+      options.image_context_model = readValue<int>(training, "image_context_model", path) != 0;
     if (!training["threshold_bins"].empty())
       options.threshold_bins = readValue<int>(training, "threshold_bins", path);
     if (!training["score_aggregate_level"].empty())
@@ -224,7 +227,7 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       throw InputError(path + ": " + e.what());
     }
     auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
-    for (int m = impl->twoModels() ? 1 : 0; m >= 0; --m) {
+    for (int m = impl->lastModel(); m >= 0; --m) {
       const char* key = modelKey(options.variant, m);
       const cv::FileNode node = required(root, key, path);
       Model& model = impl->models[m];
@@ -241,7 +244,7 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       }
       // The stacked columns are the last columns of a stacked image + disparity model, in their order, and nowhere
       // else.
-      const int wanted = m == 1 ? impl->stackedCount() : 0;
+      const int wanted = m >= 1 ? impl->stackedCount() : 0;
       const auto first_stacked =
           std::find_if(model.columns.begin(), model.columns.end(), [&](int id) { return id >= impl->imageScoreId(); });
       bool in_order = model.columns.end() - first_stacked == wanted;

@@ -25,6 +25,8 @@ const std::vector<std::string>& stackedColumnNames(bool context)
     std::vector<std::string> names = plain;
     for (const int level : kContextLevels)
       names.push_back("image_model.context.level" + std::to_string(level));
+    for (const int level : kContextLevels)
+      names.push_back("image_model.context.disp_level" + std::to_string(level));
     for (const char* direction : kDirections)
       for (const int side : kBoxSides)
         names.push_back(std::string("image_model.context.") + direction + std::to_string(side));
@@ -33,7 +35,8 @@ const std::vector<std::string>& stackedColumnNames(bool context)
   return context ? with_context : plain;
 }
 
-std::vector<cv::Mat> stackedColumns(const cv::Mat& image_f, const AggregateHierarchy& intensity, bool context)
+std::vector<cv::Mat> stackedColumns(const cv::Mat& image_f, const AggregateHierarchy& intensity,
+                                    const AggregateHierarchy& disparity, bool context)
 {
   if (image_f.type() != CV_32FC1)
     throw InputError("stackedColumns: the image-only scores must be CV_32FC1");
@@ -43,25 +46,26 @@ std::vector<cv::Mat> stackedColumns(const cv::Mat& image_f, const AggregateHiera
   const int width = image_f.cols, height = image_f.rows, n = width * height;
   const float* f = image_f.ptr<float>();
 
-  for (const int wanted : kContextLevels) {
-    cv::Mat map(image_f.size(), CV_32FC1, cv::Scalar(0));
-    if (intensity.levelCount() > 0) {
-      if (intensity.width != width || intensity.height != height)
-        throw InputError("stackedColumns: the hierarchy is not of the scores' size");
-      const AggregateLevel& level =
-          intensity.levels[static_cast<std::size_t>(std::min(wanted, intensity.levelCount()) - 1)];
-      std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
-      const int* node = level.node_of_pixel.ptr<int>();
-      for (int p = 0; p < n; ++p)
-        sum[static_cast<std::size_t>(node[p])] += f[p];
-      float* out = map.ptr<float>();
-      for (int p = 0; p < n; ++p)
-        out[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / level.mass[node[p]]);
-    } else {
-      image_f.copyTo(map);
+  for (const AggregateHierarchy* hierarchy : {&intensity, &disparity})
+    for (const int wanted : kContextLevels) {
+      cv::Mat map(image_f.size(), CV_32FC1, cv::Scalar(0));
+      if (hierarchy->levelCount() > 0) {
+        if (hierarchy->width != width || hierarchy->height != height)
+          throw InputError("stackedColumns: the hierarchy is not of the scores' size");
+        const AggregateLevel& level =
+            hierarchy->levels[static_cast<std::size_t>(std::min(wanted, hierarchy->levelCount()) - 1)];
+        std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
+        const int* node = level.node_of_pixel.ptr<int>();
+        for (int p = 0; p < n; ++p)
+          sum[static_cast<std::size_t>(node[p])] += f[p];
+        float* out = map.ptr<float>();
+        for (int p = 0; p < n; ++p)
+          out[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / level.mass[node[p]]);
+      } else {
+        image_f.copyTo(map);
+      }
+      maps.push_back(map);
     }
-    maps.push_back(map);
-  }
 
   cv::Mat integral;  // CV_64F, (height + 1) x (width + 1)
   cv::integral(image_f, integral, CV_64F);

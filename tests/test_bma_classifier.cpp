@@ -229,7 +229,18 @@ TEST(BmaClassifier, AWrongOrCorruptModelFileIsAClearError)
 
 /// A classifier trained by the stump trainer, with the options that real frames want: balanced classes, the image
 /// model on every pixel, the image + disparity model stacked on its score.
-BmaClassifier stackedTraining(bool context)
+/// P = 1 / (1 + e^(-2F)) of the F that score() gives for the image + disparity model where there is a disparity and
+/// for the model of the pixels without one elsewhere: what predict() must return, to the bit.
+cv::Mat pOfTheModelsScores(const BmaClassifier& classifier, const cv::Mat& image, const cv::Mat& disparity)
+{
+  cv::Mat f = classifier.score(image, disparity, false);
+  classifier.score(image, disparity, true).copyTo(f, disparity > 0.0f);
+  cv::Mat p;
+  cv::exp(f * -2.0, p);
+  return 1.0 / (1.0 + p);
+}
+
+BmaClassifier stackedTraining(bool context, bool image_context = false)
 {
   BmaClassifier::Options options = smallOptions();
   options.trainer = BmaClassifier::Trainer::Stumps;
@@ -237,6 +248,7 @@ BmaClassifier stackedTraining(bool context)
   options.image_model_on_all_pixels = true;
   options.stack_image_score = true;
   options.stack_context = context;
+  options.image_context_model = image_context;
   std::vector<BmaTrainingFrame> frames;
   for (unsigned seed : {11u, 12u, 13u, 14u})
     frames.push_back(trainingFrame(smallScene(seed)));
@@ -280,14 +292,14 @@ TEST(BmaClassifier, StumpTrainerAndStackingSeparateBuildingsAndRoundTrip)
 TEST(BmaClassifier, StackedContextTrainsPredictsAndRoundTrips)
 {
   // The image + disparity model stacked on the image score and its context (auto-context): its columns end with the
-  // 16 stacked columns in order, it separates buildings, predict() is its models' score(), every pixel or once per
+  // 19 stacked columns in order, it separates buildings, predict() is its models' score(), every pixel or once per
   // aggregate, and the file keeps it.
   const BmaClassifier classifier = stackedTraining(true);
   const std::vector<int>& columns = classifier.columns(true);
   const int first = static_cast<int>(classifier.features().specs().size());
-  ASSERT_GE(columns.size(), 16u);
-  for (int k = 0; k < 16; ++k)
-    EXPECT_EQ(columns[columns.size() - 16 + static_cast<std::size_t>(k)], first + k);
+  ASSERT_GE(columns.size(), 19u);
+  for (int k = 0; k < 19; ++k)
+    EXPECT_EQ(columns[columns.size() - 19 + static_cast<std::size_t>(k)], first + k);
   bool uses_context = false;
   for (const std::string& name : classifier.usedFeatures(true))
     uses_context |= name.rfind("image_model.context.", 0) == 0;
@@ -298,12 +310,7 @@ TEST(BmaClassifier, StackedContextTrainsPredictsAndRoundTrips)
   EXPECT_GT(cv::mean(p, scene.building)[0], cv::mean(p, scene.building == 0)[0] + 0.3);
   scene.disparity(cv::Rect(0, 0, scene.disparity.cols / 3, scene.disparity.rows)).setTo(0.0f);  // pixels of both
   const cv::Mat mixed = classifier.predict(scene.left, scene.disparity);
-  cv::Mat f = classifier.score(scene.left, scene.disparity, false);
-  classifier.score(scene.left, scene.disparity, true).copyTo(f, scene.disparity > 0.0f);
-  cv::Mat expected;
-  cv::exp(f * -2.0, expected);
-  expected = 1.0 / (1.0 + expected);
-  EXPECT_EQ(cv::countNonZero(expected != mixed), 0);
+  EXPECT_EQ(cv::countNonZero(pOfTheModelsScores(classifier, scene.left, scene.disparity) != mixed), 0);
   const cv::Mat level2 = classifier.predict(scene.left, scene.disparity, std::nullopt, nullptr, 2);
   EXPECT_LT(cv::norm(level2, mixed, cv::NORM_L1) / static_cast<double>(mixed.total()), 0.1);
 
@@ -331,6 +338,52 @@ TEST(BmaClassifier, StackedContextTrainsPredictsAndRoundTrips)
   // Context needs the stacked score.
   BmaClassifier::Options options = classifier.options();
   options.stack_image_score = false;
+  EXPECT_THROW(options.validate(), InputError);
+}
+
+TEST(BmaClassifier, AnImageContextModelScoresThePixelsWithoutADisparity)
+{
+  // With image_context_model a third model, image features and the stacked columns, scores the pixels without a
+  // disparity: predict() is the disparity model's F where there is a disparity and that model's elsewhere (which
+  // score(..., false) returns), and the file keeps all three.
+  const BmaClassifier classifier = stackedTraining(true, true);
+  const BmaClassifier without = stackedTraining(true, false);
+  const std::vector<int>& columns = classifier.columns(false);
+  const int first = static_cast<int>(classifier.features().specs().size());
+  ASSERT_GE(columns.size(), 19u);
+  EXPECT_EQ(columns[columns.size() - 19], first);
+  EXPECT_EQ(without.columns(false).back() < first, true);  // the plain image-only model has no stacked column
+  // The image-only and image + disparity models are the same with or without the third.
+  EXPECT_EQ(classifier.usedFeatures(true), without.usedFeatures(true));
+
+  SyntheticScene scene = smallScene(22);
+  scene.disparity(cv::Rect(0, 0, scene.disparity.cols / 2, scene.disparity.rows)).setTo(0.0f);
+  const cv::Mat p = classifier.predict(scene.left, scene.disparity);
+  EXPECT_EQ(cv::countNonZero(pOfTheModelsScores(classifier, scene.left, scene.disparity) != p), 0);
+  const cv::Mat valid = scene.disparity > 0.0f, invalid = ~valid;  // NaN is invalid too
+  const cv::Mat differs = p != without.predict(scene.left, scene.disparity);
+  EXPECT_GT(cv::countNonZero(differs & invalid), 0);
+  EXPECT_EQ(cv::countNonZero(differs & valid), 0);
+  EXPECT_GT(cv::mean(p, scene.building & invalid)[0], cv::mean(p, (scene.building == 0) & invalid)[0] + 0.3);
+
+  const test::TempDir dir;
+  classifier.save(dir.file("image-context.yml"));
+  const BmaClassifier loaded = BmaClassifier::load(dir.file("image-context.yml"));
+  EXPECT_TRUE(loaded.options().image_context_model);
+  EXPECT_EQ(cv::norm(loaded.predict(scene.left, scene.disparity), p, cv::NORM_INF), 0.0);
+  std::ifstream in(dir.file("image-context.yml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  ASSERT_NE(text.str().find("image_context_model:"), std::string::npos);
+  std::ofstream(dir.file("no-third.yml"))
+      << std::regex_replace(text.str(), std::regex("image_context_model: 1"), "image_context_model: 0");
+  const BmaClassifier two = BmaClassifier::load(dir.file("no-third.yml"));  // the third model is then ignored
+  EXPECT_FALSE(two.options().image_context_model);
+  std::ofstream(dir.file("wants-third.yml"))
+      << std::regex_replace(text.str(), std::regex("\\nimage_context_model:"), "\nother_model:");
+  EXPECT_THROW(BmaClassifier::load(dir.file("wants-third.yml")), InputError);
+  BmaClassifier::Options options = classifier.options();
+  options.stack_context = false;
   EXPECT_THROW(options.validate(), InputError);
 }
 
@@ -427,14 +480,7 @@ TEST(BmaClassifier, AStackedPredictionIsItsModelsScores)
   SyntheticScene scene = SyntheticSceneGenerator(o).generate();
   scene.disparity(cv::Rect(0, 0, scene.disparity.cols / 3, scene.disparity.rows)).setTo(0.0f);  // pixels of both
   const cv::Mat p = classifier.predict(scene.left, scene.disparity);
-  const cv::Mat with = classifier.score(scene.left, scene.disparity, true);
-  const cv::Mat without = classifier.score(scene.left, scene.disparity, false);
-  cv::Mat f = without.clone();
-  with.copyTo(f, scene.disparity > 0.0f);
-  cv::Mat expected;
-  cv::exp(f * -2.0, expected);
-  expected = 1.0 / (1.0 + expected);
-  EXPECT_EQ(cv::countNonZero(expected != p), 0);
+  EXPECT_EQ(cv::countNonZero(pOfTheModelsScores(classifier, scene.left, scene.disparity) != p), 0);
 }
 
 TEST(BmaClassifier, ScoreAggregateLevelMakesPConstantOverEachAggregate)

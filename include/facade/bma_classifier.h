@@ -118,11 +118,16 @@ public:
     /// the frames, so that it learns how far the score is to be trusted on frames the image model has not seen.
     bool stack_image_score = false;
     /// With stack_image_score: the image + disparity model also sees the image-only model's F around the pixel
-    /// (auto-context, Tu and Bai 2010): its mean over the pixel's intensity aggregates of levels 2, 4 and 6 and over
-    /// squares of 8, 24 and 64 working pixels above, below, left and right of it, so that a pixel's call can follow
-    /// what the image model thinks of its region and its surroundings (a wall above the cars, below the sky). Its
-    /// training pixels get the context of image-only models trained on the other half of the frames, as the score.
+    /// (auto-context, Tu and Bai 2010): its mean over the pixel's aggregates of levels 2, 4 and 6 of the intensity
+    /// and of the disparity hierarchy and over squares of 8, 24 and 64 working pixels above, below, left and right
+    /// of it, so that a pixel's call can follow what the image model thinks of its region and its surroundings (a
+    /// wall above the cars, below the sky). Its training pixels get the context of image-only models trained on the
+    /// other half of the frames, as the score.
     bool stack_context = false;
+    /// With stack_context: the pixels without a disparity are scored by a second image-only model that sees the
+    /// image-only model's score and its context too, as the image + disparity model does (trained on the image-only
+    /// model's samples with the same cross-fitted context); the first image-only model then only gives the score.
+    bool image_context_model = false;
     /// Prediction: each pixel's score F is replaced by the mean F over its aggregate at this level of the intensity
     /// hierarchy (1-based; 0: off), so that P(building) follows the regions the image is made of instead of
     /// changing from pixel to pixel inside one of them. Saved with the model.
