@@ -21,12 +21,13 @@ namespace {
 
 constexpr const char* kUsage =
     "facade_train: trains the BMA+D classifier (boosting on multilevel aggregates with disparity features, §2-3)\n"
-    "on every frame of one or more dataset folders (each frame needs NAME_building.png), and writes both models\n"
-    "to one file.\n"
+    "on every frame of one or more dataset folders (each frame needs NAME_building.png), and writes the models\n"
+    "to one file (docs/bma.md has the shipped models' recipe).\n"
     "usage: facade_train --dataset DIR [--dataset DIR]... [--dataset-weights W,...] --out model.yml\n"
     "                    [--variant bma+d|bma|point+haar]\n"
     "                    [--weak-count N] [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N]\n"
-    "                    [--color] [--geometry] [--balance-classes] [--image-model-on-all-pixels] [--threads N]";
+    "                    [--color] [--geometry] [--texture] [--balance-classes] [--image-model-on-all-pixels]\n"
+    "                    [--stack [--stack-context [--image-context]]] [--label-consistency C] [--threads N]";
 
 /// "features 12/40, 31 s left" on one self-overwriting line of stderr.
 class ProgressLine
