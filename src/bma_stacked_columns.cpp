@@ -67,40 +67,53 @@ std::vector<cv::Mat> stackedColumns(const cv::Mat& image_f, const AggregateHiera
       maps.push_back(map);
     }
 
+  // Each square is the pixel's (x, y) offset by a fixed box [x + dx0, x + dx1) × [y + dy0, y + dy1), clipped to the
+  // frame: its columns are clipped once per column and its rows once per row, and the mean read from the integral
+  // image's two rows.
   cv::Mat integral;  // CV_64F, (height + 1) x (width + 1)
   cv::integral(image_f, integral, CV_64F);
-  const auto boxMean = [&](int x0, int y0, int x1, int y1) {  // [x0, x1) x [y0, y1), clipped; 0 when empty
-    x0 = std::max(x0, 0);
-    y0 = std::max(y0, 0);
-    x1 = std::min(x1, width);
-    y1 = std::min(y1, height);
-    if (x0 >= x1 || y0 >= y1)
-      return 0.0f;
-    const double s = integral.at<double>(y1, x1) - integral.at<double>(y0, x1) - integral.at<double>(y1, x0) +
-                     integral.at<double>(y0, x0);
-    return static_cast<float>(s / (static_cast<double>(x1 - x0) * (y1 - y0)));
-  };
+  std::vector<int> x0(static_cast<std::size_t>(width)), x1(static_cast<std::size_t>(width));
   for (int direction = 0; direction < 4; ++direction)
     for (const int side : kBoxSides) {
-      cv::Mat map(image_f.size(), CV_32FC1);
       const int half = side / 2;
+      int dx0 = -half, dx1 = side - half, dy0 = -half, dy1 = side - half;
+      switch (direction) {
+        case 0:  // above
+          dy0 = -side;
+          dy1 = 0;
+          break;
+        case 1:  // below
+          dy0 = 1;
+          dy1 = 1 + side;
+          break;
+        case 2:  // left
+          dx0 = -side;
+          dx1 = 0;
+          break;
+        default:  // right
+          dx0 = 1;
+          dx1 = 1 + side;
+          break;
+      }
+      for (int x = 0; x < width; ++x) {
+        x0[static_cast<std::size_t>(x)] = std::clamp(x + dx0, 0, width);
+        x1[static_cast<std::size_t>(x)] = std::clamp(x + dx1, 0, width);
+      }
+      cv::Mat map(image_f.size(), CV_32FC1);
       for (int y = 0; y < height; ++y) {
         float* out = map.ptr<float>(y);
+        const int y0 = std::clamp(y + dy0, 0, height), y1 = std::clamp(y + dy1, 0, height);
+        if (y0 >= y1) {
+          std::fill(out, out + width, 0.0f);  // the square lies outside the frame
+          continue;
+        }
+        const double* top = integral.ptr<double>(y0);
+        const double* bottom = integral.ptr<double>(y1);
         for (int x = 0; x < width; ++x) {
-          switch (direction) {
-            case 0:  // above
-              out[x] = boxMean(x - half, y - side, x - half + side, y);
-              break;
-            case 1:  // below
-              out[x] = boxMean(x - half, y + 1, x - half + side, y + 1 + side);
-              break;
-            case 2:  // left
-              out[x] = boxMean(x - side, y - half, x, y - half + side);
-              break;
-            default:  // right
-              out[x] = boxMean(x + 1, y - half, x + 1 + side, y - half + side);
-              break;
-          }
+          const int a = x0[static_cast<std::size_t>(x)], b = x1[static_cast<std::size_t>(x)];
+          out[x] = a >= b ? 0.0f
+                          : static_cast<float>((bottom[b] - top[b] - bottom[a] + top[a]) /
+                                               (static_cast<double>(b - a) * (y1 - y0)));
         }
       }
       maps.push_back(map);
