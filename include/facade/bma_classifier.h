@@ -144,15 +144,15 @@ public:
   /// \brief Called after each frame's features are computed and after each model is trained.
   using Progress = std::function<void(const std::string& stage, int done, int total)>;
 
-  /// \brief Trains both models. Throws facade::InputError when a frame is malformed or a model would see a single
-  /// class (say which).
+  /// \brief Trains the models (two for BMA+D, three with image_context_model). Throws facade::InputError when a frame
+  /// is malformed or a model would see a single class (say which).
   static BmaClassifier train(const std::vector<BmaTrainingFrame>& frames, const Options& options,
                              BmaTrainingStats* stats = nullptr, const Progress& progress = {});
 
   /// \brief Reads a model file written by save(). Throws facade::IoError when it cannot be read and
   /// facade::InputError when it is not a facade BMA model, has another version or does not match its features.
   static BmaClassifier load(const std::string& path);
-  /// \brief Writes both models, the feature configuration and the format version (temporary name, then rename).
+  /// \brief Writes the models, the feature configuration and the format version (temporary name, then rename).
   void save(const std::string& path) const;
 
   /// \brief P(building) per pixel, CV_32FC1 of the image's size. \p image: CV_8UC1 or CV_8UC3; \p disparity_px:
@@ -167,7 +167,8 @@ public:
                   int representative_level = 0) const;
 
   /// \brief The boosted score F per pixel of one model (before P = 1 / (1 + e^(-2F))), at the working resolution.
-  /// \p disparity_model: true for the image + disparity model; every pixel is scored by it.
+  /// \p disparity_model: true for the image + disparity model, false for the model of the pixels without a disparity
+  /// (the image context model when there is one, else the image-only model); every pixel is scored by it.
   cv::Mat score(const cv::Mat& image, const cv::Mat& disparity_px, bool disparity_model,
                 const std::optional<SceneGeometry>& geometry = std::nullopt) const;
 
@@ -178,14 +179,15 @@ public:
 
   const Options& options() const;
   const BmaFeatures& features() const;
-  /// \brief Names of the features a model's trees split on, in the order of the catalogue.
+  /// \brief Names of the features a model's trees split on, in the order of the catalogue (the stacked columns
+  /// last). \p disparity_model chooses the model as for score().
   std::vector<std::string> usedFeatures(bool disparity_model) const;
   /// \brief The trained OpenCV model (sample columns: columns(disparity_model)), for inspection; do not retrain it.
   /// The one-model variants answer with their model for both values of \p disparity_model. Empty for a model trained
   /// by Trainer::Stumps.
   cv::Ptr<cv::ml::Boost> boost(bool disparity_model) const;
   /// \brief Catalogue ids of a model's sample columns: every feature for the image + disparity model, the image
-  /// features for the other.
+  /// features for the other (each with the stacked columns, ids from features().specs().size() on, when stacked).
   const std::vector<int>& columns(bool disparity_model) const;
 
   /// \brief §3.4's training pixels: CV_8UC1, 255 where every aggregate containing the pixel, at every level of
