@@ -254,6 +254,32 @@ cv::Mat toFloatStatistic(const cv::Mat& statistic)
 
 }  // namespace
 
+const AggregateLevel& AggregateHierarchy::levelOrTop(int level) const
+{
+  if (levels.empty() || level < 1)
+    throw InputError("AggregateHierarchy::levelOrTop: level " + std::to_string(level) + " of a hierarchy of " +
+                     std::to_string(levels.size()) + " levels");
+  return levels[static_cast<std::size_t>(std::min(level, levelCount()) - 1)];
+}
+
+cv::Mat AggregateHierarchy::meanOverAggregates(const cv::Mat& values, int level) const
+{
+  if (values.type() != CV_32FC1 || values.cols != width || values.rows != height)
+    throw InputError("AggregateHierarchy::meanOverAggregates: the values must be CV_32FC1 of the hierarchy's size");
+  const AggregateLevel& l = levelOrTop(level);
+  std::vector<double> sum(static_cast<std::size_t>(l.size()), 0.0);
+  const int* node = l.node_of_pixel.ptr<int>();
+  const float* f = values.ptr<float>();
+  const int n = width * height;
+  for (int p = 0; p < n; ++p)
+    sum[static_cast<std::size_t>(node[p])] += f[p];
+  cv::Mat mean(values.size(), CV_32FC1);
+  float* out = mean.ptr<float>();
+  for (int p = 0; p < n; ++p)
+    out[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / l.mass[node[p]]);
+  return mean;
+}
+
 cv::Mat AggregateHierarchy::levelImage(int level) const
 {
   if (level < 0 || level >= levelCount())

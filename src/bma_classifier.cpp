@@ -248,9 +248,11 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
     int first_row = 0;
     std::vector<int> pixels;
   };
-  std::vector<FrameSamples> own_samples[2];  // per frame, of the image-only model and the image + disparity model
-  own_samples[0].resize(frames.size());
-  own_samples[1].resize(frames.size());
+  // Per frame, the samples whose stacked columns the context fills: of samples[1] (the image + disparity model) and
+  // samples[2] (the image context model: samples[0]'s rows).
+  std::vector<FrameSamples> context_samples[3];
+  context_samples[1].resize(frames.size());
+  context_samples[2].resize(frames.size());
   // A frame at the working resolution, its features prepared, and its labels.
   const auto prepareFrame = [&](std::size_t f, cv::Mat& building) {
     const BmaTrainingFrame& frame = frames[f];
@@ -306,7 +308,7 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
         // The stacked columns, filled in once the image-only models exist.
         columns.resize(columns.size() - static_cast<std::size_t>(stacked_count));
         if (context) {
-          own_samples[1][f] = {samples[1].rows, chosen};
+          context_samples[1][f] = {samples[1].rows, chosen};
         } else {
           cv::Mat image_values;
           impl->features.compute(prepared, impl->models[0].columns, chosen, image_values);
@@ -314,7 +316,7 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
         }
       }
       if (m == 0 && impl->imageContextModel())
-        own_samples[0][f] = {samples[0].rows, chosen};
+        context_samples[2][f] = {samples[0].rows, chosen};
       impl->features.compute(prepared, columns, chosen, values);
       if (stacking && m == 1)
         cv::hconcat(values, cv::Mat::zeros(values.rows, stacked_count, CV_32FC1), values);
@@ -391,7 +393,7 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           continue;
         }
         for (std::size_t f = static_cast<std::size_t>(fold); f < frames.size(); f += kStackFolds) {
-          if (own_samples[0][f].pixels.empty() && own_samples[1][f].pixels.empty())
+          if (context_samples[1][f].pixels.empty() && context_samples[2][f].pixels.empty())
             continue;
           cv::Mat building;
           BmaFrame prepared = prepareFrame(f, building);
@@ -402,9 +404,9 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
           const std::vector<cv::Mat> maps =
               detail::stackedColumns(image_f, prepared.intensityHierarchy(), prepared.disparityHierarchy(), true);
           for (const int into : {1, 2}) {
-            const FrameSamples& own = own_samples[into == 1 ? 1 : 0][f];
+            const FrameSamples& own = context_samples[into][f];
             const int first = samples[into].cols - stacked_count;
-            for (std::size_t i = 0; i < own.pixels.size() && !samples[into].empty(); ++i)
+            for (std::size_t i = 0; i < own.pixels.size(); ++i)
               for (int k = 0; k < stacked_count; ++k)
                 samples[into].at<float>(own.first_row + static_cast<int>(i), first + k) =
                     maps[static_cast<std::size_t>(k)].ptr<float>()[own.pixels[i]];
@@ -460,11 +462,14 @@ cv::Mat BmaClassifier::score(const cv::Mat& image, const cv::Mat& disparity_px, 
 
 namespace {
 
-/// Level \p level (1-based) of \p hierarchy, or its top level when the coarsening stopped below it (a small or flat
-/// image).
-const AggregateLevel& levelOrTop(const AggregateHierarchy& hierarchy, int level)
+/// Each pixel of \p f (CV_32FC1) takes the value at its aggregate's representative in \p level (a representative is
+/// its own aggregate's member, so its value stays).
+void spreadRepresentatives(const AggregateLevel& level, const std::vector<int>& representative, cv::Mat& f)
 {
-  return hierarchy.levels[static_cast<std::size_t>(std::min(level, hierarchy.levelCount()) - 1)];
+  const int* node = level.node_of_pixel.ptr<int>();
+  float* v = f.ptr<float>();
+  for (int p = 0; p < static_cast<int>(f.total()); ++p)
+    v[p] = v[representative[static_cast<std::size_t>(node[p])]];
 }
 
 /// For each aggregate of \p level, its member pixel nearest its centroid (the first in row-major order on a tie).
@@ -512,7 +517,7 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   const AggregateLevel* rep = nullptr;
   std::vector<int> representative, scored;
   if (representative_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
-    rep = &levelOrTop(frame.intensityHierarchy(), representative_level);
+    rep = &frame.intensityHierarchy().levelOrTop(representative_level);
     representative = nearestToCentroids(*rep, working_image.cols);
     scored = representative;
     std::sort(scored.begin(), scored.end());
@@ -540,13 +545,8 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
           shared.emplace(id, cv::Mat());
     impl_->scorePixels(frame, impl_->models[0], scored, image_scores, &t, nullptr, &shared);
     image_scores.copyTo(scores);
-    if (impl_->options.stack_context && rep) {
-      // The context is a mean over the image model's F on every pixel: each takes its representative's.
-      const int* node = rep->node_of_pixel.ptr<int>();
-      float* f = image_scores.ptr<float>();
-      for (int p = 0; p < static_cast<int>(image_scores.total()); ++p)
-        f[p] = f[representative[static_cast<std::size_t>(node[p])]];
-    }
+    if (impl_->options.stack_context && rep)
+      spreadRepresentatives(*rep, representative, image_scores);  // the context is a mean over every pixel's F
     const Clock::time_point context_start = Clock::now();
     const std::vector<cv::Mat> stacked = detail::stackedColumns(
         image_scores, frame.intensityHierarchy(), frame.disparityHierarchy(), impl_->options.stack_context);
@@ -562,22 +562,9 @@ cv::Mat BmaClassifier::predict(const cv::Mat& image, const cv::Mat& disparity_px
   }
 
   if (rep) {
-    // Each pixel takes its aggregate's representative's F (a representative is its own aggregate's member).
-    const int* node = rep->node_of_pixel.ptr<int>();
-    float* f = scores.ptr<float>();
-    for (int p = 0; p < static_cast<int>(scores.total()); ++p)
-      f[p] = f[representative[static_cast<std::size_t>(node[p])]];
+    spreadRepresentatives(*rep, representative, scores);
   } else if (impl_->options.score_aggregate_level > 0 && frame.intensityHierarchy().levelCount() > 0) {
-    // The mean F over each aggregate of the chosen level.
-    const AggregateLevel& level = levelOrTop(frame.intensityHierarchy(), impl_->options.score_aggregate_level);
-    std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
-    const int* node = level.node_of_pixel.ptr<int>();
-    float* f = scores.ptr<float>();
-    const int n = static_cast<int>(scores.total());
-    for (int p = 0; p < n; ++p)
-      sum[static_cast<std::size_t>(node[p])] += f[p];
-    for (int p = 0; p < n; ++p)
-      f[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / level.mass[node[p]]);
+    scores = frame.intensityHierarchy().meanOverAggregates(scores, impl_->options.score_aggregate_level);
   }
   // P = 1 / (1 + e^(-2F)) for Real AdaBoost's F (Friedman, Hastie, Tibshirani 2000).
   cv::Mat probability;

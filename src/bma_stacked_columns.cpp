@@ -43,28 +43,16 @@ std::vector<cv::Mat> stackedColumns(const cv::Mat& image_f, const AggregateHiera
   std::vector<cv::Mat> maps{image_f};
   if (!context)
     return maps;
-  const int width = image_f.cols, height = image_f.rows, n = width * height;
-  const float* f = image_f.ptr<float>();
-
+  const int width = image_f.cols, height = image_f.rows;
   for (const AggregateHierarchy* hierarchy : {&intensity, &disparity})
-    for (const int wanted : kContextLevels) {
-      cv::Mat map(image_f.size(), CV_32FC1, cv::Scalar(0));
-      if (hierarchy->levelCount() > 0) {
-        if (hierarchy->width != width || hierarchy->height != height)
-          throw InputError("stackedColumns: the hierarchy is not of the scores' size");
-        const AggregateLevel& level =
-            hierarchy->levels[static_cast<std::size_t>(std::min(wanted, hierarchy->levelCount()) - 1)];
-        std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
-        const int* node = level.node_of_pixel.ptr<int>();
-        for (int p = 0; p < n; ++p)
-          sum[static_cast<std::size_t>(node[p])] += f[p];
-        float* out = map.ptr<float>();
-        for (int p = 0; p < n; ++p)
-          out[p] = static_cast<float>(sum[static_cast<std::size_t>(node[p])] / level.mass[node[p]]);
-      } else {
-        image_f.copyTo(map);
+    for (const int level : kContextLevels) {
+      if (hierarchy->levelCount() == 0) {
+        maps.push_back(image_f.clone());
+        continue;
       }
-      maps.push_back(map);
+      if (hierarchy->width != width || hierarchy->height != height)
+        throw InputError("stackedColumns: the hierarchy is not of the scores' size");
+      maps.push_back(hierarchy->meanOverAggregates(image_f, level));
     }
 
   // Each square is the pixel's (x, y) offset by a fixed box [x + dx0, x + dx1) × [y + dy0, y + dy1), clipped to the

@@ -298,5 +298,34 @@ TEST(MultilevelAggregation, RejectsBadInputAndOptions)
   }
 }
 
+TEST(MultilevelAggregation, MeanOverAggregatesAndTheTopLevel)
+{
+  MultilevelAggregation::Options options = MultilevelAggregation::Options::intensity();
+  options.levels = 3;
+  const AggregateHierarchy h = MultilevelAggregation(options).compute(noisyGray(cv::Size(30, 20), 5));
+  ASSERT_EQ(h.levelCount(), 3);
+  EXPECT_EQ(&h.levelOrTop(2), &h.levels[1]);
+  EXPECT_EQ(&h.levelOrTop(9), &h.levels[2]);  // above the top: the top
+  EXPECT_THROW(h.levelOrTop(0), InputError);
+  EXPECT_THROW(AggregateHierarchy().levelOrTop(1), InputError);
+
+  cv::Mat values(20, 30, CV_32FC1);
+  for (int p = 0; p < 600; ++p)
+    values.ptr<float>()[p] = static_cast<float>((p * 37) % 101) / 10.0f;
+  const cv::Mat mean = h.meanOverAggregates(values, 2);
+  const AggregateLevel& level = h.levels[1];
+  std::vector<double> sum(static_cast<std::size_t>(level.size()), 0.0);
+  for (int p = 0; p < 600; ++p)
+    sum[static_cast<std::size_t>(level.node_of_pixel.ptr<int>()[p])] += values.ptr<float>()[p];
+  for (int p = 0; p < 600; ++p) {
+    const int a = level.node_of_pixel.ptr<int>()[p];
+    EXPECT_NEAR(mean.ptr<float>()[p], sum[static_cast<std::size_t>(a)] / level.mass[a], 1e-5) << "pixel " << p;
+  }
+  EXPECT_THROW(h.meanOverAggregates(values(cv::Rect(0, 0, 10, 10)).clone(), 2), InputError);
+  cv::Mat doubles;
+  values.convertTo(doubles, CV_64F);
+  EXPECT_THROW(h.meanOverAggregates(doubles, 2), InputError);
+}
+
 }  // namespace
 }  // namespace facade

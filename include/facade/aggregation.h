@@ -37,6 +37,14 @@ struct AggregateHierarchy
 
   int levelCount() const { return static_cast<int>(levels.size()); }
 
+  /// \brief Level \p level (1-based) or, when the coarsening stopped below it (a small or flat image), the top
+  /// level. Throws facade::InputError for a hierarchy without levels or \p level < 1.
+  const AggregateLevel& levelOrTop(int level) const;
+
+  /// \brief The mean of \p values (CV_32FC1, the hierarchy's size) over each pixel's aggregate of \p level (as
+  /// levelOrTop), per pixel: CV_32FC1, summed in double. Throws facade::InputError for another type or size.
+  cv::Mat meanOverAggregates(const cv::Mat& values, int level) const;
+
   /// \brief The aggregates of \p level (0-based) as random gray values, like the paper's Fig. 3 (CV_8UC1; the gray
   /// of an aggregate depends only on its index, so the same hierarchy gives the same image).
   cv::Mat levelImage(int level) const;
