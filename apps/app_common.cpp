@@ -261,9 +261,11 @@ cv::Mat leftColorImage(const FrameFiles& files, const FrameSettings& settings)
 void addTrainingOptions(po::options_description& options)
 {
   const BmaClassifier::Options defaults;
-  options.add_options()                                                                                          //
-      ("weak-count", po::value<int>()->default_value(defaults.weak_count), "boosting rounds per model")          //
-      ("max-depth", po::value<int>()->default_value(defaults.max_depth), "depth of each weak tree (1: stumps)")  //
+  options.add_options()                                                                                  //
+      ("weak-count", po::value<int>()->default_value(defaults.weak_count), "boosting rounds per model")  //
+      ("max-depth", po::value<int>()->default_value(defaults.max_depth),
+       "depth of each weak tree (1: stumps, by the fast stump trainer; deeper: trained by cv::ml::Boost, many "
+       "times slower)")  //
       ("samples-per-frame", po::value<int>()->default_value(defaults.samples_per_frame),
        "training pixels drawn per frame and model")  //
       ("working-width", po::value<int>()->default_value(defaults.working_width_px),
@@ -291,6 +293,9 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   BmaClassifier::Options options;
   options.weak_count = vm["weak-count"].as<int>();
   options.max_depth = vm["max-depth"].as<int>();
+  // The stump trainer grows stumps only; deeper trees need OpenCV's.
+  if (options.max_depth > 1)
+    options.trainer = BmaClassifier::Trainer::OpenCv;
   options.samples_per_frame = vm["samples-per-frame"].as<int>();
   options.working_width_px = vm["working-width"].as<int>();
   options.features.color = vm.count("color") > 0;

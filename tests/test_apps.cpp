@@ -496,6 +496,26 @@ TEST_F(Apps, DetectRefusesBadProbabilityMaps)
   EXPECT_EQ(cv::countNonZero(facade::readLabelMap(work_.file("z/facades.png"))), 0);
 }
 
+TEST_F(Apps, DeeperTreesAreTrainedByOpenCvsBooster)
+{
+  // --max-depth above 1 is more than the stump trainer grows: facade_train hands it to cv::ml::Boost.
+  const std::string model = work_.file("deep.yml");
+  std::string output;
+  ASSERT_EQ(runCommand(appPath("facade_train") + " --dataset " + data_->file("set") + " --out " + model +
+                           " --max-depth 2 --weak-count 5 --samples-per-frame 300",
+                       &output),
+            0)
+      << output;
+  ASSERT_EQ(runCommand(appPath("facade_classify") + " --image " + frame("image") + " --disparity " +
+                           frame("disparity") + " --model " + model + " --out " + work_.file("deep"),
+                       &output),
+            0)
+      << output;
+  const cv::Mat p = facade::readProbabilityMap(work_.file("deep/probability.png"));
+  const cv::Mat truth = facade::readMask(frame("building"));
+  EXPECT_GT(cv::mean(p, truth)[0], cv::mean(p, truth == 0)[0] + 0.2);
+}
+
 TEST_F(Apps, TrainClassifyAndDetectWithTheModel)
 {
   // A small model from the one-frame dataset, then the same frame through facade_classify and facade_detect.
