@@ -285,7 +285,9 @@ void addTrainingOptions(po::options_description& options)
       ("score-level", po::value<int>()->default_value(defaults.score_aggregate_level),
        "P(building) averaged over the intensity aggregates of this level (0: per pixel)")  //
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
-       "a training pixel's aggregates must share its label on this fraction of their pixels (1: §3.4 literally)");
+       "a training pixel's aggregates must share its label on this fraction of their pixels (1: §3.4 literally)")  //
+      ("mirror-image-frames",
+       "also train on the left-right mirror image of each frame without a disparity (labelled images)");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -307,6 +309,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.stack_context = vm.count("stack-context") > 0;
   options.image_context_model = vm.count("image-context") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
+  options.mirror_image_frames = vm.count("mirror-image-frames") > 0;
   options.score_aggregate_level = vm["score-level"].as<int>();
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());

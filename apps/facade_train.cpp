@@ -27,7 +27,8 @@ constexpr const char* kUsage =
     "                    [--variant bma+d|bma|point+haar]\n"
     "                    [--weak-count N] [--max-depth D] [--samples-per-frame N] [--working-width W] [--seed N]\n"
     "                    [--color] [--geometry] [--texture] [--balance-classes] [--image-model-on-all-pixels]\n"
-    "                    [--stack [--stack-context [--image-context]]] [--label-consistency C] [--threads N]";
+    "                    [--stack [--stack-context [--image-context]]] [--label-consistency C]\n"
+    "                    [--mirror-image-frames] [--threads N]";
 
 /// "features 12/40, 31 s left" on one self-overwriting line of stderr.
 class ProgressLine

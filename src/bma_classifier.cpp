@@ -219,12 +219,57 @@ void BmaClassifier::toWorkingResolution(int working_width_px, const cv::Mat& ima
   disparity_out = resizedNearest(disparity_px, size) * factor;
 }
 
-BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, const Options& options,
+namespace {
+
+/// Whether \p disparity_px holds no valid disparity (a labelled image without a match); a map of another type is
+/// left to checkFrame() to refuse.
+bool withoutDisparity(const cv::Mat& disparity_px)
+{
+  if (disparity_px.type() != CV_32FC1)
+    return false;
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* row = disparity_px.ptr<float>(v);
+    for (int u = 0; u < disparity_px.cols; ++u)
+      if (row[u] > 0.0f && std::isfinite(row[u]))
+        return false;
+  }
+  return true;
+}
+
+/// The frames train() learns from: \p given and, with \p mirror, after each frame without a disparity its
+/// left-right mirror image. \p fold_of[f] is frame f's stacking fold: its source frame's, so that no fold's model
+/// scores a frame whose mirror image it trained on.
+std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>& given, bool mirror,
+                                             std::vector<int>& fold_of)
+{
+  std::vector<BmaTrainingFrame> frames;
+  fold_of.clear();
+  for (std::size_t f = 0; f < given.size(); ++f) {
+    frames.push_back(given[f]);
+    fold_of.push_back(static_cast<int>(f) % kStackFolds);
+    if (!mirror || !withoutDisparity(given[f].disparity_px))
+      continue;
+    BmaTrainingFrame mirrored = given[f];
+    cv::flip(given[f].image, mirrored.image, 1);
+    cv::flip(given[f].disparity_px, mirrored.disparity_px, 1);
+    cv::flip(given[f].building, mirrored.building, 1);
+    mirrored.name = (given[f].name.empty() ? std::to_string(f) : given[f].name) + " (mirrored)";
+    frames.push_back(std::move(mirrored));
+    fold_of.push_back(fold_of.back());
+  }
+  return frames;
+}
+
+}  // namespace
+
+BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& given, const Options& options,
                                    BmaTrainingStats* stats, const Progress& progress)
 {
   options.validate();
-  if (frames.empty())
+  if (given.empty())
     throw InputError("BmaClassifier::train: no training frames");
+  std::vector<int> fold_of;
+  const std::vector<BmaTrainingFrame> frames = trainingFrames(given, options.mirror_image_frames, fold_of);
   auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
   const int model_count = impl->twoModels() ? 2 : 1;
   for (int m = 0; m <= impl->lastModel(); ++m)
@@ -381,19 +426,19 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& frames, 
       for (int fold = 0; fold < kStackFolds; ++fold) {
         cv::Mat x, y;
         for (int i = 0; i < samples[0].rows; ++i)
-          if (frame_of[0][static_cast<std::size_t>(i)] % kStackFolds != fold) {
+          if (fold_of[static_cast<std::size_t>(frame_of[0][static_cast<std::size_t>(i)])] != fold) {
             x.push_back(samples[0].row(i));
             y.push_back(responses[0].row(i));
           }
         const Model other = twoClasses(y) ? trainModel(x, y, impl->models[0].columns) : impl->models[0];
         if (!context) {
           for (int i = 0; i < samples[1].rows; ++i)
-            if (frame_of[1][static_cast<std::size_t>(i)] % kStackFolds == fold)
+            if (fold_of[static_cast<std::size_t>(frame_of[1][static_cast<std::size_t>(i)])] == fold)
               samples[1].at<float>(i, score_column) = static_cast<float>(other.score(stack_values.row(i)));
           continue;
         }
-        for (std::size_t f = static_cast<std::size_t>(fold); f < frames.size(); f += kStackFolds) {
-          if (context_samples[1][f].pixels.empty() && context_samples[2][f].pixels.empty())
+        for (std::size_t f = 0; f < frames.size(); ++f) {
+          if (fold_of[f] != fold || (context_samples[1][f].pixels.empty() && context_samples[2][f].pixels.empty()))
             continue;
           cv::Mat building;
           BmaFrame prepared = prepareFrame(f, building);

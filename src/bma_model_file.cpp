@@ -134,7 +134,11 @@ void BmaClassifier::save(const std::string& path) const
      << static_cast<int>(impl_->options.stack_image_score) << "stack_context"
      << static_cast<int>(impl_->options.stack_context) << "image_context_model"
      << static_cast<int>(impl_->options.image_context_model) << "threshold_bins" << impl_->options.threshold_bins
-     << "score_aggregate_level" << impl_->options.score_aggregate_level << "}";
+     << "score_aggregate_level" << impl_->options.score_aggregate_level;
+  // Only when set: the models trained before the option exist stay byte for byte what their recipe gives.
+  if (impl_->options.mirror_image_frames)
+    fs << "mirror_image_frames" << 1;
+  fs << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->lastModel(); m >= 0; --m) {
     const Model& model = impl_->models[m];
@@ -211,6 +215,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.stack_context = readValue<int>(training, "stack_context", path) != 0;
     if (!training["image_context_model"].empty())
       options.image_context_model = readValue<int>(training, "image_context_model", path) != 0;
+    if (!training["mirror_image_frames"].empty())
+      options.mirror_image_frames = readValue<int>(training, "mirror_image_frames", path) != 0;
     if (!training["threshold_bins"].empty())
       options.threshold_bins = readValue<int>(training, "threshold_bins", path);
     if (!training["score_aggregate_level"].empty())

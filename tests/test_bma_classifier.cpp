@@ -594,6 +594,44 @@ TEST(BmaClassifier, ASampleWeightDrawsThatManyTimesTheSamples)
   EXPECT_THROW(BmaClassifier::train(frames, options), InputError);
 }
 
+TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
+{
+  // mirror_image_frames: the labelled image without a disparity is trained on as itself and as its mirror image,
+  // the stereo frame as itself only; without stacking that is the same training as the mirror added by hand.
+  BmaClassifier::Options options = smallOptions();
+  options.trainer = BmaClassifier::Trainer::Stumps;
+  options.weak_count = 5;
+  options.samples_per_frame = 200;
+  options.image_model_on_all_pixels = true;
+  const BmaTrainingFrame stereo = trainingFrame(smallScene(11));
+  BmaTrainingFrame image_only = trainingFrame(smallScene(12));
+  image_only.disparity_px = cv::Mat(image_only.image.size(), CV_32FC1, cv::Scalar(std::nanf("")));
+  BmaTrainingFrame by_hand = image_only;
+  cv::flip(image_only.image, by_hand.image, 1);
+  cv::flip(image_only.building, by_hand.building, 1);
+
+  BmaClassifier::Options mirroring = options;
+  mirroring.mirror_image_frames = true;
+  BmaTrainingStats stats, hand_stats;
+  const BmaClassifier mirrored = BmaClassifier::train({stereo, image_only}, mirroring, &stats);
+  const BmaClassifier added = BmaClassifier::train({stereo, image_only, by_hand}, options, &hand_stats);
+  EXPECT_EQ(stats.frames, 3);
+  EXPECT_EQ(stats.samples_image, hand_stats.samples_image);
+  EXPECT_EQ(stats.samples_disparity, 200);  // the stereo frame's, once
+  const SyntheticScene scene = smallScene(22);
+  const cv::Mat p = mirrored.predict(scene.left, scene.disparity);
+  EXPECT_EQ(cv::norm(p, added.predict(scene.left, scene.disparity), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(p, BmaClassifier::train({stereo, image_only}, options).predict(scene.left, scene.disparity),
+                     cv::NORM_INF),
+            0.0);
+
+  const test::TempDir dir;
+  mirrored.save(dir.file("mirrored.yml"));
+  added.save(dir.file("added.yml"));
+  EXPECT_TRUE(BmaClassifier::load(dir.file("mirrored.yml")).options().mirror_image_frames);
+  EXPECT_FALSE(BmaClassifier::load(dir.file("added.yml")).options().mirror_image_frames);
+}
+
 TEST(BmaClassifier, RejectsTrainingItCannotDo)
 {
   BmaClassifier::Options options = smallOptions();

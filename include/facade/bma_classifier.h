@@ -37,7 +37,7 @@ struct BmaTrainingFrame
 /// \brief What training did.
 struct BmaTrainingStats
 {
-  int frames = 0;
+  int frames = 0;                       ///< trained on, the mirror images of Options::mirror_image_frames included
   long long suitable_disparity_px = 0;  ///< consistent in both hierarchies, valid disparity (Fig. 4), all frames
   long long suitable_image_px = 0;      ///< consistent in both hierarchies, invalid disparity (the one-model
                                         ///< variants: every pixel they may train on)
@@ -135,6 +135,12 @@ public:
     /// An aggregate's label is consistent with a pixel's when at least this fraction of the aggregate's pixels share
     /// it; 1 is the paper's "consistent class label in all of the associated aggregates" literally.
     double label_consistency = 1.0;
+    /// Each training frame without a valid disparity (a labelled image, e.g. of kitti2015-semantic) is also trained
+    /// on as its left-right mirror image: a street seen in a mirror is still a street, and the image features see
+    /// twice the walls, trees and poles. Frames with a disparity are not mirrored: the matcher's occlusion band and
+    /// left border lie on the left of what they hide, and a mirror would move them to the other side. A frame and
+    /// its mirror share a stacking fold.
+    bool mirror_image_frames = false;
     unsigned seed = 1;
 
     /// \brief Throws facade::InputError naming the first bad field.
