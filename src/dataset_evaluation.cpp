@@ -189,7 +189,8 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier* classifier
     }
     if (!frame.disparity_truth_px.empty() && !frame.building.empty()) {
       method.truth_disparity.emplace();
-      method.truth_disparity->add(frame.disparity_truth_px, frame.building, result.facades, planes);
+      method.truth_disparity->add(frame.disparity_truth_px, frame.building, result.facades, planes, frame.disparity_px,
+                                  result.building);
     }
     score.methods.push_back(std::move(method));
   }

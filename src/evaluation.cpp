@@ -364,13 +364,18 @@ std::map<int, Plane> fitTruthPlanes(const cv::Mat& disparity_px, const cv::Mat& 
 std::string cityscapesName(int id)
 {
   // Cityscapes' label ids (cityscapesScripts, labels.py).
-  static const char* const kNames[] = {"unlabeled",  "ego vehicle", "rectification border", "out of roi", "static",
-                                       "dynamic",    "ground",      "road",                 "sidewalk",   "parking",
-                                       "rail track", "building",    "wall",                 "fence",      "guard rail",
-                                       "bridge",     "tunnel",      "pole",                 "polegroup",  "traffic light",
-                                       "traffic sign", "vegetation", "terrain",             "sky",        "person",
-                                       "rider",      "car",         "truck",                "bus",        "caravan",
-                                       "trailer",    "train",       "motorcycle",           "bicycle"};
+  static const char* const kNames[] = {"unlabeled",  "ego vehicle",   "rectification border",
+                                       "out of roi", "static",        "dynamic",
+                                       "ground",     "road",          "sidewalk",
+                                       "parking",    "rail track",    "building",
+                                       "wall",       "fence",         "guard rail",
+                                       "bridge",     "tunnel",        "pole",
+                                       "polegroup",  "traffic light", "traffic sign",
+                                       "vegetation", "terrain",       "sky",
+                                       "person",     "rider",         "car",
+                                       "truck",      "bus",           "caravan",
+                                       "trailer",    "train",         "motorcycle",
+                                       "bicycle"};
   constexpr int kCount = static_cast<int>(sizeof(kNames) / sizeof(kNames[0]));
   return id >= 0 && id < kCount ? kNames[id] : "class " + std::to_string(id);
 }
@@ -441,14 +446,23 @@ long long ClassBreakdown::facadeLabelledOf(const std::vector<int>& ids) const
 }
 
 void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels,
-                                  const std::vector<Plane>& planes)
+                                  const std::vector<Plane>& planes, const cv::Mat& disparity_px,
+                                  const cv::Mat& building_mask)
 {
   if (truth_px.empty() || truth_px.type() != CV_32FC1)
     throw InputError("TruthDisparityResiduals: the truth disparity must be a non-empty CV_32FC1 map");
   if (region.type() != CV_8UC1 || region.size() != truth_px.size() || labels.type() != CV_16UC1 ||
       labels.size() != truth_px.size())
-    throw InputError("TruthDisparityResiduals: the region (CV_8UC1) and the labels (CV_16UC1) must have the truth "
-                     "disparity's size");
+    throw InputError(
+        "TruthDisparityResiduals: the region (CV_8UC1) and the labels (CV_16UC1) must have the truth "
+        "disparity's size");
+  const bool causes = !disparity_px.empty() || !building_mask.empty();
+  if (causes && (disparity_px.type() != CV_32FC1 || disparity_px.size() != truth_px.size() ||
+                 building_mask.type() != CV_8UC1 || building_mask.size() != truth_px.size()))
+    throw InputError(
+        "TruthDisparityResiduals: the input disparity (CV_32FC1) and the building mask (CV_8UC1) must "
+        "both be given, of the truth disparity's size");
+  breakdown = (pixels == 0 || breakdown) && causes;
   for (int v = 0; v < truth_px.rows; ++v) {
     const float* truth = truth_px.ptr<float>(v);
     const std::uint8_t* in_region = region.ptr<std::uint8_t>(v);
@@ -457,8 +471,18 @@ void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region
       if (!in_region[u] || !std::isfinite(truth[u]))
         continue;
       ++pixels;
-      if (label[u] == 0)
+      if (label[u] == 0) {
+        if (!causes)
+          continue;
+        const float d = disparity_px.at<float>(v, u);
+        if (!(d > 0.0f && std::isfinite(d)))
+          ++unlabelled_without_disparity;
+        else if (building_mask.at<std::uint8_t>(v, u) == 0)
+          ++unlabelled_outside_mask;
+        else
+          ++unlabelled_in_mask;
         continue;
+      }
       if (label[u] > planes.size())
         throw InputError("TruthDisparityResiduals: label " + std::to_string(label[u]) + " has no plane (" +
                          std::to_string(planes.size()) + " given)");
@@ -472,8 +496,12 @@ void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region
 
 TruthDisparityResiduals& TruthDisparityResiduals::operator+=(const TruthDisparityResiduals& other)
 {
+  breakdown = pixels == 0 ? other.breakdown : other.pixels == 0 ? breakdown : breakdown && other.breakdown;
   pixels += other.pixels;
   labelled += other.labelled;
+  unlabelled_without_disparity += other.unlabelled_without_disparity;
+  unlabelled_outside_mask += other.unlabelled_outside_mask;
+  unlabelled_in_mask += other.unlabelled_in_mask;
   for (std::size_t b = 0; b < histogram.size(); ++b)
     histogram[b] += other.histogram[b];
   return *this;

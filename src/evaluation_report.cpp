@@ -435,6 +435,26 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
     md << " " << (t.classes ? shareOf(t.classes->facadeLabelledOf(clutter), t.classes->pixelsOf(clutter)) + " %" : "–")
        << " |\n";
   }
+  // Why the building's truth pixels without a label have none, where every frame says.
+  const bool causes = std::any_of(e.totals.begin(), e.totals.end(), [](const MethodTotals& t) {
+    return t.truth_disparity && t.truth_disparity->breakdown && t.truth_disparity->pixels > 0;
+  });
+  if (causes) {
+    md << "\nThe building pixels with truth, pooled: labelled, and why the others are not — no disparity in the "
+          "segmentation's input (the matcher found none), a disparity but outside the building mask (the "
+          "classifier, the mid level), in the mask without a plane:\n\n"
+          "| method | building px with truth | labelled | no disparity | outside the mask | in the mask, no plane "
+          "|\n|---|---:|---:|---:|---:|---:|\n";
+    for (std::size_t m = 0; m < e.methods.size(); ++m) {
+      const std::optional<TruthDisparityResiduals>& r = e.totals[m].truth_disparity;
+      if (!r || !r->breakdown || r->pixels == 0)
+        continue;
+      md << "| " << e.methods[m] << " | " << r->pixels << " | " << shareOf(r->labelled, r->pixels) << " % | "
+         << shareOf(r->unlabelled_without_disparity, r->pixels) << " % | "
+         << shareOf(r->unlabelled_outside_mask, r->pixels) << " % | " << shareOf(r->unlabelled_in_mask, r->pixels)
+         << " % |\n";
+    }
+  }
   md << "\nPer class, pooled over the frames: % of the class's pixels the classifier calls building (P ≥ "
      << fixed(e.options.probability_threshold, 2)
      << "), and for each method % in its building mask and % given a facade label.\n\n"
@@ -482,11 +502,17 @@ Json truthDisparityJson(const std::optional<TruthDisparityResiduals>& r)
 {
   if (!r)
     return nullptr;
-  return Json{{"pixels", r->pixels},
-              {"labelled", r->labelled},
-              {"labelled_share", number(r->labelledShare())},
-              {"median_px", number(r->quantilePx(0.5))},
-              {"p90_px", number(r->quantilePx(0.9))}};
+  Json json{{"pixels", r->pixels},
+            {"labelled", r->labelled},
+            {"labelled_share", number(r->labelledShare())},
+            {"median_px", number(r->quantilePx(0.5))},
+            {"p90_px", number(r->quantilePx(0.9))}};
+  if (r->breakdown) {
+    json["unlabelled_without_disparity"] = r->unlabelled_without_disparity;
+    json["unlabelled_outside_mask"] = r->unlabelled_outside_mask;
+    json["unlabelled_in_mask"] = r->unlabelled_in_mask;
+  }
+  return json;
 }
 
 std::string reportMarkdown(const DatasetEvaluation& e)

@@ -317,6 +317,10 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
   EXPECT_LT(t.classes->facadeLabelledOf({7, 21}), 0.1 * t.classes->pixelsOf({7, 21}));
   EXPECT_GT(t.truth_disparity->labelledShare(), 0.5);
   EXPECT_LT(t.truth_disparity->quantilePx(0.5), 0.5);
+  ASSERT_TRUE(t.truth_disparity->breakdown);
+  EXPECT_EQ(t.truth_disparity->labelled + t.truth_disparity->unlabelled_without_disparity +
+                t.truth_disparity->unlabelled_outside_mask + t.truth_disparity->unlabelled_in_mask,
+            t.truth_disparity->pixels);
   EXPECT_EQ(t.truth_disparity->pixels, [&] {
     long long n = 0;
     for (const FrameScore& f : e.frames)
@@ -329,6 +333,8 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
   EXPECT_NE(md.find("| sky | 23 |"), std::string::npos);
   const auto metrics = nlohmann::json::parse(slurp(dir.path() / "report" / "metrics.json"));
   EXPECT_TRUE(metrics["results"]["default"]["truth_disparity"].is_object());
+  EXPECT_TRUE(metrics["results"]["default"]["truth_disparity"]["unlabelled_outside_mask"].is_number());
+  EXPECT_NE(md.find("| method | building px with truth | labelled | no disparity |"), std::string::npos);
   EXPECT_EQ(metrics["extra_training"].size(), 1u);
   // An extra training set that is not a dataset: named.
   o.extra_training = {dir.file("none")};

@@ -289,6 +289,32 @@ TEST(Evaluation, TruthDisparityResidualsOnTheRegionOnly)
   EXPECT_TRUE(std::isnan(TruthDisparityResiduals().quantilePx(0.5)));
   EXPECT_THROW(r.add(truth, region, labels, {planes[0]}), InputError);  // label 2 without a plane
   EXPECT_THROW(r.add(truth, cv::Mat(2, 9, CV_8UC1), labels, planes), InputError);
+  EXPECT_FALSE(r.breakdown);
+
+  // With the input disparity and the mask, the 10 unlabelled pixels by cause: no input disparity on row 0's
+  // columns 4-5 (2), outside the mask on row 1's columns 2-4 (3), the other 5 in the mask.
+  cv::Mat disparity = truth.clone();
+  disparity.row(0).colRange(4, 6).setTo(std::numeric_limits<float>::quiet_NaN());
+  cv::Mat mask(2, 10, CV_8UC1, cv::Scalar(255));
+  mask.row(1).colRange(2, 5).setTo(0);
+  mask.row(0).colRange(4, 6).setTo(0);  // no disparity counts first, whatever the mask
+  TruthDisparityResiduals causes;
+  causes.add(truth, region, labels, planes, disparity, mask);
+  EXPECT_TRUE(causes.breakdown);
+  EXPECT_EQ(causes.labelled, 5);
+  EXPECT_EQ(causes.unlabelled_without_disparity, 2);
+  EXPECT_EQ(causes.unlabelled_outside_mask, 3);
+  EXPECT_EQ(causes.unlabelled_in_mask, 5);
+  EXPECT_EQ(causes.labelled + causes.unlabelled_without_disparity + causes.unlabelled_outside_mask +
+                causes.unlabelled_in_mask,
+            causes.pixels);
+  TruthDisparityResiduals sum = causes;
+  sum += causes;
+  EXPECT_TRUE(sum.breakdown);
+  EXPECT_EQ(sum.unlabelled_outside_mask, 6);
+  sum += r;  // a frame without the causes: the sum no longer has them all
+  EXPECT_FALSE(sum.breakdown);
+  EXPECT_THROW(causes.add(truth, region, labels, planes, disparity, cv::Mat()), InputError);
 }
 
 TEST(Evaluation, SegmentsPerDetectedFacade)

@@ -185,19 +185,29 @@ struct ClassBreakdown
 };
 
 /// \brief How well the planes of a frame's facade labels fit a ground-truth disparity (KITTI's LiDAR) on the pixels
-/// of a region (the true building pixels): how many of them are labelled, and |plane(u, v) - truth| on those.
+/// of a region (the true building pixels): how many of them are labelled, |plane(u, v) - truth| on those, and why
+/// the others are not (when the input disparity and the building mask are given).
 struct TruthDisparityResiduals
 {
   static constexpr double kBinPx = 0.01;  ///< histogram resolution
   static constexpr int kBins = 5000;      ///< up to 50 px; larger residuals fall in the last bin
   long long pixels = 0;                   ///< region pixels with a truth disparity
   long long labelled = 0;                 ///< of them, those with a facade label
+  /// Of the unlabelled ones: without a disparity in the segmentation's input (the matcher found none), with one but
+  /// outside the building mask (the classifier and the mid level), and the rest, in the mask without a plane. Counted
+  /// only by frames added with their disparity and mask (breakdown).
+  long long unlabelled_without_disparity = 0;
+  long long unlabelled_outside_mask = 0;
+  long long unlabelled_in_mask = 0;
+  bool breakdown = false;  ///< every frame added came with its disparity and mask
   std::vector<long long> histogram = std::vector<long long>(kBins, 0);
 
   /// \brief Adds a frame: \p truth_px CV_32FC1 (NaN = no truth), \p region CV_8UC1 (non-zero = scored),
-  /// \p labels CV_16UC1 (0 none, k = planes[k - 1]). facade::InputError on a type or size mismatch or a label
-  /// without a plane.
-  void add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels, const std::vector<Plane>& planes);
+  /// \p labels CV_16UC1 (0 none, k = planes[k - 1]); with \p disparity_px (CV_32FC1, NaN or <= 0 invalid) and
+  /// \p building_mask (CV_8UC1, non-zero = building) the unlabelled pixels are counted by cause. facade::InputError
+  /// on a type or size mismatch or a label without a plane.
+  void add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels, const std::vector<Plane>& planes,
+           const cv::Mat& disparity_px = cv::Mat(), const cv::Mat& building_mask = cv::Mat());
   TruthDisparityResiduals& operator+=(const TruthDisparityResiduals& other);
 
   double labelledShare() const;  ///< labelled / pixels; NaN without pixels
