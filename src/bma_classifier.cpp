@@ -249,10 +249,14 @@ std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>
     fold_of.push_back(static_cast<int>(f) % kStackFolds);
     if (!mirror || !withoutDisparity(given[f].disparity_px))
       continue;
+    // Into fresh buffers: a copied frame's maps share the given frame's pixels, which a flip into them would
+    // overwrite.
     BmaTrainingFrame mirrored = given[f];
-    cv::flip(given[f].image, mirrored.image, 1);
-    cv::flip(given[f].disparity_px, mirrored.disparity_px, 1);
-    cv::flip(given[f].building, mirrored.building, 1);
+    for (cv::Mat* map : {&mirrored.image, &mirrored.disparity_px, &mirrored.building}) {
+      cv::Mat flipped;
+      cv::flip(*map, flipped, 1);
+      *map = flipped;
+    }
     mirrored.name = (given[f].name.empty() ? std::to_string(f) : given[f].name) + " (mirrored)";
     frames.push_back(std::move(mirrored));
     fold_of.push_back(fold_of.back());

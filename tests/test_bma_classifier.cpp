@@ -607,14 +607,19 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
   BmaTrainingFrame image_only = trainingFrame(smallScene(12));
   image_only.disparity_px = cv::Mat(image_only.image.size(), CV_32FC1, cv::Scalar(std::nanf("")));
   BmaTrainingFrame by_hand = image_only;
+  by_hand.image = cv::Mat();  // fresh buffers: the copy's share image_only's pixels
+  by_hand.building = cv::Mat();
   cv::flip(image_only.image, by_hand.image, 1);
   cv::flip(image_only.building, by_hand.building, 1);
+  const cv::Mat image_before = image_only.image.clone(), building_before = image_only.building.clone();
 
   BmaClassifier::Options mirroring = options;
   mirroring.mirror_image_frames = true;
   BmaTrainingStats stats, hand_stats;
   const BmaClassifier mirrored = BmaClassifier::train({stereo, image_only}, mirroring, &stats);
   const BmaClassifier added = BmaClassifier::train({stereo, image_only, by_hand}, options, &hand_stats);
+  EXPECT_EQ(cv::norm(image_only.image, image_before, cv::NORM_INF), 0.0);  // the given frames stay as they were
+  EXPECT_EQ(cv::norm(image_only.building, building_before, cv::NORM_INF), 0.0);
   EXPECT_EQ(stats.frames, 3);
   EXPECT_EQ(stats.samples_image, hand_stats.samples_image);
   EXPECT_EQ(stats.samples_disparity, 200);  // the stereo frame's, once
