@@ -17,6 +17,7 @@
 #include "bma_model.h"
 #include "facade/errors.h"
 #include "facade/io.h"
+#include "facade/uvd_cloud.h"
 #include "real_adaboost.h"
 #include "stopwatch.h"
 
@@ -230,7 +231,7 @@ bool withoutDisparity(const cv::Mat& disparity_px)
   for (int v = 0; v < disparity_px.rows; ++v) {
     const float* row = disparity_px.ptr<float>(v);
     for (int u = 0; u < disparity_px.cols; ++u)
-      if (row[u] > 0.0f && std::isfinite(row[u]))
+      if (isValidDisparity(row[u]))
         return false;
   }
   return true;

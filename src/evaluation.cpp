@@ -11,6 +11,7 @@
 
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
+#include "facade/uvd_cloud.h"
 
 namespace facade {
 
@@ -475,7 +476,7 @@ void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region
         if (!causes)
           continue;
         const float d = disparity_px.at<float>(v, u);
-        if (!(d > 0.0f && std::isfinite(d)))
+        if (!isValidDisparity(d))
           ++unlabelled_without_disparity;
         else if (building_mask.at<std::uint8_t>(v, u) == 0)
           ++unlabelled_outside_mask;
