@@ -463,7 +463,6 @@ void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region
     throw InputError(
         "TruthDisparityResiduals: the input disparity (CV_32FC1) and the building mask (CV_8UC1) must "
         "both be given, of the truth disparity's size");
-  breakdown = (pixels == 0 || breakdown) && causes;
   for (int v = 0; v < truth_px.rows; ++v) {
     const float* truth = truth_px.ptr<float>(v);
     const std::uint8_t* in_region = region.ptr<std::uint8_t>(v);
@@ -497,7 +496,6 @@ void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region
 
 TruthDisparityResiduals& TruthDisparityResiduals::operator+=(const TruthDisparityResiduals& other)
 {
-  breakdown = pixels == 0 ? other.breakdown : other.pixels == 0 ? breakdown : breakdown && other.breakdown;
   pixels += other.pixels;
   labelled += other.labelled;
   unlabelled_without_disparity += other.unlabelled_without_disparity;

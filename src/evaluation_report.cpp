@@ -437,7 +437,7 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
   }
   // Why the building's truth pixels without a label have none, where every frame says.
   const bool causes = std::any_of(e.totals.begin(), e.totals.end(), [](const MethodTotals& t) {
-    return t.truth_disparity && t.truth_disparity->breakdown && t.truth_disparity->pixels > 0;
+    return t.truth_disparity && t.truth_disparity->hasBreakdown() && t.truth_disparity->pixels > 0;
   });
   if (causes) {
     md << "\nThe building pixels with truth, pooled: labelled, and why the others are not — no disparity in the "
@@ -447,7 +447,7 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
           "|\n|---|---:|---:|---:|---:|---:|\n";
     for (std::size_t m = 0; m < e.methods.size(); ++m) {
       const std::optional<TruthDisparityResiduals>& r = e.totals[m].truth_disparity;
-      if (!r || !r->breakdown || r->pixels == 0)
+      if (!r || !r->hasBreakdown() || r->pixels == 0)
         continue;
       md << "| " << e.methods[m] << " | " << r->pixels << " | " << shareOf(r->labelled, r->pixels) << " % | "
          << shareOf(r->unlabelled_without_disparity, r->pixels) << " % | "
@@ -507,7 +507,7 @@ Json truthDisparityJson(const std::optional<TruthDisparityResiduals>& r)
             {"labelled_share", number(r->labelledShare())},
             {"median_px", number(r->quantilePx(0.5))},
             {"p90_px", number(r->quantilePx(0.9))}};
-  if (r->breakdown) {
+  if (r->hasBreakdown()) {
     json["unlabelled_without_disparity"] = r->unlabelled_without_disparity;
     json["unlabelled_outside_mask"] = r->unlabelled_outside_mask;
     json["unlabelled_in_mask"] = r->unlabelled_in_mask;

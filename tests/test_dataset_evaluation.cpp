@@ -317,7 +317,7 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
   EXPECT_LT(t.classes->facadeLabelledOf({7, 21}), 0.1 * t.classes->pixelsOf({7, 21}));
   EXPECT_GT(t.truth_disparity->labelledShare(), 0.5);
   EXPECT_LT(t.truth_disparity->quantilePx(0.5), 0.5);
-  ASSERT_TRUE(t.truth_disparity->breakdown);
+  ASSERT_TRUE(t.truth_disparity->hasBreakdown());
   EXPECT_EQ(t.truth_disparity->labelled + t.truth_disparity->unlabelled_without_disparity +
                 t.truth_disparity->unlabelled_outside_mask + t.truth_disparity->unlabelled_in_mask,
             t.truth_disparity->pixels);

@@ -289,7 +289,7 @@ TEST(Evaluation, TruthDisparityResidualsOnTheRegionOnly)
   EXPECT_TRUE(std::isnan(TruthDisparityResiduals().quantilePx(0.5)));
   EXPECT_THROW(r.add(truth, region, labels, {planes[0]}), InputError);  // label 2 without a plane
   EXPECT_THROW(r.add(truth, cv::Mat(2, 9, CV_8UC1), labels, planes), InputError);
-  EXPECT_FALSE(r.breakdown);
+  EXPECT_FALSE(r.hasBreakdown());
 
   // With the input disparity and the mask, the 10 unlabelled pixels by cause: no input disparity on row 0's
   // columns 4-5 (2), outside the mask on row 1's columns 2-4 (3), the other 5 in the mask.
@@ -300,7 +300,7 @@ TEST(Evaluation, TruthDisparityResidualsOnTheRegionOnly)
   mask.row(0).colRange(4, 6).setTo(0);  // no disparity counts first, whatever the mask
   TruthDisparityResiduals causes;
   causes.add(truth, region, labels, planes, disparity, mask);
-  EXPECT_TRUE(causes.breakdown);
+  EXPECT_TRUE(causes.hasBreakdown());
   EXPECT_EQ(causes.labelled, 5);
   EXPECT_EQ(causes.unlabelled_without_disparity, 2);
   EXPECT_EQ(causes.unlabelled_outside_mask, 3);
@@ -310,10 +310,10 @@ TEST(Evaluation, TruthDisparityResidualsOnTheRegionOnly)
             causes.pixels);
   TruthDisparityResiduals sum = causes;
   sum += causes;
-  EXPECT_TRUE(sum.breakdown);
+  EXPECT_TRUE(sum.hasBreakdown());
   EXPECT_EQ(sum.unlabelled_outside_mask, 6);
   sum += r;  // a frame without the causes: the sum no longer has them all
-  EXPECT_FALSE(sum.breakdown);
+  EXPECT_FALSE(sum.hasBreakdown());
   EXPECT_THROW(causes.add(truth, region, labels, planes, disparity, cv::Mat()), InputError);
 }
 

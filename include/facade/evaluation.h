@@ -195,12 +195,18 @@ struct TruthDisparityResiduals
   long long labelled = 0;                 ///< of them, those with a facade label
   /// Of the unlabelled ones: without a disparity in the segmentation's input (the matcher found none), with one but
   /// outside the building mask (the classifier and the mid level), and the rest, in the mask without a plane. Counted
-  /// only by frames added with their disparity and mask (breakdown).
+  /// only by frames added with their disparity and mask (hasBreakdown()).
   long long unlabelled_without_disparity = 0;
   long long unlabelled_outside_mask = 0;
   long long unlabelled_in_mask = 0;
-  bool breakdown = false;  ///< every frame added came with its disparity and mask
   std::vector<long long> histogram = std::vector<long long>(kBins, 0);
+
+  /// \brief Every unlabelled pixel has its cause counted (no frame with unlabelled pixels came without its
+  /// disparity and mask).
+  bool hasBreakdown() const
+  {
+    return labelled + unlabelled_without_disparity + unlabelled_outside_mask + unlabelled_in_mask == pixels;
+  }
 
   /// \brief Adds a frame: \p truth_px CV_32FC1 (NaN = no truth), \p region CV_8UC1 (non-zero = scored),
   /// \p labels CV_16UC1 (0 none, k = planes[k - 1]); with \p disparity_px (CV_32FC1, NaN or <= 0 invalid) and
