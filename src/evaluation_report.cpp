@@ -436,19 +436,19 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
        << " |\n";
   }
   // Why the building's truth pixels without a label have none, where every frame says.
-  const bool causes = std::any_of(e.totals.begin(), e.totals.end(), [](const MethodTotals& t) {
+  const auto withCauses = [](const MethodTotals& t) {
     return t.truth_disparity && t.truth_disparity->hasBreakdown() && t.truth_disparity->pixels > 0;
-  });
-  if (causes) {
+  };
+  if (std::any_of(e.totals.begin(), e.totals.end(), withCauses)) {
     md << "\nThe building pixels with truth, pooled: labelled, and why the others are not — no disparity in the "
           "segmentation's input (the matcher found none), a disparity but outside the building mask (the "
           "classifier, the mid level), in the mask without a plane:\n\n"
           "| method | building px with truth | labelled | no disparity | outside the mask | in the mask, no plane "
           "|\n|---|---:|---:|---:|---:|---:|\n";
     for (std::size_t m = 0; m < e.methods.size(); ++m) {
-      const std::optional<TruthDisparityResiduals>& r = e.totals[m].truth_disparity;
-      if (!r || !r->hasBreakdown() || r->pixels == 0)
+      if (!withCauses(e.totals[m]))
         continue;
+      const std::optional<TruthDisparityResiduals>& r = e.totals[m].truth_disparity;
       md << "| " << e.methods[m] << " | " << r->pixels << " | " << shareOf(r->labelled, r->pixels) << " % | "
          << shareOf(r->unlabelled_without_disparity, r->pixels) << " % | "
          << shareOf(r->unlabelled_outside_mask, r->pixels) << " % | " << shareOf(r->unlabelled_in_mask, r->pixels)
