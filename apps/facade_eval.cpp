@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -26,8 +27,8 @@ constexpr const char* kUsage =
     "facade_eval: evaluates the whole chain on a dataset folder as the paper's §5 does: the BMA+D classifier by\n"
     "k-fold cross-validation (trained inside each fold) or a given model, FacadeSegmenter under each preset, and\n"
     "PCL's plane segmentations on the same frames; writes report.md, metrics.json, frames.csv and PNG plots.\n"
-    "usage: facade_eval --dataset DIR --out DIR [--folds K [--extra-training DIR]... | --model M | "
-    "--truth-probability]\n"
+    "usage: facade_eval --dataset DIR --out DIR [--folds K [--extra-training DIR]... [--save-fold-models DIR] |\n"
+    "                   --fold-models DIR | --model M | --truth-probability]\n"
     "                   [--presets paper,default] [--no-baselines]\n"
     "                   [--min-coverage C] [--seed N] [--jobs N] [--no-plots] [training flags of facade_train]";
 
@@ -114,6 +115,36 @@ std::string figure(double value, int decimals)
   return out.str();
 }
 
+std::string foldModelPath(const std::string& folder, std::size_t fold)
+{
+  return (std::filesystem::path(folder) / ("fold_" + std::to_string(fold + 1) + ".yml")).string();
+}
+
+/// Each fold's model as DIR/fold_K.yml; fold files beyond the last (of an earlier run with more folds) are removed,
+/// so that the folder holds these folds only.
+void saveFoldModels(const std::vector<facade::BmaClassifier>& models, const std::string& folder)
+{
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error)
+    throw facade::IoError(folder + ": cannot create the folder for the fold models: " + error.message());
+  for (std::size_t k = 0; k < models.size(); ++k)
+    models[k].save(foldModelPath(folder, k));
+  for (std::size_t k = models.size(); std::filesystem::exists(foldModelPath(folder, k)); ++k)
+    std::filesystem::remove(foldModelPath(folder, k));
+}
+
+/// DIR/fold_1.yml, fold_2.yml, ... up to the first missing one.
+std::vector<facade::BmaClassifier> loadFoldModels(const std::string& folder)
+{
+  std::vector<facade::BmaClassifier> models;
+  for (std::size_t k = 0; std::filesystem::exists(foldModelPath(folder, k)); ++k)
+    models.push_back(facade::BmaClassifier::load(foldModelPath(folder, k)));
+  if (models.empty())
+    throw facade::InputError(foldModelPath(folder, 0) + ": no such file (the fold models of --save-fold-models)");
+  return models;
+}
+
 int run(int argc, char** argv)
 {
   const facade::DatasetEvaluationOptions defaults;
@@ -125,7 +156,12 @@ int run(int argc, char** argv)
       ("out", po::value<std::string>()->required(), "report folder to write (replaced if it holds a report)")     //
       ("folds", po::value<int>()->default_value(defaults.folds), "k of k-fold cross-validation")                  //
       ("model", po::value<std::string>(), "evaluate this model file on every frame instead of cross-validating")  //
-      ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")      //
+      ("save-fold-models", po::value<std::string>(),
+       "with the folds trained here: also write each fold's model to DIR/fold_K.yml (K = 1, 2, ...)")  //
+      ("fold-models", po::value<std::string>(),
+       "cross-validate with the fold models a --save-fold-models run wrote to DIR instead of training them (the "
+       "same figures for the same dataset; e.g. to score other presets)")                                     //
+      ("truth-probability", "P(building) = the truth labels: measure the segmentation without a classifier")  //
       ("extra-training", po::value<std::vector<std::string>>()->composing(),
        "a dataset folder every fold's classifier also trains on (never tested on); repeatable")  //
       ("classify-level", po::value<int>()->default_value(0),
@@ -174,6 +210,15 @@ int run(int argc, char** argv)
     throw facade::app::UsageError("--truth-probability excludes --model, --folds and --extra-training");
   if (vm.count("model") && vm.count("extra-training"))
     throw facade::app::UsageError("--extra-training trains the folds' classifiers; --model uses a trained one");
+  if (vm.count("fold-models") && (vm.count("model") || vm.count("truth-probability") || vm.count("extra-training") ||
+                                  vm.count("save-fold-models")))
+    throw facade::app::UsageError(
+        "--fold-models gives the folds' classifiers: it excludes --model, --truth-probability, --extra-training and "
+        "--save-fold-models");
+  if (vm.count("save-fold-models") && (vm.count("model") || vm.count("truth-probability")))
+    throw facade::app::UsageError(
+        "--save-fold-models writes the models the folds train: not with --model or "
+        "--truth-probability");
 
   // The report is an output set, begun now: a folder that cannot take it is refused before the evaluation, and a
   // run that fails leaves the previous report as it was.
@@ -191,10 +236,19 @@ int run(int argc, char** argv)
     const std::string path = vm["model"].as<std::string>();
     const facade::BmaClassifier classifier = facade::BmaClassifier::load(path);
     evaluation = facade::evaluateWithModel(dataset, classifier, path, eval, progress);
+  } else if (vm.count("fold-models")) {
+    const std::string folder = vm["fold-models"].as<std::string>();
+    const std::vector<facade::BmaClassifier> models = loadFoldModels(folder);
+    if (!vm["folds"].defaulted() && static_cast<std::size_t>(eval.folds) != models.size())
+      throw facade::InputError(folder + ": holds " + std::to_string(models.size()) + " fold models, --folds says " +
+                               std::to_string(eval.folds));
+    evaluation = facade::evaluateWithFoldModels(dataset, models, folder, eval, progress);
   } else {
     std::cerr << "facade_eval: " << dataset.frames.size() << " frames, " << eval.folds << "-fold cross-validation, "
               << eval.jobs << " job(s)\n";
     evaluation = facade::crossValidate(dataset, eval, progress);
+    if (vm.count("save-fold-models"))
+      saveFoldModels(evaluation.fold_models, vm["save-fold-models"].as<std::string>());
   }
   facade::EvaluationReportOptions report;
   report.plots = vm.count("no-plots") == 0;

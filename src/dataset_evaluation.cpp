@@ -400,6 +400,42 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
   for (std::size_t i = 0; i < n; ++i)
     classifier_of[i] = &*classifiers[fold_of[i]];
   evaluation = run(dataset, frames, classifier_of, fold_of, options, sink, std::move(evaluation));
+  for (std::optional<BmaClassifier>& classifier : classifiers)
+    evaluation.fold_models.push_back(std::move(*classifier));
+  evaluation.wall_ms = msSince(start);
+  return evaluation;
+}
+
+DatasetEvaluation evaluateWithFoldModels(const Dataset& dataset, const std::vector<BmaClassifier>& models,
+                                         const std::string& model_name, const DatasetEvaluationOptions& options,
+                                         const EvaluationProgress& progress)
+{
+  options.validate();
+  const Clock::time_point start = Clock::now();
+  const std::size_t n = dataset.frames.size();
+  if (models.empty())
+    throw InputError(model_name + ": no fold models");
+  if (n < models.size())
+    throw InputError(dataset.folder + ": " + std::to_string(n) + " frames cannot make the " +
+                     std::to_string(models.size()) + " folds of " + model_name);
+  const bool color = models.front().options().features.color;
+  for (const BmaClassifier& m : models)
+    if (m.options().features.color != color)
+      throw InputError(model_name + ": the fold models differ in whether they classify colour images");
+  const int folds = static_cast<int>(models.size());
+  ProgressSink sink(progress);
+  const std::vector<DatasetFrame> frames = readAll(dataset, color, options.jobs, sink);
+  std::vector<int> fold_of(n);
+  std::vector<const BmaClassifier*> classifier_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    fold_of[i] = foldOf(i, n, folds);
+    classifier_of[i] = &models[static_cast<std::size_t>(fold_of[i])];
+  }
+  DatasetEvaluation evaluation;
+  evaluation.folds = folds;
+  evaluation.model = model_name;
+  evaluation = run(dataset, frames, classifier_of, fold_of, options, sink, std::move(evaluation));
+  evaluation.fold_models = models;
   evaluation.wall_ms = msSince(start);
   return evaluation;
 }

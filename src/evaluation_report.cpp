@@ -524,11 +524,14 @@ std::string reportMarkdown(const DatasetEvaluation& e)
   if (e.model == kTruthProbabilityModel) {
     md << "- P(building): the truth labels (NAME_building.png as 0 / 1), not a classifier: the segmentation alone is "
           "measured.\n";
-  } else if (e.folds > 0) {
+  } else if (e.folds > 0 && !e.training.empty()) {
     md << "- Classifier: BMA+D, " << e.folds << "-fold cross-validation, trained inside each fold on the other folds' "
        << "frames (" << toString(o.training.variant) << ", " << o.training.weak_count << " rounds, depth "
        << o.training.max_depth << ", " << o.training.samples_per_frame << " samples per frame and model, seed "
        << o.training.seed << ").\n";
+  } else if (e.folds > 0) {
+    md << "- Classifier: BMA+D, " << e.folds << "-fold cross-validation with the given fold models `" << e.model
+       << "` (fold k's model scores the frames of fold k, as when they were trained).\n";
   } else {
     md << "- Classifier: the given model `" << e.model << "`, for every frame.\n";
   }

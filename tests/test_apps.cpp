@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -671,6 +672,67 @@ TEST_F(Apps, EvalWritesAReadableReportAndRefusesBadDatasets)
   EXPECT_NE(output.find("holds notes.txt, which no facade run wrote there"), std::string::npos) << output;
   EXPECT_EQ(output.find("frames 1/3"), std::string::npos) << "evaluated before refusing: " << output;
   EXPECT_EQ(slurp(work_.path() / "mine" / "notes.txt"), "mine");
+}
+
+// frames.csv without its timing columns (*_ms): what two evaluations of the same frames must agree on.
+std::vector<std::vector<std::string>> untimedRows(const fs::path& csv)
+{
+  std::ifstream in(csv);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::string cell;
+    for (std::istringstream fields(line); std::getline(fields, cell, ',');)
+      cells.push_back(cell);
+    if (keep.empty())
+      for (const std::string& name : cells)
+        keep.push_back(name.size() < 3 || name.compare(name.size() - 3, 3, "_ms") != 0);
+    std::vector<std::string> kept;
+    for (std::size_t c = 0; c < cells.size() && c < keep.size(); ++c)
+      if (keep[c])
+        kept.push_back(cells[c]);
+    rows.push_back(std::move(kept));
+  }
+  return rows;
+}
+
+TEST_F(Apps, EvalReusesTheFoldModelsItSaved)
+{
+  // A 3-fold cross-validation saves its fold models; evaluated with them instead of training, the same dataset gives
+  // the same figures frame by frame, and the report says where the models came from.
+  const std::string set = work_.file("folds_set");
+  std::string output;
+  ASSERT_EQ(
+      runCommand(appPath("facade_synth") + " --out " + set + " --count 3 --seed 41 --width 250 --height 156", &output),
+      0)
+      << output;
+  const std::string eval =
+      appPath("facade_eval") + " --dataset " + set + " --presets default --no-baselines --no-plots --jobs 2";
+  const std::string models = work_.file("fold_models");
+  ASSERT_EQ(runCommand(eval + " --weak-count 4 --samples-per-frame 100 --working-width 250 --folds 3 " +
+                           "--save-fold-models " + models + " --out " + work_.file("trained"),
+                       &output),
+            0)
+      << output;
+  for (const char* file : {"fold_1.yml", "fold_2.yml", "fold_3.yml"})
+    EXPECT_TRUE(fs::exists(fs::path(models) / file)) << file;
+  ASSERT_EQ(runCommand(eval + " --fold-models " + models + " --out " + work_.file("given"), &output), 0) << output;
+  const auto trained = untimedRows(work_.path() / "trained" / "frames.csv");
+  ASSERT_EQ(trained.size(), 4u);  // the header and the three frames under `default`
+  EXPECT_EQ(untimedRows(work_.path() / "given" / "frames.csv"), trained);
+  EXPECT_NE(slurp(work_.path() / "given" / "report.md").find("3-fold cross-validation with the given fold models"),
+            std::string::npos);
+
+  // A folder without fold models, a --folds that disagrees with them, and --fold-models beside a training source.
+  EXPECT_EQ(runCommand(eval + " --fold-models " + work_.file("none") + " --out " + work_.file("x"), &output), 2);
+  EXPECT_NE(output.find("fold_1.yml"), std::string::npos) << output;
+  EXPECT_EQ(runCommand(eval + " --fold-models " + models + " --folds 2 --out " + work_.file("x"), &output), 2);
+  EXPECT_NE(output.find("holds 3 fold models, --folds says 2"), std::string::npos) << output;
+  EXPECT_EQ(
+      runCommand(eval + " --fold-models " + models + " --extra-training " + set + " --out " + work_.file("x"), &output),
+      1);
+  EXPECT_FALSE(fs::exists(work_.path() / "x"));
 }
 
 TEST_F(Apps, StereoAndLiftRoundTrip)

@@ -103,7 +103,11 @@ struct DatasetEvaluation
   std::optional<RocCurve> roc;
   std::optional<ClassBreakdown> classifier_classes;
   std::vector<MethodTotals> totals;        ///< per method
-  std::vector<BmaTrainingStats> training;  ///< per fold
+  std::vector<BmaTrainingStats> training;  ///< per fold (empty with models given)
+  /// The classifier of each fold, fold k testing the frames foldOf() puts in it: crossValidate()'s trained ones (to
+  /// be saved and given to evaluateWithFoldModels() again, e.g. to score other presets without training), or
+  /// the ones given; empty otherwise.
+  std::vector<BmaClassifier> fold_models;
   double wall_ms = 0.0;
   std::vector<std::string> notes;  ///< what could not be scored, and why
 
@@ -126,6 +130,15 @@ DatasetEvaluation crossValidate(const Dataset& dataset, const DatasetEvaluationO
 DatasetEvaluation evaluateWithModel(const Dataset& dataset, const BmaClassifier& classifier,
                                     const std::string& model_name, const DatasetEvaluationOptions& options,
                                     const EvaluationProgress& progress = {});
+
+/// \brief The cross-validation of crossValidate() with its folds' classifiers given instead of trained (e.g. saved
+/// from an earlier crossValidate()'s DatasetEvaluation::fold_models): frame i of n is scored by
+/// models[foldOf(i, n, models.size())], so the same dataset and models give crossValidate()'s figures again.
+/// \p model_name goes into the report. Throws facade::InputError when there are no models, more models than
+/// frames, or models that differ in whether they classify colour.
+DatasetEvaluation evaluateWithFoldModels(const Dataset& dataset, const std::vector<BmaClassifier>& models,
+                                         const std::string& model_name, const DatasetEvaluationOptions& options,
+                                         const EvaluationProgress& progress = {});
 
 /// \brief DatasetEvaluation::model of evaluateWithTruthProbability().
 inline constexpr const char* kTruthProbabilityModel = "truth";
