@@ -7,6 +7,10 @@ each table into the page, in place of the table under its marker line
 One command, from the project root, on a Release build, the machine otherwise idle (every run is pinned to CPU 1):
 
     python3 tests/bench/regenerate_benchmarks.py [--build build] [--shared ../shared] [--scratch DIR] [--only a,b]
+                                                 [--max-drift 0.15] [--force]
+
+Before each section and after the last it times PCL's organised pipeline (the probe); when the probe's runs differ
+by more than --max-drift of the fastest, the host's speed moved during the run and the page is not written.
 
 Sections (NAME): pipeline (bench_pipeline, beside PCL's pipelines), classifier (bench_classifier), whole (the apps
 on a file: --help, the sample, a KITTI pair; cold = page cache dropped first when /proc/sys/vm/drop_caches is
@@ -248,6 +252,15 @@ def replace_table(lines, name, table):
     lines[i + 1:j] = table
 
 
+def probe(a):
+    """The host's speed now: PCL's organised pipeline on the benchmark frame (ms, pinned, about 2 s)."""
+    out = os.path.join(a.scratch, "probe.json")
+    run(PIN + [os.path.join(a.build, "bench", "bench_pipeline"), "--benchmark_filter=BM_PclOrganised",
+               "--benchmark_min_time=1", "--benchmark_out_format=json", f"--benchmark_out={out}"])
+    with open(out) as f:
+        return min(b["real_time"] for b in json.load(f)["benchmarks"])
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", default="build")
@@ -255,6 +268,10 @@ def main():
     parser.add_argument("--scratch", default="/tmp/facade-benchmarks", help="inputs and outputs of the runs")
     parser.add_argument("--doc", default="docs/benchmarks.md")
     parser.add_argument("--only", default=",".join(SECTIONS), help="comma-separated sections")
+    parser.add_argument("--max-drift", type=float, default=0.15,
+                        help="the probe (PCL's organised pipeline, run before each section and after the last) may "
+                             "vary by this share of its fastest run; more, and the page is not written")
+    parser.add_argument("--force", action="store_true", help="write the page whatever the probe says")
     a = parser.parse_args()
     names = [n for n in a.only.split(",") if n]
     for n in names:
@@ -263,12 +280,22 @@ def main():
     os.makedirs(a.scratch, exist_ok=True)
     with open(a.doc) as f:
         lines = f.read().split("\n")
+    # A shared host's speed drifts (other tenants' memory traffic: the organised pipeline's normals have run at 17
+    # and at 53 ms within minutes): the page is written only when the probe held still over the whole run.
+    probes = []
     for n in names:
-        print(f"regenerate_benchmarks: {n} ...", file=sys.stderr, flush=True)
+        probes.append(probe(a))
+        print(f"regenerate_benchmarks: {n} ... (probe {probes[-1]:.1f} ms)", file=sys.stderr, flush=True)
         replace_table(lines, n, SECTIONS[n](a))
-        with open(a.doc, "w") as f:  # each section as it is done
-            f.write("\n".join(lines))
-    print(f"regenerate_benchmarks: {len(names)} table(s) written into {a.doc}", file=sys.stderr)
+    probes.append(probe(a))
+    drift = max(probes) / min(probes) - 1.0
+    listed = ", ".join(f"{p:.1f}" for p in probes)
+    if drift > a.max_drift and not a.force:
+        sys.exit(f"regenerate_benchmarks: the host's speed drifted by {100 * drift:.0f} % during the run (probe: "
+                 f"{listed} ms); {a.doc} is left as it was: run again on a steady host, or --force")
+    with open(a.doc, "w") as f:
+        f.write("\n".join(lines))
+    print(f"regenerate_benchmarks: {len(names)} table(s) written into {a.doc} (probe: {listed} ms)", file=sys.stderr)
 
 
 if __name__ == "__main__":
