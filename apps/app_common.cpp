@@ -287,7 +287,10 @@ void addTrainingOptions(po::options_description& options)
       ("label-consistency", po::value<double>()->default_value(defaults.label_consistency),
        "a training pixel's aggregates must share its label on this fraction of their pixels (1: §3.4 literally)")  //
       ("mirror-image-frames",
-       "also train on the left-right mirror image of each frame without a disparity (labelled images)");
+       "also train on the left-right mirror image of each frame without a disparity (labelled images)")  //
+      ("vary-tone-frames",
+       "also train on each frame without a disparity (and its mirror image) through another camera's tone curve "
+       "and white balance");
 }
 
 BmaClassifier::Options trainingOptions(const po::variables_map& vm)
@@ -310,6 +313,7 @@ BmaClassifier::Options trainingOptions(const po::variables_map& vm)
   options.image_context_model = vm.count("image-context") > 0;
   options.label_consistency = vm["label-consistency"].as<double>();
   options.mirror_image_frames = vm.count("mirror-image-frames") > 0;
+  options.vary_tone_frames = vm.count("vary-tone-frames") > 0;
   options.score_aggregate_level = vm["score-level"].as<int>();
   try {
     options.variant = variantFromString(vm["variant"].as<std::string>());

@@ -237,18 +237,54 @@ bool withoutDisparity(const cv::Mat& disparity_px)
   return true;
 }
 
+/// \p frame's image through another camera's tone (Options::vary_tone_frames): brighter when \p brighter, else
+/// darker; in fresh buffers.
+BmaTrainingFrame toned(const BmaTrainingFrame& frame, bool brighter)
+{
+  const double gamma = brighter ? 0.6 : 1.6;
+  const double blue = brighter ? 1.08 : 0.92, red = brighter ? 0.92 : 1.08;
+  const int channels = frame.image.channels();
+  // One table per channel: BGR order for a colour image.
+  cv::Mat tables(1, 256, CV_8UC(channels));
+  for (int i = 0; i < 256; ++i) {
+    const double level = 255.0 * std::pow(i / 255.0, gamma);
+    for (int c = 0; c < channels; ++c) {
+      const double gain = channels == 1 ? 1.0 : c == 0 ? blue : c == 2 ? red : 1.0;
+      tables.ptr<std::uint8_t>()[i * channels + c] = cv::saturate_cast<std::uint8_t>(gain * level);
+    }
+  }
+  BmaTrainingFrame out = frame;
+  cv::Mat image;
+  cv::LUT(frame.image, tables, image);
+  out.image = image;
+  out.name = frame.name + (brighter ? " (brighter)" : " (darker)");  // an unnamed frame's copy: its kind alone
+  return out;
+}
+
 /// The frames train() learns from: \p given and, with \p mirror, after each frame without a disparity its
-/// left-right mirror image. \p fold_of[f] is frame f's stacking fold: its source frame's, so that no fold's model
-/// scores a frame whose mirror image it trained on.
-std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>& given, bool mirror,
+/// left-right mirror image; with \p tone, after each frame without a disparity and each mirror image its toned
+/// copy (toned()). \p fold_of[f] is frame f's stacking fold: its source frame's, so that no fold's model scores a
+/// frame whose mirror image or toned copy it trained on.
+std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>& given, bool mirror, bool tone,
                                              std::vector<int>& fold_of)
 {
   std::vector<BmaTrainingFrame> frames;
   fold_of.clear();
+  std::size_t toned_count = 0;
+  const auto add = [&](BmaTrainingFrame frame, int fold, bool image_only) {
+    frames.push_back(std::move(frame));
+    fold_of.push_back(fold);
+    if (!tone || !image_only)
+      return;
+    frames.push_back(toned(frames.back(), toned_count++ % 2 == 0));
+    fold_of.push_back(fold);
+  };
   for (std::size_t f = 0; f < given.size(); ++f) {
-    frames.push_back(given[f]);
-    fold_of.push_back(static_cast<int>(f) % kStackFolds);
-    if (!mirror || !withoutDisparity(given[f].disparity_px))
+    const bool image_only = withoutDisparity(given[f].disparity_px);
+    const int fold = static_cast<int>(f) % kStackFolds;
+    const std::string name = given[f].name.empty() ? std::to_string(f) : given[f].name;
+    add(given[f], fold, image_only);
+    if (!mirror || !image_only)
       continue;
     // Into fresh buffers: a copied frame's maps share the given frame's pixels, which a flip into them would
     // overwrite.
@@ -258,9 +294,8 @@ std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>
       cv::flip(*map, flipped, 1);
       *map = flipped;
     }
-    mirrored.name = (given[f].name.empty() ? std::to_string(f) : given[f].name) + " (mirrored)";
-    frames.push_back(std::move(mirrored));
-    fold_of.push_back(fold_of.back());
+    mirrored.name = name + " (mirrored)";
+    add(std::move(mirrored), fold, true);
   }
   return frames;
 }
@@ -274,7 +309,8 @@ BmaClassifier BmaClassifier::train(const std::vector<BmaTrainingFrame>& given, c
   if (given.empty())
     throw InputError("BmaClassifier::train: no training frames");
   std::vector<int> fold_of;
-  const std::vector<BmaTrainingFrame> frames = trainingFrames(given, options.mirror_image_frames, fold_of);
+  const std::vector<BmaTrainingFrame> frames =
+      trainingFrames(given, options.mirror_image_frames, options.vary_tone_frames, fold_of);
   auto impl = std::make_shared<Impl>(Impl{options, BmaFeatures(options.features), {}});
   const int model_count = impl->twoModels() ? 2 : 1;
   for (int m = 0; m <= impl->lastModel(); ++m)

@@ -138,6 +138,8 @@ void BmaClassifier::save(const std::string& path) const
   // Only when set: the models trained before the option exist stay byte for byte what their recipe gives.
   if (impl_->options.mirror_image_frames)
     fs << "mirror_image_frames" << 1;
+  if (impl_->options.vary_tone_frames)
+    fs << "vary_tone_frames" << 1;
   fs << "}";
   fs << "variant" << toString(impl_->options.variant);
   for (int m = impl_->lastModel(); m >= 0; --m) {
@@ -217,6 +219,8 @@ BmaClassifier BmaClassifier::load(const std::string& path)
       options.image_context_model = readValue<int>(training, "image_context_model", path) != 0;
     if (!training["mirror_image_frames"].empty())
       options.mirror_image_frames = readValue<int>(training, "mirror_image_frames", path) != 0;
+    if (!training["vary_tone_frames"].empty())
+      options.vary_tone_frames = readValue<int>(training, "vary_tone_frames", path) != 0;
     if (!training["threshold_bins"].empty())
       options.threshold_bins = readValue<int>(training, "threshold_bins", path);
     if (!training["score_aggregate_level"].empty())

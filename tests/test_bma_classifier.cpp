@@ -594,18 +594,32 @@ TEST(BmaClassifier, ASampleWeightDrawsThatManyTimesTheSamples)
   EXPECT_THROW(BmaClassifier::train(frames, options), InputError);
 }
 
+/// A stereo frame and a labelled image without a disparity, with small stump options that train the image-only
+/// model on all pixels: what the tests of the training copies (mirror images, tones) start from.
+struct ImageOnlyTraining
+{
+  BmaClassifier::Options options = smallOptions();
+  BmaTrainingFrame stereo = trainingFrame(smallScene(11));
+  BmaTrainingFrame image_only = trainingFrame(smallScene(12));
+
+  ImageOnlyTraining()
+  {
+    options.trainer = BmaClassifier::Trainer::Stumps;
+    options.weak_count = 5;
+    options.samples_per_frame = 200;
+    options.image_model_on_all_pixels = true;
+    image_only.disparity_px = cv::Mat(image_only.image.size(), CV_32FC1, cv::Scalar(std::nanf("")));
+  }
+};
+
 TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
 {
   // mirror_image_frames: the labelled image without a disparity is trained on as itself and as its mirror image,
   // the stereo frame as itself only; without stacking that is the same training as the mirror added by hand.
-  BmaClassifier::Options options = smallOptions();
-  options.trainer = BmaClassifier::Trainer::Stumps;
-  options.weak_count = 5;
-  options.samples_per_frame = 200;
-  options.image_model_on_all_pixels = true;
-  const BmaTrainingFrame stereo = trainingFrame(smallScene(11));
-  BmaTrainingFrame image_only = trainingFrame(smallScene(12));
-  image_only.disparity_px = cv::Mat(image_only.image.size(), CV_32FC1, cv::Scalar(std::nanf("")));
+  const ImageOnlyTraining t;
+  const BmaClassifier::Options& options = t.options;
+  const BmaTrainingFrame& stereo = t.stereo;
+  const BmaTrainingFrame& image_only = t.image_only;
   BmaTrainingFrame by_hand = image_only;
   by_hand.image = cv::Mat();  // fresh buffers: the copy's share image_only's pixels
   by_hand.building = cv::Mat();
@@ -635,6 +649,70 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
   added.save(dir.file("added.yml"));
   EXPECT_TRUE(BmaClassifier::load(dir.file("mirrored.yml")).options().mirror_image_frames);
   EXPECT_FALSE(BmaClassifier::load(dir.file("added.yml")).options().mirror_image_frames);
+}
+
+TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedThroughAnotherTone)
+{
+  // vary_tone_frames: the labelled image without a disparity is also trained on through the brighter tone curve
+  // (gray: 255 (I / 255)^0.6), its mirror image through the darker one (^1.6), the stereo frame as itself only;
+  // without stacking that is the same training as those copies added by hand.
+  const ImageOnlyTraining t;
+  const BmaClassifier::Options& options = t.options;
+  const BmaTrainingFrame& stereo = t.stereo;
+  const BmaTrainingFrame& image_only = t.image_only;
+  const auto tone = [](const BmaTrainingFrame& frame, double gamma, bool flip) {
+    BmaTrainingFrame out = frame;
+    out.image = cv::Mat(frame.image.size(), CV_8UC1);
+    out.building = frame.building.clone();
+    for (int v = 0; v < frame.image.rows; ++v)
+      for (int u = 0; u < frame.image.cols; ++u)
+        out.image.at<std::uint8_t>(v, u) =
+            cv::saturate_cast<std::uint8_t>(255.0 * std::pow(frame.image.at<std::uint8_t>(v, u) / 255.0, gamma));
+    if (flip) {
+      cv::flip(out.image, out.image, 1);
+      cv::flip(frame.building, out.building, 1);
+    }
+    return out;
+  };
+  BmaTrainingFrame mirror = image_only;
+  mirror.image = cv::Mat();
+  mirror.building = cv::Mat();
+  cv::flip(image_only.image, mirror.image, 1);
+  cv::flip(image_only.building, mirror.building, 1);
+  const cv::Mat image_before = image_only.image.clone();
+
+  BmaClassifier::Options toning = options;
+  toning.vary_tone_frames = true;
+  BmaTrainingStats stats, hand_stats;
+  const BmaClassifier toned = BmaClassifier::train({stereo, image_only}, toning, &stats);
+  const BmaClassifier added =
+      BmaClassifier::train({stereo, image_only, tone(image_only, 0.6, false)}, options, &hand_stats);
+  EXPECT_EQ(cv::norm(image_only.image, image_before, cv::NORM_INF), 0.0);  // the given frame stays as it was
+  EXPECT_EQ(stats.frames, 3);
+  EXPECT_EQ(stats.samples_image, hand_stats.samples_image);
+  EXPECT_EQ(stats.samples_disparity, 200);  // the stereo frame's, once
+  const SyntheticScene scene = smallScene(22);
+  const cv::Mat p = toned.predict(scene.left, scene.disparity);
+  EXPECT_EQ(cv::norm(p, added.predict(scene.left, scene.disparity), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(p, BmaClassifier::train({stereo, image_only}, options).predict(scene.left, scene.disparity),
+                     cv::NORM_INF),
+            0.0);
+
+  // With mirroring: the frame, its brighter copy, its mirror image, the mirror's darker copy.
+  toning.mirror_image_frames = true;
+  const BmaClassifier both = BmaClassifier::train({stereo, image_only}, toning, &stats);
+  EXPECT_EQ(stats.frames, 5);
+  const BmaClassifier both_by_hand = BmaClassifier::train(
+      {stereo, image_only, tone(image_only, 0.6, false), mirror, tone(image_only, 1.6, true)}, options);
+  EXPECT_EQ(cv::norm(both.predict(scene.left, scene.disparity), both_by_hand.predict(scene.left, scene.disparity),
+                     cv::NORM_INF),
+            0.0);
+
+  const test::TempDir dir;
+  toned.save(dir.file("toned.yml"));
+  EXPECT_TRUE(BmaClassifier::load(dir.file("toned.yml")).options().vary_tone_frames);
+  added.save(dir.file("added.yml"));
+  EXPECT_FALSE(BmaClassifier::load(dir.file("added.yml")).options().vary_tone_frames);
 }
 
 TEST(BmaClassifier, RejectsTrainingItCannotDo)

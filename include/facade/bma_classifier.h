@@ -141,6 +141,13 @@ public:
     /// left border lie on the left of what they hide, and a mirror would move them to the other side. A frame and
     /// its mirror share a stacking fold.
     bool mirror_image_frames = false;
+    /// Each training frame without a valid disparity (and each mirror image of one) is also trained on with its
+    /// image through another camera's tone: every other such frame brighter (a gamma of 0.6 on the gray levels,
+    /// as an over-exposed or log-like camera gives them), the others darker (gamma 1.6); a colour image also with
+    /// its white balance moved (the blue and red channels' gains 1.08 / 0.92 on the brighter copies, 0.92 / 1.08 on
+    /// the darker). Real frames are few and come from one camera; a model should not learn that camera's look.
+    /// The synthetic scenes vary their exposure already. A copy shares its source frame's stacking fold.
+    bool vary_tone_frames = false;
     unsigned seed = 1;
 
     /// \brief Throws facade::InputError naming the first bad field.
