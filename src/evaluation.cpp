@@ -390,7 +390,8 @@ const std::vector<ClassGroup>& streetClutterGroups()
   return groups;
 }
 
-void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades)
+void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades,
+                         const cv::Mat& disparity_px)
 {
   if (classes.empty() || classes.type() != CV_8UC1)
     throw InputError("ClassBreakdown: the class map must be a non-empty CV_8UC1 map");
@@ -398,14 +399,19 @@ void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const 
     throw InputError("ClassBreakdown: the building mask must be CV_8UC1 of the class map's size");
   if (!facades.empty() && (facades.type() != CV_16UC1 || facades.size() != classes.size()))
     throw InputError("ClassBreakdown: the facade labels must be CV_16UC1 of the class map's size");
+  if (!disparity_px.empty() && (disparity_px.type() != CV_32FC1 || disparity_px.size() != classes.size()))
+    throw InputError("ClassBreakdown: the disparity map must be CV_32FC1 of the class map's size");
   for (int v = 0; v < classes.rows; ++v) {
     const std::uint8_t* c = classes.ptr<std::uint8_t>(v);
     const std::uint8_t* b = building.empty() ? nullptr : building.ptr<std::uint8_t>(v);
     const std::uint16_t* f = facades.empty() ? nullptr : facades.ptr<std::uint16_t>(v);
+    const float* d = disparity_px.empty() ? nullptr : disparity_px.ptr<float>(v);
     for (int u = 0; u < classes.cols; ++u) {
       ++pixels[c[u]];
       called_building[c[u]] += b && b[u] != 0;
-      facade_labelled[c[u]] += f && f[u] != 0;
+      const bool labelled = f && f[u] != 0;
+      facade_labelled[c[u]] += labelled;
+      facade_labelled_without_disparity[c[u]] += labelled && d && !isValidDisparity(d[u]);
     }
   }
 }
@@ -416,6 +422,7 @@ ClassBreakdown& ClassBreakdown::operator+=(const ClassBreakdown& other)
     pixels[k] += other.pixels[k];
     called_building[k] += other.called_building[k];
     facade_labelled[k] += other.facade_labelled[k];
+    facade_labelled_without_disparity[k] += other.facade_labelled_without_disparity[k];
   }
   return *this;
 }
@@ -444,6 +451,10 @@ long long ClassBreakdown::calledBuildingOf(const std::vector<int>& ids) const
 long long ClassBreakdown::facadeLabelledOf(const std::vector<int>& ids) const
 {
   return sumOf(facade_labelled, ids);
+}
+long long ClassBreakdown::facadeLabelledWithoutDisparityOf(const std::vector<int>& ids) const
+{
+  return sumOf(facade_labelled_without_disparity, ids);
 }
 
 void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels,

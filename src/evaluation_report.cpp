@@ -455,6 +455,35 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
          << " % |\n";
     }
   }
+  // Which clutter got its label from a disparity the planes explain, and which inherited it without one (the
+  // evaluation adds every frame's classes with its input disparity).
+  const auto withClasses = [](const MethodTotals& t) { return t.classes.has_value(); };
+  if (std::any_of(e.totals.begin(), e.totals.end(), withClasses)) {
+    md << "\nThe clutter given a facade label, pooled, by how: % of each group's pixels labelled where the "
+          "segmentation's input has a disparity (a plane explains it) / where it has none (a hole the facade "
+          "enclosed inherited the label):\n\n| method |";
+    for (const ClassGroup& g : streetClutterGroups())
+      md << " " << g.name << " |";
+    md << " all clutter |\n|---|";
+    for (std::size_t g = 0; g <= streetClutterGroups().size(); ++g)
+      md << "---:|";
+    md << "\n";
+    for (std::size_t m = 0; m < e.methods.size(); ++m) {
+      const std::optional<ClassBreakdown>& c = e.totals[m].classes;
+      if (!c)
+        continue;
+      md << "| " << e.methods[m] << " |";
+      std::vector<std::vector<int>> groups;
+      for (const ClassGroup& g : streetClutterGroups())
+        groups.push_back(g.ids);
+      groups.push_back(clutter);
+      for (const std::vector<int>& ids : groups) {
+        const long long n = c->pixelsOf(ids), without = c->facadeLabelledWithoutDisparityOf(ids);
+        md << " " << shareOf(c->facadeLabelledOf(ids) - without, n) << " / " << shareOf(without, n) << " % |";
+      }
+      md << "\n";
+    }
+  }
   md << "\nPer class, pooled over the frames: % of the class's pixels the classifier calls building (P ≥ "
      << fixed(e.options.probability_threshold, 2)
      << "), and for each method % in its building mask and % given a facade label.\n\n"
@@ -494,7 +523,8 @@ Json classesJson(const std::optional<ClassBreakdown>& c)
                           {"name", cityscapesName(id)},
                           {"pixels", c->pixels[id]},
                           {"called_building", c->called_building[id]},
-                          {"facade_labelled", c->facade_labelled[id]}});
+                          {"facade_labelled", c->facade_labelled[id]},
+                          {"facade_labelled_without_disparity", c->facade_labelled_without_disparity[id]}});
   return rows;
 }
 

@@ -335,6 +335,11 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
   EXPECT_TRUE(metrics["results"]["default"]["truth_disparity"].is_object());
   EXPECT_TRUE(metrics["results"]["default"]["truth_disparity"]["unlabelled_outside_mask"].is_number());
   EXPECT_NE(md.find("| method | building px with truth | labelled | no disparity |"), std::string::npos);
+  // The labelled clutter split by whether the input had a disparity there: a part of the labelled pixels.
+  for (std::size_t id = 0; id < 256; ++id)
+    EXPECT_LE(t.classes->facade_labelled_without_disparity[id], t.classes->facade_labelled[id]) << id;
+  EXPECT_NE(md.find("The clutter given a facade label, pooled, by how"), std::string::npos);
+  EXPECT_TRUE(metrics["results"]["default"]["classes"][0]["facade_labelled_without_disparity"].is_number());
   EXPECT_EQ(metrics["extra_training"].size(), 1u);
   // An extra training set that is not a dataset: named.
   o.extra_training = {dir.file("none")};

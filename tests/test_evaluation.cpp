@@ -245,6 +245,20 @@ TEST(Evaluation, ClassBreakdownCountsEachClassCalledBuildingAndLabelled)
   EXPECT_EQ(b.facade_labelled[23], 4);
   EXPECT_EQ(b.pixels[11], 10);
   EXPECT_EQ(b.facade_labelled[11], 4);
+  EXPECT_EQ(b.facadeLabelledWithoutDisparityOf({11, 23}), 0);  // added without a disparity map
+  // With the input disparity: of the labelled pixels, those without one (here column 0, and (1, 3) at 0 px).
+  cv::Mat disparity(4, 5, CV_32FC1, cv::Scalar(12.0f));
+  disparity.col(0).setTo(std::numeric_limits<float>::quiet_NaN());
+  disparity.at<float>(3, 1) = 0.0f;
+  ClassBreakdown holes;
+  holes.add(classes, building, facades, disparity);
+  EXPECT_EQ(holes.facade_labelled[23], 4);
+  EXPECT_EQ(holes.facade_labelled_without_disparity[23], 2);
+  EXPECT_EQ(holes.facade_labelled_without_disparity[11], 3);
+  holes += holes;
+  EXPECT_EQ(holes.facadeLabelledWithoutDisparityOf({11, 23}), 10);
+  EXPECT_THROW(holes.add(classes, building, facades, cv::Mat(4, 5, CV_8UC1)), InputError);
+  EXPECT_THROW(holes.add(classes, building, facades, cv::Mat(3, 5, CV_32FC1)), InputError);
   ClassBreakdown c;
   c.add(classes, cv::Mat(), cv::Mat());  // counts only
   b += c;

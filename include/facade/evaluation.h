@@ -172,16 +172,22 @@ struct ClassBreakdown
   std::array<long long, 256> pixels{};
   std::array<long long, 256> called_building{};
   std::array<long long, 256> facade_labelled{};
+  /// Of facade_labelled, the pixels without a disparity in the segmentation's input: a label they inherited (a hole
+  /// the facade enclosed) rather than one their disparity took. Counted by frames added with their disparity.
+  std::array<long long, 256> facade_labelled_without_disparity{};
 
   /// \brief Adds a frame: \p classes CV_8UC1; \p building CV_8UC1 (non-zero = building) or empty; \p facades
-  /// CV_16UC1 (non-zero = a facade label) or empty. facade::InputError on a type or size mismatch.
-  void add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades);
+  /// CV_16UC1 (non-zero = a facade label) or empty; \p disparity_px CV_32FC1 (invalid: not finite or ≤ 0) or empty.
+  /// facade::InputError on a type or size mismatch.
+  void add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades,
+           const cv::Mat& disparity_px = cv::Mat());
   ClassBreakdown& operator+=(const ClassBreakdown& other);
 
   /// \brief Sums over the ids of a group.
   long long pixelsOf(const std::vector<int>& ids) const;
   long long calledBuildingOf(const std::vector<int>& ids) const;
   long long facadeLabelledOf(const std::vector<int>& ids) const;
+  long long facadeLabelledWithoutDisparityOf(const std::vector<int>& ids) const;
 };
 
 /// \brief How well the planes of a frame's facade labels fit a ground-truth disparity (KITTI's LiDAR) on the pixels
