@@ -185,7 +185,7 @@ FrameScore scoreFrame(const DatasetFrame& frame, const BmaClassifier* classifier
     scorePlanes(result.facades, planes, truth, calibration, options.facade, method);
     if (!frame.classes.empty()) {
       method.classes.emplace();
-      method.classes->add(frame.classes, result.building, result.facades, frame.disparity_px);
+      method.classes->add(frame.classes, result.building, result.facades, frame.disparity_px, frame.disparity_truth_px);
     }
     if (!frame.disparity_truth_px.empty() && !frame.building.empty()) {
       method.truth_disparity.emplace();

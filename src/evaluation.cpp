@@ -391,7 +391,7 @@ const std::vector<ClassGroup>& streetClutterGroups()
 }
 
 void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades,
-                         const cv::Mat& disparity_px)
+                         const cv::Mat& disparity_px, const cv::Mat& truth_px)
 {
   if (classes.empty() || classes.type() != CV_8UC1)
     throw InputError("ClassBreakdown: the class map must be a non-empty CV_8UC1 map");
@@ -401,17 +401,26 @@ void ClassBreakdown::add(const cv::Mat& classes, const cv::Mat& building, const 
     throw InputError("ClassBreakdown: the facade labels must be CV_16UC1 of the class map's size");
   if (!disparity_px.empty() && (disparity_px.type() != CV_32FC1 || disparity_px.size() != classes.size()))
     throw InputError("ClassBreakdown: the disparity map must be CV_32FC1 of the class map's size");
+  if (!truth_px.empty() && (truth_px.type() != CV_32FC1 || truth_px.size() != classes.size()))
+    throw InputError("ClassBreakdown: the truth disparity must be CV_32FC1 of the class map's size");
   for (int v = 0; v < classes.rows; ++v) {
     const std::uint8_t* c = classes.ptr<std::uint8_t>(v);
     const std::uint8_t* b = building.empty() ? nullptr : building.ptr<std::uint8_t>(v);
     const std::uint16_t* f = facades.empty() ? nullptr : facades.ptr<std::uint16_t>(v);
     const float* d = disparity_px.empty() ? nullptr : disparity_px.ptr<float>(v);
+    const float* t = truth_px.empty() ? nullptr : truth_px.ptr<float>(v);
     for (int u = 0; u < classes.cols; ++u) {
       ++pixels[c[u]];
       called_building[c[u]] += b && b[u] != 0;
       const bool labelled = f && f[u] != 0;
       facade_labelled[c[u]] += labelled;
       facade_labelled_without_disparity[c[u]] += labelled && d && !isValidDisparity(d[u]);
+      if (labelled && d && t && isValidDisparity(t[u])) {
+        ++facade_labelled_with_truth[c[u]];
+        for (std::size_t k = 0; k < kTruthErrorPx.size(); ++k)
+          facade_labelled_off_truth[k][c[u]] +=
+              !isValidDisparity(d[u]) || !(std::abs(d[u] - t[u]) <= kTruthErrorPx[k]);
+      }
     }
   }
 }
@@ -423,6 +432,9 @@ ClassBreakdown& ClassBreakdown::operator+=(const ClassBreakdown& other)
     called_building[k] += other.called_building[k];
     facade_labelled[k] += other.facade_labelled[k];
     facade_labelled_without_disparity[k] += other.facade_labelled_without_disparity[k];
+    facade_labelled_with_truth[k] += other.facade_labelled_with_truth[k];
+    for (std::size_t t = 0; t < kTruthErrorPx.size(); ++t)
+      facade_labelled_off_truth[t][k] += other.facade_labelled_off_truth[t][k];
   }
   return *this;
 }
@@ -455,6 +467,14 @@ long long ClassBreakdown::facadeLabelledOf(const std::vector<int>& ids) const
 long long ClassBreakdown::facadeLabelledWithoutDisparityOf(const std::vector<int>& ids) const
 {
   return sumOf(facade_labelled_without_disparity, ids);
+}
+long long ClassBreakdown::facadeLabelledWithTruthOf(const std::vector<int>& ids) const
+{
+  return sumOf(facade_labelled_with_truth, ids);
+}
+long long ClassBreakdown::facadeLabelledOffTruthOf(const std::vector<int>& ids, std::size_t threshold) const
+{
+  return sumOf(facade_labelled_off_truth.at(threshold), ids);
 }
 
 void TruthDisparityResiduals::add(const cv::Mat& truth_px, const cv::Mat& region, const cv::Mat& labels,

@@ -455,35 +455,55 @@ void realFrameSection(std::ostringstream& md, const DatasetEvaluation& e)
          << " % |\n";
     }
   }
-  // Which clutter got its label from a disparity the planes explain, and which inherited it without one (the
-  // evaluation adds every frame's classes with its input disparity).
-  const auto withClasses = [](const MethodTotals& t) { return t.classes.has_value(); };
-  if (std::any_of(e.totals.begin(), e.totals.end(), withClasses)) {
-    md << "\nThe clutter given a facade label, pooled, by how: % of each group's pixels labelled where the "
-          "segmentation's input has a disparity (a plane explains it) / where it has none (a hole the facade "
-          "enclosed inherited the label):\n\n| method |";
-    for (const ClassGroup& g : streetClutterGroups())
-      md << " " << g.name << " |";
-    md << " all clutter |\n|---|";
-    for (std::size_t g = 0; g <= streetClutterGroups().size(); ++g)
+  // Which clutter got its label from a disparity the planes explain and which inherited it without one (the
+  // evaluation adds every frame's classes with its input disparity), and where the frames have a truth disparity,
+  // how often the input was wrong where clutter got a label: a table per question, a column per clutter group.
+  std::vector<std::pair<std::string, std::vector<int>>> groups;
+  for (const ClassGroup& g : streetClutterGroups())
+    groups.emplace_back(g.name, g.ids);
+  groups.emplace_back("all clutter", clutter);
+  const auto groupTable = [&](const std::string& title, const auto& cell) {
+    md << "\n" << title << "\n\n| method |";
+    for (const auto& g : groups)
+      md << " " << g.first << " |";
+    md << "\n|---|";
+    for (std::size_t g = 0; g < groups.size(); ++g)
       md << "---:|";
     md << "\n";
     for (std::size_t m = 0; m < e.methods.size(); ++m) {
-      const std::optional<ClassBreakdown>& c = e.totals[m].classes;
-      if (!c)
+      if (!e.totals[m].classes)
         continue;
       md << "| " << e.methods[m] << " |";
-      std::vector<std::vector<int>> groups;
-      for (const ClassGroup& g : streetClutterGroups())
-        groups.push_back(g.ids);
-      groups.push_back(clutter);
-      for (const std::vector<int>& ids : groups) {
-        const long long n = c->pixelsOf(ids), without = c->facadeLabelledWithoutDisparityOf(ids);
-        md << " " << shareOf(c->facadeLabelledOf(ids) - without, n) << " / " << shareOf(without, n) << " % |";
-      }
+      for (const auto& g : groups)
+        md << " " << cell(*e.totals[m].classes, g.second) << " |";
       md << "\n";
     }
-  }
+  };
+  const auto withClasses = [](const MethodTotals& t) { return t.classes.has_value(); };
+  if (std::any_of(e.totals.begin(), e.totals.end(), withClasses))
+    groupTable(
+        "The clutter given a facade label, pooled, by how: % of each group's pixels labelled where the "
+        "segmentation's input has a disparity (a plane explains it) / where it has none (a hole the facade "
+        "enclosed inherited the label):",
+        [](const ClassBreakdown& c, const std::vector<int>& ids) {
+          const long long n = c.pixelsOf(ids), without = c.facadeLabelledWithoutDisparityOf(ids);
+          return shareOf(c.facadeLabelledOf(ids) - without, n) + " / " + shareOf(without, n) + " %";
+        });
+  const auto withTruth = [&](const MethodTotals& t) {
+    return t.classes && t.classes->facadeLabelledWithTruthOf(clutter) > 0;
+  };
+  if (std::any_of(e.totals.begin(), e.totals.end(), withTruth))
+    groupTable(
+        "Of those labelled pixels with a truth disparity (their count): % where the input disparity is "
+        "missing or more than " +
+            fixed(ClassBreakdown::kTruthErrorPx[0], 0) + " / " + fixed(ClassBreakdown::kTruthErrorPx[1], 0) +
+            " px from the truth (the matcher's error put the label there):",
+        [](const ClassBreakdown& c, const std::vector<int>& ids) {
+          const long long n = c.facadeLabelledWithTruthOf(ids);
+          return n > 0 ? std::to_string(n) + ": " + shareOf(c.facadeLabelledOffTruthOf(ids, 0), n) + " / " +
+                             shareOf(c.facadeLabelledOffTruthOf(ids, 1), n) + " %"
+                       : std::string("–");
+        });
   md << "\nPer class, pooled over the frames: % of the class's pixels the classifier calls building (P ≥ "
      << fixed(e.options.probability_threshold, 2)
      << "), and for each method % in its building mask and % given a facade label.\n\n"
@@ -524,7 +544,10 @@ Json classesJson(const std::optional<ClassBreakdown>& c)
                           {"pixels", c->pixels[id]},
                           {"called_building", c->called_building[id]},
                           {"facade_labelled", c->facade_labelled[id]},
-                          {"facade_labelled_without_disparity", c->facade_labelled_without_disparity[id]}});
+                          {"facade_labelled_without_disparity", c->facade_labelled_without_disparity[id]},
+                          {"facade_labelled_with_truth", c->facade_labelled_with_truth[id]},
+                          {"facade_labelled_off_truth_1px", c->facade_labelled_off_truth[0][id]},
+                          {"facade_labelled_off_truth_3px", c->facade_labelled_off_truth[1][id]}});
   return rows;
 }
 

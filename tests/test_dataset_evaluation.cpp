@@ -340,6 +340,9 @@ TEST(DatasetEvaluation, RealFrameFilesGiveClassTablesAndTruthDisparityResiduals)
     EXPECT_LE(t.classes->facade_labelled_without_disparity[id], t.classes->facade_labelled[id]) << id;
   EXPECT_NE(md.find("The clutter given a facade label, pooled, by how"), std::string::npos);
   EXPECT_TRUE(metrics["results"]["default"]["classes"][0]["facade_labelled_without_disparity"].is_number());
+  EXPECT_TRUE(metrics["results"]["default"]["classes"][0]["facade_labelled_off_truth_3px"].is_number());
+  for (std::size_t id = 0; id < 256; ++id)
+    EXPECT_LE(t.classes->facade_labelled_off_truth[1][id], t.classes->facade_labelled_off_truth[0][id]) << id;
   EXPECT_EQ(metrics["extra_training"].size(), 1u);
   // An extra training set that is not a dataset: named.
   o.extra_training = {dir.file("none")};

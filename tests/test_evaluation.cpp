@@ -255,6 +255,27 @@ TEST(Evaluation, ClassBreakdownCountsEachClassCalledBuildingAndLabelled)
   EXPECT_EQ(holes.facade_labelled[23], 4);
   EXPECT_EQ(holes.facade_labelled_without_disparity[23], 2);
   EXPECT_EQ(holes.facade_labelled_without_disparity[11], 3);
+  EXPECT_EQ(holes.facadeLabelledWithTruthOf({11, 23}), 0);  // added without a truth
+  // With a truth disparity on the labelled pixels of row 1 (sky) and row 2 (building): against the input 12 px,
+  // (0, 1) has no input, (1, 1) is 2 px off it, (0, 2) has no input, (1, 2) is 0.5 px off.
+  cv::Mat truth(4, 5, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  truth.at<float>(1, 0) = 12.0f;
+  truth.at<float>(1, 1) = 14.0f;
+  truth.at<float>(2, 0) = 12.0f;
+  truth.at<float>(2, 1) = 12.5f;
+  truth.at<float>(2, 4) = 30.0f;  // not labelled: not counted
+  ClassBreakdown truthful;
+  truthful.add(classes, building, facades, disparity, truth);
+  EXPECT_EQ(truthful.facade_labelled_with_truth[23], 2);
+  EXPECT_EQ(truthful.facade_labelled_off_truth[0][23], 2);  // > 1 px: no input, 2 px
+  EXPECT_EQ(truthful.facade_labelled_off_truth[1][23], 1);  // > 3 px: no input only
+  EXPECT_EQ(truthful.facade_labelled_with_truth[11], 2);
+  EXPECT_EQ(truthful.facadeLabelledOffTruthOf({11}, 0), 1);
+  EXPECT_EQ(truthful.facadeLabelledOffTruthOf({11, 23}, 1), 2);
+  truthful += truthful;
+  EXPECT_EQ(truthful.facadeLabelledWithTruthOf({11, 23}), 8);
+  EXPECT_EQ(truthful.facadeLabelledOffTruthOf({11, 23}, 0), 6);
+  EXPECT_THROW(truthful.add(classes, building, facades, disparity, cv::Mat(4, 4, CV_32FC1)), InputError);
   holes += holes;
   EXPECT_EQ(holes.facadeLabelledWithoutDisparityOf({11, 23}), 10);
   EXPECT_THROW(holes.add(classes, building, facades, cv::Mat(4, 5, CV_8UC1)), InputError);

@@ -175,12 +175,19 @@ struct ClassBreakdown
   /// Of facade_labelled, the pixels without a disparity in the segmentation's input: a label they inherited (a hole
   /// the facade enclosed) rather than one their disparity took. Counted by frames added with their disparity.
   std::array<long long, 256> facade_labelled_without_disparity{};
+  /// Of facade_labelled, those with a ground-truth disparity (KITTI's LiDAR), and of them those whose input
+  /// disparity is invalid or more than kTruthErrorPx[k] from the truth (k = 0: 1 px, about the labelled building's
+  /// p90 residual; k = 1: 3 px, KITTI's outlier bound): what the matcher got wrong where a label landed. Counted
+  /// by frames added with both maps.
+  static constexpr std::array<float, 2> kTruthErrorPx{1.0f, 3.0f};
+  std::array<long long, 256> facade_labelled_with_truth{};
+  std::array<std::array<long long, 256>, 2> facade_labelled_off_truth{};
 
   /// \brief Adds a frame: \p classes CV_8UC1; \p building CV_8UC1 (non-zero = building) or empty; \p facades
-  /// CV_16UC1 (non-zero = a facade label) or empty; \p disparity_px CV_32FC1 (invalid: not finite or ≤ 0) or empty.
-  /// facade::InputError on a type or size mismatch.
+  /// CV_16UC1 (non-zero = a facade label) or empty; \p disparity_px, the segmentation's input, and \p truth_px,
+  /// a ground truth, CV_32FC1 (invalid: not finite or ≤ 0) or empty. facade::InputError on a type or size mismatch.
   void add(const cv::Mat& classes, const cv::Mat& building, const cv::Mat& facades,
-           const cv::Mat& disparity_px = cv::Mat());
+           const cv::Mat& disparity_px = cv::Mat(), const cv::Mat& truth_px = cv::Mat());
   ClassBreakdown& operator+=(const ClassBreakdown& other);
 
   /// \brief Sums over the ids of a group.
@@ -188,6 +195,8 @@ struct ClassBreakdown
   long long calledBuildingOf(const std::vector<int>& ids) const;
   long long facadeLabelledOf(const std::vector<int>& ids) const;
   long long facadeLabelledWithoutDisparityOf(const std::vector<int>& ids) const;
+  long long facadeLabelledWithTruthOf(const std::vector<int>& ids) const;
+  long long facadeLabelledOffTruthOf(const std::vector<int>& ids, std::size_t threshold) const;
 };
 
 /// \brief How well the planes of a frame's facade labels fit a ground-truth disparity (KITTI's LiDAR) on the pixels
