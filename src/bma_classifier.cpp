@@ -280,7 +280,8 @@ std::vector<BmaTrainingFrame> trainingFrames(const std::vector<BmaTrainingFrame>
     fold_of.push_back(fold);
   };
   for (std::size_t f = 0; f < given.size(); ++f) {
-    const bool image_only = withoutDisparity(given[f].disparity_px);
+    // A frame's disparity is scanned only when a copy may follow it.
+    const bool image_only = (mirror || tone) && withoutDisparity(given[f].disparity_px);
     const int fold = static_cast<int>(f) % kStackFolds;
     const std::string name = given[f].name.empty() ? std::to_string(f) : given[f].name;
     add(given[f], fold, image_only);

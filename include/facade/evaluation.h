@@ -176,9 +176,9 @@ struct ClassBreakdown
   /// the facade enclosed) rather than one their disparity took. Counted by frames added with their disparity.
   std::array<long long, 256> facade_labelled_without_disparity{};
   /// Of facade_labelled, those with a ground-truth disparity (KITTI's LiDAR), and of them those whose input
-  /// disparity is invalid or more than kTruthErrorPx[k] from the truth (k = 0: 1 px, about the labelled building's
-  /// p90 residual; k = 1: 3 px, KITTI's outlier bound): what the matcher got wrong where a label landed. Counted
-  /// by frames added with both maps.
+  /// disparity is invalid or more than kTruthErrorPx[k] from the truth (k = 0: 1 px, above the labelled building's
+  /// median plane residual on KITTI, 0.75 px; k = 1: 3 px, KITTI's outlier bound): what the matcher got wrong
+  /// where a label landed. Counted by frames added with both maps.
   static constexpr std::array<float, 2> kTruthErrorPx{1.0f, 3.0f};
   std::array<long long, 256> facade_labelled_with_truth{};
   std::array<std::array<long long, 256>, 2> facade_labelled_off_truth{};
