@@ -2,12 +2,15 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
+#include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <pcl/console/print.h>
@@ -588,8 +591,40 @@ ErrorReport describeError(const std::exception& e)
   return {kProcessing, "processing error", e.what()};
 }
 
+// A short-lived app touches most of its memory once, and on a virtual machine each 4 KiB page's first touch costs
+// microseconds of kernel time (a 500×312 frame given its P: 21 900 faults, 140 ms of system time against 60 ms of
+// work); huge pages take a fault per 2 MiB.
+void useHugePageHeap()
+{
+  const char* plain = std::getenv("FACADE_PLAIN_HEAP");
+  if (plain != nullptr && std::strcmp(plain, "0") != 0)
+    return;
+  constexpr std::size_t kMiB = std::size_t{1} << 20;
+  constexpr std::uintptr_t kHugePage = 2 * kMiB;
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(32 * kMiB));  // glibc's largest allowed on 64-bit
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(1024 * kMiB));
+  mallopt(M_TOP_PAD, static_cast<int>(512 * kMiB));
+  // Blocks larger than what the start-up heap has left make malloc extend the heap, once, by the pad; that new
+  // range is advised. Only then: where the heap does not move (an allocator of its own, as under
+  // AddressSanitizer), the range to sbrk(0) need not be the heap.
+  const auto heap_end_before = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  void* probes[8] = {};
+  auto heap_end = heap_end_before;
+  for (int i = 0; i < 8 && heap_end == heap_end_before; ++i) {
+    probes[i] = std::malloc(4 * kMiB);
+    heap_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  }
+  const auto begin = (heap_end_before + kHugePage - 1) & ~(kHugePage - 1);
+  if (heap_end > heap_end_before && begin < heap_end)
+    madvise(reinterpret_cast<void*>(begin), heap_end - begin, MADV_HUGEPAGE);  // advice: a failure changes nothing
+  for (void* probe : probes)
+    std::free(probe);
+  mallopt(M_TOP_PAD, static_cast<int>(128 * 1024));  // glibc's default again
+}
+
 int run(const std::string& app_name, const std::function<int()>& body)
 {
+  useHugePageHeap();
   // PCL logs degenerate RANSAC samples as errors; the apps report their own errors, one line each.
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   try {

@@ -218,6 +218,13 @@ struct ErrorReport
 };
 ErrorReport describeError(const std::exception& e);
 
+/// \brief The apps' heap policy, which run() applies first (docs/design.md, "Process memory"): blocks up to 32 MiB
+/// from the heap rather than mmap, freed memory kept for reuse, and the heap reserved 512 MiB at once and advised
+/// for transparent huge pages. A short-lived process then takes about a tenth of the page faults. Nothing is done
+/// when FACADE_PLAIN_HEAP is set (to anything but 0), or where malloc does not grow the heap (e.g. under a
+/// sanitizer's allocator).
+void useHugePageHeap();
+
 /// Runs \p body, mapping exceptions to one line on stderr ("<app>: <kind>: ...") and the exit codes above.
 int run(const std::string& app_name, const std::function<int()>& body);
 

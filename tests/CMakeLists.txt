@@ -92,6 +92,11 @@ if(FACADE_BUILD_TESTS)
         endif()
       endforeach()
     endif()
+    # The apps' heap policy (apps/app_common.h), in the apps' own static library.
+    facade_add_test(test_app_heap LABELS unit LIBS facade_app_common)
+    if(TARGET test_app_heap)
+      target_include_directories(test_app_heap PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+    endif()
     # The consumer project builds against an install tree made inside the build folder.
     add_test(NAME package_consumer
       COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}

@@ -24,6 +24,11 @@ facade_add_benchmark(bench_segmentation LIBS opencv_core)
 # pcl_baseline_run: PCL's plane pipelines as a whole process on files, beside the apps' whole-process times.
 add_executable(pcl_baseline_run pcl_baseline_run.cpp)
 target_link_libraries(pcl_baseline_run PRIVATE facade facade_evaluation)
+if(TARGET facade_app_common)  # the apps' heap policy, so that both run the same way
+  target_link_libraries(pcl_baseline_run PRIVATE facade_app_common)
+  target_include_directories(pcl_baseline_run PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+  target_compile_definitions(pcl_baseline_run PRIVATE FACADE_APP_HEAP_POLICY=1)
+endif()
 target_compile_options(pcl_baseline_run PRIVATE ${FACADE_WARNINGS})
 set_target_properties(pcl_baseline_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 

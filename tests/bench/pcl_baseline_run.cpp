@@ -1,7 +1,8 @@
 // pcl_baseline_run: one of PCL's plane pipelines (pcl_baselines.h) as a whole process on files, the way
 // facade_planes and facade_detect run, so that their whole-process times have a baseline measured the same way
 // (docs/benchmarks.md, "Whole process"). Reads a 16-bit disparity PNG (raw / 16 px), segments its metric cloud and
-// writes DIR/labels.png (16-bit plane ids) and DIR/planes.txt (one metric plane a line: nx ny nz d pixels).
+// writes DIR/labels.png (16-bit plane ids) and DIR/planes.txt (one metric plane a line: nx ny nz d pixels). Like
+// the apps it first applies their heap policy (app_common.h, useHugePageHeap; FACADE_PLAIN_HEAP=1: glibc's defaults).
 //
 //   pcl_baseline_run omps|sac D.png f,B,cx,cy DIR
 
@@ -13,9 +14,15 @@
 #include "facade/errors.h"
 #include "facade/io.h"
 #include "facade/pcl_baselines.h"
+#ifdef FACADE_APP_HEAP_POLICY
+#include "app_common.h"
+#endif
 
 int main(int argc, char** argv)
 {
+#ifdef FACADE_APP_HEAP_POLICY
+  facade::app::useHugePageHeap();
+#endif
   if (argc != 5) {
     std::fprintf(stderr, "usage: pcl_baseline_run omps|sac D.png f,B,cx,cy DIR\n");
     return 1;

@@ -36,14 +36,14 @@ KITTI_CALIB = "721.5377,0.5327,609.5593,172.854"  # KITTI 2015's colour pair
 BENCH_ARGS = ["--benchmark_repetitions=3", "--benchmark_report_aggregates_only=true", "--benchmark_out_format=json"]
 
 
-def run(cmd, **kw):
-    env = dict(os.environ, OMP_NUM_THREADS="1")
+def run(cmd, extra_env=None, **kw):
+    env = dict(os.environ, OMP_NUM_THREADS="1", **(extra_env or {}))
     return subprocess.run(cmd, check=True, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
 
 
-def wall(cmd):
+def wall(cmd, extra_env=None):
     start = time.perf_counter()
-    run(PIN + cmd)
+    run(PIN + cmd, extra_env)
     return time.perf_counter() - start
 
 
@@ -181,9 +181,17 @@ def processes(a):
         ("`facade_detect --probability P.png ...` (the whole segmentation given P: both MRF stages)",
          [os.path.join(a.build, "facade_detect"), "--image", "data/sample/synth_0024_image.png", "--disparity",
           disparity, "--probability", probability, "--calib", CALIB, "--out", os.path.join(a.scratch, "given_p")]))
-    lines = ["| process | warm ms |", "|---|---:|"]
+    # Each process with the apps' heap policy (docs/design.md, "Process memory") and with glibc's defaults
+    # (FACADE_PLAIN_HEAP=1), the two alternating.
+    plain = {"FACADE_PLAIN_HEAP": "1"}
+    lines = ["| process | warm ms | with glibc's default heap |", "|---|---:|---:|"]
     for label, cmd in rows:
-        lines.append(f"| {label} | {1000 * statistics.median(wall(cmd) for _ in range(7)):.0f} |")
+        times = {"policy": [], "plain": []}
+        for _ in range(7):
+            times["policy"].append(wall(cmd))
+            times["plain"].append(wall(cmd, plain))
+        lines.append(f"| {label} | {1000 * statistics.median(times['policy']):.0f} | "
+                     f"{1000 * statistics.median(times['plain']):.0f} |")
     return lines
 
 
