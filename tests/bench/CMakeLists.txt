@@ -65,3 +65,7 @@ target_compile_definitions(bench_classifier PRIVATE FACADE_SOURCE_DIR="${PROJECT
 # The whole chain with the shipped models, classification to facades (docs/benchmarks.md, "End to end").
 facade_add_benchmark(bench_pipeline LIBS opencv_core)
 target_compile_definitions(bench_pipeline PRIVATE FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Stereo matching timed apart: the KITTI pair (../shared/data) and a synthetic SGBM pair (docs/benchmarks.md).
+facade_add_benchmark(bench_stereo LIBS opencv_core)
+target_compile_definitions(bench_stereo PRIVATE FACADE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
