@@ -454,7 +454,9 @@ void FacadeLabeler::Options::validate() const
 
 struct FacadeLabeler::Workspace
 {
-  std::optional<GraphCutMrf> mid, high;
+  // One MRF for both levels (the mid level's labels are copied out before the high level resets it): one set of
+  // max-flow buffers, the larger level's, instead of one per level.
+  std::optional<GraphCutMrf> mrf;
   std::vector<float> valid_disparities;
   std::vector<std::uint8_t> active, background_neighbours;
   std::vector<int> previous, start;
@@ -529,7 +531,7 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
   const auto start = Clock::now();
   const int width = probability.cols, height = probability.rows;
   Workspace* const workspace = &this->workspace();
-  GraphCutMrf& mrf = mrfIn(workspace->mid, width, height, 2);
+  GraphCutMrf& mrf = mrfIn(workspace->mrf, width, height, 2);
   const GraphCutMrf::LabelCosts background = mrf.dataCosts(0), building = mrf.dataCosts(1);
   for (int v = 0; v < height; ++v) {
     const float* row = probability.ptr<float>(v);
@@ -612,7 +614,7 @@ FacadeLabels FacadeLabeler::labelFacades(const cv::Mat& disparity_px, const cv::
   for (int round = 0;; ++round) {
     // One MRF (and one set of max-flow buffers) for every labelling and frame: reset() keeps its memory.
     const int labels = static_cast<int>(offered.size()) + 1;
-    GraphCutMrf& mrf = mrfIn(workspace->high, width, height, labels);
+    GraphCutMrf& mrf = mrfIn(workspace->mrf, width, height, labels);
     if (fixed_background)
       mrf.setActiveMask(active);
     mrf.setSmoothness(options_.gammaHigh(width));
