@@ -119,11 +119,11 @@ FrameOutcome detectFrame(const facade::app::FrameFiles& files, const Job& job, f
                           planesDocument(result, disparity.size(), job.settings.encoding, job.depth_scale, job.preset,
                                          job.seed, calibration));
   facade::writePng(outputs.path("overlay.png"), facade::renderLabelOverlay(image, result.facades));
-  facade::writePcd(outputs.path("cloud.pcd"),
-                   facade::labelledCloud(facade::uvdCloudFromDisparity(disparity, job.depth_scale), result.facades));
+  facade::writePcd(outputs.path("cloud.pcd"), facade::uvdCloudFromDisparity(disparity, job.depth_scale),
+                   result.facades);
   if (calibration)
-    facade::writePcd(outputs.path("cloud_metric.pcd"),
-                     facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), result.facades));
+    facade::writePcd(outputs.path("cloud_metric.pcd"), facade::metricCloudFromDisparity(disparity, *calibration),
+                     result.facades);
   outcome.timing.emplace_back("write", facade::app::msSince(write_start));
   outcome.timing.emplace_back("total", processing_ms);
   facade::writeTimingJson(outputs.path("timing.json"), outcome.timing);

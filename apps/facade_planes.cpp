@@ -84,10 +84,10 @@ int run(int argc, char** argv)
       candidates, disparity.size(), encoding, extractor_options.depth_scale, preset, seed, calibration);
   facade::writePlanesJson(outputs.path("planes.json"), document);
   const cv::Mat labels = facade::supportLabels(candidates);
-  facade::writePcd(outputs.path("cloud.pcd"), facade::labelledCloud(*cloud, labels));
+  facade::writePcd(outputs.path("cloud.pcd"), *cloud, labels);
   if (calibration)
-    facade::writePcd(outputs.path("cloud_metric.pcd"),
-                     facade::labelledCloud(facade::metricCloudFromDisparity(disparity, *calibration), labels));
+    facade::writePcd(outputs.path("cloud_metric.pcd"), facade::metricCloudFromDisparity(disparity, *calibration),
+                     labels);
   if (!image.empty())
     facade::writePng(outputs.path("overlay.png"), facade::renderLabelOverlay(image, labels));
   timing.emplace_back("write", facade::app::msSince(write_start));

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -17,6 +18,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "facade/errors.h"
+#include "facade/pcd_writer.h"
+#include "facade/uvd_cloud.h"
 #include "test_support.h"
 
 namespace facade {
@@ -662,6 +665,57 @@ TEST(Io, PcdWriterWritesWhatPclWrites)
   writePcd(dir.file("ours_e.pcd"), pcl::PointCloud<pcl::PointXYZ>());
   pcl::io::savePCDFileBinary(dir.file("pcl_e.pcd"), pcl::PointCloud<pcl::PointXYZ>());  // PCL: the header, -1
   EXPECT_EQ(fileBytes(dir.file("ours_e.pcd")), fileBytes(dir.file("pcl_e.pcd")));
+}
+
+TEST(Io, StreamedLabelledPcdWritesWhatPclWrites)
+{
+  // writePcd(path, cloud, labels), which streams the file row by row, against savePCDFileBinary of the same points
+  // as one labelled cloud (the XYZ cloud's sensor pose), byte for byte; then its input checks and a failed write.
+  TempDir dir;
+  pcl::PointCloud<pcl::PointXYZ> cloud(6, 4);
+  cv::Mat labels(4, 6, CV_16UC1);
+  pcl::PointCloud<pcl::PointXYZL> labelled(6, 4);
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 6; ++u) {
+      pcl::PointXYZ& p = cloud.at(u, v);
+      p.x = 0.25f * static_cast<float>(u) - 1.0f, p.y = 3.0f / (1.0f + static_cast<float>(v));
+      p.z = -0.01f * static_cast<float>(u * v);
+      labels.at<std::uint16_t>(v, u) = static_cast<std::uint16_t>((u + 7 * v) % 5 == 0 ? 0 : 1000 * u + v);
+    }
+  cloud.at(2, 1).x = cloud.at(2, 1).y = cloud.at(2, 1).z = kNan;
+  labels.at<std::uint16_t>(3, 5) = 65535;
+  cloud.sensor_origin_ = Eigen::Vector4f(0.5f, 1.0f, -2.0f, 0.0f);
+  cloud.sensor_orientation_ = Eigen::Quaternionf(0.8f, -0.2f, 0.1f, 0.3f).normalized();
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 6; ++u) {
+      const pcl::PointXYZ& p = cloud.at(u, v);
+      pcl::PointXYZL& q = labelled.at(u, v);
+      q.x = p.x, q.y = p.y, q.z = p.z;
+      q.label = labels.at<std::uint16_t>(v, u);
+    }
+  labelled.sensor_origin_ = cloud.sensor_origin_;
+  labelled.sensor_orientation_ = cloud.sensor_orientation_;
+  writePcd(dir.file("streamed.pcd"), cloud, labels);
+  ASSERT_EQ(pcl::io::savePCDFileBinary(dir.file("pcl.pcd"), labelled), 0);
+  EXPECT_EQ(fileBytes(dir.file("streamed.pcd")), fileBytes(dir.file("pcl.pcd")));
+  // The same bytes as the labelled cloud through the other writer (what facade_detect wrote before).
+  cloud.sensor_origin_ = Eigen::Vector4f::Zero();
+  cloud.sensor_orientation_ = Eigen::Quaternionf::Identity();
+  writePcd(dir.file("streamed2.pcd"), cloud, labels);
+  writePcd(dir.file("whole.pcd"), labelledCloud(cloud, labels));
+  EXPECT_EQ(fileBytes(dir.file("streamed2.pcd")), fileBytes(dir.file("whole.pcd")));
+
+  pcl::PointCloud<pcl::PointXYZ> unorganised;
+  unorganised.push_back(pcl::PointXYZ(1.0f, 2.0f, 3.0f));
+  const std::string bad = dir.file("bad.pcd");
+  expectErrorNaming<InputError>([&] { writePcd(bad, unorganised, cv::Mat(1, 1, CV_16UC1, cv::Scalar(0))); }, bad,
+                                "organised");
+  expectErrorNaming<InputError>([&] { writePcd(bad, cloud, cv::Mat(4, 5, CV_16UC1, cv::Scalar(0))); }, bad, "labels");
+  expectErrorNaming<InputError>([&] { writePcd(bad, cloud, cv::Mat(4, 6, CV_8UC1, cv::Scalar(0))); }, bad, "labels");
+  EXPECT_FALSE(std::filesystem::exists(bad));
+  const std::string unwritable = dir.file("no-such-folder/c.pcd");
+  expectErrorNaming<IoError>([&] { writePcd(unwritable, cloud, labels); }, unwritable);
+  EXPECT_FALSE(std::filesystem::exists(unwritable));
 }
 
 TEST(Io, LabelledPcdReadsAsXyz)

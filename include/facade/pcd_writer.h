@@ -11,11 +11,16 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/core/mat.hpp>
 
 namespace facade {
 
 /// \brief Writes a cloud as binary PCD (fields x y z, and label; the cloud's width, height and sensor pose).
 void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZL>& cloud);
 void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud);
+/// \brief The organised \p cloud with the CV_16UC1 \p labels (same W×H) as a labelled PCD (x y z label): the bytes
+/// writePcd(path, labelledCloud(cloud, labels)) writes, streamed row by row (neither the labelled cloud nor the file
+/// is held in memory). facade::InputError for an unorganised cloud or labels of another size or type.
+void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& cloud, const cv::Mat& labels);
 
 }  // namespace facade
