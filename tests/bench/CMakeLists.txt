@@ -6,7 +6,7 @@ find_package(benchmark REQUIRED)
 # facade_add_benchmark(<name> [LIBS <extra libs...>]): tests/bench/<name>.cpp → ${PROJECT_BINARY_DIR}/bench/<name>.
 function(facade_add_benchmark name)
   cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp steady_heap.cpp)  # steady_heap.cpp: glibc's heap fixed before main
   target_link_libraries(${name} PRIVATE facade facade_evaluation benchmark::benchmark ${B_LIBS})
   target_compile_options(${name} PRIVATE ${FACADE_WARNINGS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

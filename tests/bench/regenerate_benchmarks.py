@@ -324,6 +324,9 @@ def main():
     if drift > a.max_drift and not a.force:
         sys.exit(f"regenerate_benchmarks: the host's speed drifted by {100 * drift:.0f} % during the run (probe: "
                  f"{listed} ms); {a.doc} is left as it was: run again on a steady host, or --force")
+    when = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    replace_table(lines, "probes", ["| run | sections | probes: PCL's organised pipeline, ms |", "|---|---|---|",
+                                    f"| {when} | {', '.join(names)} | {listed} |"])
     with open(a.doc, "w") as f:
         f.write("\n".join(lines))
     print(f"regenerate_benchmarks: {len(names)} table(s) written into {a.doc} (probe: {listed} ms)", file=sys.stderr)
