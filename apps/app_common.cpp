@@ -226,7 +226,8 @@ LoadedPair loadStereoPair(const FrameFiles& files, const FrameSettings& settings
   const std::string& left_path = files.image;
   const std::string& right_path = files.right;
   LoadedPair pair;
-  pair.left = readGrayImage(left_path);
+  GrayAndColorImage left = readGrayAndColorImage(left_path);
+  pair.left = left.gray;
   requireFrameSize(pair.left.size(), left_path);
   pair.right = readGrayImage(right_path);
   requireSize(pair.right, pair.left.size(), right_path, "left image " + left_path);
@@ -237,8 +238,10 @@ LoadedPair loadStereoPair(const FrameFiles& files, const FrameSettings& settings
                      " (the two images of a pair come from cameras of one kind)");
   pair.colour = left_kind.find("colour") != std::string::npos;
   const std::optional<StereoRig>& rig = settings.rig;
-  if (!rig || !rig->needsRectification(pair.left.size(), "the image " + left_path, settings.pair_input))
+  if (!rig || !rig->needsRectification(pair.left.size(), "the image " + left_path, settings.pair_input)) {
+    pair.left_color = left.color;
     return pair;
+  }
   const auto start = std::chrono::steady_clock::now();
   pair.rectifier.emplace(*rig);
   StereoPair rectified = pair.rectifier->rectify(pair.left, pair.right);
@@ -460,7 +463,7 @@ void requireDisparitySource(const FrameFiles& files)
 }
 
 cv::Mat loadDisparity(const FrameFiles& files, const FrameSettings& settings,
-                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image)
+                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image, cv::Mat* left_color)
 {
   requireDisparitySource(files);
   if (!files.disparity.empty()) {
@@ -471,16 +474,24 @@ cv::Mat loadDisparity(const FrameFiles& files, const FrameSettings& settings,
     if (settings.rig)
       settings.rig->requireRectifiedSize(disparity.size(), "the disparity map " + path);
     if (!files.image.empty()) {
-      const cv::Mat left = readGrayImage(files.image);
-      requireSize(left, disparity.size(), files.image, "disparity map " + path);
+      GrayAndColorImage left;
+      if (left_color)
+        left = readGrayAndColorImage(files.image);
+      else
+        left.gray = readGrayImage(files.image);
+      requireSize(left.gray, disparity.size(), files.image, "disparity map " + path);
       if (left_image)
-        *left_image = left;
+        *left_image = left.gray;
+      if (left_color)
+        *left_color = left.color;
     }
     return disparity;
   }
   const LoadedPair pair = loadStereoPair(files, settings, timing);
   if (left_image)
     *left_image = pair.left;
+  if (left_color)
+    *left_color = pair.left_color;
   const auto start = std::chrono::steady_clock::now();
   const auto camera = settings.calibration();
   const StereoMatcher matcher(camera ? StereoMatcher::Options::forCalibration(*camera) : StereoMatcher::Options());
@@ -558,7 +569,7 @@ bool colourImage(const std::string& image_path)
 }
 
 FrameClassifier Classifiers::forFrame(const FrameFiles& files, const cv::Mat& gray,
-                                      std::vector<std::pair<std::string, double>>& timing)
+                                      std::vector<std::pair<std::string, double>>& timing, const cv::Mat& color)
 {
   const bool colour_input = colourImage(files.image);
   FrameClassifier frame;
@@ -577,7 +588,7 @@ FrameClassifier Classifiers::forFrame(const FrameFiles& files, const cv::Mat& gr
     if (!colour_input)
       throw InputError(frame.path + ": a colour model (Lab colour features), but the image " + files.image +
                        " is gray; give a colour image, or a gray model (data/bma_default.yml)");
-    frame.image = leftColorImage(files, settings_);
+    frame.image = color.empty() ? leftColorImage(files, settings_) : color;
   }
   return frame;
 }

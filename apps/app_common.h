@@ -86,6 +86,8 @@ struct LoadedPair
   cv::Mat left;
   cv::Mat right;
   bool colour = false;                       ///< the files are colour images
+  cv::Mat left_color;                        ///< the left image in colour, from the same decode (empty for gray
+                                             ///< files, and when the pair was rectified: leftColorImage() then)
   std::optional<StereoRectifier> rectifier;  ///< set when the pair was rectified
 };
 /// Reads --image and --right; a right image of another size, bit depth or colour kind than the left, or a pair of
@@ -128,9 +130,11 @@ void requireDisparitySource(const FrameFiles& files);
 /// The frame's disparity: the disparity file read with the settings' encoding, or StereoSGBM on the pair of
 /// loadStereoPair() (its time is appended to \p timing as "stereo"). An image given with a disparity map must match
 /// its size, and a disparity map the rectified size of --calib's file; neither is rectified. The left image read on
-/// the way (rectified with the pair) goes to \p left_image when asked (empty without an image).
+/// the way (rectified with the pair) goes to \p left_image when asked (empty without an image), and from the same
+/// decode its colour to \p left_color when asked (empty for a gray image, or when the pair was rectified).
 cv::Mat loadDisparity(const FrameFiles& files, const FrameSettings& settings,
-                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr);
+                      std::vector<std::pair<std::string, double>>* timing, cv::Mat* left_image = nullptr,
+                      cv::Mat* left_color = nullptr);
 
 /// The smallest frame the apps take, in pixels per side: the 5×5 window of the normals and of the matcher.
 constexpr int kMinFrameSide = 5;
@@ -186,9 +190,10 @@ public:
   /// The classifier for the frame of \p files and the image it classifies: \p gray, or the image read in colour
   /// (and rectified like the pair, see leftColorImage()) when the model has colour features; a gray image for a
   /// colour model is an InputError naming both. A model's load time is appended to \p timing as "load_model" on
-  /// the frame that loads it.
+  /// the frame that loads it. \p color, when not empty, is the frame's left image in colour already read (as
+  /// loadDisparity() gives it), used instead of reading the file again.
   FrameClassifier forFrame(const FrameFiles& files, const cv::Mat& gray,
-                           std::vector<std::pair<std::string, double>>& timing);
+                           std::vector<std::pair<std::string, double>>& timing, const cv::Mat& color = cv::Mat());
 
 private:
   FrameSettings settings_;

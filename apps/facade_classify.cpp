@@ -59,10 +59,10 @@ int run(int argc, char** argv)
   // stages, "write" (the outputs), "total" (processing: inputs in memory to results in memory).
   std::vector<std::pair<std::string, double>> loading;  // rectify, stereo, load_model
   const auto read_start = std::chrono::steady_clock::now();
-  cv::Mat image;
-  const cv::Mat disparity = facade::app::loadDisparity(files, settings, &loading, &image);
+  cv::Mat image, image_color;
+  const cv::Mat disparity = facade::app::loadDisparity(files, settings, &loading, &image, &image_color);
   facade::app::Classifiers classifiers(settings);
-  const facade::app::FrameClassifier loaded = classifiers.forFrame(files, image, loading);
+  const facade::app::FrameClassifier loaded = classifiers.forFrame(files, image, loading, image_color);
   const facade::app::InputTiming input = facade::app::inputTiming(facade::app::msSince(read_start), loading);
   std::vector<std::pair<std::string, double>> timing = input.stages;
   double processing_ms = input.processing_ms;

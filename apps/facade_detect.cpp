@@ -89,8 +89,8 @@ FrameOutcome detectFrame(const facade::app::FrameFiles& files, const Job& job, f
   FrameOutcome outcome;
   std::vector<std::pair<std::string, double>> loading;  // rectify, stereo, load_model: timed by the loaders
   const auto read_start = std::chrono::steady_clock::now();
-  cv::Mat image;
-  const cv::Mat disparity = facade::app::loadDisparity(files, job.settings, &loading, &image);
+  cv::Mat image, image_color;
+  const cv::Mat disparity = facade::app::loadDisparity(files, job.settings, &loading, &image, &image_color);
   // P(building): the given map, or the BMA+D classifier's (--model, else the shipped model).
   cv::Mat probability;
   std::optional<facade::app::FrameClassifier> classifier;
@@ -98,7 +98,7 @@ FrameOutcome detectFrame(const facade::app::FrameFiles& files, const Job& job, f
     probability = facade::readProbabilityMap(files.probability);
     facade::requireSize(probability, disparity.size(), files.probability, "the disparity map");
   } else {
-    classifier = classifiers.forFrame(files, image, loading);
+    classifier = classifiers.forFrame(files, image, loading, image_color);
   }
   const facade::app::InputTiming input = facade::app::inputTiming(facade::app::msSince(read_start), loading);
   outcome.timing = input.stages;

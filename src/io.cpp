@@ -327,12 +327,9 @@ void writeJson(const std::string& path, const Json& document)
 
 namespace {
 
-/// An 8-bit image of \p channels (1 or 3) from any 8- or 16-bit image with 1, 3 or 4 channels.
-cv::Mat readEightBit(const std::string& path, int channels, GrayImage gray = GrayImage::kReplicate)
+/// An 8-bit image of \p channels (1 or 3) from a decoded 8- or 16-bit image with 1, 3 or 4 channels.
+cv::Mat toEightBit(cv::Mat image, int channels)
 {
-  cv::Mat image = readImage(path, kGrayKind);
-  if (channels == 3 && image.channels() == 1 && gray == GrayImage::kReject)
-    throw InputError(path + ": a gray image where a colour one is needed (a colour model's features read colour)");
   // cvtColor codes by [channels in file][channels wanted / 2]: 1 → {none, gray to BGR}, 3 → {BGR to gray, none}, ...
   static const int kCodes[5][2] = {{-1, -1},
                                    {-1, cv::COLOR_GRAY2BGR},
@@ -345,6 +342,15 @@ cv::Mat readEightBit(const std::string& path, int channels, GrayImage gray = Gra
   if (image.depth() == CV_16U)
     image.convertTo(image, CV_8U, 1.0 / 257.0);
   return image;
+}
+
+/// An 8-bit image of \p channels (1 or 3) from any 8- or 16-bit image file with 1, 3 or 4 channels.
+cv::Mat readEightBit(const std::string& path, int channels, GrayImage gray = GrayImage::kReplicate)
+{
+  cv::Mat image = readImage(path, kGrayKind);
+  if (channels == 3 && image.channels() == 1 && gray == GrayImage::kReject)
+    throw InputError(path + ": a gray image where a colour one is needed (a colour model's features read colour)");
+  return toEightBit(std::move(image), channels);
 }
 
 }  // namespace
@@ -385,6 +391,17 @@ cv::Mat readGrayImage(const std::string& path)
 cv::Mat readColorImage(const std::string& path, GrayImage gray)
 {
   return readEightBit(path, 3, gray);
+}
+
+GrayAndColorImage readGrayAndColorImage(const std::string& path)
+{
+  const cv::Mat image = readImage(path, kGrayKind);
+  GrayAndColorImage result;
+  // toEightBit never writes into the decoded pixels (each conversion makes a new buffer): no copy needed.
+  result.gray = toEightBit(image, 1);
+  if (image.channels() > 1)
+    result.color = toEightBit(image, 3);
+  return result;
 }
 
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding)

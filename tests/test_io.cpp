@@ -313,6 +313,40 @@ TEST(Io, ColourImagesReadAsBgr)
   expectErrorNaming<IoError>([&] { readColorImage(dir.file("none.png")); }, dir.file("none.png"));
 }
 
+TEST(Io, GrayAndColourFromOneDecodeAreTheTwoReadersPixels)
+{
+  // readGrayAndColorImage against readGrayImage and readColorImage on every kind of file they take: 8- and 16-bit,
+  // gray, BGR and BGRA (a PPM as well as PNGs); a gray file gives no colour.
+  TempDir dir;
+  cv::RNG rng(7);
+  std::vector<std::pair<std::string, cv::Mat>> files;
+  for (const int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1, CV_16UC3, CV_16UC4}) {
+    cv::Mat m(9, 13, type);
+    rng.fill(m, cv::RNG::UNIFORM, 0, CV_MAT_DEPTH(type) == CV_16U ? 65536 : 256);
+    files.emplace_back(dir.file("t" + std::to_string(type) + ".png"), m);
+  }
+  cv::Mat ppm(5, 7, CV_8UC3);
+  rng.fill(ppm, cv::RNG::UNIFORM, 0, 256);
+  files.emplace_back(dir.file("p.ppm"), ppm);
+  for (const auto& [path, pixels] : files) {
+    ASSERT_TRUE(cv::imwrite(path, pixels)) << path;
+    const GrayAndColorImage both = readGrayAndColorImage(path);
+    const cv::Mat gray = readGrayImage(path);
+    ASSERT_EQ(both.gray.type(), CV_8UC1) << path;
+    EXPECT_EQ(cv::countNonZero(both.gray != gray), 0) << path;
+    if (pixels.channels() == 1) {
+      EXPECT_TRUE(both.color.empty()) << path;
+      continue;
+    }
+    const cv::Mat colour = readColorImage(path);
+    ASSERT_EQ(both.color.type(), CV_8UC3) << path;
+    cv::Mat differs;
+    cv::compare(both.color.reshape(1), colour.reshape(1), differs, cv::CMP_NE);
+    EXPECT_EQ(cv::countNonZero(differs), 0) << path;
+  }
+  expectErrorNaming<IoError>([&] { readGrayAndColorImage(dir.file("none.png")); }, dir.file("none.png"));
+}
+
 TEST(Io, MaskIsBinarised)
 {
   TempDir dir;

@@ -62,6 +62,15 @@ enum class GrayImage
 /// alpha dropped, 16-bit scaled by 1/257): the input of colour features.
 cv::Mat readColorImage(const std::string& path, GrayImage gray = GrayImage::kReplicate);
 
+/// \brief One decode for both: readGrayImage(path) as \p gray and, when the file has colour (3 or 4 channels),
+/// readColorImage(path) as \p color (empty for a gray file). The same pixels as the two calls, half the decoding.
+struct GrayAndColorImage
+{
+  cv::Mat gray;   ///< CV_8UC1
+  cv::Mat color;  ///< CV_8UC3 BGR, or empty
+};
+GrayAndColorImage readGrayAndColorImage(const std::string& path);
+
 /// \brief Reads a 1-channel 8- or 16-bit PNG/PGM disparity map; returns CV_32F pixels with NaN where invalid.
 cv::Mat readDisparity(const std::string& path, const DisparityEncoding& encoding = {});
 
