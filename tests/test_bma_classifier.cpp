@@ -612,6 +612,17 @@ struct ImageOnlyTraining
   }
 };
 
+/// \p frame's mirror image (image and labels flipped left-right) in fresh buffers, as a copy added by hand.
+BmaTrainingFrame mirrored(const BmaTrainingFrame& frame)
+{
+  BmaTrainingFrame out = frame;
+  out.image = cv::Mat();  // fresh buffers: the copy's share frame's pixels
+  out.building = cv::Mat();
+  cv::flip(frame.image, out.image, 1);
+  cv::flip(frame.building, out.building, 1);
+  return out;
+}
+
 TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
 {
   // mirror_image_frames: the labelled image without a disparity is trained on as itself and as its mirror image,
@@ -620,11 +631,7 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedMirrored)
   const BmaClassifier::Options& options = t.options;
   const BmaTrainingFrame& stereo = t.stereo;
   const BmaTrainingFrame& image_only = t.image_only;
-  BmaTrainingFrame by_hand = image_only;
-  by_hand.image = cv::Mat();  // fresh buffers: the copy's share image_only's pixels
-  by_hand.building = cv::Mat();
-  cv::flip(image_only.image, by_hand.image, 1);
-  cv::flip(image_only.building, by_hand.building, 1);
+  const BmaTrainingFrame by_hand = mirrored(image_only);
   const cv::Mat image_before = image_only.image.clone(), building_before = image_only.building.clone();
 
   BmaClassifier::Options mirroring = options;
@@ -660,7 +667,8 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedThroughAnotherTone)
   const BmaClassifier::Options& options = t.options;
   const BmaTrainingFrame& stereo = t.stereo;
   const BmaTrainingFrame& image_only = t.image_only;
-  const auto tone = [](const BmaTrainingFrame& frame, double gamma, bool flip) {
+  // A tone curve is per pixel, so the mirror's darker copy is the mirror image toned.
+  const auto tone = [](const BmaTrainingFrame& frame, double gamma) {
     BmaTrainingFrame out = frame;
     out.image = cv::Mat(frame.image.size(), CV_8UC1);
     out.building = frame.building.clone();
@@ -668,25 +676,16 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedThroughAnotherTone)
       for (int u = 0; u < frame.image.cols; ++u)
         out.image.at<std::uint8_t>(v, u) =
             cv::saturate_cast<std::uint8_t>(255.0 * std::pow(frame.image.at<std::uint8_t>(v, u) / 255.0, gamma));
-    if (flip) {
-      cv::flip(out.image, out.image, 1);
-      cv::flip(frame.building, out.building, 1);
-    }
     return out;
   };
-  BmaTrainingFrame mirror = image_only;
-  mirror.image = cv::Mat();
-  mirror.building = cv::Mat();
-  cv::flip(image_only.image, mirror.image, 1);
-  cv::flip(image_only.building, mirror.building, 1);
+  const BmaTrainingFrame mirror = mirrored(image_only);
   const cv::Mat image_before = image_only.image.clone();
 
   BmaClassifier::Options toning = options;
   toning.vary_tone_frames = true;
   BmaTrainingStats stats, hand_stats;
   const BmaClassifier toned = BmaClassifier::train({stereo, image_only}, toning, &stats);
-  const BmaClassifier added =
-      BmaClassifier::train({stereo, image_only, tone(image_only, 0.6, false)}, options, &hand_stats);
+  const BmaClassifier added = BmaClassifier::train({stereo, image_only, tone(image_only, 0.6)}, options, &hand_stats);
   EXPECT_EQ(cv::norm(image_only.image, image_before, cv::NORM_INF), 0.0);  // the given frame stays as it was
   EXPECT_EQ(stats.frames, 3);
   EXPECT_EQ(stats.samples_image, hand_stats.samples_image);
@@ -702,8 +701,8 @@ TEST(BmaClassifier, FramesWithoutADisparityAreAlsoTrainedThroughAnotherTone)
   toning.mirror_image_frames = true;
   const BmaClassifier both = BmaClassifier::train({stereo, image_only}, toning, &stats);
   EXPECT_EQ(stats.frames, 5);
-  const BmaClassifier both_by_hand = BmaClassifier::train(
-      {stereo, image_only, tone(image_only, 0.6, false), mirror, tone(image_only, 1.6, true)}, options);
+  const BmaClassifier both_by_hand =
+      BmaClassifier::train({stereo, image_only, tone(image_only, 0.6), mirror, tone(mirror, 1.6)}, options);
   EXPECT_EQ(cv::norm(both.predict(scene.left, scene.disparity), both_by_hand.predict(scene.left, scene.disparity),
                      cv::NORM_INF),
             0.0);
