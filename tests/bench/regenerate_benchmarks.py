@@ -400,20 +400,19 @@ def main():
     if drift > a.max_drift and not a.force:
         sys.exit(f"regenerate_benchmarks: the host's speed drifted by {100 * drift:.0f} % during the run (probe: "
                  f"{listed} ms); {a.doc} is left as it was: run again on a steady host, or --force")
-    # One row per section: the run that last wrote it (a run of some sections keeps the others' rows).
-    when = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    # One row per section: the probes of the run that last wrote it (a run of some sections keeps the others' rows).
     marker = lines.index(f"{MARKER}probes -->")
     rows = {}
     for line in lines[marker + 3:]:
         if not line.startswith("|"):
             break
         cells = [c.strip() for c in line.strip("|").split("|")]
-        if len(cells) == 3 and cells[0].strip("`") in SECTIONS:
+        if len(cells) == 2 and cells[0].strip("`") in SECTIONS:
             rows[cells[0].strip("`")] = line
     for n in names:
-        rows[n] = f"| `{n}` | {when} | {listed} |"
-    replace_table(lines, "probes", ["| section | last written | probes of that run: PCL's organised pipeline, ms |",
-                                    "|---|---|---|"] + [rows[n] for n in SECTIONS if n in rows])
+        rows[n] = f"| `{n}` | {listed} |"
+    replace_table(lines, "probes", ["| section | probes of the run that wrote it: PCL's organised pipeline, ms |",
+                                    "|---|---|"] + [rows[n] for n in SECTIONS if n in rows])
     with open(a.doc, "w") as f:
         f.write("\n".join(lines))
     print(f"regenerate_benchmarks: {len(names)} table(s) written into {a.doc} (probe: {listed} ms)", file=sys.stderr)
