@@ -155,15 +155,7 @@ void validateEncoding(const DisparityEncoding& encoding, const std::string& path
 
 void writeBytes(const std::string& path, const void* data, size_t size)
 {
-  writeAtomically(path, [&](const std::string& temp) {
-    std::FILE* file = std::fopen(temp.c_str(), "wb");
-    if (!file)
-      throw std::runtime_error(std::strerror(errno));
-    const bool written = std::fwrite(data, 1, size, file) == size;
-    const int write_errno = errno;
-    if (std::fclose(file) != 0 || !written)
-      throw std::runtime_error(std::strerror(written ? errno : write_errno));
-  });
+  writeChunks(path, [&](const ByteSink& put) { put(data, size); });
 }
 
 void writeEncodedPng(const std::string& path, const cv::Mat& image)
@@ -540,6 +532,31 @@ void writeAtomically(const std::string& path, const std::function<void(const std
     std::filesystem::remove(temp, ec);
     throw IoError(path + ": cannot write: " + e.what());
   }
+}
+
+void writeChunks(const std::string& path, const std::function<void(const ByteSink& put)>& produce)
+{
+  writeAtomically(path, [&](const std::string& temp) {
+    std::FILE* file = std::fopen(temp.c_str(), "wb");
+    if (!file)
+      throw std::runtime_error(std::strerror(errno));
+    bool written = true;
+    int write_errno = 0;
+    const ByteSink put = [&](const void* data, std::size_t size) {
+      if (written && std::fwrite(data, 1, size, file) != size) {
+        written = false;
+        write_errno = errno;
+      }
+    };
+    try {
+      produce(put);
+    } catch (...) {
+      std::fclose(file);
+      throw;
+    }
+    if (std::fclose(file) != 0 || !written)
+      throw std::runtime_error(std::strerror(written ? errno : write_errno));
+  });
 }
 
 void writeTextFile(const std::string& path, const std::string& content)

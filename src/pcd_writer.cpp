@@ -1,12 +1,8 @@
 #include "facade/pcd_writer.h"
 
-#include <algorithm>
-#include <cerrno>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,15 +57,12 @@ void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& clo
       labels.rows != static_cast<int>(cloud.height))
     throw InputError(path + ": writePcd: labels must be CV_16UC1 of the cloud's width and height");
   const std::string header = pcdHeader(cloud, "x y z label", "4 4 4 4", "F F F U", "1 1 1 1");
-  writeAtomically(path, [&](const std::string& temp) {
-    std::FILE* file = std::fopen(temp.c_str(), "wb");
-    if (!file)
-      throw std::runtime_error(std::strerror(errno));
-    // Row by row through one buffer of 16 bytes a point: the points as PCL's binary PCD holds them (x y z as floats,
-    // the label as an unsigned 32-bit integer), never the whole file in memory.
-    bool written = std::fwrite(header.data(), 1, header.size(), file) == header.size();
+  // Row by row through one buffer of 16 bytes a point: the points as PCL's binary PCD holds them (x y z as floats,
+  // the label as an unsigned 32-bit integer), never the whole file in memory.
+  writeChunks(path, [&](const ByteSink& put) {
+    put(header.data(), header.size());
     std::vector<char> row(static_cast<std::size_t>(cloud.width) * 16);
-    for (int v = 0; written && v < labels.rows; ++v) {
+    for (int v = 0; v < labels.rows; ++v) {
       const std::uint16_t* label = labels.ptr<std::uint16_t>(v);
       char* out = row.data();
       for (int u = 0; u < labels.cols; ++u, out += 16) {
@@ -80,11 +73,8 @@ void writePcd(const std::string& path, const pcl::PointCloud<pcl::PointXYZ>& clo
         std::memcpy(out + 8, &p.z, 4);
         std::memcpy(out + 12, &l, 4);
       }
-      written = std::fwrite(row.data(), 1, row.size(), file) == row.size();
+      put(row.data(), row.size());
     }
-    const int write_errno = errno;
-    if (std::fclose(file) != 0 || !written)
-      throw std::runtime_error(std::strerror(written ? errno : write_errno));
   });
 }
 

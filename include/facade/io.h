@@ -116,6 +116,12 @@ void writeAtomically(const std::string& path, const std::function<void(const std
 /// temporary file and a rename.
 void writeTextFile(const std::string& path, const std::string& content);
 
+/// \brief Writes to \p path, through writeAtomically, the bytes \p produce hands to the sink it is given, chunk by
+/// chunk: a file written as it is made, never held in memory whole. After a failed write the sink takes no more,
+/// and facade::IoError names the path and the system's reason.
+using ByteSink = std::function<void(const void* data, std::size_t size)>;
+void writeChunks(const std::string& path, const std::function<void(const ByteSink& put)>& produce);
+
 /// \brief One plane of planes.json (docs/design.md, "Files"): its estimate (disparity_plane, covariance and
 /// residual_rms_px, null in the file where not measured) and what the file derives from it, computed on writing
 /// from the plane and the document's depth_scale and calibration (normal_uvd; normal_metric and distance_m).
