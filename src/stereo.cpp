@@ -47,13 +47,14 @@ cv::Mat textured(const cv::Mat& gray_image, double min_texture, int window_px)
   return gradient >= min_texture;
 }
 
-// Enough range for a facade a few metres away in a 500-1300 px wide frame, in StereoSGBM's steps of 16.
-int defaultNumDisparities(int width)
-{
-  return std::max(64, 16 * ((width + 127) / 128));
-}
-
 }  // namespace
+
+int StereoMatcher::Options::searchedDisparities(int width_px) const
+{
+  // The default: enough range for a facade a few metres away in a 500-1300 px wide frame, in StereoSGBM's steps
+  // of 16.
+  return num_disparities != 0 ? num_disparities : std::max(64, 16 * ((width_px + 127) / 128));
+}
 
 StereoMatcher::Options StereoMatcher::Options::forCalibration(const StereoCalibration& calibration,
                                                               double nearest_depth_m)
@@ -82,9 +83,9 @@ cv::Mat StereoMatcher::compute(const cv::Mat& left_image, const cv::Mat& right_i
 {
   requireEightBit(left_image, "left");
   requireEightBit(right_image, "right");
-  require(left_image.type() == right_image.type(),
-          "left image is " + cv::typeToString(left_image.type()) + " but right image is " +
-              cv::typeToString(right_image.type()) + "; expected both gray or both colour");
+  require(left_image.type() == right_image.type(), "left image is " + cv::typeToString(left_image.type()) +
+                                                       " but right image is " + cv::typeToString(right_image.type()) +
+                                                       "; expected both gray or both colour");
   require(left_image.size() == right_image.size(),
           "left image is " + std::to_string(left_image.cols) + "x" + std::to_string(left_image.rows) +
               " but right image is " + std::to_string(right_image.cols) + "x" + std::to_string(right_image.rows) +
@@ -93,7 +94,7 @@ cv::Mat StereoMatcher::compute(const cv::Mat& left_image, const cv::Mat& right_i
   const cv::Mat right = gray(right_image);
 
   const Options& o = options_;
-  const int num_disparities = o.num_disparities == 0 ? defaultNumDisparities(left.cols) : o.num_disparities;
+  const int num_disparities = o.searchedDisparities(left.cols);
   require(num_disparities > 0 && num_disparities % 16 == 0,
           "num_disparities " + std::to_string(o.num_disparities) + " must be a positive multiple of 16 (0 = auto)");
   require(o.block_size >= 1 && o.block_size <= 11 && o.block_size % 2 == 1,
@@ -111,8 +112,8 @@ cv::Mat StereoMatcher::compute(const cv::Mat& left_image, const cv::Mat& right_i
   // SGBM searches no match for the first min_disparity + num_disparities columns: pad them on, or leave them NaN.
   const int band = std::max(0, o.min_disparity + num_disparities);
   require(o.match_left_band || band < left.cols, "min_disparity + num_disparities = " + std::to_string(band) +
-                                                     " leaves no matchable column in a " +
-                                                     std::to_string(left.cols) + " px wide image; lower num_disparities");
+                                                     " leaves no matchable column in a " + std::to_string(left.cols) +
+                                                     " px wide image; lower num_disparities");
   const int pad = o.match_left_band ? band : 0;
   const int unmatched_columns = o.match_left_band ? 0 : band;
 
@@ -140,9 +141,8 @@ cv::Mat StereoMatcher::compute(const cv::Mat& left_image, const cv::Mat& right_i
     float* out = disparity_px.ptr<float>(v);
     for (int u = 0; u < left.cols; ++u) {
       // SGBM marks "no match" as (min_disparity - 1)·16, which is a positive value once min_disparity > 1.
-      const bool invalid = u < unmatched_columns ||
-                           in[u] == (o.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE || in[u] <= 0 ||
-                           (has_texture && !has_texture[u]);
+      const bool invalid = u < unmatched_columns || in[u] == (o.min_disparity - 1) * cv::StereoMatcher::DISP_SCALE ||
+                           in[u] <= 0 || (has_texture && !has_texture[u]);
       out[u] = invalid ? nan : in[u] * scale;
     }
   }

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "facade/stereo.h"
 #include "synthetic_common.h"
 
 namespace facade {
@@ -36,8 +37,7 @@ bool visibleInRight(const View& left, const View& right, const FrameGeometry& fr
 
 int defaultBorderPx(int width)
 {
-  constexpr int kMinNumDisparities = 64;
-  return std::max(kMinNumDisparities, 16 * ((width + 127) / 128));
+  return StereoMatcher::Options().searchedDisparities(width);
 }
 
 namespace {
@@ -86,8 +86,7 @@ FrameGeometry outputFrame(const Options& o)
   return frame;
 }
 
-void addSkyDisparity(const View& left, const FrameGeometry& frame, const Options& opt, Random& rng,
-                     cv::Mat& disparity)
+void addSkyDisparity(const View& left, const FrameGeometry& frame, const Options& opt, Random& rng, cv::Mat& disparity)
 {
   // A matcher on a textureless sky locks on to whatever faint gradient there is (cloud edges, glare, the structure
   // next to it): patches of a few tens of pixels, each with its own, wrong, smoothly varying disparity.
@@ -96,13 +95,14 @@ void addSkyDisparity(const View& left, const FrameGeometry& frame, const Options
   constexpr double kMinWrongPx = 0.5;
   constexpr double kMaxWrongFocalFraction = 0.02;  // up to 2 % of f: 14 px at KITTI's 721 px
   constexpr double kWrongNoisePx = 0.25;
-  const int border = !opt.dropouts ? 0 : opt.invalid_left_border_px < 0 ? defaultBorderPx(frame.width)
-                                                                         : opt.invalid_left_border_px;
+  const int border = !opt.dropouts                    ? 0
+                     : opt.invalid_left_border_px < 0 ? defaultBorderPx(frame.width)
+                                                      : opt.invalid_left_border_px;
   const std::uint32_t blob_salt = rng.bits(), value_salt = rng.bits();
   const double blob_px = kBlobScaleFraction * frame.width, value_px = kValueScaleFraction * frame.width;
   const auto blobField = [&](int u, int v) {
-    return valueNoise2(u / blob_px, v / blob_px, blob_salt) + 0.5 * valueNoise2(2.3 * u / blob_px, 2.3 * v / blob_px,
-                                                                                 blob_salt + 1u);
+    return valueNoise2(u / blob_px, v / blob_px, blob_salt) +
+           0.5 * valueNoise2(2.3 * u / blob_px, 2.3 * v / blob_px, blob_salt + 1u);
   };
   std::vector<double> field;
   for (int v = 0; v < frame.height; ++v)
@@ -125,8 +125,8 @@ void addSkyDisparity(const View& left, const FrameGeometry& frame, const Options
       const double noise = kWrongNoisePx * rng.normal();  // drawn for every sky pixel: the share never shifts it
       if (!(blobField(u, v) > threshold))
         continue;
-      double d = kMinWrongPx + (max_wrong_px - kMinWrongPx) * valueNoise2(u / value_px, v / value_px, value_salt) +
-                 noise;
+      double d =
+          kMinWrongPx + (max_wrong_px - kMinWrongPx) * valueNoise2(u / value_px, v / value_px, value_salt) + noise;
       if (opt.quantisation_px > 0.0)
         d = std::round(d / opt.quantisation_px) * opt.quantisation_px;
       row[u] = d > 0.0 ? static_cast<float>(d) : kInvalidDisparity;

@@ -54,6 +54,9 @@ public:
     /// \brief StereoSGBM as this class ran it before the band, texture and range changes: the left band NaN, no
     /// texture gate. facade_synth's `sgbm` mode keeps it so that its scenes stay a fixed reference.
     static Options plainSgbm();
+    /// \brief The disparities compute() searches for an image \p width_px wide: num_disparities, or when it is 0
+    /// the default for the width (width / 8 rounded up to 16, at least 64).
+    int searchedDisparities(int width_px) const;
   };
 
   StereoMatcher() = default;

@@ -84,9 +84,7 @@ void run(benchmark::State& state, const Pair& pair, bool street)
                                                      ? facade::StereoMatcher::Options::forCalibration(pair.calibration)
                                                      : facade::StereoMatcher::Options::plainSgbm();
   const facade::StereoMatcher matcher(options);
-  // The range compute() searches: an explicit one, else the one it takes from the width.
-  const int range =
-      options.num_disparities > 0 ? options.num_disparities : std::max(64, (pair.left.cols / 8 + 15) / 16 * 16);
+  const int range = options.searchedDisparities(pair.left.cols);
   double seconds = 0.0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
