@@ -74,8 +74,8 @@ def means(path):
     return {b["run_name"]: b for b in data["benchmarks"] if b.get("aggregate_name") == "mean"}
 
 
-def bench(a, name, out):
-    run(PIN + [os.path.join(a.build, "bench", name)] + BENCH_ARGS + [f"--benchmark_out={out}"])
+def bench(a, name, out, args=BENCH_ARGS, extra_env=None):
+    run(PIN + [os.path.join(a.build, "bench", name)] + args + [f"--benchmark_out={out}"], extra_env)
     return out
 
 
@@ -245,9 +245,8 @@ def sizes(a):
 
 def candidates(a):
     """bench_candidates through summarise_candidates.py: its four tables (time, ratios, slopes, accuracy)."""
-    out = os.path.join(a.scratch, "candidates.json")
-    run(PIN + [os.path.join(a.build, "bench", "bench_candidates"), "--benchmark_repetitions=5",
-               "--benchmark_report_aggregates_only=true", "--benchmark_out_format=json", f"--benchmark_out={out}"])
+    out = bench(a, "bench_candidates", os.path.join(a.scratch, "candidates.json"),
+                ["--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true", "--benchmark_out_format=json"])
     text = run([sys.executable, os.path.join(HERE, "summarise_candidates.py"), out]).stdout
     tables, current = [], []
     for line in text.split("\n") + [""]:
@@ -265,9 +264,8 @@ def candidates(a):
 def mrf(a):
     """bench_segmentation (3 repetitions) and bench_mrf (one run, min time 0.2 s): the MRF stages' two tables."""
     seg = means(bench(a, "bench_segmentation", os.path.join(a.scratch, "segmentation.json")))
-    out = os.path.join(a.scratch, "mrf.json")
-    run(PIN + [os.path.join(a.build, "bench", "bench_mrf"), "--benchmark_min_time=0.2", "--benchmark_out_format=json",
-               f"--benchmark_out={out}"])
+    out = bench(a, "bench_mrf", os.path.join(a.scratch, "mrf.json"),
+                ["--benchmark_min_time=0.2", "--benchmark_out_format=json"])
     with open(out) as f:
         solves = {b["run_name"]: b for b in json.load(f)["benchmarks"]}
     sizes = ["500x312", "707x441", "1000x624"]
@@ -318,10 +316,8 @@ def presets(a):
 
 
 def stereo(a):
-    out = os.path.join(a.scratch, "stereo.json")
-    run(PIN + [os.path.join(a.build, "bench", "bench_stereo")] + BENCH_ARGS + [f"--benchmark_out={out}"],
-        {"FACADE_SHARED_DATA_DIR": os.path.join(a.shared, "data")})
-    m = means(out)
+    m = means(bench(a, "bench_stereo", os.path.join(a.scratch, "stereo.json"),
+                    extra_env={"FACADE_SHARED_DATA_DIR": os.path.join(a.shared, "data")}))
     rows = (("KITTI 000001_10, gray", "BM_KittiGrayStreet", "street (`forCalibration`)"),
             ("KITTI 000001_10, gray", "BM_KittiGrayPlain", "StereoSGBM alone (`plainSgbm`)"),
             ("KITTI 000001_10, colour (matched on its gray conversion)", "BM_KittiColourStreet",
