@@ -97,6 +97,7 @@ add_library(facade
   src/facade_labeler.cpp
   src/facade_crease_split.cpp
   src/facade_segmenter.cpp
+  src/segmentation_lattice.cpp
   src/facade_tracker.cpp
   src/facade_sequence.cpp
 )

@@ -516,9 +516,8 @@ FacadeLabeler::Options FacadeLabeler::Options::defaults()
   return options;
 }
 
-BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
+void checkProbabilityMap(const cv::Mat& probability)
 {
-  options_.validate();
   if (probability.empty() || probability.type() != CV_32FC1)
     throw InputError("FacadeLabeler: the probability map must be a non-empty 1-channel CV_32F image");
   for (int v = 0; v < probability.rows; ++v) {
@@ -528,6 +527,12 @@ BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
         throw InputError("FacadeLabeler: probability at (" + std::to_string(u) + ", " + std::to_string(v) + ") is " +
                          std::to_string(row[u]) + ", outside [0, 1]");
   }
+}
+
+BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
+{
+  options_.validate();
+  checkProbabilityMap(probability);
   const auto start = Clock::now();
   const int width = probability.cols, height = probability.rows;
   Workspace* const workspace = &this->workspace();

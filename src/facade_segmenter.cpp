@@ -10,6 +10,7 @@
 #include "facade/errors.h"
 #include "facade/plane_fit.h"
 #include "facade/uvd_cloud.h"
+#include "segmentation_lattice.h"
 #include "stopwatch.h"
 
 namespace facade {
@@ -52,6 +53,8 @@ void FacadeSegmenter::Options::validate() const
     throw InputError("FacadeSegmenter::Options: grow_band_px must be finite and > 0");
   if (!(grow_min_probability >= 0.0 && grow_min_probability <= 1.0))
     throw InputError("FacadeSegmenter::Options: grow_min_probability must be in [0, 1]");
+  if (!(lattice_step >= 1 && lattice_step <= 8))
+    throw InputError("FacadeSegmenter::Options: lattice_step must be in [1, 8]");
 }
 
 FacadeSegmenter::Options FacadeSegmenter::Options::paper(double disparity_scale)
@@ -164,6 +167,8 @@ void FacadeSegmenter::Options::set(const std::string& key, const std::string& va
     grow_band_px = strictNumber(key, value);
   else if (key == "grow_min_probability")
     grow_min_probability = strictNumber(key, value);
+  else if (key == "lattice_step")
+    lattice_step = strictInt(key, value);
   else if (key == "labeler.gamma_mid")
     l.gamma_mid = strictNumber(key, value);
   else if (key == "labeler.gamma_high")
@@ -487,8 +492,28 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
   if (geometry)
     result.ground = geometry->ground;
   FacadeLabeler& labeler = labeler_;
+  const detail::Lattice lattice{options_.lattice_step, disparity_px.cols, disparity_px.rows};
+  // On the lattice a region has step² fewer sites and a border step times shorter: γ follows the lattice's width
+  // (smoothness_reference_width_px), or is divided by the step here when the options hold γ fixed.
+  FacadeLabeler::Options labeler_options = options_.labeler;
+  if (lattice.step > 1 && labeler_options.smoothness_reference_width_px == 0) {
+    labeler_options.gamma_mid /= lattice.step;
+    labeler_options.gamma_high /= lattice.step;
+  }
+  labeler.setOptions(labeler_options);
   // The mid level first: it needs nothing from the planes, and a bad probability map fails before any work.
-  const BuildingLabels building = labeler.labelBuilding(probability);
+  BuildingLabels building;
+  cv::Mat coarse_mask;  // the mid level's mask on the lattice
+  if (lattice.step == 1) {
+    building = labeler.labelBuilding(probability);
+  } else {
+    const auto mid_start = Clock::now();
+    checkProbabilityMap(probability);
+    building = labeler.labelBuilding(lattice.coarseProbability(probability));
+    coarse_mask = building.mask;
+    building.mask = lattice.fineMask(coarse_mask, probability);
+    building.ms = msSince(mid_start);
+  }
   result.building = building.mask;
   result.mid_energy = building.energy;
 
@@ -515,7 +540,19 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
       candidate_of.push_back(static_cast<int>(k));
     }
 
-  const FacadeLabels labels = labeler.labelFacades(disparity_px, result.building, candidate_planes);
+  FacadeLabels labels;
+  if (lattice.step == 1) {
+    labels = labeler.labelFacades(disparity_px, result.building, candidate_planes);
+  } else {
+    const auto high_start = Clock::now();
+    const FacadeLabels coarse = labeler.labelFacades(lattice.coarseDisparity(disparity_px), coarse_mask,
+                                                     lattice.toCoarse(candidate_planes));
+    const double boundary_band_px =
+        options_.labeler.plane_residual_scale_px > 0.0 ? options_.labeler.plane_residual_scale_px : 1.5;
+    labels = lattice.fineLabels(coarse, disparity_px, result.building, boundary_band_px,
+                                options_.labeler.refit_inlier_px);
+    labels.ms = msSince(high_start);
+  }
   result.high_energy = labels.energy;
 
   // Facades: the labels in use, numbered 1..n in candidate order, each with the fit of its band inliers.

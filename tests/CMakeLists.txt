@@ -73,6 +73,8 @@ if(FACADE_BUILD_TESTS)
   facade_add_test(test_overlay LABELS unit)
   facade_add_test(test_facade_labeler LABELS unit)
   facade_add_test(test_facade_segmenter LABELS unit)
+  # The coarser lattice of the MRF stages is private to the library: this test includes its header.
+  facade_add_test(test_segmentation_lattice LABELS unit)
   facade_add_test(test_synthetic_scene LABELS unit)
   # The dispatch between the SSE2 and AVX2 kernels is private to the library: this test includes its header.
   facade_add_test(test_cpu_dispatch LABELS unit)

@@ -30,7 +30,8 @@ const facade::SyntheticScene& scene()
 TEST(FacadeSegmenter, ResultIsConsistent)
 {
   const cv::Mat probability = facade::noisyBuildingProbability(scene().building);
-  for (const auto* preset : {"paper", "default", "default{grow_facades=1}"}) {
+  for (const auto* preset : {"paper", "default", "default{grow_facades=1}", "default{lattice_step=2}",
+                             "paper{lattice_step=3}"}) {
     const auto result = FacadeSegmenter(FacadeSegmenter::Options::fromSpec(preset, 16.0))
                             .segment(scene().disparity, probability, scene().calibration);
     ASSERT_EQ(result.building.size(), scene().disparity.size());
@@ -395,6 +396,45 @@ TEST(FacadeSegmenter, VerticalityPriorOffersOnlyStandingPlanes)
       facade::InputError);
 }
 
+TEST(FacadeSegmenter, ACoarserLatticeFindsTheSameFacades)
+{
+  const cv::Mat probability = facade::noisyBuildingProbability(scene().building);
+  const auto segment = [&](const char* spec) {
+    return FacadeSegmenter(FacadeSegmenter::Options::fromSpec(spec, 16.0))
+        .segment(scene().disparity, probability, scene().calibration);
+  };
+  const facade::FacadeSegmentation pixels = segment("default");
+  const facade::FacadeSegmentation blocks = segment("default{lattice_step=2}");
+  ASSERT_EQ(blocks.facades.size(), pixels.facades.size());
+  // The masks agree but for pixels along their boundaries.
+  const int building = cv::countNonZero(pixels.building);
+  EXPECT_LT(cv::countNonZero(pixels.building != blocks.building), building / 33);
+  // Each facade of the pixels' segmentation has one of the blocks' over nearly all its pixels, with its plane.
+  ASSERT_FALSE(pixels.planes.empty());
+  for (const facade::SegmentedFacade& f : pixels.planes) {
+    if (f.indices.indices.size() < 2000)
+      continue;
+    std::vector<int> overlap(blocks.planes.size() + 1, 0);
+    for (const auto index : f.indices.indices)
+      ++overlap[blocks.facades.ptr<std::uint16_t>()[index]];
+    const auto best = static_cast<std::size_t>(std::max_element(overlap.begin() + 1, overlap.end()) - overlap.begin());
+    ASSERT_GE(best, 1U);
+    EXPECT_GT(overlap[best], 0.95 * static_cast<double>(f.indices.indices.size())) << "facade " << f.id;
+    const facade::Plane& p = f.plane;
+    const facade::Plane& q = blocks.planes[best - 1].plane;
+    EXPECT_LT(facade::dihedralAngleDeg(p.metric(scene().calibration).normal, q.metric(scene().calibration).normal),
+              0.5)
+        << "facade " << f.id;
+    EXPECT_NEAR(q.disparityAt(250, 150), p.disparityAt(250, 150), 0.05) << "facade " << f.id;
+  }
+  // A probability outside [0, 1] is refused on the pixels, not averaged away over a block.
+  cv::Mat bad = probability.clone();
+  bad.at<float>(11, 7) = 1.5f;
+  EXPECT_THROW(FacadeSegmenter(FacadeSegmenter::Options::fromSpec("default{lattice_step=2}", 16.0))
+                   .segment(scene().disparity, bad, scene().calibration),
+               facade::InputError);
+}
+
 TEST(FacadeSegmenter, RejectsMismatchedInputs)
 {
   FacadeSegmenter segmenter(FacadeSegmenter::Options::defaults(16.0));
@@ -429,12 +469,15 @@ TEST(FacadeSegmenter, SpecChangesNamedFieldsOfAPreset)
   EXPECT_EQ(fast.classify_level, 2);
   EXPECT_EQ(fast.merge_block_px, 8);
   EXPECT_EQ(plain.classify_level, 0);
+  EXPECT_EQ(plain.lattice_step, 1);
+  EXPECT_EQ(Options::fromSpec("default{lattice_step=2}", 16.0).lattice_step, 2);
   for (const char* bad :
        {"fast", "default{", "default{merge_coplanar}", "default{nothing=1}", "default{labeler.gamma_mid=0x10}",
         "default{labeler.gamma_mid=2px}", "default{labeler.refit_iterations=1.5}", "default{merge_coplanar=yes}",
         "default{labeler.gamma_mid=-1}", "default{labeler.gamma_mid=1e999}", "default{grow_band_px=0}",
         "default{grow_min_probability=1.5}", "default{labeler.refit_inlier_px=-1}", "default{classify_level=-1}",
-        "default{merge_block_px=0}"})
+        "default{merge_block_px=0}", "default{lattice_step=0}", "default{lattice_step=9}",
+        "default{lattice_step=1.5}"})
     EXPECT_THROW(Options::fromSpec(bad, 16.0), facade::InputError) << bad;
 }
 

@@ -38,6 +38,10 @@ struct FacadeLabels
   double ms = 0.0;
 };
 
+/// \brief Throws facade::InputError unless \p probability is a non-empty CV_32FC1 map with every value in [0, 1]
+/// (the first pixel outside named).
+void checkProbabilityMap(const cv::Mat& probability);
+
 /// \brief Mid- and high-level labelling of one frame.
 ///
 /// Mid level (Eq. 18): E = Σ_s [(1 - b_s) p(s) + b_s (1 - p(s))] - γ_m Σ_{s~t} x_s x_t, one exact min cut (the

@@ -152,6 +152,17 @@ public:
     bool grow_facades = false;
     double grow_band_px = 1.0;
     double grow_min_probability = 0.2;
+    /// The MRF stages on a coarser lattice: P(building) and the disparity reduced to blocks of lattice_step ×
+    /// lattice_step pixels (P their mean, the disparity the mean of their valid pixels, none where fewer than half
+    /// are valid), both labellings solved on the blocks (the candidate planes carried to the blocks' coordinates),
+    /// then brought back to every pixel: a pixel takes its block's label, except beside a block of another label,
+    /// where the mask follows P ≥ ½ at the pixel and the plane label the plane of the blocks around that is nearest
+    /// the pixel's disparity (within labeler.plane_residual_scale_px, 1.5 px when that is 0). The candidates, the
+    /// merge, the split, the growth and the facades' fits stay on the pixels. γ_m and γ_h follow the lattice's width
+    /// (labeler.smoothness_reference_width_px; with none they are divided by the step), so that a region keeps the
+    /// balance of its sites and its border. 1: off (every pixel its own site); 2 solves a quarter of the sites
+    /// (docs/facade_labeling.md, "A coarser lattice").
+    int lattice_step = 1;
     GroundPlaneEstimator::Options ground;
 
     /// \brief Throws facade::InputError naming the first bad field.
@@ -169,7 +180,7 @@ public:
     /// \brief Sets one segmentation field by name from text (numbers read strictly; true / false or 1 / 0):
     /// max_facade_tilt_deg, merge_coplanar, merge_max_angle_deg, merge_max_turn_deg, merge_max_extra_rms,
     /// merge_block_px, split_creases, split_min_ratio, split_min_f, split_band_px, split_min_share, split_max_pieces,
-    /// classify_level, min_facade_px, grow_facades, grow_band_px, grow_min_probability, and
+    /// classify_level, min_facade_px, grow_facades, grow_band_px, grow_min_probability, lattice_step, and
     /// labeler.gamma_mid, labeler.gamma_high, labeler.smoothness_reference_width_px, labeler.max_disparity_quantile,
     /// labeler.enclosed_holes_only, labeler.hole_border_share, labeler.plane_residual_scale_px,
     /// labeler.fill_invalid_regions, labeler.refit_iterations, labeler.refit_inlier_px, labeler.plane_label_cost.

@@ -4,7 +4,8 @@
 /// apart, docs/stereo.md). Two 500×312 frames: the classic synthetic frame of the other benchmarks (seed 14) with the
 /// gray model data/bma_default.yml, and a street scene (facade_synth --layout street, seed 5001, rendered at
 /// 500×312) with the colour model data/bma_default_color.yml and with the gray model on its gray conversion.
-/// The classic frame also under `paper`, both frames with P scored once per level-2 aggregate (classify_level 2),
+/// The classic frame also under `paper`, both frames with P scored once per level-2 aggregate (classify_level 2)
+/// and with the MRF stages on 2 × 2 blocks (lattice_step 2),
 /// and PCL's two plane pipelines of pcl_baselines.h on its metric cloud in the
 /// same run (the metric lift timed with them: they take the disparity as the segmenter does).
 /// Counters: each stage's mean ms (ground, classify, candidates, mid_level, high_level, facades; the PCL rows'
@@ -65,7 +66,7 @@ const facade::SyntheticScene& streetScene()
 }
 
 void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv::Mat& image, const std::string& file,
-         const std::string& preset = "default", int classify_level = 0)
+         const std::string& spec = "default")
 {
   cv::setNumThreads(1);
   const facade::BmaClassifier* classifier = model(file);
@@ -73,9 +74,7 @@ void run(benchmark::State& state, const facade::SyntheticScene& scene, const cv:
     state.SkipWithError(("data/" + file + " not found or unreadable").c_str());
     return;
   }
-  facade::FacadeSegmenter::Options options = facade::FacadeSegmenter::Options::preset(preset, 16.0);
-  options.classify_level = classify_level;
-  facade::FacadeSegmenter segmenter(options);
+  facade::FacadeSegmenter segmenter(facade::FacadeSegmenter::Options::fromSpec(spec, 16.0));
   std::map<std::string, double> sum;
   std::size_t facades = 0;
   for (auto _ : state) {
@@ -113,12 +112,22 @@ void BM_ClassicGrayPaper(benchmark::State& state)
 
 void BM_ClassicGrayClassifyLevel2(benchmark::State& state)
 {
-  run(state, classicScene(), classicScene().left, "bma_default.yml", "default", 2);
+  run(state, classicScene(), classicScene().left, "bma_default.yml", "default{classify_level=2}");
+}
+
+void BM_ClassicGrayLattice2(benchmark::State& state)
+{
+  run(state, classicScene(), classicScene().left, "bma_default.yml", "default{lattice_step=2}");
 }
 
 void BM_StreetColourClassifyLevel2(benchmark::State& state)
 {
-  run(state, streetScene(), streetScene().left_color, "bma_default_color.yml", "default", 2);
+  run(state, streetScene(), streetScene().left_color, "bma_default_color.yml", "default{classify_level=2}");
+}
+
+void BM_StreetColourLattice2(benchmark::State& state)
+{
+  run(state, streetScene(), streetScene().left_color, "bma_default_color.yml", "default{lattice_step=2}");
 }
 
 void runBaseline(benchmark::State& state, const facade::PclPlaneBaseline::Options& options)
@@ -153,11 +162,13 @@ void BM_PclSacNormals(benchmark::State& state)
 BENCHMARK(BM_ClassicGray)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_ClassicGrayPaper)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_ClassicGrayClassifyLevel2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_ClassicGrayLattice2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PclOrganised)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_PclSacNormals)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_StreetColour)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_StreetGray)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_StreetColourClassifyLevel2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_StreetColourLattice2)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 

@@ -1,0 +1,54 @@
+#pragma once
+/// \file segmentation_lattice.h
+/// \brief The MRF stages on a coarser lattice (FacadeSegmenter::Options::lattice_step): a frame's probability and
+/// disparity reduced to blocks of step × step pixels, the planes carried between the two lattices, and the coarse
+/// labels brought back to every pixel with their boundaries placed again on the pixels.
+///
+/// The coarse lattice keeps the disparity in the frame's own pixels of disparity (a block's disparity is the mean
+/// of its valid pixels): every band and residual scale of the labeler keeps its meaning in pixels of disparity; the
+/// smoothness follows the lattice's width (FacadeLabeler::Options::smoothness_reference_width_px). Private to the
+/// library.
+
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "facade/facade_labeler.h"
+#include "facade/plane.h"
+
+namespace facade::detail {
+
+/// The coarse lattice of a frame: block (bu, bv) holds the pixels step·bu .. step·bu + step - 1 of each axis.
+struct Lattice
+{
+  int step = 1;
+  int width = 0, height = 0;  ///< the frame's
+  int coarseWidth() const { return (width + step - 1) / step; }
+  int coarseHeight() const { return (height + step - 1) / step; }
+
+  /// CV_32F P(building) of the frame → the mean over each block.
+  cv::Mat coarseProbability(const cv::Mat& probability) const;
+  /// CV_32F disparity (NaN invalid) → each block's mean over its valid pixels, NaN where fewer than half of the
+  /// block's pixels are valid.
+  cv::Mat coarseDisparity(const cv::Mat& disparity_px) const;
+  /// A plane of the frame's pixel coordinates as one of the block coordinates (a block at its centre), and back.
+  Plane toCoarse(const Plane& plane) const;
+  Plane toFine(const Plane& plane) const;
+  std::vector<Plane> toCoarse(const std::vector<Plane>& planes) const;
+
+  /// \brief The mid-level mask of every pixel from the coarse one: a pixel takes its block's value, except where
+  /// the blocks around its own (3 × 3) disagree, where it is building when P(building) at the pixel is at least ½
+  /// (the boundary placed on the pixels by the classifier).
+  cv::Mat fineMask(const cv::Mat& coarse_mask, const cv::Mat& probability) const;
+
+  /// \brief The high-level labels of every pixel from the coarse labelling, its planes carried to the frame's
+  /// pixels: a pixel outside \p building_mask takes no plane; one whose 3 × 3 blocks around its own all hold its
+  /// block's label, or without a valid disparity, its block's label; any other (a boundary) the plane of those blocks
+  /// nearest its disparity when one lies within \p boundary_band_px of it, else none when one of the blocks has
+  /// none, else its block's. The labels' pixel counts and fits (within \p refit_band_px) are those of the pixels;
+  /// the planes, energy, summary and labellings the coarse labelling's.
+  FacadeLabels fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,
+                          double boundary_band_px, double refit_band_px) const;
+};
+
+}  // namespace facade::detail
