@@ -451,7 +451,7 @@ std::vector<PlaneFit> blockMeanFits(const cv::Mat& disparity_px, const FacadeLab
 }
 
 /// Each facade of result.facades: its pixels, the band inliers of its plane, their fit's covariance and residual.
-void describeFacades(const cv::Mat& disparity_px, double band_px, FacadeSegmentation& result)
+void describeFacades(const cv::Mat& disparity_px, double band_px, bool refit_planes, FacadeSegmentation& result)
 {
   const int width = disparity_px.cols;
   std::vector<PlaneFit> facade_fits(result.planes.size());
@@ -471,8 +471,11 @@ void describeFacades(const cv::Mat& disparity_px, double band_px, FacadeSegmenta
   for (std::size_t i = 0; i < result.planes.size(); ++i) {
     SegmentedFacade& facade = result.planes[i];
     Plane fitted;
-    if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px))
+    if (facade_fits[i].solve(fitted, facade.covariance, facade.residual_rms_px)) {
       facade.covariance *= bandLimitedCovarianceFactor(facade.residual_rms_px, band_px);
+      if (refit_planes)
+        facade.plane = fitted;
+    }
   }
 }
 
@@ -550,7 +553,7 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     const double boundary_band_px =
         options_.labeler.plane_residual_scale_px > 0.0 ? options_.labeler.plane_residual_scale_px : 1.5;
     labels = lattice.fineLabels(coarse, disparity_px, result.building, boundary_band_px,
-                                options_.labeler.refit_inlier_px);
+                                options_.labeler.refit_inlier_px, options_.labeler.enclosed_holes_only);
     labels.ms = msSince(high_start);
   }
   result.high_energy = labels.energy;
@@ -649,7 +652,9 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     result.building = result.building.clone();  // the labeler's mask stays as it was
     result.building.setTo(255, result.facades != 0);
   }
-  describeFacades(disparity_px, band_px, result);
+  // On a coarser lattice the labels' planes were fitted to block means: each facade's plane is then the fit of its
+  // pixels in the band, the fit whose covariance and residual it reports.
+  describeFacades(disparity_px, band_px, lattice.step > 1, result);
   result.probability = probability;
   result.timing_ms = {{"candidates", candidates_ms},
                       {"mid_level", building.ms},

@@ -117,7 +117,7 @@ cv::Mat Lattice::fineMask(const cv::Mat& coarse_mask, const cv::Mat& probability
 }
 
 FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,
-                                 double boundary_band_px, double refit_band_px) const
+                                 double boundary_band_px, double refit_band_px, bool enclosed_holes_only) const
 {
   FacadeLabels fine;
   fine.energy = coarse.energy;
@@ -147,11 +147,20 @@ FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disp
         out[u] = 0;
         continue;
       }
-      if (same[bu] || !isValidDisparity(d[u])) {
+      if (same[bu]) {
         out[u] = own;
         continue;
       }
-      // A boundary: the plane of the blocks around that explains the pixel best, if one does.
+      if (!isValidDisparity(d[u])) {  // at a boundary: no hole of one facade's
+        out[u] = enclosed_holes_only ? std::uint16_t{0} : own;
+        continue;
+      }
+      // A boundary: the block's plane while the pixel lies in its refit band, else the plane of the blocks around
+      // that explains the pixel best, if one does.
+      if (own != 0 && fine.planes[own - 1U].residualPx(u, v, d[u]) < refit_band_px) {
+        out[u] = own;
+        continue;
+      }
       std::uint16_t best = 0;
       double best_residual = boundary_band_px;
       bool unlabelled_near = false;

@@ -43,12 +43,13 @@ struct Lattice
 
   /// \brief The high-level labels of every pixel from the coarse labelling, its planes carried to the frame's
   /// pixels: a pixel outside \p building_mask takes no plane; one whose 3 × 3 blocks around its own all hold its
-  /// block's label, or without a valid disparity, its block's label; any other (a boundary) the plane of those blocks
-  /// nearest its disparity when one lies within \p boundary_band_px of it, else none when one of the blocks has
-  /// none, else its block's. The labels' pixel counts and fits (within \p refit_band_px) are those of the pixels;
-  /// the planes, energy, summary and labellings the coarse labelling's.
+  /// block's label, its block's label; any other (a boundary) with a valid disparity its block's plane while it
+  /// lies within \p refit_band_px of it, else the plane of those blocks nearest its disparity when one lies within
+  /// \p boundary_band_px of it, else none when one of the blocks has none, else its block's; one without a disparity none with \p enclosed_holes_only (it lies in no hole one
+  /// facade encloses), else its block's. The labels' pixel counts and fits (within \p refit_band_px) are those of the
+  /// pixels; the planes, energy, summary and labellings the coarse labelling's.
   FacadeLabels fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,
-                          double boundary_band_px, double refit_band_px) const;
+                          double boundary_band_px, double refit_band_px, bool enclosed_holes_only) const;
 };
 
 }  // namespace facade::detail

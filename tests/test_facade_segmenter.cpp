@@ -470,6 +470,7 @@ TEST(FacadeSegmenter, SpecChangesNamedFieldsOfAPreset)
   EXPECT_EQ(fast.merge_block_px, 8);
   EXPECT_EQ(plain.classify_level, 0);
   EXPECT_EQ(plain.lattice_step, 1);
+  EXPECT_EQ(Options::fromSpec("paper", 16.0).lattice_step, 1);
   EXPECT_EQ(Options::fromSpec("default{lattice_step=2}", 16.0).lattice_step, 2);
   for (const char* bad :
        {"fast", "default{", "default{merge_coplanar}", "default{nothing=1}", "default{labeler.gamma_mid=0x10}",

@@ -108,7 +108,7 @@ TEST(SegmentationLattice, LabelBoundariesArePlacedOnThePixels)
   coarse.energy = 42.0;
   coarse.labellings = 3;
 
-  const facade::FacadeLabels fine = lattice.fineLabels(coarse, d, mask, 1.5, 0.5);
+  const facade::FacadeLabels fine = lattice.fineLabels(coarse, d, mask, 1.5, 0.5, false);
   ASSERT_EQ(fine.labels.size(), d.size());
   EXPECT_EQ(fine.energy, 42.0);
   EXPECT_EQ(fine.labellings, 3);
@@ -143,7 +143,7 @@ TEST(SegmentationLattice, ABoundaryPixelNoPlaneExplainsGoesToTheUnlabelledSide)
   coarse.planes = {lattice.toCoarse(wall)};
   coarse.labels = cv::Mat(2, 4, CV_16UC1, cv::Scalar(0));
   coarse.labels.colRange(0, 2).setTo(1);
-  const facade::FacadeLabels fine = lattice.fineLabels(coarse, d, mask, 1.5, 0.5);
+  const facade::FacadeLabels fine = lattice.fineLabels(coarse, d, mask, 1.5, 0.5, false);
   EXPECT_EQ(fine.labels.at<std::uint16_t>(1, 3), 0);
   EXPECT_EQ(fine.labels.at<std::uint16_t>(1, 2), 1);
   // Block column 0's blocks around reach column 1 only: all the wall's, so the pole pixel there keeps the label.

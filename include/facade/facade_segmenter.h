@@ -160,8 +160,9 @@ public:
     /// the pixel's disparity (within labeler.plane_residual_scale_px, 1.5 px when that is 0). The candidates, the
     /// merge, the split, the growth and the facades' fits stay on the pixels. γ_m and γ_h follow the lattice's width
     /// (labeler.smoothness_reference_width_px; with none they are divided by the step), so that a region keeps the
-    /// balance of its sites and its border. 1: off (every pixel its own site); 2 solves a quarter of the sites
-    /// (docs/facade_labeling.md, "A coarser lattice").
+    /// balance of its sites and its border. 1: every pixel its own site (paper, default); 2 solves a quarter of the
+    /// sites (docs/facade_labeling.md, "A coarser lattice"). The facades' planes are then the fits of their pixels
+    /// within the refit band of the coarse labelling's planes.
     int lattice_step = 1;
     GroundPlaneEstimator::Options ground;
 
@@ -170,7 +171,7 @@ public:
     /// \brief PlaneCandidateExtractor::Options::paper and FacadeLabeler::Options::paper.
     static Options paper(double disparity_scale);
     /// \brief PlaneCandidateExtractor::Options::defaults and FacadeLabeler::Options::defaults, the verticality prior
-    /// at 25° and the coplanar merge (docs/facade_labeling.md measures each).
+    /// at 25°, the coplanar merge and the crease split (docs/facade_labeling.md measures each).
     static Options defaults(double disparity_scale);
     /// \brief "paper" or "default"; anything else throws facade::InputError.
     static Options preset(const std::string& name, double disparity_scale);
