@@ -529,6 +529,73 @@ void checkProbabilityMap(const cv::Mat& probability)
   }
 }
 
+BuildingLabels FacadeLabeler::relabelBuilding(const cv::Mat& probability, const cv::Mat& mask, const cv::Mat& active)
+{
+  options_.validate();
+  checkProbabilityMap(probability);
+  if (mask.type() != CV_8UC1 || active.type() != CV_8UC1 || mask.size() != probability.size() ||
+      active.size() != probability.size())
+    throw InputError("FacadeLabeler::relabelBuilding: expected CV_8UC1 mask and active pixels of the probability "
+                     "map's size");
+  const auto start = Clock::now();
+  const int width = probability.cols, height = probability.rows;
+  const double gamma_mid = options_.gammaMid(width);
+  const double potts = 2.0 * gamma_mid;
+  Workspace* const workspace = &this->workspace();
+  GraphCutMrf& mrf = mrfIn(workspace->mrf, width, height, 2);
+  std::vector<std::uint8_t> sites(static_cast<std::size_t>(width) * height, 0);
+  const GraphCutMrf::LabelCosts background = mrf.dataCosts(0), building = mrf.dataCosts(1);
+  for (int v = 0; v < height; ++v) {
+    const float* p = probability.ptr<float>(v);
+    const std::uint8_t* a = active.ptr<std::uint8_t>(v);
+    double* background_row = background.row(v);
+    double* building_row = building.row(v);
+    for (int u = 0; u < width; ++u) {
+      if (!a[u])
+        continue;
+      sites[static_cast<std::size_t>(v) * width + u] = 1;
+      double to_background = p[u], to_building = 1.0 - p[u];
+      // An edge to a fixed pixel is cut when this pixel takes the other value.
+      const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
+      for (int k = 0; k < 4; ++k) {
+        const int nu = u + du[k], nv = v + dv[k];
+        if (nu < 0 || nv < 0 || nu >= width || nv >= height || active.at<std::uint8_t>(nv, nu))
+          continue;
+        (mask.at<std::uint8_t>(nv, nu) ? to_background : to_building) += potts;
+      }
+      background_row[u] = to_background;
+      building_row[u] = to_building;
+    }
+  }
+  mrf.setActiveMask(sites);
+  mrf.setSmoothness(potts);
+  BuildingLabels result;
+  result.summary = mrf.solve(options_.max_cycles);
+  result.mask = mask.clone();
+  const std::vector<int>& labels = mrf.labels();
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const int l = labels[static_cast<std::size_t>(v) * width + u];
+      if (l >= 0)
+        result.mask.at<std::uint8_t>(v, u) = l == 1 ? 255 : 0;
+    }
+  // Eq. 18 of the whole mask: Σ penalties - γ_m Σ_edges x_s x_t.
+  double energy = 0.0;
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const bool b = result.mask.at<std::uint8_t>(v, u) != 0;
+      const float p = probability.at<float>(v, u);
+      energy += b ? 1.0 - p : p;
+      if (u + 1 < width)
+        energy -= gamma_mid * (b == (result.mask.at<std::uint8_t>(v, u + 1) != 0) ? 1.0 : -1.0);
+      if (v + 1 < height)
+        energy -= gamma_mid * (b == (result.mask.at<std::uint8_t>(v + 1, u) != 0) ? 1.0 : -1.0);
+    }
+  result.energy = energy;
+  result.ms = msSince(start);
+  return result;
+}
+
 BuildingLabels FacadeLabeler::labelBuilding(const cv::Mat& probability)
 {
   options_.validate();

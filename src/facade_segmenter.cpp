@@ -511,10 +511,10 @@ FacadeSegmentation FacadeSegmenter::segmentWith(const cv::Mat& disparity_px, con
     building = labeler.labelBuilding(probability);
   } else {
     const auto mid_start = Clock::now();
-    checkProbabilityMap(probability);
-    building = labeler.labelBuilding(lattice.coarseProbability(probability));
-    coarse_mask = building.mask;
-    building.mask = lattice.fineMask(coarse_mask, probability);
+    checkProbabilityMap(probability);  // on the pixels, not averaged away over a block
+    coarse_mask = labeler.labelBuilding(lattice.coarseProbability(probability)).mask;
+    // The mask's boundary placed again on the pixels by the same energy, the blocks away from it fixed.
+    building = labeler.relabelBuilding(probability, lattice.fine(coarse_mask), lattice.boundary(coarse_mask));
     building.ms = msSince(mid_start);
   }
   result.building = building.mask;

@@ -96,24 +96,25 @@ bool uniformAround(const cv::Mat& coarse, int bu, int bv)
 
 }  // namespace
 
-cv::Mat Lattice::fineMask(const cv::Mat& coarse_mask, const cv::Mat& probability) const
+cv::Mat Lattice::fine(const cv::Mat& coarse) const
 {
-  cv::Mat uniform(coarse_mask.size(), CV_8UC1);
-  for (int bv = 0; bv < coarse_mask.rows; ++bv)
-    for (int bu = 0; bu < coarse_mask.cols; ++bu)
-      uniform.at<std::uint8_t>(bv, bu) = uniformAround<std::uint8_t>(coarse_mask, bu, bv) ? 1 : 0;
-  cv::Mat mask(height, width, CV_8UC1);
+  cv::Mat out(height, width, CV_8UC1);
   for (int v = 0; v < height; ++v) {
-    const std::uint8_t* c = coarse_mask.ptr<std::uint8_t>(v / step);
-    const std::uint8_t* same = uniform.ptr<std::uint8_t>(v / step);
-    const float* p = probability.ptr<float>(v);
-    std::uint8_t* m = mask.ptr<std::uint8_t>(v);
-    for (int u = 0; u < width; ++u) {
-      const int bu = u / step;
-      m[u] = same[bu] ? (c[bu] ? 255 : 0) : (p[u] >= 0.5f ? 255 : 0);
-    }
+    const std::uint8_t* c = coarse.ptr<std::uint8_t>(v / step);
+    std::uint8_t* o = out.ptr<std::uint8_t>(v);
+    for (int u = 0; u < width; ++u)
+      o[u] = c[u / step];
   }
-  return mask;
+  return out;
+}
+
+cv::Mat Lattice::boundary(const cv::Mat& coarse) const
+{
+  cv::Mat uniform(coarse.size(), CV_8UC1);
+  for (int bv = 0; bv < coarse.rows; ++bv)
+    for (int bu = 0; bu < coarse.cols; ++bu)
+      uniform.at<std::uint8_t>(bv, bu) = uniformAround<std::uint8_t>(coarse, bu, bv) ? 0 : 255;
+  return fine(uniform);
 }
 
 FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,

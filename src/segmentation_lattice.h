@@ -36,10 +36,11 @@ struct Lattice
   Plane toFine(const Plane& plane) const;
   std::vector<Plane> toCoarse(const std::vector<Plane>& planes) const;
 
-  /// \brief The mid-level mask of every pixel from the coarse one: a pixel takes its block's value, except where
-  /// the blocks around its own (3 × 3) disagree, where it is building when P(building) at the pixel is at least ½
-  /// (the boundary placed on the pixels by the classifier).
-  cv::Mat fineMask(const cv::Mat& coarse_mask, const cv::Mat& probability) const;
+  /// \brief A CV_8UC1 map of the blocks (the coarse mid-level mask) at every pixel: each pixel its block's value.
+  cv::Mat fine(const cv::Mat& coarse) const;
+  /// \brief The pixels (CV_8UC1, 255) whose 3 × 3 blocks around their own do not all hold its block's value in
+  /// \p coarse (CV_8UC1): where a boundary of the coarse labelling lies, to be placed again on the pixels.
+  cv::Mat boundary(const cv::Mat& coarse) const;
 
   /// \brief The high-level labels of every pixel from the coarse labelling, its planes carried to the frame's
   /// pixels: a pixel outside \p building_mask takes no plane; one whose 3 × 3 blocks around its own all hold its

@@ -55,6 +55,41 @@ TEST(FacadeLabeler, MidLevelIsTheExactIsingOptimumOnATinyGrid)
   }
 }
 
+TEST(FacadeLabeler, RelabellingSomePixelsIsTheExactOptimumWithTheRestFixed)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  for (const double gamma : {0.05, 0.3, 1.0}) {
+    cv::Mat probability(3, 4, CV_32FC1);
+    for (auto it = probability.begin<float>(); it != probability.end<float>(); ++it)
+      *it = uniform(rng);
+    cv::Mat fixed(3, 4, CV_8UC1);
+    for (int s = 0; s < 12; ++s)
+      fixed.at<std::uint8_t>(s / 4, s % 4) = uniform(rng) < 0.5f ? 255 : 0;
+    cv::Mat active(3, 4, CV_8UC1, cv::Scalar(0));
+    const int free_sites[] = {1, 2, 5, 6, 7, 10};
+    for (const int s : free_sites)
+      active.at<std::uint8_t>(s / 4, s % 4) = 255;
+    FacadeLabeler::Options options = FacadeLabeler::Options::paper();
+    options.gamma_mid = gamma;
+    const auto result = FacadeLabeler(options).relabelBuilding(probability, fixed, active);
+    double best = std::numeric_limits<double>::infinity();
+    for (int bits = 0; bits < (1 << 6); ++bits) {
+      cv::Mat mask = fixed.clone();
+      for (int k = 0; k < 6; ++k)
+        mask.at<std::uint8_t>(free_sites[k] / 4, free_sites[k] % 4) = (bits >> k) & 1 ? 255 : 0;
+      best = std::min(best, isingEnergy(probability, mask, gamma));
+    }
+    EXPECT_EQ(cv::countNonZero((result.mask != fixed) & (active == 0)), 0) << "gamma " << gamma;
+    EXPECT_NEAR(isingEnergy(probability, result.mask, gamma), best, 1e-6) << "gamma " << gamma;
+    EXPECT_NEAR(result.energy, best, 1e-6) << "gamma " << gamma;
+  }
+  FacadeLabeler labeler;
+  const cv::Mat p(3, 4, CV_32FC1, cv::Scalar(0.5f));
+  EXPECT_THROW(labeler.relabelBuilding(p, cv::Mat(3, 3, CV_8UC1, cv::Scalar(0)), cv::Mat(3, 4, CV_8UC1)),
+               facade::InputError);
+}
+
 TEST(FacadeLabeler, MidLevelSmoothsPixelNoise)
 {
   // A building rectangle under independent noise: the cut recovers it far better than thresholding.

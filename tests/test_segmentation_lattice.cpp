@@ -64,26 +64,22 @@ TEST(SegmentationLattice, BlocksAverageValidDisparityAndProbability)
   EXPECT_FLOAT_EQ(pc.at<float>(1, 2), 0.2f);
 }
 
-TEST(SegmentationLattice, MaskBoundaryFollowsTheProbabilityOnThePixels)
+TEST(SegmentationLattice, BlocksComeBackToTheirPixelsWithTheirBoundary)
 {
-  // Building on the columns u < 9, at step 4: the coarse mask's boundary lies inside block column 2.
-  const Lattice lattice{4, 24, 8};
-  cv::Mat p(8, 24, CV_32FC1);
-  for (int v = 0; v < 8; ++v)
-    for (int u = 0; u < 24; ++u)
-      p.at<float>(v, u) = u < 9 ? 0.9f : 0.1f;
-  cv::Mat coarse_mask(2, 6, CV_8UC1, cv::Scalar(0));
-  coarse_mask.colRange(0, 2).setTo(255);
-  const cv::Mat mask = lattice.fineMask(coarse_mask, p);
-  for (int v = 0; v < 8; ++v)
-    for (int u = 0; u < 24; ++u)
-      ASSERT_EQ(mask.at<std::uint8_t>(v, u) != 0, u < 9) << u << ", " << v;
-  // Away from a boundary the block's value holds whatever P says there.
-  p.at<float>(3, 0) = 0.0f;
-  p.at<float>(3, 22) = 1.0f;
-  const cv::Mat again = lattice.fineMask(coarse_mask, p);
-  EXPECT_EQ(again.at<std::uint8_t>(3, 0), 255);
-  EXPECT_EQ(again.at<std::uint8_t>(3, 22), 0);
+  // 6 × 2 blocks of 4 px, building on the block columns 0-1.
+  const Lattice lattice{4, 23, 7};  // the last block column and row partial
+  cv::Mat coarse(2, 6, CV_8UC1, cv::Scalar(0));
+  coarse.colRange(0, 2).setTo(255);
+  const cv::Mat fine = lattice.fine(coarse);
+  const cv::Mat boundary = lattice.boundary(coarse);
+  ASSERT_EQ(fine.size(), cv::Size(23, 7));
+  ASSERT_EQ(boundary.size(), cv::Size(23, 7));
+  for (int v = 0; v < 7; ++v)
+    for (int u = 0; u < 23; ++u) {
+      ASSERT_EQ(fine.at<std::uint8_t>(v, u), u < 8 ? 255 : 0) << u << ", " << v;
+      // Block columns 1 and 2 have a block of the other value beside them.
+      ASSERT_EQ(boundary.at<std::uint8_t>(v, u) != 0, u >= 4 && u < 12) << u << ", " << v;
+    }
 }
 
 TEST(SegmentationLattice, LabelBoundariesArePlacedOnThePixels)

@@ -145,6 +145,11 @@ public:
   /// \brief The mid-level mask from P(building), CV_32FC1 in [0, 1] (facade::InputError otherwise: wrong type,
   /// channels, NaN or values outside [0, 1]).
   BuildingLabels labelBuilding(const cv::Mat& probability);
+  /// \brief The same energy (Eq. 18) minimised over the pixels where \p active (CV_8UC1, non-zero) is set, every
+  /// other pixel fixed at its value in \p mask (CV_8UC1, non-zero = building; all three of one size): one exact cut
+  /// over the active pixels, their edges to fixed pixels as data terms. Returns the mask with the active pixels
+  /// relabelled; its energy is that of the whole frame.
+  BuildingLabels relabelBuilding(const cv::Mat& probability, const cv::Mat& mask, const cv::Mat& active);
 
   /// \brief The high-level labels from a CV_32F disparity map (pixels, NaN invalid), the building mask
   /// (CV_8UC1, non-zero = building, same size) and the candidate planes. No planes, no building pixels or no valid

@@ -156,8 +156,9 @@ public:
     /// lattice_step pixels (P their mean, the disparity the mean of their valid pixels, none where fewer than half
     /// are valid), both labellings solved on the blocks (the candidate planes carried to the blocks' coordinates),
     /// then brought back to every pixel: a pixel takes its block's label, except beside a block of another label,
-    /// where the mask follows P ≥ ½ at the pixel and the plane label the plane of the blocks around that is nearest
-    /// the pixel's disparity (within labeler.plane_residual_scale_px, 1.5 px when that is 0). The candidates, the
+    /// where the mask is solved again on the pixels (FacadeLabeler::relabelBuilding, the rest fixed) and the plane
+    /// label is the block's plane while the pixel lies in its refit band, else the plane of the blocks around that is
+    /// nearest the pixel's disparity (within labeler.plane_residual_scale_px, 1.5 px when that is 0). The candidates, the
     /// merge, the split, the growth and the facades' fits stay on the pixels. γ_m and γ_h follow the lattice's width
     /// (labeler.smoothness_reference_width_px; with none they are divided by the step), so that a region keeps the
     /// balance of its sites and its border. 1: every pixel its own site (paper, default); 2 solves a quarter of the
