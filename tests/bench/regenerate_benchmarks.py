@@ -195,11 +195,13 @@ def processes(a):
     return lines
 
 
-def frames_run(a, dataset, out):
-    """facade_detect --frames over a dataset: (summary.json, the stages' medians after the first frame, peak MiB)."""
+def frames_run(a, dataset, out, preset=None):
+    """facade_detect --frames over a dataset (under --preset PRESET if given): (summary.json, the stages' medians
+    after the first frame, peak MiB)."""
     memory = os.path.join(a.scratch, "time.txt")
     run(["/usr/bin/time", "-f", "%M", "-o", memory] + PIN +
-        [os.path.join(a.build, "facade_detect"), "--frames", dataset, "--out", out])
+        [os.path.join(a.build, "facade_detect"), "--frames", dataset, "--out", out] +
+        (["--preset", preset] if preset else []))
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     per_stage = {}
@@ -232,14 +234,17 @@ def sequence(a):
 
 
 def sizes(a):
-    lines = ["| frame | pixels | total ms | classify | mid level | high level | candidates | write | peak memory |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for w, h in ((500, 312), (1000, 624), (1242, 375), (2000, 1248)):
-        dataset = synth(a, os.path.join(a.scratch, f"size-{w}x{h}"), "--count", "6", "--seed", "301", "--width",
-                        str(w), "--height", str(h))
-        _, m, peak = frames_run(a, dataset, os.path.join(a.scratch, f"size-out-{w}x{h}"))
-        cells = [num(m[k]) for k in ("total", "classify", "mid_level", "high_level", "candidates", "write")]
-        lines.append(f"| {w}×{h} | {w * h:,} | ".replace(",", " ") + " | ".join(cells) + f" | {peak:.0f} MiB |")
+    lines = ["| preset | frame | pixels | total ms | classify | mid level | high level | candidates | write | peak memory |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for preset in ("default", "default{lattice_step=2}"):
+        for w, h in ((500, 312), (1000, 624), (1242, 375), (2000, 1248)):
+            dataset = synth(a, os.path.join(a.scratch, f"size-{w}x{h}"), "--count", "6", "--seed", "301", "--width",
+                            str(w), "--height", str(h))
+            out = os.path.join(a.scratch, f"size-out-{w}x{h}" + ("" if preset == "default" else "-lattice2"))
+            _, m, peak = frames_run(a, dataset, out, preset)
+            cells = [num(m[k]) for k in ("total", "classify", "mid_level", "high_level", "candidates", "write")]
+            lines.append(f"| `{preset}` | {w}×{h} | {w * h:,} | ".replace(",", " ") + " | ".join(cells) +
+                         f" | {peak:.0f} MiB |")
     return lines
 
 
