@@ -182,6 +182,23 @@ FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disp
     }
   }
 
+  // A label the boundary rules left with fewer pixels than one block holds is a remnant of the coarse labelling
+  // (which has nothing smaller than a block): none.
+  {
+    std::vector<int> count(fine.planes.size(), 0);
+    for (int v = 0; v < height; ++v) {
+      const std::uint16_t* l = fine.labels.ptr<std::uint16_t>(v);
+      for (int u = 0; u < width; ++u)
+        if (l[u] != 0)
+          ++count[l[u] - 1U];
+    }
+    for (int v = 0; v < height; ++v) {
+      std::uint16_t* l = fine.labels.ptr<std::uint16_t>(v);
+      for (int u = 0; u < width; ++u)
+        if (l[u] != 0 && count[l[u] - 1U] < step * step)
+          l[u] = 0;
+    }
+  }
   // The labels' pixel counts and the fits of their pixels within the band, on this lattice, for the caller. The
   // planes stay the coarse labelling's (fitted there to block means, which a refit to the pixels only makes
   // noisier: measured, docs/facade_labeling.md).

@@ -47,7 +47,8 @@ struct Lattice
   /// block's label, its block's label; any other (a boundary) with a valid disparity its block's plane while it
   /// lies within \p refit_band_px of it, else the plane of those blocks nearest its disparity when one lies within
   /// \p boundary_band_px of it, else none when one of the blocks has none, else its block's; one without a disparity none with \p enclosed_holes_only (it lies in no hole one
-  /// facade encloses), else its block's. The labels' pixel counts and fits (within \p refit_band_px) are those of the
+  /// facade encloses), else its block's. A label left with fewer pixels than one block
+  /// holds then gets none (a remnant: the coarse labelling has nothing smaller than a block). The labels' pixel counts and fits (within \p refit_band_px) are those of the
   /// pixels; the planes, energy, summary and labellings the coarse labelling's.
   FacadeLabels fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,
                           double boundary_band_px, double refit_band_px, bool enclosed_holes_only) const;

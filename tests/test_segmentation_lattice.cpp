@@ -150,4 +150,25 @@ TEST(SegmentationLattice, ABoundaryPixelNoPlaneExplainsGoesToTheUnlabelledSide)
   EXPECT_EQ(fine.labels.at<std::uint16_t>(0, 6), 0);  // two blocks away from the wall's
 }
 
+TEST(SegmentationLattice, ARemnantSmallerThanABlockGetsNoPlane)
+{
+  // One block of plane 2 amid plane 1, three of its four pixels on plane 1: they join plane 1, and the one left on
+  // plane 2 is less than a block.
+  const Lattice lattice{2, 8, 4};
+  const Plane one(0.0, 0.0, 20.0), two(0.0, 0.0, 10.0);
+  cv::Mat d(4, 8, CV_32FC1, cv::Scalar(20.0f));
+  d.at<float>(0, 2) = 10.0f;
+  const cv::Mat mask(4, 8, CV_8UC1, cv::Scalar(255));
+  facade::FacadeLabels coarse;
+  coarse.planes = {lattice.toCoarse(one), lattice.toCoarse(two)};
+  coarse.labels = cv::Mat(2, 4, CV_16UC1, cv::Scalar(1));
+  coarse.labels.at<std::uint16_t>(0, 1) = 2;
+  const facade::FacadeLabels fine = lattice.fineLabels(coarse, d, mask, 1.5, 0.5, true);
+  EXPECT_EQ(fine.labels.at<std::uint16_t>(0, 2), 0);
+  EXPECT_EQ(cv::countNonZero(fine.labels == 1), 31);
+  ASSERT_EQ(fine.pixels.size(), 2U);
+  EXPECT_EQ(fine.pixels[0], 31);
+  EXPECT_EQ(fine.pixels[1], 0);
+}
+
 }  // namespace
