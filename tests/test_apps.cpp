@@ -438,6 +438,14 @@ TEST_F(Apps, DetectWritesEveryOutputAndIsDeterministic)
   const cv::Mat grown = cv::imread(work_.file("g/facades.png"), cv::IMREAD_UNCHANGED);
   EXPECT_GE(cv::countNonZero(grown), cv::countNonZero(facades));
   EXPECT_EQ(cv::countNonZero((grown > 0) & (facade::readMask(work_.file("g/building.png")) == 0)), 0);
+  // The MRF stages on 2 × 2 blocks: the same kind of result, the preset recorded.
+  ASSERT_EQ(detect(args + " --preset 'default{lattice_step=2}'", work_.file("l"), &output), 0) << output;
+  EXPECT_EQ(facade::readPlanesJson(work_.file("l/planes.json")).preset, "default{lattice_step=2}");
+  const cv::Mat blocks = cv::imread(work_.file("l/facades.png"), cv::IMREAD_UNCHANGED);
+  EXPECT_GT(cv::countNonZero(blocks), cv::countNonZero(facades) / 2);
+  EXPECT_EQ(cv::countNonZero((blocks > 0) & (facade::readMask(work_.file("l/building.png")) == 0)), 0);
+  EXPECT_EQ(detect(args + " --preset 'default{lattice_step=9}'", work_.file("e"), &output), 1);
+  EXPECT_NE(output.find("lattice_step"), std::string::npos) << output;
   EXPECT_EQ(detect(args + " --preset 'default{grow=1}'", work_.file("e"), &output), 1);
   EXPECT_NE(output.find("grow"), std::string::npos) << output;
 }
