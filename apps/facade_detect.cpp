@@ -165,7 +165,8 @@ int run(int argc, char** argv)
       ("model", po::value<std::string>(), "BMA+D classifier model from facade_train (default: the shipped one)")  //
       ("preset", po::value<std::string>()->default_value("default"),
        "paper | default | a preset with fields changed, e.g. 'default{grow_facades=1}', or "
-       "'default{lattice_step=2}' for the MRF stages on 2x2 blocks, 3x faster (keys: FacadeSegmenter::Options::set)")                                                      //
+       "'default{lattice_step=2}' for the MRF stages on 2x2 blocks, 3x faster (keys: "
+       "FacadeSegmenter::Options::set)")  //
       ("seed", po::value<unsigned>()->default_value(1), "random seed (sampling and RANSAC)")  //
       ("out", po::value<std::string>()->required(), "output folder");
   facade::app::addDisparityEncodingOptions(options);

@@ -94,6 +94,17 @@ bool uniformAround(const cv::Mat& coarse, int bu, int bv)
   return true;
 }
 
+/// CV_8UC1 per block of \p coarse: 1 where uniformAround, else 0.
+template <class T>
+cv::Mat uniformBlocks(const cv::Mat& coarse)
+{
+  cv::Mat uniform(coarse.size(), CV_8UC1);
+  for (int bv = 0; bv < coarse.rows; ++bv)
+    for (int bu = 0; bu < coarse.cols; ++bu)
+      uniform.at<std::uint8_t>(bv, bu) = uniformAround<T>(coarse, bu, bv) ? 1 : 0;
+  return uniform;
+}
+
 }  // namespace
 
 cv::Mat Lattice::fine(const cv::Mat& coarse) const
@@ -110,11 +121,8 @@ cv::Mat Lattice::fine(const cv::Mat& coarse) const
 
 cv::Mat Lattice::boundary(const cv::Mat& coarse) const
 {
-  cv::Mat uniform(coarse.size(), CV_8UC1);
-  for (int bv = 0; bv < coarse.rows; ++bv)
-    for (int bu = 0; bu < coarse.cols; ++bu)
-      uniform.at<std::uint8_t>(bv, bu) = uniformAround<std::uint8_t>(coarse, bu, bv) ? 0 : 255;
-  return fine(uniform);
+  const cv::Mat uniform = uniformBlocks<std::uint8_t>(coarse);
+  return fine(uniform == 0);
 }
 
 FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disparity_px, const cv::Mat& building_mask,
@@ -130,10 +138,7 @@ FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disp
     fine.planes.push_back(toFine(plane));
 
   const cv::Mat& labels = coarse.labels;
-  cv::Mat uniform(labels.size(), CV_8UC1);
-  for (int bv = 0; bv < labels.rows; ++bv)
-    for (int bu = 0; bu < labels.cols; ++bu)
-      uniform.at<std::uint8_t>(bv, bu) = uniformAround<std::uint16_t>(labels, bu, bv) ? 1 : 0;
+  const cv::Mat uniform = uniformBlocks<std::uint16_t>(labels);
   fine.labels.create(height, width, CV_16UC1);
   for (int v = 0; v < height; ++v) {
     const int bv = v / step;
@@ -184,25 +189,24 @@ FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disp
 
   // A label the boundary rules left with fewer pixels than one block holds is a remnant of the coarse labelling
   // (which has nothing smaller than a block): none.
-  {
-    std::vector<int> count(fine.planes.size(), 0);
-    for (int v = 0; v < height; ++v) {
-      const std::uint16_t* l = fine.labels.ptr<std::uint16_t>(v);
-      for (int u = 0; u < width; ++u)
-        if (l[u] != 0)
-          ++count[l[u] - 1U];
-    }
+  const std::size_t n = fine.planes.size();
+  std::vector<int> count(n, 0);
+  for (int v = 0; v < height; ++v) {
+    const std::uint16_t* l = fine.labels.ptr<std::uint16_t>(v);
+    for (int u = 0; u < width; ++u)
+      if (l[u] != 0)
+        ++count[l[u] - 1U];
+  }
+  if (std::any_of(count.begin(), count.end(), [&](int c) { return c > 0 && c < step * step; }))
     for (int v = 0; v < height; ++v) {
       std::uint16_t* l = fine.labels.ptr<std::uint16_t>(v);
       for (int u = 0; u < width; ++u)
         if (l[u] != 0 && count[l[u] - 1U] < step * step)
           l[u] = 0;
     }
-  }
-  // The labels' pixel counts and the fits of their pixels within the band, on this lattice, for the caller. The
-  // planes stay the coarse labelling's (fitted there to block means, which a refit to the pixels only makes
-  // noisier: measured, docs/facade_labeling.md).
-  const std::size_t n = fine.planes.size();
+  // The labels' pixel counts and the fits of their pixels within the band, for the caller. The planes stay the
+  // coarse labelling's (fitted there to block means): the segmenter refits each facade's plane to its pixels after
+  // the merge and the split (refitting here, before them, measured worse: docs/facade_labeling.md).
   std::vector<PlaneFit> fits(n);
   fine.pixels.assign(n, 0);
   for (int v = 0; v < height; ++v) {
@@ -219,4 +223,5 @@ FacadeLabels Lattice::fineLabels(const FacadeLabels& coarse, const cv::Mat& disp
   fine.fits = std::move(fits);
   return fine;
 }
+
 }  // namespace facade::detail

@@ -84,14 +84,16 @@ TEST(SegmentationLattice, BlocksComeBackToTheirPixelsWithTheirBoundary)
 
 TEST(SegmentationLattice, LabelBoundariesArePlacedOnThePixels)
 {
-  // Two walls meeting between u = 12 and 13 (inside block column 3 at step 4), no plane on the rows v >= 12 (background).
+  // Two walls meeting between u = 12 and 13 (inside block column 3 at step 4), no plane on the rows v >= 12
+  // (background).
   const int width = 32, height = 16;
   const Lattice lattice{4, width, height};
   const Plane left(0.5, 0.0, 10.0), right(-0.5, 0.0, 22.5);  // equal at u = 12.5
   cv::Mat d(height, width, CV_32FC1);
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < width; ++u)
-      d.at<float>(v, u) = v >= 12 ? 3.0f : static_cast<float>(u < 13 ? left.disparityAt(u, v) : right.disparityAt(u, v));
+      d.at<float>(v, u) =
+          v >= 12 ? 3.0f : static_cast<float>(u < 13 ? left.disparityAt(u, v) : right.disparityAt(u, v));
   d.at<float>(2, 14) = kNaN;  // no disparity beside the boundary: keeps its block's label
   cv::Mat mask(height, width, CV_8UC1, cv::Scalar(255));
   mask.rowRange(12, height).setTo(0);
